@@ -1,0 +1,158 @@
+//! Pinhole camera intrinsics.
+//!
+//! Pixel convention, stated once for the whole workspace: pixel (u, v) is column u, row v, and
+//! its centre lies at the continuous image coordinate (u, v) — OpenCV's convention. So a point
+//! projects to `u = fx·x/z + cx`, and the pixel it falls in is `round(u)`; back-projecting the
+//! pixel (u, v) with depth z gives `x = (u − cx)·z/fx`. The renderer samples triangles at
+//! these pixel centres, so render → back-project is exact.
+
+use nalgebra::{Matrix3, Point2, Point3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{PerceptionError, Result};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CameraIntrinsics {
+    pub width: u32,
+    pub height: u32,
+    pub fx: f64,
+    pub fy: f64,
+    pub cx: f64,
+    pub cy: f64,
+}
+
+impl CameraIntrinsics {
+    /// Checks that the values describe a usable camera.
+    pub fn validate(&self) -> Result<()> {
+        let finite_positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(PerceptionError::invalid(
+                    format!("camera.{name}"),
+                    format!("must be finite and > 0, got {v}"),
+                ))
+            }
+        };
+        finite_positive("fx", self.fx)?;
+        finite_positive("fy", self.fy)?;
+        if self.width == 0 || self.height == 0 {
+            return Err(PerceptionError::invalid(
+                "camera.width/height",
+                format!("image size {}x{} is empty", self.width, self.height),
+            ));
+        }
+        for (name, v, limit) in [
+            ("cx", self.cx, self.width),
+            ("cy", self.cy, self.height),
+        ] {
+            if !v.is_finite() || v < 0.0 || v > f64::from(limit) {
+                return Err(PerceptionError::invalid(
+                    format!("camera.{name}"),
+                    format!("principal point {v} lies outside the image (0..{limit})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds intrinsics from a row-major 3×3 K matrix (BOP's `cam_K`).
+    pub fn from_k_row_major(k: &[f64; 9], width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            fx: k[0],
+            fy: k[4],
+            cx: k[2],
+            cy: k[5],
+        }
+    }
+
+    pub fn k_row_major(&self) -> [f64; 9] {
+        [
+            self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0,
+        ]
+    }
+
+    pub fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::from_row_slice(&self.k_row_major())
+    }
+
+    /// Continuous image coordinates of a camera-frame point; `None` behind the camera.
+    pub fn project(&self, p: &Point3<f64>) -> Option<Point2<f64>> {
+        (p.z > 0.0).then(|| Point2::new(self.fx * p.x / p.z + self.cx, self.fy * p.y / p.z + self.cy))
+    }
+
+    /// The pixel a camera-frame point falls in, if inside the image.
+    pub fn pixel_of(&self, p: &Point3<f64>) -> Option<(u32, u32)> {
+        let uv = self.project(p)?;
+        let (u, v) = (uv.x.round(), uv.y.round());
+        (u >= 0.0 && v >= 0.0 && u < f64::from(self.width) && v < f64::from(self.height))
+            .then_some((u as u32, v as u32))
+    }
+
+    /// Camera-frame point at pixel centre (u, v) with metric depth z.
+    pub fn back_project(&self, u: f64, v: f64, z: f64) -> Point3<f64> {
+        Point3::new((u - self.cx) * z / self.fx, (v - self.cy) * z / self.fy, z)
+    }
+
+    /// Intrinsics of the same camera after resizing the image by `scale`.
+    pub fn scaled(&self, scale: f64) -> Self {
+        Self {
+            width: (f64::from(self.width) * scale).round() as u32,
+            height: (f64::from(self.height) * scale).round() as u32,
+            fx: self.fx * scale,
+            fy: self.fy * scale,
+            cx: (self.cx + 0.5) * scale - 0.5,
+            cy: (self.cy + 0.5) * scale - 0.5,
+        }
+    }
+
+    pub fn pixel_count(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn xtion() -> CameraIntrinsics {
+        CameraIntrinsics {
+            width: 640,
+            height: 480,
+            fx: 537.4,
+            fy: 537.4,
+            cx: 319.5,
+            cy: 239.5,
+        }
+    }
+
+    #[test]
+    fn project_then_back_project_is_identity() {
+        let cam = xtion();
+        let p = Point3::new(0.12, -0.07, 0.83);
+        let uv = cam.project(&p).unwrap();
+        let q = cam.back_project(uv.x, uv.y, p.z);
+        assert!((p - q).norm() < 1e-12);
+    }
+
+    #[test]
+    fn principal_point_maps_to_optical_axis() {
+        let cam = xtion();
+        let p = cam.back_project(cam.cx, cam.cy, 2.0);
+        assert_eq!((p.x, p.y, p.z), (0.0, 0.0, 2.0));
+        assert_eq!(cam.pixel_of(&Point3::new(0.0, 0.0, 1.0)), Some((320, 240)));
+    }
+
+    #[test]
+    fn invalid_intrinsics_name_the_field() {
+        let mut cam = xtion();
+        cam.fx = f64::NAN;
+        let err = cam.validate().unwrap_err().to_string();
+        assert!(err.contains("camera.fx"), "{err}");
+        let mut cam = xtion();
+        cam.cx = 900.0;
+        assert!(cam.validate().unwrap_err().to_string().contains("camera.cx"));
+    }
+}

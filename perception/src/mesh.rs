@@ -1,0 +1,331 @@
+//! Triangle meshes with optional per-vertex colours or a UV-mapped texture.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use nalgebra::{Point3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::error::{PerceptionError, Result};
+use crate::object::Aabb;
+
+/// An RGB texture, row-major, row 0 at the top (image convention; UV v = 0 is the bottom row).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+impl Texture {
+    /// Nearest-texel lookup with wrap-around, UV in [0, 1] with v pointing up.
+    pub fn sample(&self, u: f32, v: f32) -> [u8; 3] {
+        let fu = u - u.floor();
+        let fv = v - v.floor();
+        let x = ((fu * self.width as f32) as u32).min(self.width - 1);
+        let y = (((1.0 - fv) * self.height as f32) as u32).min(self.height - 1);
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+}
+
+/// A triangle mesh in metres. Triangles are counter-clockwise seen from outside.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Point3<f64>>,
+    pub triangles: Vec<[u32; 3]>,
+    /// Per-vertex colour, if the mesh has one.
+    pub colors: Option<Vec<[u8; 3]>>,
+    /// Per-vertex texture coordinates; meaningful together with `texture`.
+    pub uvs: Option<Vec<[f32; 2]>>,
+    pub texture: Option<Arc<Texture>>,
+}
+
+impl Mesh {
+    /// A mesh with one colour on every vertex.
+    pub fn uniform(positions: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>, rgb: [u8; 3]) -> Self {
+        let colors = Some(vec![rgb; positions.len()]);
+        Self {
+            positions,
+            triangles,
+            colors,
+            uvs: None,
+            texture: None,
+        }
+    }
+
+    /// Checks indices, finiteness and attribute lengths; `name` prefixes the field in errors.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        if self.triangles.is_empty() {
+            return Err(PerceptionError::invalid(
+                format!("{name}.triangles"),
+                "mesh has no triangles",
+            ));
+        }
+        if let Some(i) = self
+            .positions
+            .iter()
+            .position(|p| !p.coords.iter().all(|c| c.is_finite()))
+        {
+            return Err(PerceptionError::invalid(
+                format!("{name}.positions[{i}]"),
+                "vertex is not finite",
+            ));
+        }
+        let n = self.positions.len() as u32;
+        if let Some(t) = self.triangles.iter().position(|t| t.iter().any(|&i| i >= n)) {
+            return Err(PerceptionError::invalid(
+                format!("{name}.triangles[{t}]"),
+                format!("index out of range (mesh has {n} vertices)"),
+            ));
+        }
+        let check_len = |field: &str, len: Option<usize>| match len {
+            Some(l) if l != self.positions.len() => Err(PerceptionError::invalid(
+                format!("{name}.{field}"),
+                format!("{l} entries for {} vertices", self.positions.len()),
+            )),
+            _ => Ok(()),
+        };
+        check_len("colors", self.colors.as_ref().map(Vec::len))?;
+        check_len("uvs", self.uvs.as_ref().map(Vec::len))?;
+        if self.texture.is_some() && self.uvs.is_none() {
+            return Err(PerceptionError::invalid(
+                format!("{name}.uvs"),
+                "a texture needs texture coordinates",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks that the surface is closed and consistently oriented: every edge is used exactly
+    /// once in each direction, after welding vertices that share a position (seams of UV maps
+    /// duplicate vertices). Degenerate (zero-area) triangles are ignored.
+    pub fn check_watertight(&self, name: &str) -> Result<()> {
+        let weld = self.position_welding();
+        let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+        for t in &self.triangles {
+            let w = [weld[t[0] as usize], weld[t[1] as usize], weld[t[2] as usize]];
+            if w[0] == w[1] || w[1] == w[2] || w[0] == w[2] {
+                continue;
+            }
+            for k in 0..3 {
+                *directed.entry((w[k], w[(k + 1) % 3])).or_default() += 1;
+            }
+        }
+        for (&(a, b), &count) in &directed {
+            let reverse = directed.get(&(b, a)).copied().unwrap_or(0);
+            if count != 1 || reverse != 1 {
+                let p = self.positions[a as usize];
+                return Err(PerceptionError::invalid(
+                    format!("{name}.triangles"),
+                    format!(
+                        "not watertight: edge at ({:.4}, {:.4}, {:.4}) is used {count}× forward and {reverse}× backward",
+                        p.x, p.y, p.z
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// For each vertex, the index of the first vertex at exactly the same position.
+    fn position_welding(&self) -> Vec<u32> {
+        let mut first: HashMap<[u64; 3], u32> = HashMap::new();
+        self.positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+                *first.entry(key).or_insert(i as u32)
+            })
+            .collect()
+    }
+
+    pub fn aabb(&self) -> Aabb {
+        Aabb::from_points(&self.positions)
+    }
+
+    pub fn triangle(&self, t: usize) -> [Point3<f64>; 3] {
+        let [a, b, c] = self.triangles[t];
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
+    }
+
+    /// Area-weighted unit normal of triangle `t` (zero for a degenerate triangle).
+    pub fn face_normal(&self, t: usize) -> Vector3<f64> {
+        let [a, b, c] = self.triangle(t);
+        (b - a).cross(&(c - a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros)
+    }
+
+    pub fn surface_area(&self) -> f64 {
+        (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.triangle(t);
+                0.5 * (b - a).cross(&(c - a)).norm()
+            })
+            .sum()
+    }
+
+    /// Enclosed volume (positive for an outward-oriented closed mesh).
+    pub fn volume(&self) -> f64 {
+        (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.triangle(t);
+                a.coords.dot(&b.coords.cross(&c.coords)) / 6.0
+            })
+            .sum()
+    }
+
+    /// `n` points drawn uniformly over the surface (area-weighted), deterministic in `seed`.
+    pub fn sample_surface(&self, n: usize, seed: u64) -> Vec<Point3<f64>> {
+        let mut cumulative = Vec::with_capacity(self.triangles.len());
+        let mut total = 0.0;
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.triangle(t);
+            total += 0.5 * (b - a).cross(&(c - a)).norm();
+            cumulative.push(total);
+        }
+        if total <= 0.0 {
+            return Vec::new();
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| {
+                let r = rng.random::<f64>() * total;
+                let t = cumulative.partition_point(|&c| c < r).min(cumulative.len() - 1);
+                let [a, b, c] = self.triangle(t);
+                let (mut s, mut q) = (rng.random::<f64>(), rng.random::<f64>());
+                if s + q > 1.0 {
+                    (s, q) = (1.0 - s, 1.0 - q);
+                }
+                a + (b - a) * s + (c - a) * q
+            })
+            .collect()
+    }
+
+    /// Colour of vertex `i` (texture lookup, vertex colour, or mid grey).
+    pub fn vertex_color(&self, i: usize) -> [u8; 3] {
+        match (&self.texture, &self.uvs, &self.colors) {
+            (Some(tex), Some(uv), _) => tex.sample(uv[i][0], uv[i][1]),
+            (_, _, Some(c)) => c[i],
+            _ => [128, 128, 128],
+        }
+    }
+
+    /// Appends another mesh (its attributes must be of the same kind).
+    pub fn append(&mut self, other: &Mesh) {
+        let offset = self.positions.len() as u32;
+        self.positions.extend_from_slice(&other.positions);
+        self.triangles.extend(
+            other
+                .triangles
+                .iter()
+                .map(|t| [t[0] + offset, t[1] + offset, t[2] + offset]),
+        );
+        match (&mut self.colors, &other.colors) {
+            (Some(a), Some(b)) => a.extend_from_slice(b),
+            (a, _) => *a = None,
+        }
+        match (&mut self.uvs, &other.uvs) {
+            (Some(a), Some(b)) => a.extend_from_slice(b),
+            (a, _) => *a = None,
+        }
+    }
+
+    /// Largest distance between two vertices (the object's diameter).
+    pub fn diameter(&self) -> f64 {
+        farthest_pair_distance(&self.positions)
+    }
+}
+
+/// Largest pairwise distance of a point set (exact, O(n²) over the points given).
+pub fn farthest_pair_distance(points: &[Point3<f64>]) -> f64 {
+    use rayon::prelude::*;
+    points
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            points[i + 1..]
+                .iter()
+                .map(|q| (p - q).norm_squared())
+                .fold(0.0, f64::max)
+        })
+        .reduce(|| 0.0, f64::max)
+        .sqrt()
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// The unit cube [0, 1]³ with outward-facing triangles.
+    pub fn unit_cube() -> Mesh {
+        let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+        let positions = vec![
+            p(0., 0., 0.),
+            p(1., 0., 0.),
+            p(1., 1., 0.),
+            p(0., 1., 0.),
+            p(0., 0., 1.),
+            p(1., 0., 1.),
+            p(1., 1., 1.),
+            p(0., 1., 1.),
+        ];
+        let triangles = vec![
+            [0, 2, 1],
+            [0, 3, 2],
+            [4, 5, 6],
+            [4, 6, 7],
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ];
+        Mesh::uniform(positions, triangles, [200, 10, 10])
+    }
+
+    #[test]
+    fn cube_measures() {
+        let cube = unit_cube();
+        cube.validate("cube").unwrap();
+        cube.check_watertight("cube").unwrap();
+        assert!((cube.volume() - 1.0).abs() < 1e-12);
+        assert!((cube.surface_area() - 6.0).abs() < 1e-12);
+        assert!((cube.diameter() - 3f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn open_mesh_is_not_watertight() {
+        let mut cube = unit_cube();
+        cube.triangles.pop();
+        let err = cube.check_watertight("cube").unwrap_err().to_string();
+        assert!(err.contains("not watertight"), "{err}");
+    }
+
+    #[test]
+    fn surface_samples_lie_on_the_surface_and_are_deterministic() {
+        let cube = unit_cube();
+        let a = cube.sample_surface(500, 7);
+        assert_eq!(a, cube.sample_surface(500, 7));
+        for p in &a {
+            let on_face = p.coords.iter().any(|c| c.abs() < 1e-12 || (c - 1.0).abs() < 1e-12);
+            assert!(on_face, "{p}");
+        }
+    }
+
+    #[test]
+    fn bad_index_names_the_triangle() {
+        let mut cube = unit_cube();
+        cube.triangles[3] = [0, 1, 99];
+        let err = cube.validate("cube").unwrap_err().to_string();
+        assert!(err.contains("cube.triangles[3]"), "{err}");
+    }
+}

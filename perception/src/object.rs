@@ -1,0 +1,158 @@
+//! Known objects: mesh, evaluation points, extent and symmetries.
+
+use nalgebra::{Isometry3, Point3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{PerceptionError, Result};
+use crate::mesh::{farthest_pair_distance, Mesh};
+
+/// Axis-aligned box in the object frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aabb {
+    pub min: Point3<f64>,
+    pub max: Point3<f64>,
+}
+
+impl Aabb {
+    pub fn from_points(points: &[Point3<f64>]) -> Self {
+        let mut min = Point3::from([f64::INFINITY; 3]);
+        let mut max = Point3::from([f64::NEG_INFINITY; 3]);
+        for p in points {
+            for k in 0..3 {
+                min[k] = min[k].min(p[k]);
+                max[k] = max[k].max(p[k]);
+            }
+        }
+        Self { min, max }
+    }
+
+    pub fn size(&self) -> Vector3<f64> {
+        self.max - self.min
+    }
+
+    pub fn center(&self) -> Point3<f64> {
+        nalgebra::center(&self.min, &self.max)
+    }
+}
+
+/// Rotation symmetry about an axis through `offset` (object frame, metres).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContinuousSymmetry {
+    pub axis: Unit<Vector3<f64>>,
+    pub offset: Point3<f64>,
+}
+
+/// The object's symmetries, as BOP declares them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Symmetry {
+    pub continuous: Vec<ContinuousSymmetry>,
+    /// Transforms T with model(T·x) = model(x), identity excluded.
+    pub discrete: Vec<Isometry3<f64>>,
+}
+
+impl Symmetry {
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    pub fn about_axis(axis: Vector3<f64>) -> Self {
+        Self {
+            continuous: vec![ContinuousSymmetry {
+                axis: Unit::new_normalize(axis),
+                offset: Point3::origin(),
+            }],
+            discrete: Vec::new(),
+        }
+    }
+
+    /// Whether the object has any symmetry (ADD-S instead of ADD applies).
+    pub fn is_symmetric(&self) -> bool {
+        !self.continuous.is_empty() || !self.discrete.is_empty()
+    }
+}
+
+/// A known object: what perception, grasping and the simulator need to know of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectModel {
+    /// BOP object id (1-based).
+    pub id: u32,
+    pub name: String,
+    pub mesh: Mesh,
+    /// Surface sample points used by the losses and the metrics.
+    pub points: Vec<Point3<f64>>,
+    /// Largest distance between two surface points, metres.
+    pub diameter: f64,
+    pub bbox: Aabb,
+    pub symmetry: Symmetry,
+    /// Mass in kilograms (grasp force checks).
+    pub mass: f64,
+}
+
+impl ObjectModel {
+    /// Builds a model from a mesh, sampling `n_points` surface points with `seed`.
+    pub fn from_mesh(
+        id: u32,
+        name: impl Into<String>,
+        mesh: Mesh,
+        symmetry: Symmetry,
+        mass: f64,
+        n_points: usize,
+        seed: u64,
+    ) -> Result<Self> {
+        let name = name.into();
+        mesh.validate(&name)?;
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(PerceptionError::invalid(
+                format!("{name}.mass"),
+                format!("must be finite and > 0 kg, got {mass}"),
+            ));
+        }
+        let points = mesh.sample_surface(n_points, seed);
+        let diameter = mesh.diameter();
+        if diameter <= 0.0 {
+            return Err(PerceptionError::invalid(
+                format!("{name}.positions"),
+                "mesh is degenerate (zero extent)",
+            ));
+        }
+        Ok(Self {
+            id,
+            name,
+            bbox: mesh.aabb(),
+            mesh,
+            points,
+            diameter,
+            symmetry,
+            mass,
+        })
+    }
+
+    /// Diameter of the evaluation points (BOP computes it this way).
+    pub fn points_diameter(&self) -> f64 {
+        farthest_pair_distance(&self.points)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::tests::unit_cube;
+
+    #[test]
+    fn model_from_cube() {
+        let m = ObjectModel::from_mesh(1, "cube", unit_cube(), Symmetry::none(), 0.2, 100, 1)
+            .unwrap();
+        assert_eq!(m.points.len(), 100);
+        assert!((m.diameter - 3f64.sqrt()).abs() < 1e-12);
+        assert_eq!(m.bbox.size(), Vector3::new(1.0, 1.0, 1.0));
+        assert!(!m.symmetry.is_symmetric());
+    }
+
+    #[test]
+    fn bad_mass_is_named() {
+        let err = ObjectModel::from_mesh(1, "cube", unit_cube(), Symmetry::none(), -1.0, 10, 1)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("cube.mass"), "{err}");
+    }
+}

@@ -1,0 +1,108 @@
+//! Estimated or true object poses.
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+
+use crate::error::{PerceptionError, Result};
+
+/// The pose of an object's model frame in the camera frame (BOP's m2c), with a score.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectPose {
+    pub obj_id: u32,
+    pub pose: Isometry3<f64>,
+    /// Confidence in [0, 1] (1 for ground truth).
+    pub score: f64,
+}
+
+impl ObjectPose {
+    pub fn new(obj_id: u32, pose: Isometry3<f64>, score: f64) -> Result<Self> {
+        let p = Self {
+            obj_id,
+            pose,
+            score,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        let finite = self.pose.translation.vector.iter().all(|v| v.is_finite())
+            && self.pose.rotation.coords.iter().all(|v| v.is_finite());
+        if !finite {
+            return Err(PerceptionError::invalid(
+                format!("pose[obj {}]", self.obj_id),
+                "pose contains NaN or infinity",
+            ));
+        }
+        if !self.score.is_finite() {
+            return Err(PerceptionError::invalid(
+                format!("pose[obj {}].score", self.obj_id),
+                "score is not finite",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Quaternion (w, x, y, z) — the serialised order everywhere in the project.
+pub fn quaternion_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+/// Unit quaternion from (w, x, y, z); normalises, rejects a zero or non-finite quaternion.
+pub fn quaternion_from_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
+    let raw = Quaternion::new(q[0], q[1], q[2], q[3]);
+    if !q.iter().all(|v| v.is_finite()) || raw.norm() < 1e-12 {
+        return Err(PerceptionError::invalid(
+            "quaternion",
+            format!("{q:?} is not a rotation"),
+        ));
+    }
+    Ok(UnitQuaternion::from_quaternion(raw))
+}
+
+/// Isometry from a row-major rotation matrix and a translation (any unit).
+pub fn isometry_from_rt(r: &[f64; 9], t: [f64; 3]) -> Isometry3<f64> {
+    let m = nalgebra::Matrix3::from_row_slice(r);
+    let rot = nalgebra::Rotation3::from_matrix(&m);
+    Isometry3::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::from_rotation_matrix(&rot))
+}
+
+/// Row-major rotation matrix of an isometry.
+pub fn rotation_row_major(pose: &Isometry3<f64>) -> [f64; 9] {
+    let m = pose.rotation.to_rotation_matrix();
+    let m = m.matrix();
+    [
+        m[(0, 0)],
+        m[(0, 1)],
+        m[(0, 2)],
+        m[(1, 0)],
+        m[(1, 1)],
+        m[(1, 2)],
+        m[(2, 0)],
+        m[(2, 1)],
+        m[(2, 2)],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn rt_round_trip() {
+        let pose = Isometry3::new(Vector3::new(0.1, -0.2, 0.9), Vector3::new(0.3, -1.1, 2.0));
+        let back = isometry_from_rt(&rotation_row_major(&pose), pose.translation.vector.into());
+        assert!((back.to_homogeneous() - pose.to_homogeneous()).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn wxyz_round_trip_and_nan_rejected() {
+        let q = UnitQuaternion::from_euler_angles(0.2, -0.4, 1.3);
+        let back = quaternion_from_wxyz(quaternion_wxyz(&q)).unwrap();
+        assert!(q.angle_to(&back) < 1e-12);
+        assert!(quaternion_from_wxyz([f64::NAN, 0., 0., 0.]).is_err());
+        let nan_pose = Isometry3::translation(f64::NAN, 0.0, 0.0);
+        assert!(ObjectPose::new(3, nan_pose, 1.0).is_err());
+    }
+}

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The README's main job: builds the CLI and runs the table-clearing demo on the built-in
+# objects and model. Extra arguments go to `densegrasp demo`.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+./scripts/setup-python.sh
+source scripts/env.sh
+cargo run --release --locked -- synth --config configs/synth.yaml --out out/synth "$@"

@@ -1,0 +1,17 @@
+use std::path::PathBuf;
+
+#[derive(clap::Subcommand)]
+pub enum Which {
+    /// Milliseconds per 640×480 frame of the five-object table scene.
+    Render {
+        /// Also write the figures as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+}
+
+pub fn run(which: Which) -> anyhow::Result<()> {
+    match which {
+        Which::Render { .. } => anyhow::bail!("bench render: under construction (issue 2)"),
+    }
+}

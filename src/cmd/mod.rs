@@ -1,0 +1,4 @@
+//! One module per subcommand; each parses its flags and calls into the library crates.
+
+pub mod bench;
+pub mod synth;

@@ -1,0 +1,37 @@
+//! `densegrasp`: the one command-line entry point of the workspace.
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "densegrasp", version, about = "DenseFusion-based robot grasping pipeline")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a synthetic BOP dataset of the simulated table.
+    Synth(cmd::synth::Args),
+    /// Print speed figures of a component.
+    Bench {
+        #[command(subcommand)]
+        which: cmd::bench::Which,
+    },
+}
+
+fn main() -> anyhow::Result<()> {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    match Cli::parse().command {
+        Command::Synth(args) => cmd::synth::run(args),
+        Command::Bench { which } => cmd::bench::run(which),
+    }
+}
