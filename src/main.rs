@@ -20,6 +20,8 @@ enum Command {
         #[command(subcommand)]
         which: cmd::bench::Which,
     },
+    /// Run the ROS 2 node offering the /densegrasp/pick action.
+    Serve(cmd::serve::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -33,5 +35,6 @@ fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::Synth(args) => cmd::synth::run(args),
         Command::Bench { which } => cmd::bench::run(which),
+        Command::Serve(args) => cmd::serve::run(args),
     }
 }

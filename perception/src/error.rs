@@ -47,6 +47,15 @@ impl PerceptionError {
             message: message.into(),
         }
     }
+
+    /// Places an `Invalid` error in the file its value came from (a `Format` error naming the
+    /// same field); other errors are returned as they are.
+    pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
+        match self {
+            Self::Invalid { field, message } => Self::format(path, field, message),
+            other => other,
+        }
+    }
 }
 
 pub type Result<T, E = PerceptionError> = std::result::Result<T, E>;

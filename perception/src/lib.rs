@@ -4,12 +4,19 @@
 //! Conventions (DESIGN.md §2): metres and radians inside; camera frame is OpenCV's
 //! (x right, y down, z forward); a pose maps model coordinates into the camera frame (m2c).
 
+pub mod atomic;
 pub mod camera;
 pub mod error;
+pub mod bop;
 pub mod frame;
+pub mod linemod;
+pub mod mesh_io;
 pub mod mesh;
+pub mod metrics;
 pub mod object;
 pub mod pose;
+pub mod raster;
+pub mod ycbv;
 
 pub use camera::CameraIntrinsics;
 pub use error::PerceptionError;

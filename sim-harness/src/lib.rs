@@ -1,1 +1,5 @@
 //! placeholder
+pub mod catalog;
+pub mod protocol;
+pub mod render;
+pub mod scene;

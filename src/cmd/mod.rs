@@ -1,4 +1,5 @@
 //! One module per subcommand; each parses its flags and calls into the library crates.
 
 pub mod bench;
+pub mod serve;
 pub mod synth;

@@ -1,0 +1,148 @@
+//! Grasp candidates around the closing axes: approach directions across each closing
+//! axis (side to top-down to side), offsets along the long axis, depths, hand flips.
+
+use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector3};
+
+use crate::closing::{any_perpendicular, ClosingTier};
+use crate::config::CandidateConfig;
+use crate::model::PreparedModel;
+
+/// One grasp to check: where the pads' midpoint goes and how the hand is turned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    pub id: usize,
+    /// Index of the closing tier (0 = the paper's narrowest axis).
+    pub tier: usize,
+    /// World direction from the first finger to the second.
+    pub closing: Unit<Vector3<f64>>,
+    /// World direction the hand moves in to grasp.
+    pub approach: Unit<Vector3<f64>>,
+    /// World point midway between the finger pads at the grasp.
+    pub centre: Point3<f64>,
+    /// The object's width along the closing axis, metres.
+    pub extent: f64,
+}
+
+impl Candidate {
+    /// The grasp frame: x = closing, z = approach, origin = pad midpoint.
+    pub fn frame(&self) -> Isometry3<f64> {
+        let x = self.closing.into_inner();
+        let z = self.approach.into_inner();
+        let rotation = Rotation3::from_basis_unchecked(&[x, z.cross(&x), z]);
+        Isometry3::from_parts(
+            self.centre.coords.into(),
+            UnitQuaternion::from_rotation_matrix(&rotation),
+        )
+    }
+}
+
+/// Approach directions across `closing`: from horizontal over the most downward one to the
+/// other horizontal; a full circle of horizontal ones when the closing axis is vertical.
+pub fn approach_directions(closing: &Vector3<f64>, steps: usize) -> Vec<Unit<Vector3<f64>>> {
+    let down = -Vector3::z();
+    let in_plane = down - closing * closing.dot(&down);
+    let (most_down, full_circle) = match in_plane.try_normalize(1e-6) {
+        Some(d) => (d, false),
+        None => (any_perpendicular(closing), true),
+    };
+    let side = closing.cross(&most_down);
+    (0..steps)
+        .map(|k| {
+            let theta = if full_circle {
+                std::f64::consts::TAU * k as f64 / steps as f64
+            } else if steps == 1 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                std::f64::consts::PI * k as f64 / (steps - 1) as f64
+            };
+            Unit::new_normalize(side * theta.cos() + most_down * theta.sin())
+        })
+        .collect()
+}
+
+/// All candidates of one tier, numbered from `first_id`.
+pub fn tier_candidates(
+    model: &PreparedModel,
+    pose: &Isometry3<f64>,
+    tier_index: usize,
+    tier: &ClosingTier,
+    config: &CandidateConfig,
+    first_id: usize,
+) -> Vec<Candidate> {
+    let to_model = pose.rotation.inverse();
+    let span = |world_dir: &Vector3<f64>| model.extent_along(&(to_model * world_dir));
+    let mut out = Vec::new();
+    for closing in &tier.directions {
+        let (c_lo, c_hi) = span(closing);
+        for approach in approach_directions(closing, config.approach_steps) {
+            let long = closing.cross(&approach);
+            let (l_lo, l_hi) = span(&long);
+            let (a_lo, a_hi) = span(&approach);
+            for &offset in &config.long_axis_offsets {
+                for &depth in &config.depth_offsets {
+                    // Coordinates along (closing, long, approach) in the model frame, whose
+                    // axes are the world directions rotated back.
+                    let along_c = 0.5 * (c_lo + c_hi);
+                    let along_l = 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo);
+                    let along_a = 0.5 * (a_lo + a_hi) - depth;
+                    let centre_model = to_model * (closing.into_inner() * along_c
+                        + long * along_l
+                        + approach.into_inner() * along_a);
+                    let centre = pose * Point3::from(centre_model);
+                    let flips: &[f64] = if config.hand_flips { &[1.0, -1.0] } else { &[1.0] };
+                    for &sign in flips {
+                        out.push(Candidate {
+                            id: first_id + out.len(),
+                            tier: tier_index,
+                            closing: Unit::new_unchecked(closing.into_inner() * sign),
+                            approach,
+                            centre,
+                            extent: c_hi - c_lo,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approaches_are_across_the_closing_axis_and_never_upward() {
+        for closing in [Vector3::x(), Vector3::new(0.3, 0.2, 0.5).normalize()] {
+            let dirs = approach_directions(&closing, 7);
+            assert_eq!(dirs.len(), 7);
+            for a in &dirs {
+                assert!(a.dot(&closing).abs() < 1e-12);
+                assert!(a.z <= 1e-12, "upward approach {a:?}");
+            }
+            // The middle sample is the most downward direction across the axis.
+            let best = dirs.iter().map(|a| -a.z).fold(f64::MIN, f64::max);
+            assert!((-dirs[3].z - best).abs() < 1e-12);
+        }
+        assert!((approach_directions(&Vector3::x(), 7)[3].z + 1.0).abs() < 1e-12);
+        for a in approach_directions(&Vector3::z(), 8) {
+            assert!(a.z.abs() < 1e-12, "vertical closing allows only horizontal approaches");
+        }
+    }
+
+    #[test]
+    fn grasp_frame_maps_axes() {
+        let c = Candidate {
+            id: 0,
+            tier: 0,
+            closing: Vector3::y_axis(),
+            approach: -Vector3::z_axis(),
+            centre: Point3::new(0.1, 0.2, 0.3),
+            extent: 0.05,
+        };
+        let f = c.frame();
+        assert!((f * Vector3::x() - Vector3::y()).norm() < 1e-12);
+        assert!((f * Vector3::z() + Vector3::z()).norm() < 1e-12);
+        assert!((f * Point3::origin() - c.centre).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,326 @@
+//! The planner's configuration: sampling density, check tolerances and score weights.
+//! Every field has a default; `configs/planner.yaml` spells them out.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{GraspError, Result};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlannerConfig {
+    pub candidates: CandidateConfig,
+    pub checks: CheckConfig,
+    pub reach: ReachConfig,
+    pub score: ScoreConfig,
+}
+
+/// How densely grasp candidates are sampled around the paper's closing axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CandidateConfig {
+    /// Approach directions per closing axis, spread evenly over the half circle across the
+    /// closing axis that runs from one horizontal side over top-down to the other.
+    pub approach_steps: usize,
+    /// Closing directions across a continuous symmetry axis, spread over half a turn.
+    pub roll_steps: usize,
+    /// Grasp-centre offsets along the object's long axis (the direction across both the
+    /// closing axis and the approach), as fractions of the half extent there.
+    pub long_axis_offsets: Vec<f64>,
+    /// Grasp-centre shifts back towards the hand from the box centre, metres: shallower
+    /// grasps keep the fingertips off the table for flat objects.
+    pub depth_offsets: Vec<f64>,
+    /// Also try each hand pose turned half a turn about the approach (the fingers swapped),
+    /// which changes the arm configuration, not the contacts.
+    pub hand_flips: bool,
+    /// Pre-grasp distance back along the approach, metres.
+    pub standoff: f64,
+    /// Lift height straight up from the grasp, metres.
+    pub lift_height: f64,
+    /// Free space on each side between a finger and the object when the hand arrives, metres.
+    pub opening_clearance: f64,
+}
+
+/// Tolerances of the checks and the physics of the contacts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CheckConfig {
+    /// Coulomb friction coefficient between finger pads and objects.
+    pub friction_mu: f64,
+    /// Soft-finger torsional friction: the largest twisting moment per newton of normal
+    /// force, metres (about μ times the contact patch radius).
+    pub torsional_friction: f64,
+    /// Required normal force × this factor must stay within the hand's force limit
+    /// (covers the lift's acceleration and pose error).
+    pub grip_safety_factor: f64,
+    /// Radius of each observed point taken as an obstacle, metres.
+    pub cloud_point_radius: f64,
+    /// Observed points within this distance of the target's box belong to the target, metres.
+    pub cloud_target_margin: f64,
+    /// Observed points lower than this above the table top belong to the table, metres.
+    pub cloud_table_margin: f64,
+    /// Offsets of the probe rays around each contact that measure the margin to an edge,
+    /// metres, increasing.
+    pub edge_probe_offsets: Vec<f64>,
+    /// A probe whose surface normal turns further than this from the contact's is off the
+    /// face, radians.
+    pub edge_normal_tolerance: f64,
+    /// Stop after this many verified plans per object.
+    pub max_plans: usize,
+    /// Candidates that pass the hand-only checks are verified by force closure and
+    /// whole-body IK in score order, at most this many per object.
+    pub max_verified: usize,
+}
+
+/// Whole-body IK and arm collision checks (robot-model).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReachConfig {
+    /// Distance the body keeps from the environment along approach and lift, metres (the
+    /// sweep adds half its sampling step on top).
+    pub arm_clearance: f64,
+    /// Largest movement of any body point between two checked samples of a motion, metres.
+    pub sweep_step: f64,
+    /// IK restarts from random seeds after the warm start.
+    pub ik_max_restarts: usize,
+    /// Seed of the IK's restarts.
+    pub seed: u64,
+    /// Joint values of the robot before planning (warm start; head and other joints the IK
+    /// does not move keep them). Missing joints are 0.
+    pub initial_joints: std::collections::BTreeMap<String, f64>,
+}
+
+/// Score = Σ weight × term, each term in [0, 1]; the caps set where a margin stops counting.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScoreConfig {
+    /// Alignment of the contact normals with the closing axis.
+    pub antipodality: f64,
+    /// Distance from the contacts to the face edges, relative to `edge_margin_cap`.
+    pub edge_margin: f64,
+    pub edge_margin_cap: f64,
+    /// Clearance of the hand at the grasp to the table, other objects and points, relative
+    /// to `collision_margin_cap`.
+    pub collision_margin: f64,
+    pub collision_margin_cap: f64,
+    /// 1 − required grip force / the hand's limit.
+    pub force_margin: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            candidates: CandidateConfig::default(),
+            checks: CheckConfig::default(),
+            reach: ReachConfig::default(),
+            score: ScoreConfig::default(),
+        }
+    }
+}
+
+impl Default for CandidateConfig {
+    fn default() -> Self {
+        Self {
+            approach_steps: 7,
+            roll_steps: 12,
+            long_axis_offsets: vec![0.0, -0.3, 0.3],
+            depth_offsets: vec![0.0, 0.015, 0.03],
+            hand_flips: true,
+            standoff: 0.08,
+            lift_height: 0.10,
+            opening_clearance: 0.01,
+        }
+    }
+}
+
+impl Default for CheckConfig {
+    fn default() -> Self {
+        Self {
+            friction_mu: 0.5,
+            torsional_friction: 0.005,
+            grip_safety_factor: 1.5,
+            cloud_point_radius: 0.003,
+            cloud_target_margin: 0.01,
+            cloud_table_margin: 0.005,
+            edge_probe_offsets: vec![0.002, 0.004, 0.008, 0.012, 0.016],
+            edge_normal_tolerance: 0.35,
+            max_plans: 3,
+            max_verified: 24,
+        }
+    }
+}
+
+impl Default for ReachConfig {
+    fn default() -> Self {
+        Self {
+            arm_clearance: 0.0,
+            sweep_step: 0.01,
+            ik_max_restarts: 8,
+            seed: 0,
+            initial_joints: [("arm_lift_joint", 0.0), ("arm_flex_joint", -0.5), ("wrist_flex_joint", -1.0)]
+                .into_iter()
+                .map(|(k, v)| (k.to_owned(), v))
+                .collect(),
+        }
+    }
+}
+
+impl Default for ScoreConfig {
+    fn default() -> Self {
+        Self {
+            antipodality: 1.0,
+            edge_margin: 1.0,
+            edge_margin_cap: 0.016,
+            collision_margin: 1.0,
+            collision_margin_cap: 0.03,
+            force_margin: 0.5,
+        }
+    }
+}
+
+impl PlannerConfig {
+    /// Reads and validates a YAML file; errors name the file and the field.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| GraspError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let config: Self = serde_saphyr::from_str(&text).map_err(|e| GraspError::Config {
+            path: path.to_owned(),
+            message: e.to_string(),
+        })?;
+        config.validate().map_err(|e| GraspError::Config {
+            path: path.to_owned(),
+            message: e.to_string(),
+        })?;
+        Ok(config)
+    }
+
+    pub fn to_yaml(&self) -> String {
+        serde_saphyr::to_string(self).unwrap_or_default()
+    }
+
+    /// Checks ranges the planner relies on.
+    pub fn validate(&self) -> Result<()> {
+        let c = &self.candidates;
+        let k = &self.checks;
+        let s = &self.score;
+        positive("candidates.approach_steps", c.approach_steps as f64)?;
+        positive("candidates.roll_steps", c.roll_steps as f64)?;
+        non_empty("candidates.long_axis_offsets", &c.long_axis_offsets)?;
+        non_empty("candidates.depth_offsets", &c.depth_offsets)?;
+        if let Some(f) = c.long_axis_offsets.iter().find(|f| !(-1.0..=1.0).contains(*f)) {
+            return Err(GraspError::invalid(
+                "candidates.long_axis_offsets",
+                format!("{f} is outside [-1, 1]"),
+            ));
+        }
+        all_finite("candidates.depth_offsets", &c.depth_offsets)?;
+        non_negative("candidates.standoff", c.standoff)?;
+        non_negative("candidates.lift_height", c.lift_height)?;
+        non_negative("candidates.opening_clearance", c.opening_clearance)?;
+        non_negative("checks.friction_mu", k.friction_mu)?;
+        non_negative("checks.torsional_friction", k.torsional_friction)?;
+        positive("checks.grip_safety_factor", k.grip_safety_factor)?;
+        non_negative("checks.cloud_point_radius", k.cloud_point_radius)?;
+        non_negative("checks.cloud_target_margin", k.cloud_target_margin)?;
+        non_negative("checks.cloud_table_margin", k.cloud_table_margin)?;
+        non_empty("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
+        all_finite("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
+        if k.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0]) || k.edge_probe_offsets[0] <= 0.0
+        {
+            return Err(GraspError::invalid(
+                "checks.edge_probe_offsets",
+                "must be positive and increasing",
+            ));
+        }
+        positive("checks.edge_normal_tolerance", k.edge_normal_tolerance)?;
+        positive("checks.max_plans", k.max_plans as f64)?;
+        positive("checks.max_verified", k.max_verified as f64)?;
+        non_negative("reach.arm_clearance", self.reach.arm_clearance)?;
+        positive("reach.sweep_step", self.reach.sweep_step)?;
+        if let Some((joint, v)) = self.reach.initial_joints.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(GraspError::invalid(
+                format!("reach.initial_joints.{joint}"),
+                format!("{v} is not finite"),
+            ));
+        }
+        for (field, w) in [
+            ("score.antipodality", s.antipodality),
+            ("score.edge_margin", s.edge_margin),
+            ("score.collision_margin", s.collision_margin),
+            ("score.force_margin", s.force_margin),
+        ] {
+            non_negative(field, w)?;
+        }
+        positive("score.edge_margin_cap", s.edge_margin_cap)?;
+        positive("score.collision_margin_cap", s.collision_margin_cap)?;
+        Ok(())
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(GraspError::invalid(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(GraspError::invalid(field, format!("must be finite and ≥ 0, got {v}")))
+    }
+}
+
+fn non_empty(field: &str, v: &[f64]) -> Result<()> {
+    if v.is_empty() {
+        Err(GraspError::invalid(field, "must not be empty"))
+    } else {
+        Ok(())
+    }
+}
+
+fn all_finite(field: &str, v: &[f64]) -> Result<()> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(x) => Err(GraspError::invalid(field, format!("{x} is not finite"))),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn yaml_round_trip_keeps_every_field() {
+        let mut config = PlannerConfig::default();
+        config.checks.friction_mu = 0.35;
+        config.candidates.long_axis_offsets = vec![-0.5, 0.5];
+        let back: PlannerConfig = serde_saphyr::from_str(&config.to_yaml()).unwrap();
+        assert_eq!(back, config);
+    }
+
+    #[test]
+    fn shipped_config_loads_and_matches_defaults() {
+        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/planner.yaml"));
+        assert_eq!(PlannerConfig::load(path).unwrap(), PlannerConfig::default());
+    }
+
+    #[test]
+    fn bad_values_name_the_field() {
+        let dir = std::env::temp_dir().join(format!("grasp-config-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("planner.yaml");
+        std::fs::write(&path, "checks:\n  friction_mu: -0.2\n").unwrap();
+        let err = PlannerConfig::load(&path).unwrap_err().to_string();
+        assert!(err.contains("checks.friction_mu") && err.contains("planner.yaml"), "{err}");
+        std::fs::write(&path, "checks:\n  frictoin_mu: 0.2\n").unwrap();
+        let err = PlannerConfig::load(&path).unwrap_err().to_string();
+        assert!(err.contains("frictoin_mu"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,140 @@
+//! robot-model's gripper as the planner queries it: palm and finger shapes at an opening,
+//! sampled once on a fine grid of openings because each gripper query solves the finger
+//! kinematics afresh.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
+use robot_model::Gripper;
+
+use crate::error::{GraspError, Result};
+use crate::obstacles::Placed;
+
+/// Openings are sampled this finely (metres); a query takes the next wider sample, so the
+/// open hand is never checked narrower than it is.
+const OPENING_STEP: f64 = 0.001;
+
+struct HandSample {
+    opening: f64,
+    parts: Vec<Placed>,
+    /// How far the fingertips reach along the approach beyond the palm origin.
+    tip_depth: f64,
+}
+
+pub struct HandModel<'g> {
+    gripper: &'g Gripper,
+    samples: Vec<HandSample>,
+    range: (f64, f64),
+}
+
+impl<'g> HandModel<'g> {
+    pub fn new(gripper: &'g Gripper) -> Result<Self> {
+        let range = gripper.opening_range();
+        let (lo, hi) = range;
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo < hi) {
+            return Err(GraspError::invalid(
+                "gripper.opening_range",
+                format!("({lo}, {hi}) is not a range of openings"),
+            ));
+        }
+        let count = ((hi - lo) / OPENING_STEP).ceil() as usize;
+        let samples = (0..=count)
+            .map(|k| {
+                let opening = (lo + k as f64 * OPENING_STEP).min(hi);
+                let bad = |e: robot_model::RobotModelError| {
+                    GraspError::invalid("gripper", format!("at opening {opening:.4} m: {e}"))
+                };
+                Ok(HandSample {
+                    opening,
+                    parts: gripper.shapes(opening).map_err(bad)?,
+                    tip_depth: gripper.fingertip_depth(opening).map_err(bad)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            gripper,
+            samples,
+            range,
+        })
+    }
+
+    pub fn gripper(&self) -> &Gripper {
+        self.gripper
+    }
+
+    /// Smallest and largest fingertip distance, metres.
+    pub fn opening_range(&self) -> (f64, f64) {
+        self.range
+    }
+
+    /// Largest squeezing force of the fingers, newtons.
+    pub fn max_grip_force(&self) -> f64 {
+        Gripper::MAX_GRIP_FORCE
+    }
+
+    fn sample(&self, opening: f64) -> &HandSample {
+        let k = ((opening - self.range.0) / OPENING_STEP).ceil().max(0.0) as usize;
+        &self.samples[k.min(self.samples.len() - 1)]
+    }
+
+    /// The sampled opening used for `opening` (the next wider one).
+    pub fn sampled_opening(&self, opening: f64) -> f64 {
+        self.sample(opening).opening
+    }
+
+    /// Palm and finger shapes placed with the palm at `palm` (world), fingers `opening` apart.
+    pub fn place(&self, opening: f64, palm: &Isometry3<f64>) -> Vec<Placed> {
+        self.sample(opening)
+            .parts
+            .iter()
+            .map(|(shape, pose)| (shape.clone(), palm * pose))
+            .collect()
+    }
+
+    /// The palm pose in the grasp frame (x = closing, z = approach, origin between the pads)
+    /// when the fingertips close to `width` at that origin.
+    pub fn palm_in_grasp_frame(&self, width: f64) -> Isometry3<f64> {
+        let c = Gripper::closing_axis();
+        let a = Gripper::approach_axis();
+        // Rows: the palm-frame images of the grasp frame's x, y, z.
+        let rows = Matrix3::from_rows(&[c.transpose(), a.cross(&c).transpose(), a.transpose()]);
+        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rows));
+        let pad_centre: Vector3<f64> = a * self.sample(width).tip_depth;
+        Isometry3::from_parts((-(rotation * pad_centre)).into(), rotation)
+    }
+
+    /// Largest distance from the pad midpoint to any hand part at the widest opening.
+    pub fn radius(&self) -> f64 {
+        let widest = &self.samples[self.samples.len() - 1];
+        let centre = Gripper::approach_axis() * widest.tip_depth;
+        widest
+            .parts
+            .iter()
+            .map(|(s, p)| (p.translation.vector - centre).norm() + s.compute_local_bounding_sphere().radius)
+            .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point3;
+
+    #[test]
+    fn palm_placement_puts_the_fingertips_at_the_grasp_centre() {
+        let gripper = Gripper::hsrb();
+        let hand = HandModel::new(&gripper).unwrap();
+        let (lo, hi) = hand.opening_range();
+        assert!(lo >= 0.0 && hi > 0.1 && hi < 0.2, "HSR opens about 0.13 m: {lo}..{hi}");
+        let width = 0.06;
+        let t = hand.palm_in_grasp_frame(width);
+        // Palm closing axis → grasp x, approach → grasp z, fingertips' depth → origin.
+        assert!((t * Gripper::closing_axis() - Vector3::x()).norm() < 1e-12);
+        assert!((t * Gripper::approach_axis() - Vector3::z()).norm() < 1e-12);
+        let depth = gripper.fingertip_depth(hand.sampled_opening(width)).unwrap();
+        assert!((t * Point3::from(Gripper::approach_axis() * depth)).coords.norm() < 1e-12);
+        // A query never gets a narrower hand than it asked for, and at most one step wider.
+        for w in [0.0, 0.0404, 0.1, hi] {
+            let s = hand.sampled_opening(w);
+            assert!(s >= w.min(hi) - 1e-12 && s <= w + OPENING_STEP + 1e-12, "{w} → {s}");
+        }
+    }
+}

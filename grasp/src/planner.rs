@@ -1,0 +1,368 @@
+//! The grasp planner: for one target, the paper's closing-axis tiers, candidates, hand
+//! checks, then force closure and whole-body reach for the best of them.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use parry3d_f64::shape::{Cuboid, SharedShape};
+use perception::ObjectModel;
+use robot_model::{Gripper, RobotModel};
+use rayon::prelude::*;
+
+use crate::candidates::{tier_candidates, Candidate};
+use crate::closing::closing_tiers;
+use crate::config::PlannerConfig;
+use crate::contacts::{find_contacts, ContactPair};
+use crate::error::{GraspError, Result};
+use crate::force_closure::{min_grip_force, ClosureFailure, Friction};
+use crate::hand::HandModel;
+use crate::model::PreparedModel;
+use crate::obstacles::{Include, SceneObstacles};
+use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
+use crate::pose_source::{PoseSource, WorldObjectPose};
+use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
+use crate::scene::{Scene, Table};
+
+const GRAVITY: f64 = 9.81;
+
+pub struct GraspPlanner<'m> {
+    config: PlannerConfig,
+    models: BTreeMap<u32, PreparedModel>,
+    hand: HandModel<'m>,
+    reach: HsrReach<'m>,
+}
+
+/// A candidate that passed the hand-only checks.
+struct HandChecked {
+    candidate: Candidate,
+    palm_in_world: Isometry3<f64>,
+    opening: f64,
+    pair: ContactPair,
+    clearance: f64,
+    prelim_score: f64,
+}
+
+/// Everything about one target that every candidate check reads.
+struct TargetContext<'a> {
+    model: &'a PreparedModel,
+    pose: Isometry3<f64>,
+    obstacles: SceneObstacles<'a>,
+}
+
+impl<'m> GraspPlanner<'m> {
+    pub fn new(config: PlannerConfig, models: Vec<ObjectModel>, robot: &'m RobotModel, gripper: &'m Gripper) -> Result<Self> {
+        config.validate()?;
+        let hand = HandModel::new(gripper)?;
+        let reach = HsrReach::new(robot, &config.reach)?;
+        let mut prepared = BTreeMap::new();
+        for model in models {
+            let id = model.id;
+            if prepared.insert(id, PreparedModel::new(model)?).is_some() {
+                return Err(GraspError::invalid("models", format!("object id {id} appears twice")));
+            }
+        }
+        Ok(Self {
+            config,
+            models: prepared,
+            hand,
+            reach,
+        })
+    }
+
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+
+    /// Plans every object the source gives a pose for.
+    pub fn plan_all(&self, source: &dyn PoseSource, scene: &Scene) -> Result<Vec<PlanReport>> {
+        let poses = source.poses()?;
+        poses.iter().map(|p| self.plan(p.obj_id, &poses, scene)).collect()
+    }
+
+    /// Ranked plans for `target_id`; the other poses are obstacles.
+    pub fn plan(&self, target_id: u32, poses: &[WorldObjectPose], scene: &Scene) -> Result<PlanReport> {
+        scene.validate()?;
+        let table = scene.require_table()?;
+        for p in poses {
+            p.validate()?;
+            self.model(p.obj_id)?;
+        }
+        let model = self.model(target_id)?;
+        let target = poses.iter().find(|p| p.obj_id == target_id).ok_or_else(|| {
+            GraspError::invalid("poses", format!("no pose for the target object {target_id}"))
+        })?;
+        let cloud = self.obstacle_points(scene, table, model, &target.pose);
+        let others = poses
+            .iter()
+            .filter(|p| p.obj_id != target_id)
+            .map(|p| Ok((p.obj_id, self.model(p.obj_id)?, p.pose)))
+            .collect::<Result<Vec<_>>>()?;
+        let near_cloud = self.near_target(&cloud, model, &target.pose);
+        let ctx = TargetContext {
+            model,
+            pose: target.pose,
+            obstacles: SceneObstacles::new(
+                table.cuboid(),
+                (model.trimesh(), target.pose),
+                others.iter().map(|(id, m, pose)| (*id, m.trimesh(), *pose)).collect(),
+                &near_cloud,
+                self.config.checks.cloud_point_radius,
+            ),
+        };
+        let reach_env = ReachEnvironment {
+            table,
+            others: others.iter().map(|(id, m, pose)| (*id, m.shape.clone(), *pose)).collect(),
+            target: (target_id, model.shape.clone(), target.pose),
+            cloud: &cloud,
+            point_radius: self.config.checks.cloud_point_radius,
+        };
+
+        let mut report = PlanReport {
+            obj_id: target_id,
+            ..PlanReport::default()
+        };
+        let (_, max_opening) = self.hand.opening_range();
+        let clearance = self.config.candidates.opening_clearance;
+        for (index, tier) in closing_tiers(model, &target.pose, self.config.candidates.roll_steps)
+            .iter()
+            .enumerate()
+        {
+            let first_id = report.candidates();
+            let candidates = tier_candidates(model, &target.pose, index, tier, &self.config.candidates, first_id);
+            if tier.extent + 2.0 * clearance > max_opening {
+                let reason = RejectReason::TooWide {
+                    extent: tier.extent,
+                    max_opening,
+                };
+                report.rejected.extend(candidates.into_iter().map(|candidate| Rejection {
+                    candidate,
+                    reason: reason.clone(),
+                }));
+                continue;
+            }
+            let checked: Vec<std::result::Result<HandChecked, Rejection>> = candidates
+                .par_iter()
+                .map(|c| {
+                    self.check_hand(&ctx, c).map_err(|reason| Rejection {
+                        candidate: *c,
+                        reason,
+                    })
+                })
+                .collect();
+            let mut passed = Vec::new();
+            for result in checked {
+                match result {
+                    Ok(h) => passed.push(h),
+                    Err(r) => report.rejected.push(r),
+                }
+            }
+            passed.sort_by(|a, b| b.prelim_score.total_cmp(&a.prelim_score));
+            let mut verified = 0;
+            for h in passed {
+                let enough = report.plans.len() >= self.config.checks.max_plans
+                    || verified >= self.config.checks.max_verified;
+                if enough {
+                    report.not_examined += 1;
+                    continue;
+                }
+                verified += 1;
+                match self.verify(&ctx, &h, scene, &reach_env) {
+                    Ok(plan) => report.plans.push(plan),
+                    Err(reason) => report.rejected.push(Rejection {
+                        candidate: h.candidate,
+                        reason,
+                    }),
+                }
+            }
+            if !report.plans.is_empty() {
+                break;
+            }
+        }
+        report.plans.sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
+        Ok(report)
+    }
+
+    fn model(&self, obj_id: u32) -> Result<&PreparedModel> {
+        self.models.get(&obj_id).ok_or_else(|| GraspError::UnknownObject {
+            obj_id,
+            known: self.models.keys().copied().collect(),
+        })
+    }
+
+    /// Observed points that are obstacles: not on the table top, not on the target.
+    fn obstacle_points(
+        &self,
+        scene: &Scene,
+        table: &Table,
+        model: &PreparedModel,
+        pose: &Isometry3<f64>,
+    ) -> Vec<Point3<f64>> {
+        let checks = &self.config.checks;
+        let bbox = model.model.mesh.aabb();
+        let margin = Vector3::repeat(checks.cloud_target_margin);
+        let (lo, hi) = (bbox.min - margin, bbox.max + margin);
+        scene
+            .cloud
+            .iter()
+            .filter(|p| table.height_above(p) >= checks.cloud_table_margin)
+            .filter(|p| {
+                let q = pose.inverse_transform_point(p);
+                !(0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k])
+            })
+            .copied()
+            .collect()
+    }
+
+    /// The points the hand can meet anywhere between pre-grasp and lift.
+    fn near_target(&self, cloud: &[Point3<f64>], model: &PreparedModel, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
+        let c = &self.config.candidates;
+        let hand_radius = self.hand.radius();
+        let reach = 0.5 * model.model.mesh.aabb().size().norm()
+            + c.standoff
+            + c.lift_height
+            + hand_radius
+            + c.depth_offsets.iter().fold(0.0_f64, |m, d| m.max(d.abs()))
+            + self.config.checks.cloud_point_radius;
+        let centre = pose * model.box_centre();
+        cloud.iter().filter(|p| (*p - centre).norm() <= reach).copied().collect()
+    }
+
+    /// Hand at the grasp, along the approach, contacts, along the lift; then the margins.
+    fn check_hand(&self, ctx: &TargetContext, c: &Candidate) -> std::result::Result<HandChecked, RejectReason> {
+        let cand = &self.config.candidates;
+        let checks = &self.config.checks;
+        let (min_opening, _) = self.hand.opening_range();
+        let opening = c.extent + 2.0 * cand.opening_clearance;
+        let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
+        let open_hand = self.hand.place(opening, &palm);
+        if let Some(with) = ctx.obstacles.overlap(&open_hand, Include::EVERYTHING) {
+            return Err(RejectReason::HandCollision {
+                stage: Stage::Grasp,
+                with,
+            });
+        }
+        let approach = c.approach.into_inner() * cand.standoff;
+        let pre_grasp = Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
+        let at_pre_grasp = self.hand.place(opening, &pre_grasp);
+        if let Some((with, toi)) = ctx.obstacles.first_hit(&at_pre_grasp, &approach, Include::EVERYTHING) {
+            let stage = if toi <= 0.0 {
+                Stage::PreGrasp
+            } else {
+                Stage::Approach
+            };
+            return Err(RejectReason::HandCollision { stage, with });
+        }
+        let pair = find_contacts(
+            ctx.model.trimesh(),
+            &ctx.pose,
+            &c.centre,
+            &c.closing,
+            &c.approach,
+            opening,
+            &checks.edge_probe_offsets,
+            checks.edge_normal_tolerance,
+        )
+        .ok_or(RejectReason::NoContact)?;
+        if pair.width < min_opening {
+            return Err(RejectReason::BelowMinOpening {
+                width: pair.width,
+                min_opening,
+            });
+        }
+        let mut carrying = self.hand.place(pair.width, &palm);
+        let bbox = ctx.model.model.mesh.aabb();
+        carrying.push((
+            SharedShape::new(Cuboid::new(0.5 * bbox.size())),
+            ctx.pose * Isometry3::translation(bbox.center().x, bbox.center().y, bbox.center().z),
+        ));
+        let lift = Vector3::z() * cand.lift_height;
+        if let Some((with, _)) = ctx.obstacles.first_hit(&carrying, &lift, Include::OTHERS) {
+            return Err(RejectReason::HandCollision {
+                stage: Stage::Lift,
+                with,
+            });
+        }
+        let clearance = ctx.obstacles.clearance(&open_hand, self.config.score.collision_margin_cap);
+        let terms = self.score_terms(&pair, clearance, 1.0);
+        Ok(HandChecked {
+            candidate: *c,
+            palm_in_world: palm,
+            opening,
+            pair,
+            clearance,
+            prelim_score: terms.total,
+        })
+    }
+
+    /// Force closure against the weight, then whole-body reach of the three hand poses.
+    fn verify(
+        &self,
+        ctx: &TargetContext,
+        h: &HandChecked,
+        scene: &Scene,
+        env: &ReachEnvironment,
+    ) -> std::result::Result<GraspPlan, RejectReason> {
+        let checks = &self.config.checks;
+        let weight = Vector3::new(0.0, 0.0, -ctx.model.model.mass * GRAVITY);
+        let friction = Friction {
+            mu: checks.friction_mu,
+            torsional: checks.torsional_friction,
+        };
+        let centre_of_mass = ctx.pose * ctx.model.centre_of_mass;
+        let forces = min_grip_force(&h.pair.contacts, &centre_of_mass, &weight, friction).map_err(|e| match e {
+            ClosureFailure::Infeasible => RejectReason::NoForceClosure,
+            ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
+        })?;
+        let required = forces.max_normal_force * checks.grip_safety_factor;
+        let limit = self.hand.max_grip_force();
+        if required > limit {
+            return Err(RejectReason::ForceLimit { required, limit });
+        }
+        let c = &self.config.candidates;
+        let palm = h.palm_in_world;
+        let shifted = |v: Vector3<f64>| Isometry3::from_parts((palm.translation.vector + v).into(), palm.rotation);
+        let palms = [
+            shifted(-h.candidate.approach.into_inner() * c.standoff),
+            palm,
+            shifted(Vector3::z() * c.lift_height),
+        ];
+        let request = ReachRequest {
+            palms,
+            opening: h.opening,
+            closed_width: h.pair.width,
+        };
+        let bodies = self.reach.reach(&request, &scene.robot_base, &self.hand, env)?;
+        let to_base = scene.robot_base.inverse();
+        Ok(GraspPlan {
+            obj_id: ctx.model.model.id,
+            candidate: h.candidate,
+            pre_grasp: to_base * palms[0],
+            grasp: to_base * palms[1],
+            lift: to_base * palms[2],
+            opening: h.opening,
+            closed_width: h.pair.width,
+            contacts: h.pair.contacts,
+            required_force: forces.max_normal_force,
+            score: self.score_terms(&h.pair, h.clearance, 1.0 - required / limit),
+            bodies,
+        })
+    }
+
+    fn score_terms(&self, pair: &ContactPair, clearance: f64, force_margin: f64) -> ScoreTerms {
+        let w = &self.config.score;
+        let antipodality = pair.antipodality.clamp(0.0, 1.0);
+        let edge_margin = (pair.edge_margin / w.edge_margin_cap).min(1.0);
+        let collision_margin = (clearance / w.collision_margin_cap).clamp(0.0, 1.0);
+        let force_margin = force_margin.clamp(0.0, 1.0);
+        ScoreTerms {
+            antipodality,
+            edge_margin,
+            collision_margin,
+            force_margin,
+            total: w.antipodality * antipodality
+                + w.edge_margin * edge_margin
+                + w.collision_margin * collision_margin
+                + w.force_margin * force_margin,
+        }
+    }
+}

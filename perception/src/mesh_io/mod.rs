@@ -1,0 +1,83 @@
+//! Mesh files → [`Mesh`] in metres: OBJ (+ MTL, one UV texture) and PLY (ascii or binary,
+//! vertex colours or a `TextureFile` texture); and a PLY writer for BOP models.
+//!
+//! ```no_run
+//! use perception::mesh_io::{load_mesh, load_mesh_with, write_ply, LengthUnit, MeshOptions};
+//! # fn main() -> perception::error::Result<()> {
+//! let banana = load_mesh("models/011_banana/textured.obj", LengthUnit::Metres)?;
+//! // A mesh whose MTL names a texture that is not shipped: colour it instead.
+//! let can = load_mesh_with(
+//!     "models/005_tomato_soup_can/textured.obj",
+//!     &MeshOptions { unit: LengthUnit::Metres, fallback_color: Some([200, 30, 30]) },
+//! )?;
+//! write_ply("obj_000001.ply", &banana, LengthUnit::Millimetres)?;
+//! # Ok(()) }
+//! ```
+
+mod obj;
+mod ply_read;
+mod ply_write;
+mod texture;
+mod unit;
+
+use std::path::Path;
+
+pub use ply_write::write_ply;
+pub use texture::load_texture;
+pub use unit::LengthUnit;
+
+use crate::error::{PerceptionError, Result};
+use crate::mesh::Mesh;
+
+/// How to read a mesh file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshOptions {
+    /// Unit of the coordinates in the file.
+    pub unit: LengthUnit,
+    /// Colour for a mesh without colour information (no texture, no `Kd`, no vertex
+    /// colours). When set, a texture or MTL file that the mesh names but that does not exist
+    /// is tolerated (with a warning) and this colour (or the material's `Kd`) is used instead;
+    /// when `None`, a missing texture is an error and an uncoloured mesh stays uncoloured.
+    pub fallback_color: Option<[u8; 3]>,
+}
+
+impl MeshOptions {
+    /// Strict loading: every file the mesh names must exist.
+    pub fn strict(unit: LengthUnit) -> Self {
+        Self {
+            unit,
+            fallback_color: None,
+        }
+    }
+}
+
+/// Loads an `.obj` or `.ply` mesh, strictly (see [`MeshOptions::strict`]).
+pub fn load_mesh(path: impl AsRef<Path>, unit: LengthUnit) -> Result<Mesh> {
+    load_mesh_with(path, &MeshOptions::strict(unit))
+}
+
+/// Loads an `.obj` or `.ply` mesh (by extension) and checks it (`Mesh::validate`); errors
+/// name the file and where in it the problem is.
+pub fn load_mesh_with(path: impl AsRef<Path>, options: &MeshOptions) -> Result<Mesh> {
+    let path = path.as_ref();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let mesh = match extension.as_deref() {
+        Some("obj") => obj::load(path, options)?,
+        Some("ply") => ply_read::load(path, options)?,
+        _ => {
+            return Err(PerceptionError::format(
+                path,
+                "extension",
+                "unknown mesh format (expected .obj or .ply)",
+            ))
+        }
+    };
+    mesh.validate("mesh").map_err(|e| e.in_file(path))?;
+    Ok(mesh)
+}
+
+#[cfg(test)]
+mod tests;

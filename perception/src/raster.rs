@@ -1,0 +1,81 @@
+//! PNG images into the flat row-major buffers of `RgbdFrame` and masks.
+
+use std::path::Path;
+
+use image::DynamicImage;
+
+use crate::error::{PerceptionError, Result};
+
+/// A decoded single-channel image, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gray<T> {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<T>,
+}
+
+fn open(path: &Path) -> Result<DynamicImage> {
+    image::open(path).map_err(|e| match e {
+        image::ImageError::IoError(io) => PerceptionError::io(path, io),
+        other => PerceptionError::format(path, "png", other.to_string()),
+    })
+}
+
+/// 8-bit RGB, 3 bytes per pixel (grey or RGBA inputs are converted).
+pub fn read_rgb(path: &Path) -> Result<Gray<[u8; 3]>> {
+    let img = open(path)?.into_rgb8();
+    let (width, height) = img.dimensions();
+    let pixels = img.pixels().map(|p| p.0).collect();
+    Ok(Gray { width, height, pixels })
+}
+
+/// Flattens RGB pixels to the frame's byte layout.
+pub fn rgb_bytes(pixels: &[[u8; 3]]) -> Vec<u8> {
+    pixels.iter().flatten().copied().collect()
+}
+
+/// A 16-bit single-channel image (depth); an 8-bit or colour file is a format error.
+pub fn read_u16(path: &Path) -> Result<Gray<u16>> {
+    match open(path)? {
+        DynamicImage::ImageLuma16(img) => {
+            let (width, height) = img.dimensions();
+            Ok(Gray { width, height, pixels: img.into_raw() })
+        }
+        other => Err(PerceptionError::format(
+            path,
+            "png.color_type",
+            format!("expected 16-bit greyscale, found {:?}", other.color()),
+        )),
+    }
+}
+
+/// An 8-bit single-channel image (labels, masks); colour inputs use their first channel.
+pub fn read_u8(path: &Path) -> Result<Gray<u8>> {
+    let img = open(path)?;
+    let (width, height) = (img.width(), img.height());
+    let pixels = match img {
+        DynamicImage::ImageLuma8(g) => g.into_raw(),
+        DynamicImage::ImageLuma16(_) => {
+            return Err(PerceptionError::format(path, "png.color_type", "expected 8 bits, found 16-bit greyscale"))
+        }
+        other => other.into_rgb8().pixels().map(|p| p.0[0]).collect(),
+    };
+    Ok(Gray { width, height, pixels })
+}
+
+/// Depth in metres from raw units (`metres_per_unit` each); 0 stays "no measurement".
+pub fn depth_metres(raw: &[u16], metres_per_unit: f64) -> Vec<f32> {
+    raw.iter().map(|&d| (f64::from(d) * metres_per_unit) as f32).collect()
+}
+
+/// Checks that an image has the size the camera says.
+pub fn check_size(path: &Path, width: u32, height: u32, expected: (u32, u32)) -> Result<()> {
+    if (width, height) != expected {
+        return Err(PerceptionError::format(
+            path,
+            "size",
+            format!("{width}x{height} image, but the camera is {}x{}", expected.0, expected.1),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,310 @@
+//! The protocol's report: per-object tallies with Wilson intervals, the failure histogram,
+//! every attempt, as JSON and Markdown.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+/// Why an attempt failed; exactly one per failed attempt.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureReason {
+    ObjectNotFound,
+    PoseTooFarOff,
+    NoPlan,
+    IkFailed,
+    CollisionOnApproach,
+    MissedContact,
+    Slipped,
+    DroppedInShake,
+    CollisionOnLift,
+}
+
+impl FailureReason {
+    pub const ALL: [FailureReason; 9] = [
+        Self::ObjectNotFound,
+        Self::PoseTooFarOff,
+        Self::NoPlan,
+        Self::IkFailed,
+        Self::CollisionOnApproach,
+        Self::MissedContact,
+        Self::Slipped,
+        Self::DroppedInShake,
+        Self::CollisionOnLift,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::ObjectNotFound => "object_not_found",
+            Self::PoseTooFarOff => "pose_too_far_off",
+            Self::NoPlan => "no_plan",
+            Self::IkFailed => "ik_failed",
+            Self::CollisionOnApproach => "collision_on_approach",
+            Self::MissedContact => "missed_contact",
+            Self::Slipped => "slipped",
+            Self::DroppedInShake => "dropped_in_shake",
+            Self::CollisionOnLift => "collision_on_lift",
+        }
+    }
+}
+
+/// Seconds spent in each stage of one attempt.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimings {
+    pub render_s: f64,
+    pub perception_s: f64,
+    pub planning_s: f64,
+    pub judge_s: f64,
+}
+
+/// One grasp attempt.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AttemptRecord {
+    /// Index of the table configuration (0-based).
+    pub configuration: usize,
+    /// Order of this attempt within its configuration.
+    pub step: usize,
+    pub object: String,
+    pub success: bool,
+    pub failure: Option<FailureReason>,
+    /// ADD-S of the estimated pose against the true one (metres), when the object was found.
+    pub pose_error_adds_m: Option<f64>,
+    pub timings: StageTimings,
+    /// Picture of the attempt, relative to the report's folder.
+    pub image: Option<String>,
+}
+
+/// Successes of one object with the Wilson 95 % interval of its success rate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Tally {
+    pub attempts: usize,
+    pub successes: usize,
+    pub wilson_low: f64,
+    pub wilson_high: f64,
+}
+
+impl Tally {
+    pub fn new(attempts: usize, successes: usize) -> Self {
+        let (wilson_low, wilson_high) = wilson_interval(successes, attempts);
+        Self {
+            attempts,
+            successes,
+            wilson_low,
+            wilson_high,
+        }
+    }
+
+    pub fn rate(&self) -> f64 {
+        self.successes as f64 / self.attempts.max(1) as f64
+    }
+}
+
+/// Wilson score interval at 95 % for `k` successes in `n` trials; (0, 1) when n = 0.
+pub fn wilson_interval(k: usize, n: usize) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    const Z: f64 = 1.959_963_984_540_054;
+    let n = n as f64;
+    let p = k as f64 / n;
+    let z2 = Z * Z;
+    let denom = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denom;
+    let half = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// The paper's real-robot result, for the comparison line.
+pub const PAPER_SUCCESSES: usize = 44;
+pub const PAPER_ATTEMPTS: usize = 60;
+pub const PAPER_BANANA_SUCCESSES: usize = 7;
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ProtocolReport {
+    pub pose_source: String,
+    pub seed: u64,
+    pub attempts: usize,
+    pub successes: usize,
+    pub total: Tally,
+    pub objects: BTreeMap<String, Tally>,
+    pub failures: BTreeMap<String, usize>,
+    pub wall_s: f64,
+    pub records: Vec<AttemptRecord>,
+}
+
+impl ProtocolReport {
+    pub fn from_records(
+        pose_source: &str,
+        seed: u64,
+        records: Vec<AttemptRecord>,
+        wall_s: f64,
+    ) -> Self {
+        let mut per_object: BTreeMap<String, (usize, usize)> = BTreeMap::new();
+        let mut failures: BTreeMap<String, usize> = FailureReason::ALL
+            .iter()
+            .map(|r| (r.as_str().to_string(), 0))
+            .collect();
+        for r in &records {
+            let e = per_object.entry(r.object.clone()).or_default();
+            e.0 += 1;
+            e.1 += usize::from(r.success);
+            if let Some(f) = r.failure {
+                *failures.entry(f.as_str().to_string()).or_default() += 1;
+            }
+        }
+        let attempts = records.len();
+        let successes = records.iter().filter(|r| r.success).count();
+        Self {
+            pose_source: pose_source.to_string(),
+            seed,
+            attempts,
+            successes,
+            total: Tally::new(attempts, successes),
+            objects: per_object
+                .into_iter()
+                .map(|(name, (n, k))| (name, Tally::new(n, k)))
+                .collect(),
+            failures,
+            wall_s,
+            records,
+        }
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("report serialises: plain data")
+    }
+
+    /// The report as a Markdown table, with the comparison line against the paper.
+    pub fn to_markdown(&self) -> String {
+        let mut md = String::new();
+        let pct = |t: &Tally| 100.0 * t.rate();
+        let _ = writeln!(
+            md,
+            "# 60-grasp protocol — poses: {}, seed {}\n",
+            self.pose_source, self.seed
+        );
+        let _ = writeln!(md, "| object | successes | rate | Wilson 95 % |");
+        let _ = writeln!(md, "|---|---|---|---|");
+        for (name, t) in &self.objects {
+            let _ = writeln!(
+                md,
+                "| {name} | {}/{} | {:.0} % | [{:.0}, {:.0}] % |",
+                t.successes,
+                t.attempts,
+                pct(t),
+                100.0 * t.wilson_low,
+                100.0 * t.wilson_high
+            );
+        }
+        let t = &self.total;
+        let _ = writeln!(
+            md,
+            "| **total** | **{}/{}** | **{:.0} %** | [{:.0}, {:.0}] % |\n",
+            t.successes,
+            t.attempts,
+            pct(t),
+            100.0 * t.wilson_low,
+            100.0 * t.wilson_high
+        );
+        let banana = self
+            .objects
+            .iter()
+            .find(|(n, _)| n.contains("banana"))
+            .map(|(_, t)| format!("{}/{}", t.successes, t.attempts))
+            .unwrap_or_else(|| "n/a".into());
+        let _ = writeln!(
+            md,
+            "Paper (real HSR, DenseFusion): {PAPER_SUCCESSES}/{PAPER_ATTEMPTS} = {:.0} %, banana {PAPER_BANANA_SUCCESSES}/12. This run: {}/{} = {:.0} %, banana {banana}.\n",
+            100.0 * PAPER_SUCCESSES as f64 / PAPER_ATTEMPTS as f64,
+            t.successes,
+            t.attempts,
+            pct(t)
+        );
+        let _ = writeln!(md, "| failure reason | count |\n|---|---|");
+        for (reason, n) in self.failures.iter().filter(|(_, n)| **n > 0) {
+            let _ = writeln!(md, "| {reason} | {n} |");
+        }
+        let _ = writeln!(md, "\nWall time: {:.1} s\n", self.wall_s);
+        let _ = writeln!(
+            md,
+            "| config | step | object | result | ADD-S (mm) | image |\n|---|---|---|---|---|---|"
+        );
+        for r in &self.records {
+            let result = match (r.success, r.failure) {
+                (true, _) => "success".to_string(),
+                (false, Some(f)) => f.as_str().to_string(),
+                (false, None) => "failure".to_string(),
+            };
+            let err = r
+                .pose_error_adds_m
+                .map(|e| format!("{:.1}", 1000.0 * e))
+                .unwrap_or_else(|| "—".into());
+            let img = r
+                .image
+                .as_ref()
+                .map(|p| format!("![]({p})"))
+                .unwrap_or_default();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {result} | {err} | {img} |",
+                r.configuration, r.step, r.object
+            );
+        }
+        md
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_reference_values() {
+        // Reference values as statsmodels' proportion_confint(k, n, method="wilson") gives them.
+        let (lo, hi) = wilson_interval(44, 60);
+        assert!((lo - 0.6099).abs() < 5e-4 && (hi - 0.8287).abs() < 5e-4, "{lo} {hi}");
+        let (lo, hi) = wilson_interval(7, 12);
+        assert!((lo - 0.3195).abs() < 5e-4 && (hi - 0.8067).abs() < 5e-4, "{lo} {hi}");
+        let (lo, hi) = wilson_interval(12, 12);
+        assert!(hi == 1.0 && (lo - 0.7575).abs() < 5e-4, "{lo}");
+        assert_eq!(wilson_interval(0, 0), (0.0, 1.0));
+    }
+
+    fn record(object: &str, success: bool, failure: Option<FailureReason>) -> AttemptRecord {
+        AttemptRecord {
+            configuration: 0,
+            step: 0,
+            object: object.into(),
+            success,
+            failure,
+            pose_error_adds_m: Some(0.004),
+            timings: StageTimings::default(),
+            image: None,
+        }
+    }
+
+    #[test]
+    fn tallies_and_histogram_add_up() {
+        let records = vec![
+            record("011_banana", true, None),
+            record("011_banana", false, Some(FailureReason::Slipped)),
+            record("007_tuna_fish_can", false, Some(FailureReason::NoPlan)),
+            record("007_tuna_fish_can", true, None),
+            record("007_tuna_fish_can", true, None),
+        ];
+        let report = ProtocolReport::from_records("oracle", 3, records, 1.5);
+        assert_eq!((report.attempts, report.successes), (5, 3));
+        assert_eq!(report.objects["011_banana"].successes, 1);
+        assert_eq!(report.objects["007_tuna_fish_can"].attempts, 3);
+        assert_eq!(report.failures["slipped"], 1);
+        assert_eq!(report.failures["no_plan"], 1);
+        assert_eq!(report.failures.values().sum::<usize>(), 2);
+        let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+        assert_eq!(json["objects"]["011_banana"]["attempts"], 2);
+        assert_eq!(json["failures"]["dropped_in_shake"], 0);
+        let md = report.to_markdown();
+        assert!(md.contains("| **total** | **3/5** |"), "{md}");
+        assert!(md.contains("banana 1/2"), "{md}");
+    }
+}

@@ -1,0 +1,239 @@
+//! A multi-threaded software rasterizer for the simulated RGB-D camera.
+//!
+//! Conventions (those of [`perception::camera`]): pixel (u, v) is column u, row v, and its
+//! centre lies at the continuous image coordinate (u, v). Triangle coverage is sampled at pixel
+//! centres with the top-left fill rule (vertex positions snapped to 1/256 px, exact integer
+//! edge functions), so two triangles sharing an edge cover each pixel on it exactly once, and
+//! back-projecting pixel (u, v) with its rendered depth by
+//! [`CameraIntrinsics::back_project`] gives the surface point the pixel centre's ray hits.
+//! Depth is the camera-frame z (not the ray length), computed per pixel from the exact
+//! camera-space plane of the triangle; colours use perspective-correct barycentrics.
+//! Meshes are counter-clockwise seen from outside; back faces are culled, so meshes should be
+//! closed (an open surface is visible from its front side only).
+//!
+//! Pipeline: per-frame setup (transform each vertex once, cull, clip against the near plane
+//! and a guard band, fixed-point edge functions), then bands of 16 rows in
+//! parallel, each rasterizing the triangles overlapping it (depth test on 1/z) and shading
+//! its visible pixels once (deferred). Work is split the same way whatever the thread count,
+//! so renders are bit-identical across thread pools. Run inside a `rayon::ThreadPool::install`
+//! to choose the threads.
+
+mod mesh;
+mod raster;
+mod setup;
+mod shade;
+
+use nalgebra::{Isometry3, Vector3};
+use perception::error::{PerceptionError, Result};
+use perception::CameraIntrinsics;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+pub use mesh::RenderMesh;
+use raster::BAND_ROWS;
+
+/// One object in the frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Instance<'a> {
+    pub mesh: &'a RenderMesh,
+    /// Model frame → camera frame (OpenCV axes), metres.
+    pub model_to_camera: Isometry3<f64>,
+    /// Written to [`RenderOutput::instance`]; 0 is reserved for "nothing".
+    pub id: u16,
+}
+
+/// A directional light with an ambient term: colour = albedo · (ambient + diffuse · max(0, n·l)).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Light {
+    /// Direction from the surface towards the light, camera frame (need not be unit).
+    pub direction: Vector3<f64>,
+    pub ambient: f64,
+    pub diffuse: f64,
+}
+
+impl Default for Light {
+    /// Light from above and behind the camera (camera y points down).
+    fn default() -> Self {
+        Self {
+            direction: Vector3::new(0.3, -1.0, -1.0),
+            ambient: 0.35,
+            diffuse: 0.65,
+        }
+    }
+}
+
+impl Light {
+    pub fn validate(&self) -> Result<()> {
+        if !self.direction.iter().all(|c| c.is_finite()) || self.direction.norm() == 0.0 {
+            return Err(PerceptionError::invalid(
+                "light.direction",
+                format!(
+                    "must be a finite non-zero vector, got {:?}",
+                    self.direction.as_slice()
+                ),
+            ));
+        }
+        for (name, v) in [("ambient", self.ambient), ("diffuse", self.diffuse)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(PerceptionError::invalid(
+                    format!("light.{name}"),
+                    format!("must be finite and >= 0, got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A rendered frame, row-major, `width × height` pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOutput {
+    pub width: u32,
+    pub height: u32,
+    /// 3 bytes per pixel; the background colour where nothing was drawn.
+    pub rgb: Vec<u8>,
+    /// Camera-frame z in metres; 0 where nothing was drawn.
+    pub depth: Vec<f32>,
+    /// Id of the visible instance; 0 where nothing was drawn.
+    pub instance: Vec<u16>,
+}
+
+impl RenderOutput {
+    /// The visible part of an instance (BOP's `mask_visib`).
+    pub fn visible_mask(&self, id: u16) -> Vec<bool> {
+        self.instance.iter().map(|&i| i == id).collect()
+    }
+}
+
+/// Renders frames of one camera.
+#[derive(Clone, Debug)]
+pub struct Renderer {
+    camera: CameraIntrinsics,
+    near: f64,
+}
+
+impl Renderer {
+    /// A renderer for `camera`, drawing nothing closer than `near` metres.
+    pub fn new(camera: CameraIntrinsics, near: f64) -> Result<Self> {
+        camera.validate()?;
+        if !(near.is_finite() && near > 0.0) {
+            return Err(PerceptionError::invalid(
+                "render.near",
+                format!("near plane must be finite and > 0 m, got {near}"),
+            ));
+        }
+        Ok(Self { camera, near })
+    }
+
+    pub fn camera(&self) -> &CameraIntrinsics {
+        &self.camera
+    }
+
+    /// Colour, depth and instance ids of the instances, lit by `light`, over `background`.
+    pub fn render(
+        &self,
+        instances: &[Instance],
+        light: &Light,
+        background: [u8; 3],
+    ) -> Result<RenderOutput> {
+        validate_instances(instances)?;
+        light.validate()?;
+        let light = shade::ShadingLight::new(light);
+        let geometry = setup::build(instances, &self.camera, self.near, &light);
+        let bins = raster::bin_by_band(&geometry.raster, self.camera.height);
+        let width = self.camera.width as usize;
+        let n = self.camera.pixel_count();
+        let mut out = RenderOutput {
+            width: self.camera.width,
+            height: self.camera.height,
+            rgb: vec![0; 3 * n],
+            depth: vec![0.0; n],
+            instance: vec![0; n],
+        };
+        let band_px = BAND_ROWS * width;
+        let bands: Vec<_> = out
+            .rgb
+            .chunks_mut(3 * band_px)
+            .zip(out.depth.chunks_mut(band_px))
+            .zip(out.instance.chunks_mut(band_px))
+            .zip(&bins)
+            .enumerate()
+            .collect();
+        bands
+            .into_par_iter()
+            .for_each(|(band, (((rgb, depth), ids), bin))| {
+                let first_row = band * BAND_ROWS;
+                let rows = first_row..first_row + depth.len() / width;
+                // 1/z of the nearest surface so far (0: none) and its shading triangle.
+                let mut nearest = vec![0.0f32; depth.len()];
+                let mut owner = vec![u32::MAX; depth.len()];
+                raster::rasterize_band(&geometry.raster, bin, rows, width, |i, tri, inv_z| {
+                    if inv_z > nearest[i] {
+                        nearest[i] = inv_z;
+                        owner[i] = tri.shade;
+                    }
+                });
+                for (i, &o) in owner.iter().enumerate() {
+                    let px = &mut rgb[3 * i..3 * i + 3];
+                    if o == u32::MAX {
+                        px.copy_from_slice(&background);
+                        continue;
+                    }
+                    let tri = &geometry.shade[o as usize];
+                    let (u, v) = ((i % width) as f64, (first_row + i / width) as f64);
+                    let z = shade::depth(tri, u, v);
+                    depth[i] = z as f32;
+                    ids[i] = tri.id;
+                    px.copy_from_slice(&shade::colour(tri, u, v, z, &light));
+                }
+            });
+        Ok(out)
+    }
+
+    /// The full silhouette of one instance, ignoring occlusion (BOP's `mask`).
+    pub fn silhouette(&self, instance: &Instance) -> Result<Vec<bool>> {
+        validate_instances(std::slice::from_ref(instance))?;
+        let light = shade::ShadingLight::new(&Light::default());
+        let geometry = setup::build(
+            std::slice::from_ref(instance),
+            &self.camera,
+            self.near,
+            &light,
+        );
+        let bins = raster::bin_by_band(&geometry.raster, self.camera.height);
+        let width = self.camera.width as usize;
+        let mut mask = vec![false; self.camera.pixel_count()];
+        mask.par_chunks_mut(BAND_ROWS * width)
+            .zip(&bins)
+            .enumerate()
+            .for_each(|(band, (mask, bin))| {
+                let rows = band * BAND_ROWS..band * BAND_ROWS + mask.len() / width;
+                raster::rasterize_band(&geometry.raster, bin, rows, width, |i, _, _| {
+                    mask[i] = true;
+                });
+            });
+        Ok(mask)
+    }
+}
+
+fn validate_instances(instances: &[Instance]) -> Result<()> {
+    for (k, inst) in instances.iter().enumerate() {
+        if inst.id == 0 {
+            return Err(PerceptionError::invalid(
+                format!("instances[{k}].id"),
+                "instance id 0 is reserved for the background",
+            ));
+        }
+        let iso = &inst.model_to_camera;
+        let finite = iso.translation.vector.iter().all(|c| c.is_finite())
+            && iso.rotation.coords.iter().all(|c| c.is_finite());
+        if !finite {
+            return Err(PerceptionError::invalid(
+                format!("instances[{k}].model_to_camera"),
+                "pose contains NaN or infinity",
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,66 @@
+//! Deferred shading of one pixel: exact depth, perspective-correct barycentrics, albedo
+//! (vertex colours or a per-pixel texture lookup) and Lambert plus ambient light.
+
+use nalgebra::Vector3;
+
+use super::setup::{ShadeTri, TriAlbedo};
+use super::Light;
+
+/// The light as the shading loop uses it.
+pub(crate) struct ShadingLight {
+    direction: Vector3<f32>,
+    ambient: f32,
+    diffuse: f32,
+}
+
+impl ShadingLight {
+    pub fn new(light: &Light) -> Self {
+        Self {
+            direction: light.direction.normalize().cast::<f32>(),
+            ambient: light.ambient as f32,
+            diffuse: light.diffuse as f32,
+        }
+    }
+
+    /// Lambert plus ambient; `normal` need not be unit length.
+    pub fn shade(&self, albedo: Vector3<f32>, normal: Vector3<f32>) -> [u8; 3] {
+        let cos = normal.dot(&self.direction) / normal.norm().max(f32::MIN_POSITIVE);
+        let intensity = self.ambient + self.diffuse * cos.max(0.0);
+        (albedo * intensity)
+            .map(|c| c.round().clamp(0.0, 255.0) as u8)
+            .into()
+    }
+}
+
+/// Camera-frame depth of the triangle at pixel centre (u, v).
+pub(crate) fn depth(tri: &ShadeTri, u: f64, v: f64) -> f64 {
+    let [a, b, c] = tri.inv_z;
+    (1.0 / (a * u + b * v + c)).clamp(tri.z_range[0], tri.z_range[1])
+}
+
+/// Colour of the triangle at pixel centre (u, v), whose depth is `z`.
+pub(crate) fn colour(tri: &ShadeTri, u: f64, v: f64, z: f64, light: &ShadingLight) -> [u8; 3] {
+    let b = || {
+        let plane = |p: &[f64; 3]| ((p[0] * u + p[1] * v + p[2]) * z).clamp(0.0, 1.0) as f32;
+        let b0 = plane(&tri.bary[0]);
+        let b1 = plane(&tri.bary[1]).min(1.0 - b0);
+        [b0, b1, 1.0 - b0 - b1]
+    };
+    let mix3 = |b: &[f32; 3], c: &[[f32; 3]; 3]| {
+        Vector3::from(c[0]) * b[0] + Vector3::from(c[1]) * b[1] + Vector3::from(c[2]) * b[2]
+    };
+    let (b, albedo) = match &tri.albedo {
+        TriAlbedo::Flat(rgb) => return *rgb,
+        TriAlbedo::Vertex(c) => {
+            let b = b();
+            (b, mix3(&b, c))
+        }
+        TriAlbedo::Texture { uvs, texture } => {
+            let b = b();
+            let s = b[0] * uvs[0][0] + b[1] * uvs[1][0] + b[2] * uvs[2][0];
+            let t = b[0] * uvs[0][1] + b[1] * uvs[1][1] + b[2] * uvs[2][1];
+            (b, Vector3::from(texture.sample(s, t).map(f32::from)))
+        }
+    };
+    light.shade(albedo, mix3(&b, &tri.normals))
+}

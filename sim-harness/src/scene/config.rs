@@ -1,0 +1,190 @@
+//! Scene parameters (YAML), with the ranges random choices are drawn from.
+
+use serde::{Deserialize, Serialize};
+
+use super::SceneError;
+
+/// A closed interval `[min, max]` of a random quantity.
+pub type Interval = [f64; 2];
+
+/// Everything that decides how scenes look.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    pub table: TableConfig,
+    pub camera: CameraConfig,
+    /// How many annotated catalog objects per scene (distinct objects, drawn at random).
+    pub objects_per_scene: [usize; 2],
+    /// How many unannotated distractors per scene (repeats allowed).
+    pub distractors_per_scene: [usize; 2],
+    pub lighting: LightingConfig,
+    pub placement: PlacementConfig,
+    /// Floor and a wall behind the table, randomly coloured (background clutter).
+    pub background: bool,
+}
+
+/// The table in front of the robot. World frame: z up, the robot at the origin facing +x, the
+/// table centred on the x axis, its top at z = `height`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableConfig {
+    /// Extent along x (depth, away from the robot) and y (width), metres.
+    pub size: [f64; 2],
+    pub height: f64,
+    /// Distance from the robot to the table's centre, metres.
+    pub centre_x: f64,
+    /// Top colours are drawn between these two RGB colours.
+    pub colour: [[u8; 3]; 2],
+}
+
+/// Where the head camera looks from. The camera looks at a point of the table top near its
+/// centre from `distance` metres, with its optical axis `tilt_deg` below horizontal, from
+/// `azimuth_deg` around the robot's forward direction; `pan_offset_deg` then turns the head
+/// about the vertical, away from that point (0: looking straight at it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraConfig {
+    pub distance: Interval,
+    pub tilt_deg: Interval,
+    pub azimuth_deg: Interval,
+    pub pan_offset_deg: Interval,
+    /// Half width of the square around the table centre the look-at point is drawn from.
+    pub target_jitter: f64,
+}
+
+/// A directional light from `elevation_deg` above the horizon, any azimuth.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightingConfig {
+    pub elevation_deg: Interval,
+    pub ambient: Interval,
+    pub diffuse: Interval,
+}
+
+/// How objects are put on the table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlacementConfig {
+    /// Which stable face an object rests on: weighted by face area, or uniformly.
+    pub face_choice: FaceChoice,
+    /// Free border along the table's edges, metres.
+    pub edge_margin: f64,
+    /// Random positions tried per object before the scene is given up as too crowded.
+    pub max_attempts: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaceChoice {
+    Area,
+    Uniform,
+}
+
+impl Default for SceneConfig {
+    /// A 1.2 × 0.8 m table at 0.72 m, seen from 0.6–1.2 m like the paper's HSR setup.
+    fn default() -> Self {
+        Self {
+            table: TableConfig {
+                size: [0.8, 1.2],
+                height: 0.72,
+                centre_x: 0.9,
+                colour: [[120, 90, 60], [215, 200, 180]],
+            },
+            camera: CameraConfig {
+                distance: [0.6, 1.2],
+                tilt_deg: [35.0, 60.0],
+                azimuth_deg: [-25.0, 25.0],
+                pan_offset_deg: [-5.0, 5.0],
+                target_jitter: 0.08,
+            },
+            objects_per_scene: [5, 5],
+            distractors_per_scene: [0, 3],
+            lighting: LightingConfig {
+                elevation_deg: [35.0, 85.0],
+                ambient: [0.25, 0.45],
+                diffuse: [0.5, 0.8],
+            },
+            placement: PlacementConfig {
+                face_choice: FaceChoice::Area,
+                edge_margin: 0.05,
+                max_attempts: 200,
+            },
+            background: true,
+        }
+    }
+}
+
+impl SceneConfig {
+    /// Checks every field; errors name it (`scene.camera.tilt_deg`, …).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let t = &self.table;
+        for (field, v) in [
+            ("table.size[0]", t.size[0]),
+            ("table.size[1]", t.size[1]),
+            ("table.height", t.height),
+            ("table.centre_x", t.centre_x),
+        ] {
+            positive(field, v)?;
+        }
+        let c = &self.camera;
+        interval("camera.distance", c.distance)?;
+        positive("camera.distance", c.distance[0])?;
+        interval("camera.tilt_deg", c.tilt_deg)?;
+        if c.tilt_deg[0] <= 0.0 || c.tilt_deg[1] >= 90.0 {
+            return Err(SceneError::config(
+                "camera.tilt_deg",
+                format!(
+                    "{:?}: the camera must look down at the table (0° < tilt < 90°); at or below \
+                     the horizon it is not above the table top and cannot see it",
+                    c.tilt_deg
+                ),
+            ));
+        }
+        interval("camera.azimuth_deg", c.azimuth_deg)?;
+        interval("camera.pan_offset_deg", c.pan_offset_deg)?;
+        non_negative("camera.target_jitter", c.target_jitter)?;
+        for (field, [lo, hi]) in [
+            ("objects_per_scene", self.objects_per_scene),
+            ("distractors_per_scene", self.distractors_per_scene),
+        ] {
+            if lo > hi {
+                return Err(SceneError::config(field, format!("min {lo} > max {hi}")));
+            }
+        }
+        let l = &self.lighting;
+        interval("lighting.elevation_deg", l.elevation_deg)?;
+        interval("lighting.ambient", l.ambient)?;
+        interval("lighting.diffuse", l.diffuse)?;
+        non_negative("lighting.ambient", l.ambient[0])?;
+        non_negative("lighting.diffuse", l.diffuse[0])?;
+        non_negative("placement.edge_margin", self.placement.edge_margin)?;
+        if self.placement.max_attempts == 0 {
+            return Err(SceneError::config("placement.max_attempts", "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::config(field, format!("must be finite and > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::config(field, format!("must be finite and >= 0, got {v}")))
+    }
+}
+
+fn interval(field: &str, [lo, hi]: Interval) -> Result<(), SceneError> {
+    if lo.is_finite() && hi.is_finite() && lo <= hi {
+        Ok(())
+    } else {
+        Err(SceneError::config(field, format!("[{lo}, {hi}] is not an interval")))
+    }
+}

@@ -1,0 +1,198 @@
+//! Stable resting poses of a rigid object on a horizontal plane, from its convex hull.
+//!
+//! An object at rest on a table touches it with a face of its convex hull; the rest is stable
+//! when the centre of mass projects (along the face normal) strictly inside that face.
+
+use nalgebra::{Point2, Point3, UnitQuaternion, Vector3};
+use parry3d_f64::shape::ConvexPolyhedron;
+use parry3d_f64::transformation::convex_hull2;
+use perception::{Mesh, ObjectModel};
+
+use super::SceneError;
+
+/// One face an object can rest on, in the object frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestingFace {
+    /// Outward normal of the hull face (points into the table when resting).
+    pub normal: Vector3<f64>,
+    /// Distance of the face plane from the object origin along `normal`.
+    pub support: f64,
+    pub area: f64,
+}
+
+impl RestingFace {
+    /// The rotation that turns this face down (its normal to world −z), before any yaw.
+    pub fn face_down(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::rotation_between(&self.normal, &-Vector3::z()).unwrap_or_else(|| {
+            // The normal is +z: any half turn about a horizontal axis puts it down.
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        })
+    }
+}
+
+/// What scene construction needs to know of a model: its hull and its stable faces.
+#[derive(Clone, Debug)]
+pub struct RigidBody {
+    pub obj_id: u32,
+    pub hull: ConvexPolyhedron,
+    pub centre_of_mass: Point3<f64>,
+    pub stable_faces: Vec<RestingFace>,
+}
+
+impl RigidBody {
+    pub fn of(model: &ObjectModel) -> Result<Self, SceneError> {
+        let hull = ConvexPolyhedron::from_convex_hull(&model.mesh.positions).ok_or_else(|| {
+            SceneError::config(
+                format!("objects[{}].mesh", model.name),
+                "the mesh is flat or degenerate: no convex hull",
+            )
+        })?;
+        let centre_of_mass = centre_of_mass(&model.mesh);
+        let stable_faces = stable_faces(&hull, &centre_of_mass);
+        if stable_faces.is_empty() {
+            return Err(SceneError::config(
+                format!("objects[{}].mesh", model.name),
+                "no stable resting face (centre of mass outside every hull face)",
+            ));
+        }
+        Ok(Self {
+            obj_id: model.id,
+            hull,
+            centre_of_mass,
+            stable_faces,
+        })
+    }
+}
+
+/// Centre of mass of the solid bounded by a closed mesh (uniform density); the vertex mean
+/// when the mesh encloses no volume (an open scan).
+pub fn centre_of_mass(mesh: &Mesh) -> Point3<f64> {
+    let mut volume = 0.0;
+    let mut moment = Vector3::zeros();
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.triangle(t);
+        let v = a.coords.dot(&b.coords.cross(&c.coords)) / 6.0;
+        volume += v;
+        moment += (a.coords + b.coords + c.coords) * (v / 4.0);
+    }
+    if volume > 1e-12 {
+        Point3::from(moment / volume)
+    } else {
+        let sum: Vector3<f64> = mesh.positions.iter().map(|p| p.coords).sum();
+        Point3::from(sum / mesh.positions.len().max(1) as f64)
+    }
+}
+
+/// The hull faces the object can stably rest on.
+fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFace> {
+    let adjacency = hull.vertices_adj_to_face();
+    hull.faces()
+        .iter()
+        .filter_map(|face| {
+            let first = face.first_vertex_or_edge as usize;
+            let ids = &adjacency[first..first + face.num_vertices_or_edges as usize];
+            let corners: Vec<Point3<f64>> =
+                ids.iter().map(|&i| hull.points()[i as usize]).collect();
+            let normal = face.normal.into_inner();
+            // Face coordinates: two axes spanning the plane.
+            let u = normal.cross(&Vector3::x()).try_normalize(1e-6).unwrap_or_else(|| {
+                normal.cross(&Vector3::y()).normalize()
+            });
+            let v = normal.cross(&u);
+            let flat = |p: &Point3<f64>| Point2::new(p.coords.dot(&u), p.coords.dot(&v));
+            let polygon = convex_hull2(&corners.iter().map(flat).collect::<Vec<_>>());
+            let area = polygon_area(&polygon);
+            let inside = strictly_inside(&polygon, &flat(com));
+            (area > 0.0 && inside).then(|| RestingFace {
+                normal,
+                support: corners[0].coords.dot(&normal),
+                area,
+            })
+        })
+        .collect()
+}
+
+/// Area of a counter-clockwise convex polygon.
+fn polygon_area(polygon: &[Point2<f64>]) -> f64 {
+    let n = polygon.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0
+}
+
+/// Whether `p` lies inside a convex polygon, off its boundary (either winding).
+fn strictly_inside(polygon: &[Point2<f64>], p: &Point2<f64>) -> bool {
+    let n = polygon.len();
+    if n < 3 {
+        return false;
+    }
+    let side = |i: usize| {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        (b - a).perp(&(p - a))
+    };
+    let sides: Vec<f64> = (0..n).map(side).collect();
+    sides.iter().all(|&s| s > 1e-12) || sides.iter().all(|&s| s < -1e-12)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::Catalog;
+
+    fn body(name: &str) -> RigidBody {
+        let catalog = Catalog::builtin().unwrap();
+        RigidBody::of(catalog.by_name(name).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn box_rests_on_its_six_faces_with_their_areas() {
+        let b = body("distractor_box");
+        assert_eq!(b.stable_faces.len(), 6);
+        let mut areas: Vec<f64> = b.stable_faces.iter().map(|f| f.area).collect();
+        areas.sort_by(f64::total_cmp);
+        // 120 × 80 × 50 mm: faces 50×80, 50×120, 80×120 mm², twice each.
+        let expected = [0.004, 0.004, 0.006, 0.006, 0.0096, 0.0096];
+        for (a, e) in areas.iter().zip(expected) {
+            assert!((a - e).abs() < 1e-9, "{areas:?}");
+        }
+        assert!(b.centre_of_mass.coords.norm() < 1e-12);
+    }
+
+    #[test]
+    fn face_down_puts_the_normal_down() {
+        let b = body("006_mustard_bottle");
+        for face in &b.stable_faces {
+            let down = face.face_down() * face.normal;
+            assert!((down + Vector3::z()).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn standing_can_is_stable_and_lying_can_too() {
+        let b = body("005_tomato_soup_can");
+        let standing = b.stable_faces.iter().filter(|f| f.normal.z.abs() > 0.999).count();
+        let lying = b.stable_faces.iter().filter(|f| f.normal.z.abs() < 1e-6).count();
+        assert_eq!(standing, 2);
+        assert!(lying >= 32, "{lying} side faces");
+        // A tilted face of the bevelled rim is not stable: the centre projects outside it.
+        assert!(b
+            .stable_faces
+            .iter()
+            .all(|f| f.normal.z.abs() > 0.999 || f.normal.z.abs() < 1e-6));
+    }
+
+    #[test]
+    fn centre_of_mass_of_an_offset_cube_is_its_centre() {
+        let mut mesh = Catalog::builtin().unwrap().by_name("distractor_box").unwrap().mesh.clone();
+        for p in &mut mesh.positions {
+            p.x += 0.3;
+        }
+        let com = centre_of_mass(&mesh);
+        assert!((com - Point3::new(0.3, 0.0, 0.0)).norm() < 1e-12);
+    }
+}

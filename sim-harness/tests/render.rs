@@ -1,0 +1,521 @@
+//! The rasterizer against analytic geometry: planes, a sphere, a box, occlusion, threads.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use perception::{CameraIntrinsics, Mesh, Texture};
+use sim_harness::render::{Instance, Light, RenderMesh, RenderOutput, Renderer};
+
+fn xtion() -> CameraIntrinsics {
+    CameraIntrinsics {
+        width: 640,
+        height: 480,
+        fx: 537.4,
+        fy: 535.9,
+        cx: 319.5,
+        cy: 239.5,
+    }
+}
+
+fn renderer() -> Renderer {
+    Renderer::new(xtion(), 0.05).unwrap()
+}
+
+/// Unit ray direction scaled to z = 1 through pixel centre (u, v).
+fn ray(cam: &CameraIntrinsics, u: usize, v: usize) -> Vector3<f64> {
+    Vector3::new(
+        (u as f64 - cam.cx) / cam.fx,
+        (v as f64 - cam.cy) / cam.fy,
+        1.0,
+    )
+}
+
+/// A square of half-size `h` in the model's z = 0 plane, facing +z (two triangles).
+fn square(h: f64) -> Mesh {
+    let p = |x: f64, y: f64| Point3::new(x, y, 0.0);
+    Mesh::uniform(
+        vec![p(-h, -h), p(h, -h), p(h, h), p(-h, h)],
+        vec![[0, 1, 2], [0, 2, 3]],
+        [90, 160, 60],
+    )
+}
+
+/// An axis-aligned box with half-extents `h`, outward counter-clockwise triangles.
+fn cuboid(h: Vector3<f64>, rgb: [u8; 3]) -> Mesh {
+    let positions = (0..8)
+        .map(|i| {
+            let s = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
+            Point3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z)
+        })
+        .collect();
+    let triangles = vec![
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6],
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7],
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5],
+    ];
+    Mesh::uniform(positions, triangles, rgb)
+}
+
+/// A unit-radius icosphere subdivided `levels` times.
+fn icosphere(levels: u32) -> Mesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut positions: Vec<Point3<f64>> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|p| Point3::from(Vector3::from(*p).normalize()))
+    .collect();
+    let mut triangles: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut midpoint: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut mid = |a: u32, b: u32, positions: &mut Vec<Point3<f64>>| {
+            *midpoint.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let m = (positions[a as usize].coords + positions[b as usize].coords).normalize();
+                positions.push(Point3::from(m));
+                positions.len() as u32 - 1
+            })
+        };
+        triangles = triangles
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let (ab, bc, ca) = (
+                    mid(a, b, &mut positions),
+                    mid(b, c, &mut positions),
+                    mid(c, a, &mut positions),
+                );
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    Mesh::uniform(positions, triangles, [200, 40, 40])
+}
+
+fn scaled(mut mesh: Mesh, s: f64) -> Mesh {
+    mesh.positions.iter_mut().for_each(|p| *p *= s);
+    mesh
+}
+
+fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+    Isometry3::translation(x, y, z)
+}
+
+fn render(instances: &[Instance]) -> RenderOutput {
+    renderer()
+        .render(instances, &Light::default(), [0, 0, 0])
+        .unwrap()
+}
+
+#[test]
+fn fronto_parallel_plane_has_its_exact_depth_everywhere() {
+    let plane = RenderMesh::new(&square(5.0), "plane").unwrap();
+    for d in [0.8, 1.37] {
+        let out = render(&[Instance {
+            mesh: &plane,
+            model_to_camera: at(0.0, 0.0, d),
+            id: 3,
+        }]);
+        // The plane faces +z in its model frame; seen from the camera it must face −z.
+        assert!(
+            out.depth.iter().all(|&z| z == 0.0),
+            "a back face must be culled"
+        );
+        let facing = Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, d),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+        );
+        let out = render(&[Instance {
+            mesh: &plane,
+            model_to_camera: facing,
+            id: 3,
+        }]);
+        assert!(out.depth.iter().all(|&z| z == d as f32), "depth {d}");
+        assert!(out.instance.iter().all(|&i| i == 3));
+    }
+}
+
+/// A large plane through (0, 0, 1.2) tilted 50° about x and 20° about y; its far corners reach
+/// behind the camera, so it also exercises near-plane and guard-band clipping.
+#[test]
+fn tilted_plane_matches_the_ray_plane_intersection() {
+    let cam = xtion();
+    let plane = RenderMesh::new(&square(4.0), "plane").unwrap();
+    let rotation = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.35)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI - 0.87);
+    let pose = Isometry3::from_parts(Translation3::new(0.0, 0.0, 1.2), rotation);
+    let out = render(&[Instance {
+        mesh: &plane,
+        model_to_camera: pose,
+        id: 1,
+    }]);
+    let normal = rotation * Vector3::z();
+    let origin = pose.translation.vector;
+    let inverse = pose.inverse();
+    let h = 4.0;
+    let mut drawn = 0;
+    for v in 0..480 {
+        for u in 0..640 {
+            let r = ray(&cam, u, v);
+            let t = normal.dot(&origin) / normal.dot(&r);
+            let q = inverse * Point3::from(r * t);
+            let z = out.depth[v * 640 + u];
+            if t > 0.05 && q.x.abs().max(q.y.abs()) < h - 1e-3 {
+                let rel = (t - f64::from(z)).abs() / t;
+                assert!(rel < 1e-6, "pixel ({u}, {v}): {z} vs {t}");
+                drawn += 1;
+            } else if t < 0.0 || q.x.abs().max(q.y.abs()) > h + 1e-3 {
+                assert_eq!(z, 0.0, "pixel ({u}, {v}) misses the plane");
+            }
+        }
+    }
+    assert!(drawn > 100_000, "{drawn}");
+    // The plane's nearest corner lies behind the camera: something was clipped, not dropped.
+    let corners_z: Vec<f64> = plane_corner_depths(&pose, h);
+    assert!(corners_z.iter().any(|&z| z < 0.0), "{corners_z:?}");
+}
+
+fn plane_corner_depths(pose: &Isometry3<f64>, h: f64) -> Vec<f64> {
+    [(-h, -h), (h, -h), (h, h), (-h, h)]
+        .iter()
+        .map(|&(x, y)| (pose * Point3::new(x, y, 0.0)).z)
+        .collect()
+}
+
+#[test]
+fn sphere_silhouette_and_depth_match_the_analytic_sphere() {
+    let cam = xtion();
+    let radius = 0.1;
+    let centre = Vector3::new(0.0, 0.0, 0.9);
+    let sphere = RenderMesh::new(&scaled(icosphere(5), radius), "sphere").unwrap();
+    let out = render(&[Instance {
+        mesh: &sphere,
+        model_to_camera: at(centre.x, centre.y, centre.z),
+        id: 1,
+    }]);
+    // On the axis the silhouette is an ellipse with semi-axes f·R/√(D² − R²) (fx and fy).
+    let d2 = centre.norm_squared() - radius * radius;
+    let expected_area = std::f64::consts::PI * cam.fx * cam.fy * radius * radius / d2;
+    let count = out.instance.iter().filter(|&&i| i == 1).count() as f64;
+    assert!(
+        (count / expected_area - 1.0).abs() < 0.01,
+        "{count} pixels vs {expected_area:.0}"
+    );
+    let mut checked = 0;
+    for v in 0..480 {
+        for u in 0..640 {
+            let r = ray(&cam, u, v);
+            let b = r.dot(&centre);
+            let disc = b * b - r.norm_squared() * d2;
+            // Skip the rim, where the inscribed mesh and the sphere part by more than a pixel.
+            if disc <= 0.1 * b * b {
+                continue;
+            }
+            let t = (b - disc.sqrt()) / r.norm_squared();
+            let z = out.depth[v * 640 + u];
+            assert!(
+                (f64::from(z) - t).abs() < 2e-4,
+                "pixel ({u}, {v}): {z} vs {t}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked as f64 > 0.8 * expected_area, "{checked}");
+}
+
+/// Signed distance of a model-frame point to the surface of a box with half-extents `h`
+/// (exact outside near a face and inside).
+fn box_surface_distance(q: &Point3<f64>, h: &Vector3<f64>) -> f64 {
+    let d = q.coords.abs() - h;
+    let outside = d.map(|c| c.max(0.0)).norm();
+    outside + d.max().min(0.0)
+}
+
+#[test]
+fn back_projected_pixels_lie_on_the_mesh_surface() {
+    let cam = xtion();
+    let h = Vector3::new(0.05, 0.12, 0.03);
+    let mesh = RenderMesh::new(&cuboid(h, [20, 200, 20]), "box").unwrap();
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.07, -0.04, 0.75),
+        UnitQuaternion::from_euler_angles(0.6, -0.4, 1.1),
+    );
+    let out = render(&[Instance {
+        mesh: &mesh,
+        model_to_camera: pose,
+        id: 9,
+    }]);
+    let mut n = 0;
+    for v in 0..480 {
+        for u in 0..640 {
+            let z = out.depth[v * 640 + u];
+            if z == 0.0 {
+                continue;
+            }
+            let p = cam.back_project(u as f64, v as f64, f64::from(z));
+            let dist = box_surface_distance(&(pose.inverse() * p), &h);
+            assert!(
+                dist.abs() < 1e-5,
+                "pixel ({u}, {v}) is {dist} m off the surface"
+            );
+            n += 1;
+        }
+    }
+    assert!(n > 5000, "{n}");
+}
+
+#[test]
+fn nearer_object_hides_a_farther_one_whose_full_silhouette_stays_complete() {
+    let far_box =
+        RenderMesh::new(&cuboid(Vector3::new(0.1, 0.1, 0.1), [0, 0, 255]), "far").unwrap();
+    let near_box =
+        RenderMesh::new(&cuboid(Vector3::new(0.04, 0.04, 0.04), [255, 0, 0]), "near").unwrap();
+    let far = Instance {
+        mesh: &far_box,
+        model_to_camera: at(0.02, 0.0, 1.2),
+        id: 1,
+    };
+    let near = Instance {
+        mesh: &near_box,
+        model_to_camera: at(0.0, 0.01, 0.7),
+        id: 2,
+    };
+    let renderer = renderer();
+    let both = render(&[far, near]);
+    let far_full = renderer.silhouette(&far).unwrap();
+    let near_full = renderer.silhouette(&near).unwrap();
+    // Each full silhouette is what the object alone renders.
+    assert_eq!(far_full, render(&[far]).visible_mask(1));
+    assert_eq!(near_full, render(&[near]).visible_mask(2));
+    // The near box is fully visible; the far one only where the near one is not.
+    assert_eq!(both.visible_mask(2), near_full);
+    let far_visible = both.visible_mask(1);
+    let hidden = far_full
+        .iter()
+        .zip(&near_full)
+        .filter(|(&f, &n)| f && n)
+        .count();
+    assert!(
+        hidden > 1000,
+        "the near box must cover part of the far one ({hidden})"
+    );
+    for i in 0..far_full.len() {
+        assert_eq!(far_visible[i], far_full[i] && !near_full[i], "pixel {i}");
+    }
+    // Input order does not matter for the depth test.
+    assert_eq!(render(&[near, far]), both);
+}
+
+/// Pixel centres on the edges of an axis-aligned square with corners at pixel centres
+/// belong to it on the top and left sides only: exactly side × side pixels.
+#[test]
+fn top_left_fill_rule_at_pixel_centres() {
+    let cam = xtion();
+    let z = 1.0;
+    // Corners at pixel centres (100, 50) and (140, 90).
+    let (x0, y0) = ((100.0 - cam.cx) * z / cam.fx, (50.0 - cam.cy) * z / cam.fy);
+    let (x1, y1) = ((140.0 - cam.cx) * z / cam.fx, (90.0 - cam.cy) * z / cam.fy);
+    let p = |x: f64, y: f64| Point3::new(x, y, z);
+    // Counter-clockwise seen from the camera (y down).
+    let mesh = Mesh::uniform(
+        vec![p(x0, y0), p(x0, y1), p(x1, y1), p(x1, y0)],
+        vec![[0, 1, 2], [0, 2, 3]],
+        [255, 255, 255],
+    );
+    let mesh = RenderMesh::new(&mesh, "square").unwrap();
+    let out = render(&[Instance {
+        mesh: &mesh,
+        model_to_camera: Isometry3::identity(),
+        id: 1,
+    }]);
+    for v in 0..480 {
+        for u in 0..640 {
+            let inside = (100..140).contains(&u) && (50..90).contains(&v);
+            assert_eq!(out.instance[v * 640 + u] == 1, inside, "pixel ({u}, {v})");
+        }
+    }
+}
+
+/// A checkerboard texture on a tilted plane: each pixel shows the texel its ray hits
+/// (perspective-correct UVs), away from texel borders.
+#[test]
+fn texture_lookup_is_perspective_correct() {
+    let cam = xtion();
+    let texels = 8u32;
+    let rgb = (0..texels * texels)
+        .flat_map(|i| {
+            let on = (i % texels + i / texels) % 2 == 0;
+            if on {
+                [250, 250, 250]
+            } else {
+                [10, 10, 10]
+            }
+        })
+        .collect();
+    let h = 0.3;
+    let mut mesh = square(h);
+    mesh.colors = None;
+    mesh.uvs = Some(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+    mesh.texture = Some(Arc::new(Texture {
+        width: texels,
+        height: texels,
+        rgb,
+    }));
+    let mesh = RenderMesh::new(&mesh, "checker").unwrap();
+    let rotation = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI - 1.0);
+    let pose = Isometry3::from_parts(Translation3::new(0.0, 0.0, 1.0), rotation);
+    let light = Light {
+        direction: Vector3::new(0.0, 0.0, -1.0),
+        ambient: 1.0,
+        diffuse: 0.0,
+    };
+    let out = renderer()
+        .render(
+            &[Instance {
+                mesh: &mesh,
+                model_to_camera: pose,
+                id: 1,
+            }],
+            &light,
+            [0, 0, 0],
+        )
+        .unwrap();
+    let inverse = pose.inverse();
+    let mut checked = 0;
+    for v in 0..480 {
+        for u in 0..640 {
+            let r = ray(&cam, u, v);
+            let normal = rotation * Vector3::z();
+            let t = normal.dot(&pose.translation.vector) / normal.dot(&r);
+            let q = inverse * Point3::from(r * t);
+            let (s, tt) = ((q.x + h) / (2.0 * h), (q.y + h) / (2.0 * h));
+            let (fs, ft) = (s * texels as f64, (1.0 - tt) * texels as f64);
+            let near_border = |f: f64| (f - f.round()).abs() < 0.02;
+            if !(0.0..1.0).contains(&s)
+                || !(0.0..1.0).contains(&tt)
+                || near_border(fs)
+                || near_border(ft)
+            {
+                continue;
+            }
+            let on = (fs as u32 + ft as u32) % 2 == 0;
+            let got = out.rgb[3 * (v * 640 + u)];
+            assert_eq!(got, if on { 250 } else { 10 }, "pixel ({u}, {v})");
+            checked += 1;
+        }
+    }
+    assert!(checked > 20_000, "{checked}");
+}
+
+#[test]
+fn renders_are_identical_on_one_and_two_threads() {
+    let sphere = RenderMesh::new(&scaled(icosphere(3), 0.08), "sphere").unwrap();
+    let block =
+        RenderMesh::new(&cuboid(Vector3::new(0.06, 0.03, 0.1), [30, 90, 200]), "box").unwrap();
+    let floor = RenderMesh::new(&square(1.0), "floor").unwrap();
+    let floor_pose = Isometry3::from_parts(
+        Translation3::new(0.0, 0.2, 1.0),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2 + 0.3),
+    );
+    let instances = [
+        Instance {
+            mesh: &floor,
+            model_to_camera: floor_pose,
+            id: 1,
+        },
+        Instance {
+            mesh: &sphere,
+            model_to_camera: at(-0.1, 0.05, 0.9),
+            id: 2,
+        },
+        Instance {
+            mesh: &block,
+            model_to_camera: Isometry3::from_parts(
+                Translation3::new(0.1, 0.02, 1.0),
+                UnitQuaternion::from_euler_angles(0.3, 0.5, 0.2),
+            ),
+            id: 3,
+        },
+    ];
+    let with_threads = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| render(&instances))
+    };
+    let one = with_threads(1);
+    assert!(one.instance.iter().any(|&i| i == 1) && one.instance.iter().any(|&i| i == 3));
+    assert_eq!(one, with_threads(2));
+}
+
+#[test]
+fn bad_input_names_the_field() {
+    let mesh = RenderMesh::new(&square(1.0), "plane").unwrap();
+    let mut inst = Instance {
+        mesh: &mesh,
+        model_to_camera: at(0.0, 0.0, 1.0),
+        id: 0,
+    };
+    let err = renderer()
+        .render(&[inst], &Light::default(), [0; 3])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("instances[0].id"), "{err}");
+    inst.id = 1;
+    inst.model_to_camera.translation.vector.x = f64::NAN;
+    let err = renderer().silhouette(&inst).unwrap_err().to_string();
+    assert!(err.contains("instances[0].model_to_camera"), "{err}");
+    let light = Light {
+        ambient: -1.0,
+        ..Light::default()
+    };
+    inst.model_to_camera = at(0.0, 0.0, 1.0);
+    let err = renderer()
+        .render(&[inst], &light, [0; 3])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("light.ambient"), "{err}");
+    let err = Renderer::new(xtion(), 0.0).unwrap_err().to_string();
+    assert!(err.contains("render.near"), "{err}");
+}

@@ -1,0 +1,162 @@
+//! A Rust client of the pick action (what the tests use; also an example for Rust callers):
+//! sends a goal, reads the rejection reason or follows feedback to the result, cancels.
+
+use std::time::Duration;
+
+use futures::{FutureExt, StreamExt};
+use ros2_client::action::{ActionClient, GoalId, GoalStatusEnum};
+use ros2_client::{MessageTypeName, Name, Node, ServiceMapping, Subscription};
+
+use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
+use super::server::{client_qos, pick_action_type, rejections_qos, rejections_topic, ServeError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ClientError {
+    #[error("{what}: {message}")]
+    Call { what: &'static str, message: String },
+    #[error("no {what} within {wait:?}")]
+    Timeout { what: &'static str, wait: Duration },
+}
+
+fn call_error(what: &'static str, e: impl std::fmt::Debug) -> ClientError {
+    ClientError::Call {
+        what,
+        message: format!("{e:?}"),
+    }
+}
+
+async fn within<T>(
+    wait: Duration,
+    what: &'static str,
+    work: impl std::future::Future<Output = Result<T, ClientError>>,
+) -> Result<T, ClientError> {
+    futures::select! {
+        value = work.fuse() => value,
+        _ = FutureExt::fuse(smol::Timer::after(wait)) => Err(ClientError::Timeout { what, wait }),
+    }
+}
+
+/// How a goal went, from the client's side.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PickOutcome {
+    Rejected(GoalRejection),
+    Finished {
+        status: GoalStatusEnum,
+        result: PickResult,
+        /// Every feedback message of the goal, in arrival order.
+        feedback: Vec<PickFeedback>,
+    },
+}
+
+pub struct PickClient {
+    action: ActionClient<PickGoal, PickResult, PickFeedback>,
+    rejections: Subscription<GoalRejection>,
+}
+
+impl PickClient {
+    pub fn new(node: &mut Node, action: &str, mapping: ServiceMapping) -> Result<Self, ServeError> {
+        let create = |what: &str, e: &dyn std::fmt::Debug| ServeError::Create {
+            what: what.to_owned(),
+            message: format!("{e:?}"),
+        };
+        let name = Name::parse(action).map_err(|e| create(action, &e))?;
+        let action_client = node
+            .create_action_client(mapping, &name, &pick_action_type(), client_qos())
+            .map_err(|e| create("the action client", &e))?;
+        let topic_name = rejections_topic(action);
+        let topic = node
+            .create_topic(
+                &Name::parse(&topic_name).map_err(|e| create(&topic_name, &e))?,
+                MessageTypeName::new("densegrasp_msgs", "GoalRejection"),
+                &rejections_qos(),
+            )
+            .map_err(|e| create(&topic_name, &e))?;
+        let rejections = node
+            .create_subscription(&topic, None)
+            .map_err(|e| create(&topic_name, &e))?;
+        Ok(PickClient {
+            action: action_client,
+            rejections,
+        })
+    }
+
+    /// Waits until the server's goal, cancel and result services are matched (the node's
+    /// spinner must run).
+    pub async fn wait_for_server(&self, node: &Node, wait: Duration) -> Result<(), ClientError> {
+        within(wait, "action server", async {
+            futures::join!(
+                self.action.goal_client().wait_for_service(node),
+                self.action.cancel_client().wait_for_service(node),
+                self.action.result_client().wait_for_service(node),
+            );
+            Ok(())
+        })
+        .await
+    }
+
+    /// Sends a goal and follows it to its end. `cancel_when` is asked at every feedback; the
+    /// first time it says yes, a cancel request for the goal is sent.
+    pub async fn pick(
+        &self,
+        goal: PickGoal,
+        wait: Duration,
+        mut cancel_when: impl FnMut(&PickFeedback) -> bool,
+    ) -> Result<PickOutcome, ClientError> {
+        let (goal_id, response) = within(wait, "goal response", async {
+            self.action
+                .async_send_goal(goal)
+                .await
+                .map_err(|e| call_error("sending the goal", e))
+        })
+        .await?;
+        if !response.accepted {
+            return within(wait, "rejection reason", self.rejection(goal_id))
+                .await
+                .map(PickOutcome::Rejected);
+        }
+        let mut feedback = Vec::new();
+        let mut canceled = false;
+        let result = within(wait, "result", async {
+            let stream = self.action.feedback_stream(goal_id);
+            futures::pin_mut!(stream);
+            let result = self.action.async_request_result(goal_id).fuse();
+            futures::pin_mut!(result);
+            loop {
+                futures::select! {
+                    result = result => break result.map_err(|e| call_error("requesting the result", e)),
+                    message = stream.select_next_some() => {
+                        let Ok(message) = message else { continue };
+                        if !canceled && cancel_when(&message) {
+                            canceled = true;
+                            self.action.cancel_goal(goal_id).map_err(|e| call_error("canceling", e))?;
+                        }
+                        feedback.push(message);
+                    }
+                }
+            }
+        })
+        .await?;
+        // Feedback and result travel on different topics; collect any feedback still queued.
+        while let Ok(Some(message)) = self.action.receive_feedback(goal_id) {
+            feedback.push(message);
+        }
+        let (status, result) = result;
+        Ok(PickOutcome::Finished {
+            status,
+            result,
+            feedback,
+        })
+    }
+
+    async fn rejection(&self, goal_id: GoalId) -> Result<GoalRejection, ClientError> {
+        let stream = self.rejections.async_stream();
+        futures::pin_mut!(stream);
+        loop {
+            match stream.next().await {
+                Some(Ok((rejection, _))) if rejection.goal_id == goal_id => return Ok(rejection),
+                Some(_) => continue,
+                None => return Err(call_error("reading rejections", "stream ended")),
+            }
+        }
+    }
+}

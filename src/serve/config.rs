@@ -1,0 +1,302 @@
+//! `configs/server.yaml`: the node's names, DDS interop settings, goal limits and world source.
+
+use std::path::{Path, PathBuf};
+
+use ros2_client::ServiceMapping;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("server config field `{field}`: {message}")]
+    Invalid { field: &'static str, message: String },
+}
+
+fn invalid(field: &'static str, message: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid {
+        field,
+        message: message.into(),
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServerConfig {
+    pub node: NodeConfig,
+    pub ros: RosConfig,
+    pub goals: GoalLimits,
+    /// Frame ids of the published poses.
+    pub frames: FrameConfig,
+    pub world: WorldConfig,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeConfig {
+    pub name: String,
+    pub namespace: String,
+    /// Fully qualified action name, e.g. `/densegrasp/pick`.
+    pub action: String,
+}
+
+/// DDS interop: what other ROS 2 nodes must agree on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RosConfig {
+    /// The ROS 2 distro the peers run; must match the cargo feature this binary was built with
+    /// (`jazzy`, the default, or `humble`).
+    pub distro: String,
+    /// Request/reply mapping of services and actions on DDS, which differs between vendors.
+    pub service_mapping: ServiceMappingName,
+    /// DDS domain; absent: `ROS_DOMAIN_ID`, else 0.
+    #[serde(default)]
+    pub domain_id: Option<u16>,
+}
+
+/// [`ServiceMapping`] by name, for YAML.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServiceMappingName {
+    /// Fast DDS (ROS 2's default RMW) and Connext with `RMW_CONNEXT_REQUEST_REPLY_MAPPING=extended`.
+    Enhanced,
+    /// The RPC-over-DDS basic mapping.
+    Basic,
+    /// Cyclone DDS (`RMW_IMPLEMENTATION=rmw_cyclonedds_cpp`).
+    Cyclone,
+}
+
+impl From<ServiceMappingName> for ServiceMapping {
+    fn from(name: ServiceMappingName) -> Self {
+        match name {
+            ServiceMappingName::Enhanced => ServiceMapping::Enhanced,
+            ServiceMappingName::Basic => ServiceMapping::Basic,
+            ServiceMappingName::Cyclone => ServiceMapping::Cyclone,
+        }
+    }
+}
+
+/// What to do with a goal that arrives while another runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BusyPolicy {
+    /// Reject it with ERROR_BUSY.
+    Reject,
+    /// Accept it and run it after the goals before it (up to `queue_capacity` waiting).
+    Queue,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalLimits {
+    pub busy_policy: BusyPolicy,
+    /// Goals that may wait under the `queue` policy.
+    pub queue_capacity: usize,
+    /// Attempts when a goal says 0.
+    pub default_attempts: u32,
+    /// Goals asking for more are rejected.
+    pub max_attempts: u32,
+    /// Seconds, when a goal says 0.
+    pub default_time_limit: f64,
+    /// Seconds; goals asking for more are rejected.
+    pub max_time_limit: f64,
+    /// Seconds to wait for a client to ask for a finished goal's result before dropping it.
+    pub result_wait: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameConfig {
+    /// Frame of the camera the poses are expressed in.
+    pub camera: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WorldConfig {
+    /// The simulated table of sim-harness, with oracle poses.
+    Sim { seed: u64 },
+    /// A real camera's topics in, planned motion and poses out.
+    Topics(TopicsConfig),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TopicsConfig {
+    /// `sensor_msgs/Image`, rgb8.
+    pub rgb: String,
+    /// `sensor_msgs/Image`, 16UC1 (millimetres) or 32FC1 (metres), registered to the colour image.
+    pub depth: String,
+    /// `sensor_msgs/CameraInfo` of the colour camera.
+    pub camera_info: String,
+    /// `trajectory_msgs/JointTrajectory` out: the planned motion.
+    pub trajectory: String,
+    /// `geometry_msgs/PoseStamped` out: one message per estimated object pose.
+    pub poses: String,
+    /// Metres per unit of 16UC1 depth (0.001 for the usual millimetres).
+    pub depth_unit_16uc1: f64,
+}
+
+impl ServerConfig {
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let config: Self = serde_saphyr::from_str(&text).map_err(|e| ConfigError::Parse {
+            path: path.to_owned(),
+            message: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn to_yaml(&self) -> String {
+        serde_saphyr::to_string(self).unwrap_or_default()
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.ros.distro != COMPILED_DISTRO {
+            return Err(invalid(
+                "ros.distro",
+                format!(
+                    "`{}`, but this binary speaks `{COMPILED_DISTRO}`; rebuild with \
+                     `--no-default-features --features {}`",
+                    self.ros.distro, self.ros.distro
+                ),
+            ));
+        }
+        if let Some(id) = self.ros.domain_id {
+            check_domain_id("ros.domain_id", id)?;
+        }
+        let g = &self.goals;
+        if g.default_attempts == 0 || g.default_attempts > g.max_attempts {
+            return Err(invalid(
+                "goals.default_attempts",
+                "must be in 1..=goals.max_attempts",
+            ));
+        }
+        let positive = |field, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(field, format!("must be a positive number of seconds, got {v}")))
+            }
+        };
+        positive("goals.default_time_limit", g.default_time_limit)?;
+        positive("goals.max_time_limit", g.max_time_limit)?;
+        positive("goals.result_wait", g.result_wait)?;
+        if g.default_time_limit > g.max_time_limit {
+            return Err(invalid(
+                "goals.default_time_limit",
+                "must not exceed goals.max_time_limit",
+            ));
+        }
+        if g.busy_policy == BusyPolicy::Queue && g.queue_capacity == 0 {
+            return Err(invalid("goals.queue_capacity", "must be ≥ 1 with busy_policy queue"));
+        }
+        if !self.node.action.starts_with('/') {
+            return Err(invalid("node.action", "must be a fully qualified name starting with /"));
+        }
+        if let WorldConfig::Topics(t) = &self.world {
+            if !(t.depth_unit_16uc1.is_finite() && t.depth_unit_16uc1 > 0.0) {
+                return Err(invalid("world.depth_unit_16uc1", "must be a positive number of metres"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The DDS domain: the config's, else `ROS_DOMAIN_ID`, else 0.
+    pub fn domain_id(&self) -> Result<u16, ConfigError> {
+        domain_id_from(self.ros.domain_id, std::env::var("ROS_DOMAIN_ID").ok().as_deref())
+    }
+}
+
+/// The distro this binary's message definitions follow (cargo feature).
+#[cfg(not(feature = "jazzy"))]
+pub const COMPILED_DISTRO: &str = "humble";
+#[cfg(feature = "jazzy")]
+pub const COMPILED_DISTRO: &str = "jazzy";
+
+/// The largest domain id whose ports stay valid with the default DDS port mapping.
+const MAX_DOMAIN_ID: u16 = 232;
+
+fn check_domain_id(field: &'static str, id: u16) -> Result<u16, ConfigError> {
+    if id <= MAX_DOMAIN_ID {
+        Ok(id)
+    } else {
+        Err(invalid(field, format!("{id} is above {MAX_DOMAIN_ID}")))
+    }
+}
+
+fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, ConfigError> {
+    match (configured, env.map(str::trim).filter(|s| !s.is_empty())) {
+        (Some(id), _) => check_domain_id("ros.domain_id", id),
+        (None, Some(text)) => {
+            let id = text
+                .parse()
+                .map_err(|_| invalid("ROS_DOMAIN_ID", format!("`{text}` is not a domain id")))?;
+            check_domain_id("ROS_DOMAIN_ID", id)
+        }
+        (None, None) => Ok(0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped() -> ServerConfig {
+        ServerConfig::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml")))
+            .expect("the shipped config loads")
+    }
+
+    #[test]
+    fn shipped_config_loads_and_round_trips() {
+        let config = shipped();
+        let back: ServerConfig = serde_saphyr::from_str(&config.to_yaml()).unwrap();
+        assert_eq!(back, config);
+    }
+
+    #[test]
+    fn domain_id_prefers_config_then_environment() {
+        assert_eq!(domain_id_from(Some(7), Some("3")).unwrap(), 7);
+        assert_eq!(domain_id_from(None, Some(" 3 ")).unwrap(), 3);
+        assert_eq!(domain_id_from(None, None).unwrap(), 0);
+        assert_eq!(domain_id_from(None, Some("")).unwrap(), 0);
+        let err = domain_id_from(None, Some("x")).unwrap_err().to_string();
+        assert!(err.contains("ROS_DOMAIN_ID"), "{err}");
+        assert!(domain_id_from(Some(233), None).is_err());
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let mut config = shipped();
+        config.ros.distro = "foxy".into();
+        assert!(config.validate().unwrap_err().to_string().contains("ros.distro"));
+        let mut config = shipped();
+        config.goals.default_time_limit = f64::NAN;
+        let err = config.validate().unwrap_err().to_string();
+        assert!(err.contains("goals.default_time_limit"), "{err}");
+        let mut config = shipped();
+        config.goals.default_attempts = config.goals.max_attempts + 1;
+        assert!(config.validate().unwrap_err().to_string().contains("default_attempts"));
+    }
+
+    #[test]
+    fn unknown_yaml_field_is_refused_with_the_file_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("server.yaml");
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml"))
+            .unwrap()
+            .replace("busy_policy:", "busy_polcy:");
+        std::fs::write(&path, text).unwrap();
+        let err = ServerConfig::load(&path).unwrap_err().to_string();
+        assert!(err.contains("server.yaml") && err.contains("busy_polcy"), "{err}");
+    }
+}

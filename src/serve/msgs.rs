@@ -1,0 +1,272 @@
+//! Wire types of the node: the `densegrasp_msgs` interfaces and the standard ROS 2 messages it
+//! uses, as serde structs whose field order matches the `.msg`/`.action` files (CDR encodes
+//! fields in declaration order, nothing else). Keep them in step with `ros2/densegrasp_msgs/`.
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use ros2_client::builtin_interfaces::Time;
+use ros2_client::message::Message;
+use ros2_client::unique_identifier_msgs::UUID;
+use serde::{Deserialize, Serialize};
+
+/// `std_msgs/Header`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    pub stamp: Time,
+    pub frame_id: String,
+}
+
+impl Header {
+    pub fn now(frame_id: &str) -> Self {
+        Header {
+            stamp: Time::now(),
+            frame_id: frame_id.to_owned(),
+        }
+    }
+}
+
+/// `geometry_msgs/Point`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+/// `geometry_msgs/Quaternion` (ROS order on the wire: x, y, z, w).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QuaternionMsg {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub w: f64,
+}
+
+/// `geometry_msgs/Pose`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    pub position: Point,
+    pub orientation: QuaternionMsg,
+}
+
+impl Pose {
+    pub const IDENTITY: Pose = Pose {
+        position: Point {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        },
+        orientation: QuaternionMsg {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        },
+    };
+
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        let t = iso.translation.vector;
+        let q = iso.rotation.quaternion();
+        Pose {
+            position: Point {
+                x: t.x,
+                y: t.y,
+                z: t.z,
+            },
+            orientation: QuaternionMsg {
+                x: q.i,
+                y: q.j,
+                z: q.k,
+                w: q.w,
+            },
+        }
+    }
+
+    /// The isometry; the quaternion is normalised (ROS senders rarely send exact unit ones).
+    pub fn to_isometry(&self) -> Isometry3<f64> {
+        let o = self.orientation;
+        let p = self.position;
+        Isometry3::from_parts(
+            Translation3::new(p.x, p.y, p.z),
+            UnitQuaternion::from_quaternion(Quaternion::new(o.w, o.x, o.y, o.z)),
+        )
+    }
+}
+
+/// `geometry_msgs/PoseStamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseStamped {
+    pub header: Header,
+    pub pose: Pose,
+}
+impl Message for PoseStamped {}
+
+impl PoseStamped {
+    /// An empty pose (identity, no frame) for results that have none.
+    pub fn none() -> Self {
+        PoseStamped {
+            header: Header {
+                stamp: Time::ZERO,
+                frame_id: String::new(),
+            },
+            pose: Pose::IDENTITY,
+        }
+    }
+}
+
+/// `sensor_msgs/Image`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Image {
+    pub header: Header,
+    pub height: u32,
+    pub width: u32,
+    pub encoding: String,
+    pub is_bigendian: u8,
+    pub step: u32,
+    pub data: Vec<u8>,
+}
+impl Message for Image {}
+
+/// `sensor_msgs/RegionOfInterest`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RegionOfInterest {
+    pub x_offset: u32,
+    pub y_offset: u32,
+    pub height: u32,
+    pub width: u32,
+    pub do_rectify: bool,
+}
+
+/// `sensor_msgs/CameraInfo` (fixed arrays `d` is a sequence, `k`, `r`, `p` are fixed-size).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CameraInfo {
+    pub header: Header,
+    pub height: u32,
+    pub width: u32,
+    pub distortion_model: String,
+    pub d: Vec<f64>,
+    pub k: [f64; 9],
+    pub r: [f64; 9],
+    pub p: [f64; 12],
+    pub binning_x: u32,
+    pub binning_y: u32,
+    pub roi: RegionOfInterest,
+}
+impl Message for CameraInfo {}
+
+/// `trajectory_msgs/JointTrajectoryPoint` (`time_from_start` is a `builtin_interfaces/Duration`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointTrajectoryPoint {
+    pub positions: Vec<f64>,
+    pub velocities: Vec<f64>,
+    pub accelerations: Vec<f64>,
+    pub effort: Vec<f64>,
+    pub time_from_start: ros2_client::builtin_interfaces::Duration,
+}
+
+/// `trajectory_msgs/JointTrajectory`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointTrajectory {
+    pub header: Header,
+    pub joint_names: Vec<String>,
+    pub points: Vec<JointTrajectoryPoint>,
+}
+impl Message for JointTrajectory {}
+
+/// `densegrasp_msgs/action/Pick` goal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PickGoal {
+    /// A catalog name, or `"any"`.
+    pub object_name: String,
+    /// 0: the server's default.
+    pub max_attempts: u32,
+    /// Perceive and plan, do not move.
+    pub plan_only: bool,
+    /// Seconds; 0: the server's default.
+    pub time_limit: f64,
+}
+impl Message for PickGoal {}
+
+/// `densegrasp_msgs/action/Pick` feedback.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PickFeedback {
+    /// One of [`super::codes::Stage`] as u8.
+    pub stage: u8,
+    /// 1-based.
+    pub attempt: u32,
+    /// Best grasp candidate score so far in this goal (0 before any plan).
+    pub best_score: f64,
+    /// Seconds since the goal started executing.
+    pub elapsed: f64,
+}
+impl Message for PickFeedback {}
+
+/// `densegrasp_msgs/msg/PickAttempt`: one attempt and why it failed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PickAttempt {
+    pub number: u32,
+    pub success: bool,
+    /// One of [`super::codes::ErrorCode`] as u8 (NONE on success).
+    pub failure_code: u8,
+    pub failure_reason: String,
+    pub grasp_score: f64,
+}
+
+/// `densegrasp_msgs/msg/StageTimings`, seconds summed over all attempts.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StageTimings {
+    pub perceive: f64,
+    pub plan: f64,
+    pub execute: f64,
+    pub verify: f64,
+    pub total: f64,
+}
+
+/// `densegrasp_msgs/action/Pick` result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PickResult {
+    pub success: bool,
+    /// One of [`super::codes::ErrorCode`] as u8.
+    pub error_code: u8,
+    pub message: String,
+    /// The name of the object picked (resolves "any").
+    pub object_name: String,
+    pub object_pose: PoseStamped,
+    pub grasp_pose: PoseStamped,
+    pub attempts: Vec<PickAttempt>,
+    pub timings: StageTimings,
+}
+impl Message for PickResult {}
+
+/// `densegrasp_msgs/msg/GoalRejection`: why a goal was rejected (the action protocol's goal
+/// response carries only a boolean), published on `<action>/rejections`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GoalRejection {
+    pub goal_id: UUID,
+    pub error_code: u8,
+    pub reason: String,
+}
+impl Message for GoalRejection {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn pose_round_trips_through_the_message() {
+        let iso = Isometry3::new(Vector3::new(0.1, -0.2, 0.7), Vector3::new(0.3, -1.1, 0.4));
+        let back = Pose::from_isometry(&iso).to_isometry();
+        assert!((back.translation.vector - iso.translation.vector).norm() < 1e-12);
+        assert!(back.rotation.angle_to(&iso.rotation) < 1e-12);
+    }
+
+    #[test]
+    fn message_quaternion_is_x_y_z_w() {
+        // 90° about z: (w, x, y, z) = (cos 45°, 0, 0, sin 45°).
+        let iso = Isometry3::rotation(Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let q = Pose::from_isometry(&iso).orientation;
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((q.z - h).abs() < 1e-12 && (q.w - h).abs() < 1e-12);
+        assert!(q.x.abs() < 1e-12 && q.y.abs() < 1e-12);
+    }
+}

@@ -1,0 +1,155 @@
+"""`densegrasp-train {train,eval,export,import-reference}`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from .config import load_config
+from .errors import ConfigError, DataError
+
+
+def add_config_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--preset", default="compact", help="paper | compact (default compact)")
+    p.add_argument("--config", type=Path, help="YAML file over the preset")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config field, e.g. --set train.lr=3e-4 (repeatable)")
+    p.add_argument("--data", help="BOP dataset root (data.root)")
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="densegrasp-train", description=__doc__)
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    t = sub.add_parser("train", help="train the pose networks or the segmentation network")
+    add_config_args(t)
+    t.add_argument("--run-dir", type=Path, required=True, help="checkpoints, config, curves")
+    t.add_argument("--stage", choices=["pose", "segmentation"], default="pose")
+    t.add_argument("--resume", type=Path, help="checkpoint to continue from (its config wins)")
+    t.add_argument("--time-budget", type=float, help="seconds; stop cleanly and save")
+    t.add_argument("--max-steps", type=int, help="stop after this many steps in total")
+
+    e = sub.add_parser("eval", help="ADD / ADD-S / AUC of a checkpoint or of a results CSV")
+    e.add_argument("--checkpoint", type=Path, help="pose checkpoint (pose_*.pt)")
+    e.add_argument("--seg-checkpoint", type=Path, help="segmentation checkpoint (--masks net)")
+    e.add_argument("--results", type=Path, help="BOP results CSV to score instead")
+    e.add_argument("--data", help="BOP dataset root (default: the checkpoint's)")
+    e.add_argument("--split", default="test")
+    e.add_argument("--masks", choices=["gt", "net"], default="gt")
+    e.add_argument("--limit", type=int, help="first N frames only")
+    e.add_argument("--write-results", type=Path, help="also write the poses as a BOP CSV")
+    e.add_argument("--output", type=Path, help="write the metrics JSON here too")
+
+    x = sub.add_parser("export", help="ONNX model folder with manifest and golden file")
+    x.add_argument("--checkpoint", type=Path, required=True)
+    x.add_argument("--seg-checkpoint", type=Path, required=True)
+    x.add_argument("--out", type=Path, required=True)
+    x.add_argument("--data", help="dataset for objects and the golden frame")
+    x.add_argument("--golden-split", help="default: the test split")
+    x.add_argument("--eval-frames", type=int, default=0,
+                   help="evaluate on this many held-out frames into the manifest's metrics")
+    x.add_argument("--include", type=Path, action="append", default=[],
+                   help="extra file to copy into the folder (learning curves)")
+
+    i = sub.add_parser("import-reference", help="reference DenseFusion .pth → checkpoint")
+    i.add_argument("--pose", type=Path, required=True, help="pose_model_*.pth")
+    i.add_argument("--refine", type=Path, help="pose_refine_model_*.pth")
+    i.add_argument("--data", required=True, help="BOP dataset with the same objects, in order")
+    i.add_argument("--num-points", type=int, help="1000 for YCB-Video, 500 for LineMOD")
+    i.add_argument("--out", type=Path, required=True)
+    return ap
+
+
+def cmd_train(args) -> None:
+    from .train import train
+
+    overrides = list(args.overrides) + ([f"data.root={args.data}"] if args.data else [])
+    cfg = load_config(args.preset, args.config, overrides)
+    if cfg.data.root is None and not args.resume:
+        raise ConfigError("data.root", "give --data")
+    path = train(cfg, args.run_dir, args.stage, args.resume, args.time_budget, args.max_steps)
+    print(path)
+
+
+def cmd_eval(args) -> dict:
+    from .bop import BopDataset
+    from .evaluate import evaluate_pipeline, evaluate_results
+
+    if args.results:
+        if not args.data:
+            raise ConfigError("--data", "scoring a results CSV needs the dataset")
+        return evaluate_results(args.results, BopDataset(args.data), args.split)
+    if not args.checkpoint:
+        raise ConfigError("--checkpoint", "give a checkpoint or --results")
+    from .inference import load_pipeline
+
+    pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
+    dataset = BopDataset(pipeline.cfg.data.root)
+    return evaluate_pipeline(pipeline, dataset, args.split, args.masks, args.limit,
+                             args.write_results)  # fmt: skip
+
+
+def cmd_export(args) -> None:
+    from .bop import BopDataset
+    from .evaluate import evaluate_pipeline
+    from .export import export_model
+    from .inference import load_pipeline
+
+    metrics = None
+    if args.eval_frames:
+        pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
+        dataset = BopDataset(pipeline.cfg.data.root)
+        metrics = {m: evaluate_pipeline(pipeline, dataset, args.golden_split or
+                                        pipeline.cfg.data.test_split, m, args.eval_frames)
+                   for m in ("gt", "net")}  # fmt: skip
+    manifest = export_model(args.checkpoint, args.seg_checkpoint, args.out, args.data,
+                            args.golden_split, metrics, args.include)  # fmt: skip
+    print(json.dumps(manifest["provenance"]["parity_max_abs"]))
+
+
+def cmd_import(args) -> None:
+    from .bop import BopDataset
+    from .importer import import_reference
+    from .runlog import atomic_torch_save, git_commit
+
+    cfg, model = import_reference(args.pose, args.refine, args.num_points)
+    cfg.data.root = args.data
+    objects = BopDataset(args.data).objects
+    if len(objects) != model.estimator.num_objects:
+        raise DataError(args.data, "models", f"{len(objects)} objects, the checkpoint has "
+                        f"{model.estimator.num_objects}")  # fmt: skip
+    atomic_torch_save({"config": cfg.to_dict(), "commit": git_commit(), "stage_name": "pose",
+                       "stage": {"model": model.state_dict(), "objects": [o.obj_id for o in objects]},
+                       "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0}},
+                      args.out)  # fmt: skip
+    print(args.out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(message)s")
+    logging.getLogger("densegrasp_train").setLevel(logging.INFO)
+    args = parser().parse_args(argv)
+    try:
+        if args.command == "train":
+            cmd_train(args)
+        elif args.command == "eval":
+            result = cmd_eval(args)
+            text = json.dumps(result, indent=1)
+            if args.output:
+                args.output.write_text(text)
+            print(text)
+        elif args.command == "export":
+            cmd_export(args)
+        else:
+            cmd_import(args)
+    except (DataError, ConfigError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,189 @@
+"""Typed configuration: a named preset (YAML in presets/), an optional user YAML and
+`key.sub=value` overrides on top, in that order. Unknown keys are errors."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import ConfigError
+
+PRESET_DIR = Path(__file__).parent / "presets"
+VARIANTS = ("pointfusion", "single", "per-pixel", "iterative")
+
+
+@dataclass
+class DataConfig:
+    root: str | None = None
+    train_split: str = "train"
+    test_split: str = "test"
+    cache_dir: str | None = None  # default: ROOT/.densegrasp_cache
+    crop_mode: str = "fixed"  # fixed (the model contract) | reference (40-px growth)
+    crop_size: int = 80
+    crop_margin: float = 1.2
+    num_points: int = 500
+    candidates: int = 2000  # pixels kept per instance in the cache to sample from
+    min_pixels: int = 50  # instances with fewer visible valid pixels are skipped in training
+    mask: str = "mask_visib"
+
+
+@dataclass
+class AugmentConfig:
+    brightness: float = 0.2
+    contrast: float = 0.2
+    saturation: float = 0.2
+    hue: float = 0.03
+    translation_noise: float = 0.03  # metres, uniform ± on points and target together
+    occlusion_prob: float = 0.3
+    occlusion_max_fraction: float = 0.4  # of the crop side
+
+
+@dataclass
+class EmbeddingConfig:
+    widths: list[int] = field(default_factory=lambda: [64, 128, 256, 512])
+    blocks: list[int] = field(default_factory=lambda: [2, 2, 2, 2])
+    psp_out: int = 1024
+    up: list[int] = field(default_factory=lambda: [256, 64, 64])
+    dim: int = 32
+    log_softmax: bool = True  # the reference's final LogSoftmax over channels
+    dropout: bool = True
+
+
+@dataclass
+class SegmentationConfig:
+    widths: list[int] = field(default_factory=lambda: [16, 32, 64, 128])
+    input_height: int = 240
+    input_width: int = 320
+
+
+@dataclass
+class ModelConfig:
+    variant: str = "iterative"
+    embedding: EmbeddingConfig = field(default_factory=EmbeddingConfig)
+    geometry: list[int] = field(default_factory=lambda: [64, 128])
+    colour: list[int] = field(default_factory=lambda: [64, 128])
+    fusion: list[int] = field(default_factory=lambda: [512, 1024])
+    heads: list[int] = field(default_factory=lambda: [640, 256, 128])
+    refiner_heads: list[int] = field(default_factory=lambda: [512, 128])
+    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
+
+
+@dataclass
+class TrainConfig:
+    batch_size: int = 8
+    lr: float = 1e-4
+    w: float = 0.015
+    decay_threshold: float = 0.016  # metres of mean held-out distance
+    decay_factor: float = 0.3
+    refine_threshold: float = 0.013
+    refine_lr: float | None = None  # default: lr at the time the refiner starts
+    refine_iterations: int = 2
+    model_points: int = 100  # model points subsampled per step for the loss
+    epochs: int = 1000
+    epoch_instances: int | None = None  # instances per epoch; None = the whole train split
+    eval_instances: int | None = 400  # held-out instances evaluated each epoch
+    num_workers: int = 0
+    channels_last: bool = True
+    seg_lr: float = 1e-3
+    seg_batch_size: int = 4
+    seg_epochs: int = 20
+
+
+@dataclass
+class Config:
+    preset: str = "compact"
+    seed: int = 0
+    threads: int = 2
+    data: DataConfig = field(default_factory=DataConfig)
+    augment: AugmentConfig = field(default_factory=AugmentConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+    def validate(self) -> Config:
+        if self.model.variant not in VARIANTS:
+            raise ConfigError("model.variant", f"{self.model.variant!r} is not one of {VARIANTS}")
+        if self.data.crop_mode not in ("fixed", "reference"):
+            raise ConfigError("data.crop_mode", f"{self.data.crop_mode!r}: fixed | reference")
+        for name in ("crop_size", "num_points", "candidates"):
+            if getattr(self.data, name) <= 0:
+                raise ConfigError(f"data.{name}", "must be > 0")
+        if self.data.candidates < self.data.num_points:
+            raise ConfigError("data.candidates", "must be >= data.num_points")
+        if len(self.model.geometry) != 2 or len(self.model.colour) != 2:
+            raise ConfigError("model.geometry/colour", "two widths each (the two fusion levels)")
+        if len(self.model.fusion) != 2:
+            raise ConfigError("model.fusion", "two widths (shared MLP before pooling)")
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def _merge(target: Any, values: dict[str, Any], prefix: str) -> None:
+    known = {f.name: f for f in dataclasses.fields(target)}
+    for key, value in values.items():
+        name = f"{prefix}{key}"
+        if key not in known:
+            raise ConfigError(name, f"unknown key (known: {', '.join(known)})")
+        current = getattr(target, key)
+        if dataclasses.is_dataclass(current):
+            if not isinstance(value, dict):
+                raise ConfigError(name, "expected a mapping")
+            _merge(current, value, f"{name}.")
+        else:
+            setattr(target, key, value)
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    if not path.is_file():
+        raise ConfigError(str(path), "file not found")
+    loaded = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(loaded, dict):
+        raise ConfigError(str(path), "top level must be a mapping")
+    return loaded
+
+
+def parse_override(text: str) -> dict[str, Any]:
+    """`train.lr=3e-4` → {"train": {"lr": 0.0003}} (the value is parsed as YAML)."""
+    if "=" not in text:
+        raise ConfigError(text, "override must be KEY=VALUE")
+    key, raw = text.split("=", 1)
+    nested: dict[str, Any] = {}
+    node = nested
+    parts = key.strip().split(".")
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = yaml.safe_load(raw)
+    return nested
+
+
+def load_config(
+    preset: str = "compact",
+    path: str | Path | None = None,
+    overrides: list[str] | None = None,
+) -> Config:
+    """Preset, then the user file, then overrides. A user file may name its own preset."""
+    user = _read_yaml(Path(path)) if path else {}
+    preset = user.get("preset", preset)
+    preset_file = PRESET_DIR / f"{preset}.yaml"
+    if not preset_file.is_file():
+        names = sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
+        raise ConfigError("preset", f"{preset!r} is not one of {names}")
+    cfg = Config()
+    _merge(cfg, _read_yaml(preset_file), "")
+    _merge(cfg, user, "")
+    for text in overrides or []:
+        _merge(cfg, parse_override(text), "")
+    cfg.preset = preset
+    return cfg.validate()
+
+
+def config_from_dict(values: dict[str, Any]) -> Config:
+    """Rebuilds a config saved with `to_dict` (checkpoints, run folders)."""
+    cfg = Config()
+    _merge(cfg, values, "")
+    return cfg.validate()

@@ -1,0 +1,131 @@
+"""`densegrasp-train eval`: the pipeline on a BOP split (ground-truth or network masks), or
+a BOP results CSV, scored with ADD, ADD-S, AUC < 0.1 m, < 2 cm and < 0.1 d."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from .bop import BopDataset, FrameRecord
+from .errors import DataError
+from .metrics import PoseEvaluator, add, adds
+
+INF = float("inf")
+
+
+def rotation_error(r_est, r_gt) -> float:
+    cos = (np.trace(np.asarray(r_est).T @ np.asarray(r_gt)) - 1) / 2
+    return float(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def new_evaluator(dataset: BopDataset) -> PoseEvaluator:
+    return PoseEvaluator({o.obj_id: o.diameter for o in dataset.objects},
+                         {o.obj_id: o.symmetric for o in dataset.objects})  # fmt: skip
+
+
+def score(evaluator: PoseEvaluator, dataset: BopDataset, obj_id, pose, gt_r, gt_t) -> None:
+    if pose is None:
+        evaluator.process(obj_id, INF, INF, INF)
+        return
+    points = dataset.objects[dataset.class_of[obj_id]].points.astype(np.float64)
+    r, t = pose
+    evaluator.process(obj_id, add(r, t, gt_r, gt_t, points), adds(r, t, gt_r, gt_t, points),
+                      rotation_error(r, gt_r))  # fmt: skip
+
+
+def evaluate_pipeline(pipeline, dataset: BopDataset, split: str, masks: str = "gt",
+                      limit: int | None = None, results_csv: Path | None = None) -> dict:  # fmt: skip
+    """Scores of the per-pixel pose and of each refinement iteration, per object and pooled."""
+    if masks == "net" and pipeline.segmentation is None:
+        raise DataError("eval", "masks", "net masks need a segmentation checkpoint")
+    frames = dataset.frames(split)[:limit]
+    stages = ["per_pixel"] + [f"iteration_{k + 1}" for k in range(pipeline.refine_iterations)]
+    evaluators = {s: new_evaluator(dataset) for s in stages}
+    rows = []
+    for frame in tqdm(frames, desc=f"eval {split}", unit="frame"):
+        rgb, depth = frame.load_rgb(), frame.load_depth()
+        if masks == "gt":
+            chosen = {i.gt_index: (i.obj_id, frame.load_mask(i.gt_index)) for i in frame.instances}
+        else:
+            labels = pipeline.segment(rgb)
+            chosen = pipeline.masks_from_labels(labels)
+        results = pipeline.estimate(rgb, depth, chosen, frame.camera)
+        for inst in frame.instances:
+            key = inst.gt_index if masks == "gt" else inst.obj_id
+            res = results.get(key)
+            poses = [None] * len(stages)
+            if res is not None:
+                q, t, _ = res.per_pixel
+                poses = [_pose(q, t)] + [_pose(q, t) for q, t in res.iterations]
+                rows.append(_result_row(frame, inst.obj_id, res.per_pixel[2], *res.final_pose()))
+            for name, pose in zip(stages, poses, strict=True):
+                score(evaluators[name], dataset, inst.obj_id, pose, inst.rotation, inst.translation)
+    if results_csv:
+        write_results_csv(results_csv, rows)
+    return {"masks": masks, "split": split, "frames": len(frames),
+            **{name: e.evaluate() for name, e in evaluators.items()}}  # fmt: skip
+
+
+def _pose(q, t):
+    import torch
+
+    from .geometry import quaternion_to_matrix
+
+    return quaternion_to_matrix(torch.as_tensor(q, dtype=torch.float64)).numpy(), np.asarray(t, float)
+
+
+def _result_row(frame: FrameRecord, obj_id: int, conf: float, r, t) -> dict:
+    return {"scene_id": frame.scene_id, "im_id": frame.im_id, "obj_id": obj_id, "score": conf,
+            "R": " ".join(f"{v:.9g}" for v in np.asarray(r).reshape(-1)),
+            "t": " ".join(f"{v * 1000.0:.6f}" for v in np.asarray(t)), "time": -1}  # fmt: skip
+
+
+def write_results_csv(path: Path, rows: list[dict]) -> None:
+    """BOP results CSV (t in mm); `time` −1: this evaluation does not time the frames."""
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, ["scene_id", "im_id", "obj_id", "score", "R", "t", "time"])
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(path)
+
+
+def read_results_csv(path: Path) -> dict:
+    """(scene_id, im_id, obj_id) → list of (score, R [3, 3], t [3] metres)."""
+    if not path.is_file():
+        raise DataError(path, "file", "results CSV not found")
+    out: dict = {}
+    with path.open() as f:
+        reader = csv.DictReader(f)
+        missing = {"scene_id", "im_id", "obj_id", "score", "R", "t"} - set(reader.fieldnames or [])
+        if missing:
+            raise DataError(path, "header", f"missing columns {sorted(missing)}")
+        for line, row in enumerate(reader, start=2):
+            try:
+                r = np.array(row["R"].split(), float).reshape(3, 3)
+                t = np.array(row["t"].split(), float) / 1000.0
+                key = (int(row["scene_id"]), int(row["im_id"]), int(row["obj_id"]))
+                out.setdefault(key, []).append((float(row["score"]), r, t))
+            except ValueError as err:
+                raise DataError(path, f"line {line}", f"bad row: {err}") from err
+    return out
+
+
+def evaluate_results(csv_path: Path, dataset: BopDataset, split: str) -> dict:
+    """Scores a results CSV. An instance takes the highest-scoring unused estimate of its
+    object in its image; instances without one count as missed."""
+    estimates = read_results_csv(csv_path)
+    evaluator = new_evaluator(dataset)
+    for frame in dataset.frames(split):
+        used: dict = {}
+        for inst in frame.instances:
+            key = (frame.scene_id, frame.im_id, inst.obj_id)
+            ranked = sorted(estimates.get(key, []), key=lambda e: -e[0])
+            k = used.get(key, 0)
+            used[key] = k + 1
+            pose = ranked[k][1:] if k < len(ranked) else None
+            score(evaluator, dataset, inst.obj_id, pose, inst.rotation, inst.translation)
+    return {"split": split, "results": str(csv_path), "estimates": evaluator.evaluate()}
