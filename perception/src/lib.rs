@@ -16,6 +16,7 @@ pub mod metrics;
 pub mod object;
 pub mod pose;
 pub mod raster;
+pub mod runtime;
 pub mod ycbv;
 
 pub use camera::CameraIntrinsics;

@@ -123,7 +123,10 @@ impl Gripper {
         Ok(self
             .links
             .iter()
-            .flat_map(|(link, shapes)| shapes.iter().map(move |(shape, local)| (shape.clone(), poses[*link] * local)))
+            .flat_map(|(link, shapes)| {
+                let pose = poses[*link];
+                shapes.iter().map(move |(shape, local)| (shape.clone(), pose * local))
+            })
             .collect())
     }
 }

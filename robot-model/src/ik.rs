@@ -279,11 +279,10 @@ impl<'m> WholeBodyIk<'m> {
     /// Damped least-squares descent from `q`; returns the end point and its errors.
     fn descend(&self, chain: &[ChainJoint], target: &Isometry3<f64>, mut q: Q, preferred: &Preference, options: &IkOptions) -> (Q, f64, f64, usize) {
         const MAX_STEP: f64 = 0.25;
-        let mut errors = (f64::INFINITY, f64::INFINITY);
         for iteration in 0..options.max_iterations {
             let (pose, jacobian) = self.forward(chain, &q);
             let error = pose_error(&pose, target);
-            errors = (error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm());
+            let errors = (error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm());
             if errors.0 <= options.position_tolerance && errors.1 <= options.orientation_tolerance {
                 return (q, errors.0, errors.1, iteration);
             }
@@ -317,8 +316,7 @@ impl<'m> WholeBodyIk<'m> {
         }
         let (pose, _) = self.forward(chain, &q);
         let error = pose_error(&pose, target);
-        errors = (error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm());
-        (q, errors.0, errors.1, options.max_iterations)
+        (q, error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm(), options.max_iterations)
     }
 
     /// The lowest and highest palm heights any configuration reaches.

@@ -30,6 +30,7 @@
 //! assert!(gripper.shapes(0.08).unwrap().len() >= 5);
 //! ```
 
+pub mod bench;
 pub mod collision;
 pub mod description;
 pub mod error;

@@ -9,6 +9,7 @@ use std::path::Path;
 use std::sync::Mutex;
 
 use nalgebra::Isometry3;
+use rand::Rng;
 
 use crate::description::{Description, JointKind, PackageMap};
 use crate::error::RobotModelError;
@@ -168,6 +169,25 @@ impl RobotModel {
             poses[joint.child] = poses[joint.parent] * joint.transform(value);
         }
         poses
+    }
+
+    /// A configuration drawn uniformly within the joint limits (continuous joints in
+    /// [-π, π]), redrawn until the mimic joints are within theirs too.
+    pub fn random_config<R: Rng>(&self, rng: &mut R) -> JointConfig {
+        let mut q = JointConfig::new();
+        for _ in 0..100 {
+            for joint in &self.description.joints {
+                if joint.kind == JointKind::Fixed || joint.mimic.is_some() {
+                    continue;
+                }
+                let (lower, upper) = joint.limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                q.set(&joint.name, rng.random_range(lower..=upper));
+            }
+            if self.joint_values(&q).is_ok() {
+                break;
+            }
+        }
+        q
     }
 
     /// World poses of all links by name.

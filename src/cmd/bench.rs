@@ -8,10 +8,17 @@ pub enum Which {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Whole-body IK solves per second, success rate, median and p99 time; collision checks per second.
+    Ik {
+        /// Also write the figures as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
     match which {
         Which::Render { .. } => anyhow::bail!("bench render: under construction (issue 2)"),
+        Which::Ik { json } => super::bench_ik::run(json.as_deref()),
     }
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand; each parses its flags and calls into the library crates.
 
 pub mod bench;
+pub mod bench_ik;
 pub mod serve;
 pub mod synth;

@@ -1,10 +1,9 @@
 use std::path::PathBuf;
 
-use anyhow::Context;
 use densegrasp::serve::config::{ServerConfig, WorldConfig};
-use densegrasp::serve::node::{create_node, spin};
+use densegrasp::serve::node::{run_node, MakePipeline};
 use densegrasp::serve::pipeline::PickPipeline;
-use densegrasp::serve::server::PickServer;
+use densegrasp::serve::server::ServeError;
 use densegrasp::serve::sim::{grasp_object_names, SimPipeline};
 use densegrasp::serve::topics::{TopicsPipeline, Unavailable};
 
@@ -26,20 +25,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let domain_id = config.domain_id()?;
     tracing::info!(domain_id, "config in use:\n{}", config.to_yaml());
-    let mut node = create_node(&config, domain_id)?;
-    let pipeline: Box<dyn PickPipeline> = match &config.world {
-        WorldConfig::Sim { seed } => Box::new(SimPipeline::new(*seed).context("sim mode")?),
-        WorldConfig::Topics(topics) => Box::new(TopicsPipeline::new(
-            &mut node,
-            topics,
-            &config.frames.camera,
-            grasp_object_names().context("topics mode: the object catalog")?,
-            Box::new(Unavailable("the DenseFusion runtime is not built yet")),
-            Box::new(Unavailable("the grasp planner is not built yet")),
-        )?),
-    };
-    let server = PickServer::new(&mut node, &config, pipeline)?;
-    let spinner = spin(&mut node)?;
-    smol::block_on(smol::future::or(server.serve(), spinner));
+    let world = config.world.clone();
+    let camera_frame = config.frames.camera.clone();
+    let make_pipeline: MakePipeline = Box::new(move |node| {
+        let catalog_error = |e: perception::PerceptionError| ServeError::Create {
+            what: "the object catalog".into(),
+            message: e.to_string(),
+        };
+        let pipeline: Box<dyn PickPipeline> = match &world {
+            WorldConfig::Sim { seed } => Box::new(SimPipeline::new(*seed).map_err(catalog_error)?),
+            WorldConfig::Topics(topics) => Box::new(TopicsPipeline::new(
+                node,
+                topics,
+                &camera_frame,
+                grasp_object_names().map_err(catalog_error)?,
+                Box::new(Unavailable("the DenseFusion runtime is not built yet")),
+                Box::new(Unavailable("the grasp planner is not built yet")),
+            )?),
+        };
+        Ok(pipeline)
+    });
+    run_node(
+        &config,
+        domain_id,
+        make_pipeline,
+        || tracing::info!("ready"),
+        std::future::pending(),
+    )?;
     Ok(())
 }

@@ -160,3 +160,15 @@ impl PickClient {
         }
     }
 }
+
+impl PickClient {
+    /// Drains result responses no request is waiting for; more than one result per goal would
+    /// show up here.
+    pub fn unclaimed_results(&self) -> usize {
+        let mut count = 0;
+        while let Ok(Some(_)) = self.action.result_client().receive_response() {
+            count += 1;
+        }
+        count
+    }
+}

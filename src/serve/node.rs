@@ -3,7 +3,8 @@
 use ros2_client::{Context, ContextOptions, Node, NodeName, NodeOptions};
 
 use super::config::ServerConfig;
-use super::server::ServeError;
+use super::pipeline::PickPipeline;
+use super::server::{PickServer, ServeError};
 
 /// Creates a context on `domain_id` and the node named in the config. The node's spinner
 /// (ROS graph discovery, parameter services) must be driven: see [`spin`].
@@ -42,4 +43,91 @@ pub fn spin(node: &mut Node) -> Result<impl std::future::Future<Output = ()>, Se
             tracing::warn!("node spinner stopped: {e:?}");
         }
     })
+}
+
+/// Builds the world source once the node exists (topics mode needs it for its subscriptions).
+pub type MakePipeline =
+    Box<dyn FnOnce(&mut Node) -> Result<Box<dyn PickPipeline>, ServeError> + Send>;
+
+/// Runs the node on this thread: creates it, the pipeline and the server, calls `ready`, then
+/// serves until `stop` resolves.
+pub fn run_node(
+    config: &ServerConfig,
+    domain_id: u16,
+    make_pipeline: MakePipeline,
+    ready: impl FnOnce(),
+    stop: impl std::future::Future<Output = ()>,
+) -> Result<(), ServeError> {
+    let mut node = create_node(config, domain_id)?;
+    let pipeline = make_pipeline(&mut node)?;
+    let server = PickServer::new(&mut node, config, pipeline)?;
+    let spinner = spin(&mut node)?;
+    ready();
+    smol::block_on(smol::future::or(stop, smol::future::or(server.serve(), spinner)));
+    node.stop_spinner();
+    Ok(())
+}
+
+/// A node serving on its own thread; dropping it stops and joins the thread.
+pub struct NodeThread {
+    stop: Option<smol::channel::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl NodeThread {
+    /// Starts the node and returns once it serves (or failed to start).
+    pub fn spawn(
+        config: ServerConfig,
+        domain_id: u16,
+        make_pipeline: MakePipeline,
+    ) -> Result<Self, ServeError> {
+        let (stop, stopped) = smol::channel::bounded::<()>(1);
+        let (started, start) = std::sync::mpsc::channel();
+        let thread = std::thread::Builder::new()
+            .name("pick-node".into())
+            .spawn(move || {
+                let failed = started.clone();
+                let outcome = run_node(
+                    &config,
+                    domain_id,
+                    make_pipeline,
+                    move || {
+                        let _ = started.send(Ok(()));
+                    },
+                    async move {
+                        let _ = stopped.recv().await;
+                    },
+                );
+                if let Err(e) = outcome {
+                    let _ = failed.send(Err(e));
+                }
+            })
+            .map_err(|e| ServeError::Create {
+                what: "the node thread".into(),
+                message: e.to_string(),
+            })?;
+        let thread = NodeThread {
+            stop: Some(stop),
+            thread: Some(thread),
+        };
+        match start.recv() {
+            Ok(Ok(())) => Ok(thread),
+            Ok(Err(e)) => Err(e),
+            Err(_) => Err(ServeError::Create {
+                what: "the node thread".into(),
+                message: "exited before serving".into(),
+            }),
+        }
+    }
+}
+
+impl Drop for NodeThread {
+    fn drop(&mut self) {
+        if let Some(stop) = self.stop.take() {
+            let _ = stop.try_send(());
+        }
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }

@@ -108,8 +108,11 @@ class FrameRecord:
     def _check_size(self, img: np.ndarray, path: Path) -> None:
         expected = (self.camera["height"], self.camera["width"])
         if img.shape[:2] != expected:
-            raise DataError(path, "size", f"{img.shape[1]}×{img.shape[0]}, camera says "
-                            f"{expected[1]}×{expected[0]}")  # fmt: skip
+            raise DataError(
+                path,
+                "size",
+                f"{img.shape[1]}×{img.shape[0]}, camera says {expected[1]}×{expected[0]}",
+            )
 
 
 class BopDataset:
@@ -134,18 +137,33 @@ class BopDataset:
             obj_id = int(key)
             diameter_mm = float(field(entry, "diameter", info_path, key))
             if not np.isfinite(diameter_mm) or diameter_mm < MM_PLAUSIBLE:
-                raise DataError(info_path, f"{key}.diameter", f"{diameter_mm} is not a size in "
-                                "mm (BOP models are in millimetres; was it written in metres?)")
+                raise DataError(
+                    info_path,
+                    f"{key}.diameter",
+                    f"{diameter_mm} is not a size in "
+                    "mm (BOP models are in millimetres; was it written in metres?)",
+                )
             ply_path = models / f"obj_{obj_id:06d}.ply"
             vertices, faces = read_ply(ply_path)
             extent = float(np.linalg.norm(vertices.max(0) - vertices.min(0)))
             if extent < 0.5 * diameter_mm:  # the bounding box diagonal is ≥ the diameter
-                raise DataError(ply_path, "vertex", f"extent {extent:.4g} does not match the "
-                                f"diameter {diameter_mm} mm (model in metres instead of mm?)")
+                raise DataError(
+                    ply_path,
+                    "vertex",
+                    f"extent {extent:.4g} does not match the "
+                    f"diameter {diameter_mm} mm (model in metres instead of mm?)",
+                )
             symmetric = bool(entry.get("symmetries_discrete") or entry.get("symmetries_continuous"))
             points = sample_surface(vertices, faces, MODEL_POINTS, seed=obj_id) / 1000.0
-            objects.append(ObjectInfo(obj_id, str(names.get(key, f"obj_{obj_id:06d}")),
-                                      diameter_mm / 1000.0, symmetric, points.astype(np.float32)))
+            objects.append(
+                ObjectInfo(
+                    obj_id,
+                    str(names.get(key, f"obj_{obj_id:06d}")),
+                    diameter_mm / 1000.0,
+                    symmetric,
+                    points.astype(np.float32),
+                )
+            )
         if not objects:
             raise DataError(info_path, "objects", "no object listed")
         return objects
@@ -174,27 +192,48 @@ class BopDataset:
             k = np.asarray(field(cam, "cam_K", cam_path, im_key), dtype=np.float64)
             if k.shape != (9,):
                 raise DataError(cam_path, f"{im_key}.cam_K", "expected 9 numbers")
-            camera = {"width": size[0], "height": size[1],
-                      "fx": k[0], "fy": k[4], "cx": k[2], "cy": k[5]}  # fmt: skip
+            camera = {
+                "width": size[0],
+                "height": size[1],
+                "fx": k[0],
+                "fy": k[4],
+                "cx": k[2],
+                "cy": k[5],
+            }
             instances = []
             for gt_index, gt in enumerate(gts[im_key]):
                 where = f"{im_key}[{gt_index}]"
                 obj_id = int(field(gt, "obj_id", gt_path, where))
                 if obj_id not in self.class_of:
-                    raise DataError(gt_path, f"{where}.obj_id", f"object {obj_id} is not in "
-                                    f"{self.root / 'models' / 'models_info.json'}")
+                    raise DataError(
+                        gt_path,
+                        f"{where}.obj_id",
+                        f"object {obj_id} is not in {self.root / 'models' / 'models_info.json'}",
+                    )
                 r = np.asarray(field(gt, "cam_R_m2c", gt_path, where), np.float64).reshape(3, 3)
                 t_mm = np.asarray(field(gt, "cam_t_m2c", gt_path, where), np.float64)
                 if t_mm.shape != (3,) or not np.isfinite(t_mm).all() or not np.isfinite(r).all():
                     raise DataError(gt_path, f"{where}.cam_t_m2c", "expected 3 finite numbers")
                 if t_mm[2] < MM_PLAUSIBLE:
-                    raise DataError(gt_path, f"{where}.cam_t_m2c", f"z = {t_mm[2]} is not a "
-                                    "distance in mm (BOP poses are in millimetres; metres?)")
+                    raise DataError(
+                        gt_path,
+                        f"{where}.cam_t_m2c",
+                        f"z = {t_mm[2]} is not a "
+                        "distance in mm (BOP poses are in millimetres; metres?)",
+                    )
                 info = infos.get(im_key, [{}] * (gt_index + 1))
                 visible = info[gt_index].get("px_count_visib") if gt_index < len(info) else None
                 instances.append(Instance(gt_index, obj_id, r, t_mm / 1000.0, visible))
-            frames.append(FrameRecord(split_dir, int(scene.name), int(im_key), camera,
-                                      float(cam.get("depth_scale", 1.0)), instances))  # fmt: skip
+            frames.append(
+                FrameRecord(
+                    split_dir,
+                    int(scene.name),
+                    int(im_key),
+                    camera,
+                    float(cam.get("depth_scale", 1.0)),
+                    instances,
+                )
+            )
         return frames
 
     def _image_size(self, scene: Path, cameras: dict) -> tuple[int, int]:

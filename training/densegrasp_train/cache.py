@@ -16,8 +16,15 @@ from tqdm import tqdm
 
 from .bop import BopDataset
 from .config import Config
-from .crops import back_project, choose_indices, crop_box, crop_image, inference_indices
-from .crops import object_pixels, resize_nearest
+from .crops import (
+    back_project,
+    choose_indices,
+    crop_box,
+    crop_image,
+    inference_indices,
+    object_pixels,
+    resize_nearest,
+)
 from .errors import DataError
 
 FORMAT = 1
@@ -25,10 +32,17 @@ FORMAT = 1
 
 def cache_key(cfg: Config, split: str) -> str:
     d = cfg.data
-    key = {"format": FORMAT, "root": str(Path(d.root).resolve()), "split": split,
-           "crop_mode": d.crop_mode, "crop_size": d.crop_size, "crop_margin": d.crop_margin,
-           "candidates": d.candidates, "mask": d.mask,
-           "seg": [cfg.model.segmentation.input_height, cfg.model.segmentation.input_width]}  # fmt: skip
+    key = {
+        "format": FORMAT,
+        "root": str(Path(d.root).resolve()),
+        "split": split,
+        "crop_mode": d.crop_mode,
+        "crop_size": d.crop_size,
+        "crop_margin": d.crop_margin,
+        "candidates": d.candidates,
+        "mask": d.mask,
+        "seg": [cfg.model.segmentation.input_height, cfg.model.segmentation.input_width],
+    }
     return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -41,9 +55,13 @@ def _check_mask(frame, inst, mask: np.ndarray) -> None:
     """An empty mask is an error unless scene_gt_info says the instance is not visible."""
     if mask.any() or inst.visible_pixels == 0:
         return
-    raise DataError(frame.mask_path(inst.gt_index, "mask_visib"), "mask",
-                    f"empty, but scene_gt_info says px_count_visib = {inst.visible_pixels}"
-                    if inst.visible_pixels else "empty mask (no object pixel)")  # fmt: skip
+    raise DataError(
+        frame.mask_path(inst.gt_index, "mask_visib"),
+        "mask",
+        f"empty, but scene_gt_info says px_count_visib = {inst.visible_pixels}"
+        if inst.visible_pixels
+        else "empty mask (no object pixel)",
+    )
 
 
 def build_cache(cfg: Config, dataset: BopDataset, split: str) -> Path:
@@ -70,29 +88,46 @@ def build_cache(cfg: Config, dataset: BopDataset, split: str) -> Path:
             box = crop_box(mask, d.crop_mode, d.crop_margin)
             pick = inference_indices(len(us), min(d.candidates, len(us)))
             us, vs = us[pick], vs[pick]
-            pts = back_project(us.astype(np.float64), vs.astype(np.float64), depth[vs, us],
-                               frame.camera)  # fmt: skip
+            pts = back_project(
+                us.astype(np.float64), vs.astype(np.float64), depth[vs, us], frame.camera
+            )
             crops.append(crop_image(rgb, box, d.crop_size))
             cand_points.append(pts.astype(np.float32))
             cand_choose.append(choose_indices(us, vs, box, d.crop_size).astype(np.int32))
             offsets.append(offsets[-1] + len(us))
-            meta.append([frame.scene_id, frame.im_id, inst.gt_index, inst.obj_id,
-                         dataset.class_of[inst.obj_id]])  # fmt: skip
+            meta.append(
+                [
+                    frame.scene_id,
+                    frame.im_id,
+                    inst.gt_index,
+                    inst.obj_id,
+                    dataset.class_of[inst.obj_id],
+                ]
+            )
             pose = np.eye(4)
             pose[:3, :3], pose[:3, 3] = inst.rotation, inst.translation
             poses.append(pose.astype(np.float32))
         seg_rgb.append(resize_nearest(rgb, seg.input_height, seg.input_width))
         seg_labels.append(resize_nearest(labels, seg.input_height, seg.input_width))
     if not crops:
-        raise DataError(dataset.root / split, "instances",
-                        f"no instance with at least {d.min_pixels} visible pixels with depth")
+        raise DataError(
+            dataset.root / split,
+            "instances",
+            f"no instance with at least {d.min_pixels} visible pixels with depth",
+        )
     tmp = out.with_name(out.name + f".tmp{os.getpid()}")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
-    arrays = {"crops": np.stack(crops), "points": np.concatenate(cand_points),
-              "choose": np.concatenate(cand_choose), "offsets": np.asarray(offsets, np.int64),
-              "meta": np.asarray(meta, np.int64), "poses": np.stack(poses),
-              "seg_rgb": np.stack(seg_rgb), "seg_labels": np.stack(seg_labels)}  # fmt: skip
+    arrays = {
+        "crops": np.stack(crops),
+        "points": np.concatenate(cand_points),
+        "choose": np.concatenate(cand_choose),
+        "offsets": np.asarray(offsets, np.int64),
+        "meta": np.asarray(meta, np.int64),
+        "poses": np.stack(poses),
+        "seg_rgb": np.stack(seg_rgb),
+        "seg_labels": np.stack(seg_labels),
+    }
     for name, array in arrays.items():
         np.save(tmp / f"{name}.npy", array)
     summary = {"frames": len(frames), "instances": len(crops), "skipped_small": skipped}

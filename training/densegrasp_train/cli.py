@@ -15,8 +15,14 @@ from .errors import ConfigError, DataError
 def add_config_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", default="compact", help="paper | compact (default compact)")
     p.add_argument("--config", type=Path, help="YAML file over the preset")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a config field, e.g. --set train.lr=3e-4 (repeatable)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config field, e.g. --set train.lr=3e-4 (repeatable)",
+    )
     p.add_argument("--data", help="BOP dataset root (data.root)")
 
 
@@ -49,10 +55,19 @@ def parser() -> argparse.ArgumentParser:
     x.add_argument("--out", type=Path, required=True)
     x.add_argument("--data", help="dataset for objects and the golden frame")
     x.add_argument("--golden-split", help="default: the test split")
-    x.add_argument("--eval-frames", type=int, default=0,
-                   help="evaluate on this many held-out frames into the manifest's metrics")
-    x.add_argument("--include", type=Path, action="append", default=[],
-                   help="extra file to copy into the folder (learning curves)")
+    x.add_argument(
+        "--eval-frames",
+        type=int,
+        default=0,
+        help="evaluate on this many held-out frames into the manifest's metrics",
+    )
+    x.add_argument(
+        "--include",
+        type=Path,
+        action="append",
+        default=[],
+        help="extra file to copy into the folder (learning curves)",
+    )
 
     i = sub.add_parser("import-reference", help="reference DenseFusion .pth → checkpoint")
     i.add_argument("--pose", type=Path, required=True, help="pose_model_*.pth")
@@ -88,8 +103,9 @@ def cmd_eval(args) -> dict:
 
     pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
     dataset = BopDataset(pipeline.cfg.data.root)
-    return evaluate_pipeline(pipeline, dataset, args.split, args.masks, args.limit,
-                             args.write_results)  # fmt: skip
+    return evaluate_pipeline(
+        pipeline, dataset, args.split, args.masks, args.limit, args.write_results
+    )
 
 
 def cmd_export(args) -> None:
@@ -102,11 +118,25 @@ def cmd_export(args) -> None:
     if args.eval_frames:
         pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
         dataset = BopDataset(pipeline.cfg.data.root)
-        metrics = {m: evaluate_pipeline(pipeline, dataset, args.golden_split or
-                                        pipeline.cfg.data.test_split, m, args.eval_frames)
-                   for m in ("gt", "net")}  # fmt: skip
-    manifest = export_model(args.checkpoint, args.seg_checkpoint, args.out, args.data,
-                            args.golden_split, metrics, args.include)  # fmt: skip
+        metrics = {
+            m: evaluate_pipeline(
+                pipeline,
+                dataset,
+                args.golden_split or pipeline.cfg.data.test_split,
+                m,
+                args.eval_frames,
+            )
+            for m in ("gt", "net")
+        }
+    manifest = export_model(
+        args.checkpoint,
+        args.seg_checkpoint,
+        args.out,
+        args.data,
+        args.golden_split,
+        metrics,
+        args.include,
+    )
     print(json.dumps(manifest["provenance"]["parity_max_abs"]))
 
 
@@ -119,12 +149,21 @@ def cmd_import(args) -> None:
     cfg.data.root = args.data
     objects = BopDataset(args.data).objects
     if len(objects) != model.estimator.num_objects:
-        raise DataError(args.data, "models", f"{len(objects)} objects, the checkpoint has "
-                        f"{model.estimator.num_objects}")  # fmt: skip
-    atomic_torch_save({"config": cfg.to_dict(), "commit": git_commit(), "stage_name": "pose",
-                       "stage": {"model": model.state_dict(), "objects": [o.obj_id for o in objects]},
-                       "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0}},
-                      args.out)  # fmt: skip
+        raise DataError(
+            args.data,
+            "models",
+            f"{len(objects)} objects, the checkpoint has {model.estimator.num_objects}",
+        )
+    atomic_torch_save(
+        {
+            "config": cfg.to_dict(),
+            "commit": git_commit(),
+            "stage_name": "pose",
+            "stage": {"model": model.state_dict(), "objects": [o.obj_id for o in objects]},
+            "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0},
+        },
+        args.out,
+    )
     print(args.out)
 
 

@@ -122,8 +122,9 @@ class PreparedObject:
     pixel_count: int
 
 
-def prepare_object(rgb, depth, mask, camera, size: int, margin: float, num_points: int,
-                   mode: str = "fixed") -> PreparedObject | None:  # fmt: skip
+def prepare_object(
+    rgb, depth, mask, camera, size: int, margin: float, num_points: int, mode: str = "fixed"
+) -> PreparedObject | None:
     """The contract's deterministic pre-processing of one object; None if not found."""
     us, vs = object_pixels(mask, depth)
     if len(us) == 0:
@@ -132,13 +133,16 @@ def prepare_object(rgb, depth, mask, camera, size: int, margin: float, num_point
     pick = inference_indices(n, num_points)
     us, vs = us[pick], vs[pick]
     points = back_project(us.astype(np.float64), vs.astype(np.float64), depth[vs, us], camera)
-    return PreparedObject(box, crop_image(rgb, box, size), points,
-                          choose_indices(us, vs, box, size), n)  # fmt: skip
+    return PreparedObject(
+        box, crop_image(rgb, box, size), points, choose_indices(us, vs, box, size), n
+    )
 
 
 def normalise_rgb(rgb: np.ndarray, mean, std) -> np.ndarray:
     """uint8 [..., H, W, 3] → float32 [..., 3, H, W]: (rgb / 255 − mean) / std."""
-    x = (rgb.astype(np.float32) / 255.0 - np.asarray(mean, np.float32)) / np.asarray(std, np.float32)
+    x = (rgb.astype(np.float32) / 255.0 - np.asarray(mean, np.float32)) / np.asarray(
+        std, np.float32
+    )
     return np.ascontiguousarray(np.moveaxis(x, -1, -3))
 
 

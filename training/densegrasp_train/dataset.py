@@ -52,8 +52,9 @@ class PoseDataset(Dataset):
             noise = rng.uniform(-aug.translation_noise, aug.translation_noise, 3)
             points = points[pick] + noise.astype(np.float32)
             translation = translation + noise.astype(np.float32)
-            model_pick = rng.choice(len(self.objects[cls].points), self.cfg.train.model_points,
-                                    replace=False)  # fmt: skip
+            model_pick = rng.choice(
+                len(self.objects[cls].points), self.cfg.train.model_points, replace=False
+            )
         else:
             pick = inference_indices(len(points), d.num_points)
             points = points[pick]

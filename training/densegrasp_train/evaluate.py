@@ -22,8 +22,10 @@ def rotation_error(r_est, r_gt) -> float:
 
 
 def new_evaluator(dataset: BopDataset) -> PoseEvaluator:
-    return PoseEvaluator({o.obj_id: o.diameter for o in dataset.objects},
-                         {o.obj_id: o.symmetric for o in dataset.objects})  # fmt: skip
+    return PoseEvaluator(
+        {o.obj_id: o.diameter for o in dataset.objects},
+        {o.obj_id: o.symmetric for o in dataset.objects},
+    )
 
 
 def score(evaluator: PoseEvaluator, dataset: BopDataset, obj_id, pose, gt_r, gt_t) -> None:
@@ -32,12 +34,22 @@ def score(evaluator: PoseEvaluator, dataset: BopDataset, obj_id, pose, gt_r, gt_
         return
     points = dataset.objects[dataset.class_of[obj_id]].points.astype(np.float64)
     r, t = pose
-    evaluator.process(obj_id, add(r, t, gt_r, gt_t, points), adds(r, t, gt_r, gt_t, points),
-                      rotation_error(r, gt_r))  # fmt: skip
+    evaluator.process(
+        obj_id,
+        add(r, t, gt_r, gt_t, points),
+        adds(r, t, gt_r, gt_t, points),
+        rotation_error(r, gt_r),
+    )
 
 
-def evaluate_pipeline(pipeline, dataset: BopDataset, split: str, masks: str = "gt",
-                      limit: int | None = None, results_csv: Path | None = None) -> dict:  # fmt: skip
+def evaluate_pipeline(
+    pipeline,
+    dataset: BopDataset,
+    split: str,
+    masks: str = "gt",
+    limit: int | None = None,
+    results_csv: Path | None = None,
+) -> dict:
     """Scores of the per-pixel pose and of each refinement iteration, per object and pooled."""
     if masks == "net" and pipeline.segmentation is None:
         raise DataError("eval", "masks", "net masks need a segmentation checkpoint")
@@ -65,8 +77,12 @@ def evaluate_pipeline(pipeline, dataset: BopDataset, split: str, masks: str = "g
                 score(evaluators[name], dataset, inst.obj_id, pose, inst.rotation, inst.translation)
     if results_csv:
         write_results_csv(results_csv, rows)
-    return {"masks": masks, "split": split, "frames": len(frames),
-            **{name: e.evaluate() for name, e in evaluators.items()}}  # fmt: skip
+    return {
+        "masks": masks,
+        "split": split,
+        "frames": len(frames),
+        **{name: e.evaluate() for name, e in evaluators.items()},
+    }
 
 
 def _pose(q, t):
@@ -74,13 +90,21 @@ def _pose(q, t):
 
     from .geometry import quaternion_to_matrix
 
-    return quaternion_to_matrix(torch.as_tensor(q, dtype=torch.float64)).numpy(), np.asarray(t, float)
+    return quaternion_to_matrix(torch.as_tensor(q, dtype=torch.float64)).numpy(), np.asarray(
+        t, float
+    )
 
 
 def _result_row(frame: FrameRecord, obj_id: int, conf: float, r, t) -> dict:
-    return {"scene_id": frame.scene_id, "im_id": frame.im_id, "obj_id": obj_id, "score": conf,
-            "R": " ".join(f"{v:.9g}" for v in np.asarray(r).reshape(-1)),
-            "t": " ".join(f"{v * 1000.0:.6f}" for v in np.asarray(t)), "time": -1}  # fmt: skip
+    return {
+        "scene_id": frame.scene_id,
+        "im_id": frame.im_id,
+        "obj_id": obj_id,
+        "score": conf,
+        "R": " ".join(f"{v:.9g}" for v in np.asarray(r).reshape(-1)),
+        "t": " ".join(f"{v * 1000.0:.6f}" for v in np.asarray(t)),
+        "time": -1,
+    }
 
 
 def write_results_csv(path: Path, rows: list[dict]) -> None:

@@ -33,9 +33,15 @@ def export_onnx(module, inputs: tuple, path: Path, input_names, output_names, ba
     shapes = tuple({0: batch} for _ in inputs) if batched else None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        program = torch.onnx.export(module, inputs, input_names=input_names,
-                                    output_names=output_names, dynamic_shapes=shapes,
-                                    dynamo=True, verbose=False)  # fmt: skip
+        program = torch.onnx.export(
+            module,
+            inputs,
+            input_names=input_names,
+            output_names=output_names,
+            dynamic_shapes=shapes,
+            dynamo=True,
+            verbose=False,
+        )
     program.save(str(path))
 
 
@@ -92,18 +98,28 @@ def write_golden(pipeline: Pipeline, dataset: BopDataset, split: str, out: Path)
         res = results.get(obj_id)
         if res is not None:
             q, t, c = res.per_pixel
-            entry.update({
-                "choose": res.prepared.choose.tolist(),
-                "points": res.prepared.points.astype(np.float32).tolist(),
-                "per_pixel": {"rotation_wxyz": q.tolist(), "translation": t.tolist(),
-                              "confidence": c},
-                "iterations": [{"rotation_wxyz": q.tolist(), "translation": t.tolist()}
-                               for q, t in res.iterations],
-            })  # fmt: skip
+            entry.update(
+                {
+                    "choose": res.prepared.choose.tolist(),
+                    "points": res.prepared.points.astype(np.float32).tolist(),
+                    "per_pixel": {
+                        "rotation_wxyz": q.tolist(),
+                        "translation": t.tolist(),
+                        "confidence": c,
+                    },
+                    "iterations": [
+                        {"rotation_wxyz": q.tolist(), "translation": t.tolist()}
+                        for q, t in res.iterations
+                    ],
+                }
+            )
         objects.append(entry)
-    golden = {"scene_id": frame.scene_id, "im_id": frame.im_id,
-              "camera": {k: frame.camera[k] for k in ("width", "height", "fx", "fy", "cx", "cy")},
-              "objects": objects}  # fmt: skip
+    golden = {
+        "scene_id": frame.scene_id,
+        "im_id": frame.im_id,
+        "camera": {k: frame.camera[k] for k in ("width", "height", "fx", "fy", "cx", "cy")},
+        "objects": objects,
+    }
     if pipeline.segmentation is not None:
         Image.fromarray(pipeline.segment(rgb)).save(out / "labels.png")
         golden["segmentation"] = {"labels_png": "labels.png"}
@@ -111,9 +127,15 @@ def write_golden(pipeline: Pipeline, dataset: BopDataset, split: str, out: Path)
     return golden
 
 
-def export_model(pose_checkpoint: Path, seg_checkpoint: Path | None, out_dir: Path,
-                 data_root: str | None = None, golden_split: str | None = None,
-                 metrics: dict | None = None, extra_files: list[Path] = ()) -> dict:  # fmt: skip
+def export_model(
+    pose_checkpoint: Path,
+    seg_checkpoint: Path | None,
+    out_dir: Path,
+    data_root: str | None = None,
+    golden_split: str | None = None,
+    metrics: dict | None = None,
+    extra_files: list[Path] = (),
+) -> dict:
     """Writes the folder to OUT.tmp and renames it over OUT once complete and checked."""
     pipeline, state = load_pipeline(pose_checkpoint, seg_checkpoint, data_root)
     if pipeline.segmentation is None:
@@ -125,13 +147,17 @@ def export_model(pose_checkpoint: Path, seg_checkpoint: Path | None, out_dir: Pa
     tmp.mkdir(parents=True)
     est_in, ref_in, seg_in = parity_inputs(cfg, len(objects), batch=2)
     names = {
-        "estimator": (["rgb_crop", "points", "choose", "obj_index"],
-                      ["rotation", "translation", "confidence", "embedding"]),
+        "estimator": (
+            ["rgb_crop", "points", "choose", "obj_index"],
+            ["rotation", "translation", "confidence", "embedding"],
+        ),
         "refiner": (["points", "embedding", "obj_index"], ["rotation", "translation"]),
         "segmentation": (["rgb"], ["logits"]),
-    }  # fmt: skip
-    modules = {"estimator": (pipeline.model.estimator, est_in, True),
-               "segmentation": (pipeline.segmentation, seg_in, False)}  # fmt: skip
+    }
+    modules = {
+        "estimator": (pipeline.model.estimator, est_in, True),
+        "segmentation": (pipeline.segmentation, seg_in, False),
+    }
     if pipeline.model.refiner is not None:
         modules["refiner"] = (pipeline.model.refiner, ref_in, True)
     # parity on other inputs than the traced ones, with another batch size
@@ -140,15 +166,23 @@ def export_model(pose_checkpoint: Path, seg_checkpoint: Path | None, out_dir: Pa
     for name, (module, inputs, batched) in modules.items():
         path = tmp / f"{name}.onnx"
         export_onnx(module.eval(), inputs, path, *names[name], batched)
-        parity[name] = check_parity(module, path, checks[name] if batched else inputs,
-                                    names[name][0])  # fmt: skip
+        parity[name] = check_parity(
+            module, path, checks[name] if batched else inputs, names[name][0]
+        )
     (tmp / "points").mkdir()
     object_entries = []
     for obj in objects:
         rel = f"points/obj_{obj.obj_id:06d}.xyz"
         np.savetxt(tmp / rel, obj.points, fmt="%.6f")
-        object_entries.append({"id": obj.obj_id, "name": obj.name, "symmetric": obj.symmetric,
-                               "diameter": round(obj.diameter, 6), "points": rel})  # fmt: skip
+        object_entries.append(
+            {
+                "id": obj.obj_id,
+                "name": obj.name,
+                "symmetric": obj.symmetric,
+                "diameter": round(obj.diameter, 6),
+                "points": rel,
+            }
+        )
     write_golden(pipeline, dataset, golden_split or cfg.data.test_split, tmp / "golden")
     position = state["position"]
     manifest = {
@@ -159,19 +193,28 @@ def export_model(pose_checkpoint: Path, seg_checkpoint: Path | None, out_dir: Pa
         "crop_margin": cfg.data.crop_margin,
         "embedding_dim": cfg.model.embedding.dim,
         "image_normalisation": {"mean": list(IMAGE_MEAN), "std": list(IMAGE_STD)},
-        "segmentation": {"file": "segmentation.onnx",
-                         "input_height": cfg.model.segmentation.input_height,
-                         "input_width": cfg.model.segmentation.input_width},
+        "segmentation": {
+            "file": "segmentation.onnx",
+            "input_height": cfg.model.segmentation.input_height,
+            "input_width": cfg.model.segmentation.input_width,
+        },
         "estimator": {"file": "estimator.onnx"},
         "refiner": {"file": "refiner.onnx"} if "refiner" in modules else None,
         "refine_iterations": pipeline.refine_iterations,
-        "provenance": {"data": str(cfg.data.root), "config": cfg.to_dict(), "preset": cfg.preset,
-                       "variant": cfg.model.variant, "seed": cfg.seed,
-                       "commit": state.get("commit", "unknown"), "export_commit": git_commit(),
-                       "steps": position["step"], "wall_time_s": round(position["wall_time_s"], 1),
-                       "parity_max_abs": parity},
+        "provenance": {
+            "data": str(cfg.data.root),
+            "config": cfg.to_dict(),
+            "preset": cfg.preset,
+            "variant": cfg.model.variant,
+            "seed": cfg.seed,
+            "commit": state.get("commit", "unknown"),
+            "export_commit": git_commit(),
+            "steps": position["step"],
+            "wall_time_s": round(position["wall_time_s"], 1),
+            "parity_max_abs": parity,
+        },
         "metrics": metrics or {},
-    }  # fmt: skip
+    }
     write_yaml(tmp / "manifest.yaml", manifest)
     for extra in extra_files:
         if Path(extra).is_file():

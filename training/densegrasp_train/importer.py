@@ -46,8 +46,9 @@ def load_reference(path: Path) -> dict[str, torch.Tensor]:
     return state
 
 
-def import_reference(pose_path: Path, refine_path: Path | None = None,
-                     num_points: int | None = None) -> tuple[Config, DenseFusion]:  # fmt: skip
+def import_reference(
+    pose_path: Path, refine_path: Path | None = None, num_points: int | None = None
+) -> tuple[Config, DenseFusion]:
     """→ (paper config, model) holding the reference weights; checks every name and shape."""
     pose = load_reference(pose_path)
     r4 = pose.get("conv4_r.weight", pose.get("module.conv4_r.weight"))
@@ -72,8 +73,11 @@ def import_reference(pose_path: Path, refine_path: Path | None = None,
             if target not in ours:
                 raise DataError(path, key, "not a parameter of the reference network")
             if tuple(ours[target].shape) != tuple(value.shape):
-                raise DataError(path, key, f"shape {tuple(value.shape)}, expected "
-                                f"{tuple(ours[target].shape)} ({target})")  # fmt: skip
+                raise DataError(
+                    path,
+                    key,
+                    f"shape {tuple(value.shape)}, expected {tuple(ours[target].shape)} ({target})",
+                )
             mapped[target] = value
     prefixes = ("estimator.",) + (("refiner.",) if refine_path else ())
     missing = [k for k in ours if k.startswith(prefixes) and k not in mapped]

@@ -34,8 +34,14 @@ class ObjectResult:
 
 
 class Pipeline:
-    def __init__(self, cfg: Config, objects: list[ObjectInfo], model: DenseFusion,
-                 segmentation: Segmentation | None = None, refine_iterations: int | None = None):  # fmt: skip
+    def __init__(
+        self,
+        cfg: Config,
+        objects: list[ObjectInfo],
+        model: DenseFusion,
+        segmentation: Segmentation | None = None,
+        refine_iterations: int | None = None,
+    ):
         self.cfg, self.objects = cfg, objects
         self.class_of = {o.obj_id: k for k, o in enumerate(objects)}
         self.model = model.eval()
@@ -48,7 +54,9 @@ class Pipeline:
         """Full-resolution label image (u8; 0 background, c + 1 object c)."""
         seg = self.cfg.model.segmentation
         small = resize_nearest(rgb, seg.input_height, seg.input_width)
-        logits = self.segmentation(torch.from_numpy(normalise_rgb(small, IMAGE_MEAN, IMAGE_STD))[None])
+        logits = self.segmentation(
+            torch.from_numpy(normalise_rgb(small, IMAGE_MEAN, IMAGE_STD))[None]
+        )
         labels = logits.argmax(1)[0].numpy().astype(np.uint8)
         return resize_nearest(labels, rgb.shape[0], rgb.shape[1])
 
@@ -61,36 +69,44 @@ class Pipeline:
         d = self.cfg.data
         prepared = {}
         for key, (obj_id, mask) in masks.items():
-            p = prepare_object(rgb, depth, mask, camera, d.crop_size, d.crop_margin,
-                               d.num_points, "fixed")  # fmt: skip
+            p = prepare_object(
+                rgb, depth, mask, camera, d.crop_size, d.crop_margin, d.num_points, "fixed"
+            )
             if p is not None:
                 prepared[key] = (obj_id, p)
         if not prepared:
             return {}
         keys = list(prepared)
         crops = np.stack([normalise_rgb(prepared[k][1].crop, IMAGE_MEAN, IMAGE_STD) for k in keys])
-        points = torch.from_numpy(np.stack([prepared[k][1].points for k in keys]).astype(np.float32))
+        points = torch.from_numpy(
+            np.stack([prepared[k][1].points for k in keys]).astype(np.float32)
+        )
         choose = torch.from_numpy(np.stack([prepared[k][1].choose for k in keys]))
         obj_index = torch.tensor([self.class_of[prepared[k][0]] for k in keys])
         r, t, c, emb = self.model.estimator(torch.from_numpy(crops), points, choose, obj_index)
         best = c.argmax(1)
         results = {
-            k: ObjectResult(prepared[k][0], prepared[k][1],
-                            (r[n, best[n]].numpy(), t[n, best[n]].numpy(), float(c[n, best[n]])))
+            k: ObjectResult(
+                prepared[k][0],
+                prepared[k][1],
+                (r[n, best[n]].numpy(), t[n, best[n]].numpy(), float(c[n, best[n]])),
+            )
             for n, k in enumerate(keys)
-        }  # fmt: skip
+        }
         if self.refine_iterations:
             pose = best_pose(r, t, c)
-            for rot, trans in refine(self.model.refiner, *pose, points, emb, obj_index,
-                                     self.refine_iterations):  # fmt: skip
+            for rot, trans in refine(
+                self.model.refiner, *pose, points, emb, obj_index, self.refine_iterations
+            ):
                 q = matrix_to_quaternion(rot)
                 for n, k in enumerate(keys):
                     results[k].iterations.append((q[n].numpy(), trans[n].numpy()))
         return results
 
 
-def load_pipeline(pose_checkpoint: Path, seg_checkpoint: Path | None = None,
-                  data_root: str | None = None):  # fmt: skip
+def load_pipeline(
+    pose_checkpoint: Path, seg_checkpoint: Path | None = None, data_root: str | None = None
+):
     """Pipeline from checkpoints; objects from the dataset the pose stage was trained on
     (or `data_root`)."""
     state = torch.load(pose_checkpoint, weights_only=False, map_location="cpu")
@@ -102,8 +118,11 @@ def load_pipeline(pose_checkpoint: Path, seg_checkpoint: Path | None = None,
     if ids != state["stage"]["objects"]:
         from .errors import DataError
 
-        raise DataError(cfg.data.root, "models", f"objects {ids} differ from the checkpoint's "
-                        f"{state['stage']['objects']}")  # fmt: skip
+        raise DataError(
+            cfg.data.root,
+            "models",
+            f"objects {ids} differ from the checkpoint's {state['stage']['objects']}",
+        )
     model = DenseFusion(cfg.model, len(objects))
     model.load_state_dict(state["stage"]["model"])
     segmentation = None

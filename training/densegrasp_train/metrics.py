@@ -87,5 +87,7 @@ class PoseEvaluator:
     def evaluate(self) -> dict[str, dict[str, float]]:
         out = {"pooled": self._summary(self.rows)}
         for obj_id in sorted({r["obj_id"] for r in self.rows}):
-            out[f"obj_{obj_id:06d}"] = self._summary([r for r in self.rows if r["obj_id"] == obj_id])
+            out[f"obj_{obj_id:06d}"] = self._summary(
+                [r for r in self.rows if r["obj_id"] == obj_id]
+            )
         return out

@@ -78,9 +78,11 @@ class PSPModule(nn.Module):
         h, w = feats.shape[2], feats.shape[3]
         priors = []
         for size, stage in zip(PSP_SIZES, self.stages, strict=True):
-            pooled = adaptive_pool_matrix(h, size, feats) @ feats @ adaptive_pool_matrix(
-                w, size, feats
-            ).T
+            pooled = (
+                adaptive_pool_matrix(h, size, feats)
+                @ feats
+                @ adaptive_pool_matrix(w, size, feats).T
+            )
             prior = stage(pooled)
             priors.append(F.interpolate(prior, size=(h, w), mode="bilinear", align_corners=False))
         return F.relu(self.bottleneck(torch.cat(priors + [feats], 1)))
@@ -277,10 +279,9 @@ class Segmentation(nn.Module):
     def __init__(self, cfg: SegmentationConfig, num_objects: int):
         super().__init__()
         w = cfg.widths
-        self.down = nn.ModuleList(
-            [conv_block(3, w[0])] + [conv_block(a, b, 2) for a, b in zip(w[:-1], w[1:])]
-        )
-        self.up = nn.ModuleList(conv_block(b + a, a) for a, b in zip(w[:-1], w[1:]))
+        pairs = list(zip(w[:-1], w[1:], strict=True))
+        self.down = nn.ModuleList([conv_block(3, w[0])] + [conv_block(a, b, 2) for a, b in pairs])
+        self.up = nn.ModuleList(conv_block(b + a, a) for a, b in pairs)
         self.classifier = nn.Conv2d(w[0], num_objects + 1, 1)
 
     def forward(self, rgb):

@@ -84,8 +84,9 @@ def refine(refiner, rotation, translation, points, embedding, obj_index, iterati
     for _ in range(iterations):
         local = inverse_transform_points(rotation.detach(), translation.detach(), points)
         dq, dt = refiner(local, embedding, obj_index)
-        rotation, translation = compose(rotation.detach(), translation.detach(),
-                                        quaternion_to_matrix(dq), dt)  # fmt: skip
+        rotation, translation = compose(
+            rotation.detach(), translation.detach(), quaternion_to_matrix(dq), dt
+        )
         yield rotation, translation
 
 
@@ -110,8 +111,7 @@ class PoseStage:
             self.model.estimator.cnn.to(memory_format=torch.channels_last)
         self.estimator = wrap_ddp(self.model.estimator, device)
         self.refiner = wrap_ddp(self.model.refiner, device) if self.model.refiner else None
-        self.schedule = {"lr": cfg.train.lr, "w": cfg.train.w, "decayed": False,
-                         "refining": False}  # fmt: skip
+        self.schedule = {"lr": cfg.train.lr, "w": cfg.train.w, "decayed": False, "refining": False}
         self.optimiser = self._optimiser()
         self.epochs = cfg.train.epochs
 
@@ -123,15 +123,20 @@ class PoseStage:
 
     def batches(self, epoch: int) -> list:
         t = self.cfg.train
-        return epoch_batches(len(self.train_set), self.cfg.seed, epoch, t.batch_size,
-                             t.epoch_instances)  # fmt: skip
+        return epoch_batches(
+            len(self.train_set), self.cfg.seed, epoch, t.batch_size, t.epoch_instances
+        )
 
     def load_batch(self, indices, epoch: int) -> dict:
         return collate([self.train_set.item(int(i), epoch) for i in indices], self.device)
 
     def _crop(self, batch):
         crop = batch["rgb_crop"]
-        return crop.contiguous(memory_format=torch.channels_last) if self.cfg.train.channels_last else crop
+        return (
+            crop.contiguous(memory_format=torch.channels_last)
+            if self.cfg.train.channels_last
+            else crop
+        )
 
     def step(self, batch) -> dict[str, float]:
         b = batch
@@ -144,10 +149,21 @@ class PoseStage:
             self.model.estimator.eval()
             self.refiner.train()
             with torch.no_grad():
-                r, t, c, emb = self.estimator(self._crop(b), b["points"], b["choose"], b["obj_index"])
+                r, t, c, emb = self.estimator(
+                    self._crop(b), b["points"], b["choose"], b["obj_index"]
+                )
             pose = best_pose(r, t, c)
-            dists = [pose_distance(rr, tt, *gt) for rr, tt in refine(
-                self.refiner, *pose, b["points"], emb, b["obj_index"], self.cfg.train.refine_iterations)]
+            dists = [
+                pose_distance(rr, tt, *gt)
+                for rr, tt in refine(
+                    self.refiner,
+                    *pose,
+                    b["points"],
+                    emb,
+                    b["obj_index"],
+                    self.cfg.train.refine_iterations,
+                )
+            ]
             loss = torch.stack([d.mean() for d in dists]).mean()
             dist_best = dists[-1].detach()
         self.optimiser.zero_grad(set_to_none=True)
@@ -165,23 +181,37 @@ class PoseStage:
         order = np.random.default_rng([self.cfg.seed, 99]).permutation(n)[:count]
         est, ref = [], []
         for k in range(0, count, self.cfg.train.batch_size):
-            b = collate([self.test_set.item(int(i), 0) for i in order[k : k + self.cfg.train.batch_size]],
-                        self.device)  # fmt: skip
+            b = collate(
+                [self.test_set.item(int(i), 0) for i in order[k : k + self.cfg.train.batch_size]],
+                self.device,
+            )
             gt = (b["model_points"], b["rotation"], b["translation"], b["symmetric"])
-            r, t, c, emb = self.model.estimator(self._crop(b), b["points"], b["choose"], b["obj_index"])
+            r, t, c, emb = self.model.estimator(
+                self._crop(b), b["points"], b["choose"], b["obj_index"]
+            )
             pose = best_pose(r, t, c)
             est.append(pose_distance(*pose, *gt))
             if self.model.refiner is not None and self.schedule["refining"]:
-                *_, last = refine(self.model.refiner, *pose, b["points"], emb, b["obj_index"],
-                                  self.cfg.train.refine_iterations)  # fmt: skip
+                *_, last = refine(
+                    self.model.refiner,
+                    *pose,
+                    b["points"],
+                    emb,
+                    b["obj_index"],
+                    self.cfg.train.refine_iterations,
+                )
                 ref.append(pose_distance(*last, *gt))
         est_d = torch.cat(est).cpu().numpy()
-        out = {"test_dist": float(est_d.mean()), "test_addx_auc": auc(est_d),
-               "test_addx_below_2cm": share_below(est_d, 0.02)}  # fmt: skip
+        out = {
+            "test_dist": float(est_d.mean()),
+            "test_addx_auc": auc(est_d),
+            "test_addx_below_2cm": share_below(est_d, 0.02),
+        }
         if ref:
             ref_d = torch.cat(ref).cpu().numpy()
-            out.update({"test_dist_refined": float(ref_d.mean()),
-                        "test_addx_auc_refined": auc(ref_d)})  # fmt: skip
+            out.update(
+                {"test_dist_refined": float(ref_d.mean()), "test_addx_auc_refined": auc(ref_d)}
+            )
         return out
 
     def after_evaluation(self, metrics: dict[str, float]) -> float:
@@ -199,9 +229,12 @@ class PoseStage:
         return score
 
     def state_dict(self) -> dict:
-        return {"model": self.model.state_dict(), "optimiser": self.optimiser.state_dict(),
-                "schedule": dict(self.schedule),
-                "objects": [o.obj_id for o in self.objects]}  # fmt: skip
+        return {
+            "model": self.model.state_dict(),
+            "optimiser": self.optimiser.state_dict(),
+            "schedule": dict(self.schedule),
+            "objects": [o.obj_id for o in self.objects],
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.model.load_state_dict(state["model"])
@@ -231,8 +264,9 @@ class SegmentationStage:
         self.epochs = cfg.train.seg_epochs
 
     def batches(self, epoch: int) -> list:
-        return epoch_batches(len(self.train_set), self.cfg.seed, epoch,
-                             self.cfg.train.seg_batch_size, None)  # fmt: skip
+        return epoch_batches(
+            len(self.train_set), self.cfg.seed, epoch, self.cfg.train.seg_batch_size, None
+        )
 
     def load_batch(self, indices, epoch: int):
         self.train_set.epoch = epoch
@@ -270,8 +304,11 @@ class SegmentationStage:
         return -metrics["test_mean_iou"]
 
     def state_dict(self) -> dict:
-        return {"model": self.model.state_dict(), "optimiser": self.optimiser.state_dict(),
-                "objects": [o.obj_id for o in self.objects]}  # fmt: skip
+        return {
+            "model": self.model.state_dict(),
+            "optimiser": self.optimiser.state_dict(),
+            "objects": [o.obj_id for o in self.objects],
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.model.load_state_dict(state["model"])
@@ -283,8 +320,14 @@ def checkpoint_path(run_dir: Path, stage: str, which: str = "last") -> Path:
     return run_dir / f"{stage}_{which}.pt"
 
 
-def train(cfg: Config, run_dir: Path, stage_name: str = "pose", resume: Path | None = None,
-          time_budget: float | None = None, max_steps: int | None = None) -> Path:  # fmt: skip
+def train(
+    cfg: Config,
+    run_dir: Path,
+    stage_name: str = "pose",
+    resume: Path | None = None,
+    time_budget: float | None = None,
+    max_steps: int | None = None,
+) -> Path:
     """Runs (or resumes) one stage until its epochs, the time budget or max_steps run out;
     always leaves a complete checkpoint. Returns the checkpoint path."""
     started = time.monotonic()
@@ -305,19 +348,36 @@ def train(cfg: Config, run_dir: Path, stage_name: str = "pose", resume: Path | N
         torch.set_rng_state(state["torch_rng"])
     if rank == 0:
         write_yaml(run_dir / f"{stage.name}_config.yaml", cfg.to_dict())
-        write_yaml(run_dir / f"{stage.name}_run.yaml", {"seed": cfg.seed, "commit": git_commit(),
-                   "argv": sys.argv, "resumed_from": str(resume) if resume else None})  # fmt: skip
-    log.info("stage %s, preset %s, seed %d, commit %s", stage.name, cfg.preset, cfg.seed, git_commit())
+        write_yaml(
+            run_dir / f"{stage.name}_run.yaml",
+            {
+                "seed": cfg.seed,
+                "commit": git_commit(),
+                "argv": sys.argv,
+                "resumed_from": str(resume) if resume else None,
+            },
+        )
+    log.info(
+        "stage %s, preset %s, seed %d, commit %s", stage.name, cfg.preset, cfg.seed, git_commit()
+    )
     wall_before = position["wall_time_s"]
 
     def save(which: str = "last") -> Path:
         path = checkpoint_path(run_dir, stage.name, which)
         position["wall_time_s"] = wall_before + time.monotonic() - started
         if rank == 0:
-            atomic_torch_save({"config": cfg.to_dict(), "stage": stage.state_dict(),
-                               "position": dict(position), "history": history,
-                               "torch_rng": torch.get_rng_state(), "commit": git_commit(),
-                               "stage_name": stage.name}, path)  # fmt: skip
+            atomic_torch_save(
+                {
+                    "config": cfg.to_dict(),
+                    "stage": stage.state_dict(),
+                    "position": dict(position),
+                    "history": history,
+                    "torch_rng": torch.get_rng_state(),
+                    "commit": git_commit(),
+                    "stage_name": stage.name,
+                },
+                path,
+            )
         return path
 
     def out_of_time() -> bool:
@@ -328,27 +388,42 @@ def train(cfg: Config, run_dir: Path, stage_name: str = "pose", resume: Path | N
         epoch = position["epoch"]
         batches = stage.batches(epoch)
         losses = []
-        bar = tqdm(batches[position["batch"] :], desc=f"{stage.name} epoch {epoch}",
-                   unit="batch", disable=rank != 0, leave=False)  # fmt: skip
+        bar = tqdm(
+            batches[position["batch"] :],
+            desc=f"{stage.name} epoch {epoch}",
+            unit="batch",
+            disable=rank != 0,
+            leave=False,
+        )
         for indices in bar:
             if out_of_time():
                 bar.close()
-                log.info("stopping at step %d (time budget / max steps); resumable", position["step"])
+                log.info(
+                    "stopping at step %d (time budget / max steps); resumable", position["step"]
+                )
                 return save()
             metrics = stage.step(stage.load_batch(indices, epoch))
             losses.append(metrics)
             position["batch"] += 1
             position["step"] += 1
             bar.set_postfix({k: f"{v:.4f}" for k, v in metrics.items()})
-        row = {"epoch": epoch, "step": position["step"],
-               "wall_time_s": round(wall_before + time.monotonic() - started, 1)}  # fmt: skip
+        row = {
+            "epoch": epoch,
+            "step": position["step"],
+            "wall_time_s": round(wall_before + time.monotonic() - started, 1),
+        }
         for key in losses[0] if losses else []:
             row[f"train_{key}"] = float(np.mean([m[key] for m in losses]))
         row.update(stage.evaluate())
         score = stage.after_evaluation(row)
         if stage.name == "pose":
-            row.update({"lr": stage.schedule["lr"], "w": stage.schedule["w"],
-                        "refining": int(stage.schedule["refining"])})  # fmt: skip
+            row.update(
+                {
+                    "lr": stage.schedule["lr"],
+                    "w": stage.schedule["w"],
+                    "refining": int(stage.schedule["refining"]),
+                }
+            )
         history.append(row)
         position["epoch"], position["batch"] = epoch + 1, 0
         log.info("epoch %d: %s", epoch, ", ".join(f"{k} {v:.4g}" for k, v in row.items()))

@@ -10,9 +10,11 @@ import numpy as np
 from PIL import Image
 
 # half extents (m) and colours of the boxes; object 2 is declared symmetric (180° about z)
-BOXES = {1: ((0.030, 0.020, 0.012), (200, 40, 40)),
-         2: ((0.025, 0.025, 0.040), (40, 180, 60)),
-         3: ((0.045, 0.015, 0.015), (50, 70, 210))}  # fmt: skip
+BOXES = {
+    1: ((0.030, 0.020, 0.012), (200, 40, 40)),
+    2: ((0.025, 0.025, 0.040), (40, 180, 60)),
+    3: ((0.045, 0.015, 0.015), (50, 70, 210)),
+}
 CAMERA = {"width": 64, "height": 64, "fx": 70.0, "fy": 70.0, "cx": 31.5, "cy": 31.5}
 DEPTH_SCALE = 0.1  # mm per depth unit
 
@@ -20,8 +22,20 @@ DEPTH_SCALE = 0.1  # mm per depth unit
 def box_mesh(half: tuple[float, float, float]):
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
     vertices = corners * np.asarray(half)
-    faces = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-             [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]  # fmt: skip
+    faces = [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ]
     return vertices, np.asarray(faces)
 
 
@@ -31,18 +45,30 @@ def write_models(root: Path, unit_scale: float = 1000.0) -> None:
     info = {}
     for obj_id, (half, _) in BOXES.items():
         vertices, faces = box_mesh(half)
-        lines = ["ply", "format ascii 1.0", f"element vertex {len(vertices)}",
-                 "property float x", "property float y", "property float z",
-                 f"element face {len(faces)}", "property list uchar int vertex_indices",
-                 "end_header"]  # fmt: skip
+        lines = [
+            "ply",
+            "format ascii 1.0",
+            f"element vertex {len(vertices)}",
+            "property float x",
+            "property float y",
+            "property float z",
+            f"element face {len(faces)}",
+            "property list uchar int vertex_indices",
+            "end_header",
+        ]
         lines += [" ".join(f"{c * unit_scale:.6f}" for c in v) for v in vertices]
         lines += ["3 " + " ".join(str(i) for i in f) for f in faces]
         (models / f"obj_{obj_id:06d}.ply").write_text("\n".join(lines) + "\n")
         diameter = 2 * float(np.linalg.norm(half)) * unit_scale
-        entry = {"diameter": diameter, "min_x": -half[0] * unit_scale,
-                 "min_y": -half[1] * unit_scale, "min_z": -half[2] * unit_scale,
-                 "size_x": 2 * half[0] * unit_scale, "size_y": 2 * half[1] * unit_scale,
-                 "size_z": 2 * half[2] * unit_scale}  # fmt: skip
+        entry = {
+            "diameter": diameter,
+            "min_x": -half[0] * unit_scale,
+            "min_y": -half[1] * unit_scale,
+            "min_z": -half[2] * unit_scale,
+            "size_x": 2 * half[0] * unit_scale,
+            "size_y": 2 * half[1] * unit_scale,
+            "size_z": 2 * half[2] * unit_scale,
+        }
         if obj_id == 2:
             entry["symmetries_discrete"] = [[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]]
         info[str(obj_id)] = entry
@@ -52,9 +78,13 @@ def write_models(root: Path, unit_scale: float = 1000.0) -> None:
 def random_rotation(rng: np.random.Generator) -> np.ndarray:
     q = rng.normal(size=4)
     w, x, y, z = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])  # fmt: skip
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def ray_box_depth(rays: np.ndarray, rotation, translation, half) -> np.ndarray:
@@ -77,8 +107,9 @@ def write_split(root: Path, split: str, frames: int, seed: int, per_frame: int =
         (scene / sub).mkdir(parents=True, exist_ok=True)
     c = CAMERA
     vs, us = np.mgrid[0 : c["height"], 0 : c["width"]]
-    rays = np.stack([(us - c["cx"]) / c["fx"], (vs - c["cy"]) / c["fy"], np.ones_like(us, float)],
-                    -1).reshape(-1, 3)  # fmt: skip
+    rays = np.stack(
+        [(us - c["cx"]) / c["fx"], (vs - c["cy"]) / c["fy"], np.ones_like(us, float)], -1
+    ).reshape(-1, 3)
     k = [c["fx"], 0, c["cx"], 0, c["fy"], c["cy"], 0, 0, 1]
     cams, gts, infos = {}, {}, {}
     ids = list(BOXES)
@@ -88,8 +119,13 @@ def write_split(root: Path, split: str, frames: int, seed: int, per_frame: int =
         for n, obj_id in enumerate(chosen):
             rotation = random_rotation(rng)
             offset = (n - (per_frame - 1) / 2) * 0.09
-            translation = np.array([offset + rng.uniform(-0.01, 0.01), rng.uniform(-0.03, 0.03),
-                                    rng.uniform(0.33, 0.4)])  # fmt: skip
+            translation = np.array(
+                [
+                    offset + rng.uniform(-0.01, 0.01),
+                    rng.uniform(-0.03, 0.03),
+                    rng.uniform(0.33, 0.4),
+                ]
+            )
             depths.append(ray_box_depth(rays, rotation, translation, BOXES[obj_id][0]))
             poses.append((rotation, translation))
         depths = np.stack(depths)
@@ -117,11 +153,19 @@ def write_split(root: Path, split: str, frames: int, seed: int, per_frame: int =
                     scene / kind / f"{im:06d}_{n:06d}.png"
                 )
             rotation, translation = poses[n]
-            gts[str(im)].append({"obj_id": int(obj_id),
-                                 "cam_R_m2c": rotation.reshape(-1).tolist(),
-                                 "cam_t_m2c": (translation * 1000).tolist()})  # fmt: skip
-            infos[str(im)].append({"px_count_visib": int(visible.sum()),
-                                   "visib_fract": float(visible.sum() / max(full.sum(), 1))})
+            gts[str(im)].append(
+                {
+                    "obj_id": int(obj_id),
+                    "cam_R_m2c": rotation.reshape(-1).tolist(),
+                    "cam_t_m2c": (translation * 1000).tolist(),
+                }
+            )
+            infos[str(im)].append(
+                {
+                    "px_count_visib": int(visible.sum()),
+                    "visib_fract": float(visible.sum() / max(full.sum(), 1)),
+                }
+            )
         cams[str(im)] = {"cam_K": k, "depth_scale": DEPTH_SCALE}
     for name, value in (("scene_camera", cams), ("scene_gt", gts), ("scene_gt_info", infos)):
         (scene / f"{name}.json").write_text(json.dumps(value))

@@ -44,7 +44,7 @@ def test_crop_samples_the_contract_pixels_and_black_outside():
     rgb, _, _ = frame()
     box = CropBox(3.0, 1.5, 6.0, 6.0)
     crop = crop_image(rgb, box, 4)
-    # crop pixel i samples floor(3 + (i + 0.5) · 1.5) = 3, 5, 6, 8; rows floor(1.5 + ...) = 2, 3, 5, 6
+    # columns ⌊3 + (i + 0.5) · 1.5⌋ = 3, 5, 6, 8; rows ⌊1.5 + (j + 0.5) · 1.5⌋ = 2, 3, 5, 6
     assert crop[:, :, 0].tolist() == [[3, 5, 6, 8]] * 4
     assert crop[:, 0, 1].tolist() == [2, 3, 5, 6]
     outside = crop_image(rgb, CropBox(-4.0, -4.0, 8.0, 8.0), 4)
@@ -84,7 +84,9 @@ def test_prepare_object_end_to_end():
     # the 11 pixels, taken at floor(k · 11 / 4) = 0, 2, 5, 8
     us, vs = object_pixels(mask, depth)
     pick = [0, 2, 5, 8]
-    expected = back_project(us[pick].astype(float), vs[pick].astype(float), depth[vs[pick], us[pick]], CAMERA)
+    expected = back_project(
+        us[pick].astype(float), vs[pick].astype(float), depth[vs[pick], us[pick]], CAMERA
+    )
     assert np.allclose(prepared.points, expected)
     assert prepared.box == CropBox(4.0, 2.5, 4.0, 4.0)
     empty = prepare_object(rgb, np.zeros_like(depth), mask, CAMERA, 8, 1.0, 4)
@@ -101,5 +103,5 @@ def test_reference_box_grows_to_multiples_of_40_inside_the_image():
 
 def test_resize_nearest_follows_the_contract():
     img = np.arange(12).reshape(3, 4)
-    # output (i, j) takes source (floor((i + .5) · 4 / 2), floor((j + .5) · 3 / 2)) = cols 1, 3; rows 0, 2
+    # output (i, j) takes source (⌊(i + .5) · 4 / 2⌋, ⌊(j + .5) · 3 / 2⌋): cols 1, 3; rows 0, 2
     assert resize_nearest(img, 2, 2).tolist() == [[1, 3], [9, 11]]

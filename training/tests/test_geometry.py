@@ -29,8 +29,9 @@ def test_quaternion_matrix_round_trip():
 
 def test_half_turns_round_trip():
     """w = 0 (rotations by π) is where naive conversions divide by zero."""
-    q = torch.tensor([[0.0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [0, 0.6, 0.8, 0]],
-                     dtype=torch.float64)  # fmt: skip
+    q = torch.tensor(
+        [[0.0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [0, 0.6, 0.8, 0]], dtype=torch.float64
+    )
     back = matrix_to_quaternion(quaternion_to_matrix(q))
     assert torch.allclose(back.abs(), q.abs(), atol=1e-12)
     assert torch.allclose(quaternion_to_matrix(back), quaternion_to_matrix(q), atol=1e-12)
@@ -40,7 +41,9 @@ def test_known_rotation_about_z():
     # (w, x, y, z) = (cos 45°, 0, 0, sin 45°): a quarter turn maps x to y
     q = torch.tensor([math.cos(math.pi / 4), 0, 0, math.sin(math.pi / 4)], dtype=torch.float64)
     x = torch.tensor([1.0, 0, 0], dtype=torch.float64)
-    assert torch.allclose(quaternion_to_matrix(q) @ x, torch.tensor([0.0, 1, 0], dtype=torch.float64))
+    assert torch.allclose(
+        quaternion_to_matrix(q) @ x, torch.tensor([0.0, 1, 0], dtype=torch.float64)
+    )
 
 
 def test_compose_and_inverse_are_consistent():

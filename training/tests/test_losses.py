@@ -40,8 +40,15 @@ def test_loss_is_the_confidence_term_at_the_true_pose():
 def test_add_of_a_translation_offset_is_its_length():
     q, t, model, conf = setup()
     shift = torch.tensor([0.0, 0.03, 0.04])  # 5 cm
-    loss, dist = estimator_loss(*per_point(q, t + shift, 6), conf, model,
-                                quaternion_to_matrix(q), t, torch.tensor([False, False]), W)  # fmt: skip
+    loss, dist = estimator_loss(
+        *per_point(q, t + shift, 6),
+        conf,
+        model,
+        quaternion_to_matrix(q),
+        t,
+        torch.tensor([False, False]),
+        W,
+    )
     assert torch.allclose(dist, torch.full((2,), 0.05), atol=1e-6)
     assert math.isclose(float(loss), 0.05 * 0.4 - W * math.log(0.4), rel_tol=1e-5)
 
@@ -69,8 +76,9 @@ def test_gradients_are_finite_at_the_true_pose():
     q, t, model, conf = setup()
     rq, tt = (x.clone().requires_grad_() for x in per_point(q, t, 6))
     c = conf.clone().requires_grad_()
-    loss, _ = estimator_loss(rq, tt, c, model, quaternion_to_matrix(q), t,
-                             torch.tensor([False, True]), W)  # fmt: skip
+    loss, _ = estimator_loss(
+        rq, tt, c, model, quaternion_to_matrix(q), t, torch.tensor([False, True]), W
+    )
     loss.backward()
     for g in (rq.grad, tt.grad, c.grad):
         assert torch.isfinite(g).all()
@@ -83,7 +91,9 @@ def test_refiner_loss_zero_at_truth_and_equal_to_offset():
     r = quaternion_to_matrix(q)
     sym = torch.tensor([False, True])
     assert float(refiner_loss(r, t, model, r, t, sym)) < 1e-7
-    d = pose_distance(r, t + torch.tensor([0.02, 0.0, 0.0]), model, r, t, torch.tensor([False, False]))
+    d = pose_distance(
+        r, t + torch.tensor([0.02, 0.0, 0.0]), model, r, t, torch.tensor([False, False])
+    )
     assert torch.allclose(d, torch.full((2,), 0.02), atol=1e-6)
 
 

@@ -8,9 +8,12 @@ from densegrasp_train.networks import DenseFusion, PoseEstimator, Segmentation, 
 def inputs(cfg, batch: int, num_objects: int):
     s, n = cfg.data.crop_size, cfg.data.num_points
     g = torch.Generator().manual_seed(0)
-    return (torch.randn(batch, 3, s, s, generator=g), torch.randn(batch, n, 3, generator=g),
-            torch.randint(0, s * s, (batch, n), generator=g),
-            torch.arange(batch) % num_objects)  # fmt: skip
+    return (
+        torch.randn(batch, 3, s, s, generator=g),
+        torch.randn(batch, n, 3, generator=g),
+        torch.randint(0, s * s, (batch, n), generator=g),
+        torch.arange(batch) % num_objects,
+    )
 
 
 @pytest.mark.parametrize("variant", VARIANTS)

@@ -1,6 +1,7 @@
 """Smoke training on the tiny dataset, resume exactness and the time budget."""
 
 import csv
+import shutil
 
 import torch
 
@@ -28,7 +29,7 @@ def test_resume_reproduces_the_next_step_exactly(tiny_config, tmp_path):
     with augmentation and dropout on."""
     cfg = tiny_config("model.embedding.dropout=true")
     straight = train(cfg, tmp_path / "a", max_steps=3)
-    first = train(cfg, tmp_path / "b", max_steps=2)
+    first = shutil.copy(train(cfg, tmp_path / "b", max_steps=2), tmp_path / "two.pt")
     resumed = train(cfg, tmp_path / "b", resume=first, max_steps=3)
     a = torch.load(straight, weights_only=False)
     b = torch.load(resumed, weights_only=False)
@@ -46,21 +47,18 @@ def test_time_budget_stops_and_saves(tiny_config, tmp_path):
 
 
 def test_refiner_stage_trains_with_estimator_frozen(tiny_config, tmp_path):
-    cfg = tiny_config("train.epochs=2", "train.refine_threshold=10.0")  # refine after epoch 0
-    path = train(cfg, tmp_path / "run")
-    state = torch.load(path, weights_only=False)
-    first = torch.load(tmp_path / "run" / "pose_best.pt", weights_only=False)
-    assert state["stage"]["schedule"]["refining"]
-    est = [k for k in state["stage"]["model"] if k.startswith("estimator.")]
-    ref = [k for k in state["stage"]["model"] if k.startswith("refiner.")]
+    """The threshold is met after epoch 0 (6 steps): from then on only the refiner moves."""
+    cfg = tiny_config("train.epochs=2", "train.refine_threshold=10.0")
+    after0 = shutil.copy(train(cfg, tmp_path / "run", max_steps=6), tmp_path / "epoch0.pt")
+    final = train(cfg, tmp_path / "run", resume=after0)
+    a = torch.load(after0, weights_only=False)
+    b = torch.load(final, weights_only=False)
+    assert a["stage"]["schedule"]["refining"] and b["position"]["step"] == 12
+    for key, value in b["stage"]["model"].items():
+        same = torch.equal(value, a["stage"]["model"][key])
+        assert same == key.startswith("estimator."), key
     rows = read_curves(tmp_path / "run" / "pose_curves.csv")
     assert rows[-1]["test_dist_refined"]
-    # epoch 1 trained only the refiner: the estimator equals its state after epoch 0
-    after0 = first if first["position"]["epoch"] == 1 else None
-    if after0 is not None:
-        for k in est:
-            assert torch.equal(state["stage"]["model"][k], after0["stage"]["model"][k])
-    assert ref
 
 
 def test_segmentation_stage(tiny_config, tmp_path):

@@ -9,7 +9,7 @@ pub use swept::{swept_hand_motion, SweepFailure, SweepOptions, SweptMotion};
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::bounding_volume::BoundingVolume;
 use parry3d_f64::query;
-use parry3d_f64::shape::{Shape, SharedShape};
+use parry3d_f64::shape::SharedShape;
 
 use crate::description::{Description, JointKind};
 use crate::error::RobotModelError;
@@ -186,7 +186,7 @@ impl<'m> CollisionModel<'m> {
 
     /// An upper bound on how far any point of any link moves when the joints move
     /// linearly from `from` to `to` (values as from [`RobotModel::joint_values`]).
-    pub(crate) fn displacement_bound(&self, from: &[f64], to: &[f64]) -> f64 {
+    pub fn displacement_bound(&self, from: &[f64], to: &[f64]) -> f64 {
         from.iter().zip(to).zip(&self.lever).map(|((a, b), lever)| (b - a).abs() * lever).sum()
     }
 }

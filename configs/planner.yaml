@@ -1,0 +1,45 @@
+# Grasp planner (grasp crate, PlannerConfig). Metres, radians, newtons.
+candidates:
+  # Approach directions per closing axis over the half circle side → top-down → side
+  # (odd counts include top-down).
+  approach_steps: 7
+  # Closing directions across a continuous symmetry axis, over half a turn.
+  roll_steps: 12
+  # Grasp-centre offsets along the long axis, fractions of its half extent.
+  long_axis_offsets: [0.0, -0.3, 0.3]
+  # Grasp-centre shifts back towards the hand, metres.
+  depth_offsets: [0.0, 0.015, 0.03]
+  # Also try the hand turned half a turn about the approach.
+  hand_flips: true
+  standoff: 0.08
+  lift_height: 0.1
+  # Free space per side between finger and object on arrival.
+  opening_clearance: 0.01
+checks:
+  friction_mu: 0.5
+  # Soft-finger torsional friction: moment per newton of normal force (m).
+  torsional_friction: 0.005
+  grip_safety_factor: 1.5
+  cloud_point_radius: 0.003
+  cloud_target_margin: 0.01
+  cloud_table_margin: 0.005
+  edge_probe_offsets: [0.002, 0.004, 0.008, 0.012, 0.016]
+  edge_normal_tolerance: 0.35
+  max_plans: 3
+  max_verified: 24
+reach:
+  arm_clearance: 0.0
+  sweep_step: 0.01
+  ik_max_restarts: 8
+  seed: 0
+  initial_joints:
+    arm_flex_joint: -0.5
+    arm_lift_joint: 0.0
+    wrist_flex_joint: -1.0
+score:
+  antipodality: 1.0
+  edge_margin: 1.0
+  edge_margin_cap: 0.016
+  collision_margin: 1.0
+  collision_margin_cap: 0.03
+  force_margin: 0.5

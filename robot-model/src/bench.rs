@@ -1,0 +1,102 @@
+//! `densegrasp bench ik`: whole-body IK on random reachable targets and collision checks of
+//! the solutions, timed on one core.
+
+use std::time::Instant;
+
+use nalgebra::{Point3, Translation3, Vector3};
+use parry3d_f64::shape::SharedShape;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::collision::{CollisionModel, Environment, Obstacle, Table};
+use crate::ik::{IkOptions, WholeBodyIk};
+use crate::model::{RobotModel, HAND_LINK};
+
+/// What the benchmark runs; written into its report.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct IkBenchConfig {
+    /// Targets: the palm pose of random valid configurations, base within ±2 m.
+    pub targets: usize,
+    pub seed: u64,
+    /// Points of the synthetic obstacle cloud in the collision checks.
+    pub cloud_points: usize,
+    pub ik: IkOptions,
+}
+
+impl Default for IkBenchConfig {
+    fn default() -> Self {
+        Self { targets: 1000, seed: 0, cloud_points: 2000, ik: IkOptions::default() }
+    }
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct IkBenchReport {
+    pub success_rate: f64,
+    pub solves_per_s: f64,
+    pub median_ms: f64,
+    pub p99_ms: f64,
+    pub position_error_mm_max: f64,
+    pub orientation_error_deg_max: f64,
+    pub collision_checks_per_s: f64,
+    pub config: IkBenchConfig,
+}
+
+/// Runs the benchmark; `progress` is called after each target.
+pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBenchReport {
+    let robot = RobotModel::hsrb();
+    let ik = WholeBodyIk::new(&robot).unwrap_or_else(|e| unreachable!("the built-in HSR-B has the IK joints (tested): {e}"));
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let mut times = Vec::with_capacity(config.targets);
+    let mut solutions = Vec::new();
+    let (mut position_max, mut orientation_max) = (0.0_f64, 0.0_f64);
+    for _ in 0..config.targets {
+        let mut q = robot.random_config(&mut rng);
+        q.set("base_x_joint", rng.random_range(-2.0..=2.0));
+        q.set("base_y_joint", rng.random_range(-2.0..=2.0));
+        let Ok(target) = robot.fk_link(&q, HAND_LINK) else { continue };
+        let started = Instant::now();
+        let result = ik.solve(&target, &config.ik);
+        times.push(started.elapsed().as_secs_f64());
+        if let Ok(solution) = result {
+            position_max = position_max.max(solution.position_error);
+            orientation_max = orientation_max.max(solution.orientation_error);
+            solutions.push(solution.config);
+        }
+        progress();
+    }
+    let total: f64 = times.iter().sum();
+    times.sort_by(f64::total_cmp);
+    let quantile = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
+
+    // Collision checks of the solutions against a table, two objects and a point cloud.
+    let environment = Environment {
+        table: Some(Table { half_extents: Vector3::new(0.4, 0.8, 0.36), pose: Translation3::new(0.9, 0.0, 0.36).into() }),
+        objects: vec![
+            Obstacle { name: "can".into(), shape: SharedShape::cylinder(0.05, 0.035), pose: Translation3::new(0.8, 0.1, 0.77).into() },
+            Obstacle { name: "box".into(), shape: SharedShape::cuboid(0.05, 0.08, 0.1), pose: Translation3::new(0.9, -0.2, 0.82).into() },
+        ],
+        points: (0..config.cloud_points)
+            .map(|_| Point3::new(rng.random_range(0.5..1.3), rng.random_range(-0.8..0.8), rng.random_range(0.72..0.9)))
+            .collect(),
+        point_radius: 0.005,
+    };
+    let collision = CollisionModel::hsrb(&robot);
+    let started = Instant::now();
+    let mut checks = 0;
+    for q in &solutions {
+        if collision.check(q, &environment).is_ok() {
+            checks += 1;
+        }
+    }
+    let check_time = started.elapsed().as_secs_f64();
+    IkBenchReport {
+        success_rate: solutions.len() as f64 / config.targets.max(1) as f64,
+        solves_per_s: times.len() as f64 / total,
+        median_ms: quantile(0.5) * 1e3,
+        p99_ms: quantile(0.99) * 1e3,
+        position_error_mm_max: position_max * 1e3,
+        orientation_error_deg_max: orientation_max.to_degrees(),
+        collision_checks_per_s: checks as f64 / check_time,
+        config: config.clone(),
+    }
+}

@@ -1,0 +1,29 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use nalgebra::Isometry3;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use robot_model::{JointConfig, PackageMap, RobotModel};
+
+pub const OFFICIAL_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/hsr/hsrb4s.urdf");
+pub const OFFICIAL_MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/hsr/hsrb_meshes");
+
+pub fn official() -> RobotModel {
+    let packages = PackageMap::new().with("hsrb_meshes", OFFICIAL_MESHES);
+    RobotModel::from_urdf(std::path::Path::new(OFFICIAL_URDF), &packages).expect("official URDF loads")
+}
+
+/// A random configuration of the built-in HSR-B within its limits, with the base within
+/// 2 m of the origin.
+pub fn random_config(robot: &RobotModel, rng: &mut ChaCha8Rng) -> JointConfig {
+    let mut q = robot.random_config(rng);
+    q.set("base_x_joint", rng.random_range(-2.0..=2.0));
+    q.set("base_y_joint", rng.random_range(-2.0..=2.0));
+    q
+}
+
+/// Translation distance and rotation angle between two poses.
+pub fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+    ((a.translation.vector - b.translation.vector).norm(), a.rotation.angle_to(&b.rotation))
+}

@@ -1,0 +1,378 @@
+//! Synthetic BOP datasets of the simulated table: scenes from [`crate::scene`], rendered by
+//! [`crate::render`], measured through the Xtion model of [`crate::sensor`], written with
+//! `perception::bop`.
+//!
+//! Output (`OUT/`): `camera.json`, `models/` (the annotated objects, mm), a train and a test
+//! split (`SPLIT/SCENEID/` with every BOP file), per scene `scene_occlusion.json` (per image,
+//! parallel to `scene_gt.json`: the paper's invisible surface percentage of each instance),
+//! and `synth_config.yaml`, the config that made it. The dataset is assembled in
+//! `OUT.staging` and renamed to `OUT` only when complete. Every random choice derives from the
+//! config's seed, scene by scene, so the same config gives the same bytes whatever the thread
+//! count; the test split draws from a seed stream of its own.
+
+mod config;
+pub mod visibility;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::ProgressBar;
+use perception::bop::{
+    CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists, ImageRecord, InstanceMasks,
+};
+use perception::{ObjectModel, PerceptionError, RgbdFrame};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::catalog::Catalog;
+use crate::render::{Instance, RenderMesh, Renderer};
+use crate::scene::{Scene, SceneBuilder, SceneError};
+use crate::sensor::Xtion;
+
+pub use config::SynthConfig;
+pub use visibility::{invisible_surface_percentage, VISIBILITY_TOLERANCE};
+
+/// Name of the per-scene occlusion file.
+pub const SCENE_OCCLUSION: &str = "scene_occlusion.json";
+/// Name of the config copy written into the dataset.
+pub const CONFIG_COPY: &str = "synth_config.yaml";
+
+#[derive(Debug, thiserror::Error)]
+pub enum SynthError {
+    #[error("{path}: {message}", path = path.display())]
+    Config { path: PathBuf, message: String },
+    #[error("synth config: field `{field}`: {message}")]
+    Field { field: String, message: String },
+    #[error("{path}: {source}", path = path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("--out {path}: exists and is not empty; choose another folder", path = path.display())]
+    OutputExists { path: PathBuf },
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Perception(#[from] PerceptionError),
+}
+
+impl SynthError {
+    /// The same error, said to come from the config file `path` where it is about a field.
+    pub fn in_file(self, path: &Path) -> Self {
+        let message = match &self {
+            Self::Field { .. } | Self::Scene(SceneError::Config { .. }) => self.to_string(),
+            Self::Perception(PerceptionError::Invalid { .. }) => self.to_string(),
+            _ => return self,
+        };
+        Self::Config {
+            path: path.to_path_buf(),
+            message,
+        }
+    }
+}
+
+/// What a run produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SynthReport {
+    pub root: PathBuf,
+    pub frames: usize,
+    pub seconds: f64,
+}
+
+impl SynthReport {
+    pub fn frames_per_second(&self) -> f64 {
+        self.frames as f64 / self.seconds.max(1e-9)
+    }
+}
+
+/// One instance's occlusion entry in `scene_occlusion.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct Occlusion {
+    pub obj_id: u32,
+    pub invisible_surface_percentage: f64,
+}
+
+/// Everything needed to render frames, prepared once.
+struct World {
+    catalog: Catalog,
+    builder: SceneBuilder,
+    renderer: Renderer,
+    sensor: Xtion,
+    meshes: BTreeMap<u32, RenderMesh>,
+}
+
+/// Writes the dataset of `config` (catalog paths relative to `config_dir`) to `out`;
+/// `progress` counts frames. Nothing appears at `out` unless the whole dataset was written.
+pub fn synthesize(
+    config: &SynthConfig,
+    config_dir: &Path,
+    out: &Path,
+    progress: &ProgressBar,
+) -> Result<SynthReport, SynthError> {
+    config.validate()?;
+    if !is_absent_or_empty(out)? {
+        return Err(SynthError::OutputExists {
+            path: out.to_path_buf(),
+        });
+    }
+    let world = prepare(config, config_dir)?;
+    let staging = sibling(out, "staging");
+    let result = write_staged(config, &world, &staging, progress);
+    let report = match result {
+        Ok(report) => report,
+        Err(e) => {
+            remove_staging(&staging);
+            return Err(e);
+        }
+    };
+    std::fs::rename(&staging, out).map_err(|source| {
+        remove_staging(&staging);
+        SynthError::Io {
+            path: out.to_path_buf(),
+            source,
+        }
+    })?;
+    Ok(SynthReport {
+        root: out.to_path_buf(),
+        ..report
+    })
+}
+
+fn prepare(config: &SynthConfig, config_dir: &Path) -> Result<World, SynthError> {
+    let catalog = Catalog::from_config(&config.objects, config_dir)?;
+    let builder = SceneBuilder::new(config.scene.clone(), &catalog, config.camera)?;
+    let renderer = Renderer::new(config.camera, config.near)?;
+    let sensor = Xtion::new(config.sensor.clone(), config.camera)?;
+    let meshes = catalog
+        .all()
+        .map(|m| Ok((m.id, RenderMesh::new(&m.mesh, &m.name)?)))
+        .collect::<Result<_, PerceptionError>>()?;
+    Ok(World {
+        catalog,
+        builder,
+        renderer,
+        sensor,
+        meshes,
+    })
+}
+
+/// Renders and writes every split into `staging`, then adds the occlusion files and the
+/// config copy.
+fn write_staged(
+    config: &SynthConfig,
+    world: &World,
+    staging: &Path,
+    progress: &ProgressBar,
+) -> Result<SynthReport, SynthError> {
+    let started = Instant::now();
+    let camera = CameraInfo {
+        intrinsics: config.camera,
+        depth_scale: config.depth_scale,
+    };
+    let writer = DatasetWriter::create(staging, &camera, IfExists::Overwrite)?;
+    writer.write_models(&world.catalog.objects)?;
+    let (n_train, n_test) = config.split_sizes();
+    progress.set_length(((n_train + n_test) * config.views_per_scene) as u64);
+    let mut occlusion_files = Vec::new();
+    for (split_index, (split, n)) in [(&config.train_split, n_train), (&config.test_split, n_test)]
+        .into_iter()
+        .enumerate()
+    {
+        let per_scene: Vec<(u32, BTreeMap<u32, Vec<Occlusion>>)> = (0..n as u32)
+            .into_par_iter()
+            .map(|scene_id| {
+                let seed = scene_seed(config.seed, split_index as u64, scene_id);
+                let occlusion = write_scene(config, world, &writer, split, scene_id, seed, progress)?;
+                Ok((scene_id, occlusion))
+            })
+            .collect::<Result<_, SynthError>>()?;
+        occlusion_files.extend(per_scene.into_iter().map(|(id, occ)| (split.clone(), id, occ)));
+    }
+    let root = writer.finish()?;
+    for (split, scene_id, occlusion) in occlusion_files {
+        let path = root
+            .join(&split)
+            .join(perception::bop::scene_dir_name(scene_id))
+            .join(SCENE_OCCLUSION);
+        let json = serde_json::to_vec_pretty(&occlusion).map_err(|e| SynthError::Config {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        perception::atomic::write_atomic(&path, &json)?;
+    }
+    perception::atomic::write_atomic(root.join(CONFIG_COPY), config.to_yaml()?.as_bytes())?;
+    Ok(SynthReport {
+        root,
+        frames: (n_train + n_test) * config.views_per_scene,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Renders the views of one scene and writes them; returns their occlusion entries.
+fn write_scene(
+    config: &SynthConfig,
+    world: &World,
+    writer: &DatasetWriter,
+    split: &str,
+    scene_id: u32,
+    seed: u64,
+    progress: &ProgressBar,
+) -> Result<BTreeMap<u32, Vec<Occlusion>>, SynthError> {
+    let scene = world.builder.scene(seed)?;
+    let fixtures = scene
+        .fixtures
+        .iter()
+        .map(|f| RenderMesh::new(&f.mesh, f.name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut scene_writer = writer.scene(split, scene_id)?;
+    let mut occlusion = BTreeMap::new();
+    for view in 0..config.views_per_scene as u32 {
+        let view_seed = mix(seed, 1 + u64::from(view));
+        let frame = render_view(world, &scene, &fixtures, view_seed)?;
+        let record = ImageRecord {
+            frame: &frame.rgbd,
+            depth_scale: config.depth_scale,
+            world_to_camera: Some(frame.world_from_camera.inverse()),
+            instances: &frame.instances,
+            infos: &frame.infos,
+            masks: &frame.masks,
+        };
+        scene_writer.add_image(view, &record)?;
+        occlusion.insert(view, frame.occlusion);
+        progress.inc(1);
+    }
+    scene_writer.finish()?;
+    Ok(occlusion)
+}
+
+/// One rendered, measured and annotated image.
+pub struct ViewFrame {
+    pub world_from_camera: nalgebra::Isometry3<f64>,
+    pub rgbd: RgbdFrame,
+    pub instances: Vec<GtInstance>,
+    pub infos: Vec<GtInfo>,
+    pub masks: Vec<InstanceMasks>,
+    pub occlusion: Vec<Occlusion>,
+}
+
+/// Renders one view: annotated objects get render ids 1..=n in ground-truth order, then
+/// clutter and fixtures.
+fn render_view(
+    world: &World,
+    scene: &Scene,
+    fixtures: &[RenderMesh],
+    seed: u64,
+) -> Result<ViewFrame, SynthError> {
+    let world_from_camera = world.builder.camera(seed);
+    let camera_from_world = world_from_camera.inverse();
+    let mut placements: Vec<_> = scene.objects.iter().filter(|p| p.annotated).collect();
+    let annotated = placements.len();
+    placements.extend(scene.objects.iter().filter(|p| !p.annotated));
+    let mut instances: Vec<Instance> = placements
+        .iter()
+        .map(|p| Instance {
+            mesh: &world.meshes[&p.obj_id],
+            model_to_camera: camera_from_world * p.world_from_object,
+            id: 0,
+        })
+        .collect();
+    instances.extend(fixtures.iter().map(|mesh| Instance {
+        mesh,
+        model_to_camera: camera_from_world,
+        id: 0,
+    }));
+    for (k, inst) in instances.iter_mut().enumerate() {
+        inst.id = u16::try_from(k + 1).map_err(|_| SynthError::Field {
+            field: "scene.distractors_per_scene".into(),
+            message: "more than 65535 instances in one view".into(),
+        })?;
+    }
+    let light = scene.light_in(&world_from_camera);
+    let clean = world.renderer.render(&instances, &light, scene.background_colour)?;
+    let measured = world.sensor.observe(&clean, mix(seed, 0x5E45))?;
+    let intrinsics = *world.renderer.camera();
+    let rgbd = RgbdFrame::new(intrinsics, measured.rgb, measured.depth)?;
+
+    let mut frame = ViewFrame {
+        world_from_camera,
+        instances: Vec::with_capacity(annotated),
+        infos: Vec::with_capacity(annotated),
+        masks: Vec::with_capacity(annotated),
+        occlusion: Vec::with_capacity(annotated),
+        rgbd,
+    };
+    for (placement, instance) in placements.iter().zip(&instances).take(annotated) {
+        let model: &ObjectModel = world
+            .catalog
+            .by_id(placement.obj_id)
+            .expect("placements name catalog objects");
+        let masks = InstanceMasks {
+            full: world.renderer.silhouette(instance)?,
+            visible: clean.visible_mask(instance.id),
+        };
+        frame.infos.push(GtInfo::from_masks(
+            &masks.full,
+            &masks.visible,
+            &frame.rgbd.depth,
+            intrinsics.width,
+        ));
+        frame.occlusion.push(Occlusion {
+            obj_id: placement.obj_id,
+            invisible_surface_percentage: invisible_surface_percentage(
+                model,
+                &instance.model_to_camera,
+                &intrinsics,
+                &frame.rgbd.depth,
+            ),
+        });
+        frame.instances.push(GtInstance {
+            obj_id: placement.obj_id,
+            pose: instance.model_to_camera,
+        });
+        frame.masks.push(masks);
+    }
+    Ok(frame)
+}
+
+/// Seed of scene `scene_id` of split `split_index`: distinct streams per split.
+fn scene_seed(seed: u64, split_index: u64, scene_id: u32) -> u64 {
+    mix(mix(seed, split_index), u64::from(scene_id))
+}
+
+/// SplitMix64 finaliser of `a` combined with `b`: well-spread, deterministic sub-seeds.
+fn mix(a: u64, b: u64) -> u64 {
+    let mut z = a ^ b.wrapping_add(0x9E37_79B9_7F4A_7C15).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn sibling(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".{suffix}"));
+    path.with_file_name(name)
+}
+
+/// Removes what a failed run left (best effort: the error that stopped it matters more).
+fn remove_staging(staging: &Path) {
+    for dir in [staging.to_path_buf(), sibling(staging, "partial")] {
+        if dir.exists() {
+            if let Err(e) = std::fs::remove_dir_all(&dir) {
+                tracing::warn!(dir = %dir.display(), error = %e, "could not remove leftovers");
+            }
+        }
+    }
+}
+
+fn is_absent_or_empty(path: &Path) -> Result<bool, SynthError> {
+    match std::fs::read_dir(path) {
+        Ok(mut entries) => Ok(entries.next().is_none()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(true),
+        Err(source) => Err(SynthError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+    }
+}

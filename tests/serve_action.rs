@@ -1,0 +1,360 @@
+//! The pick action over loopback DDS: a real ros2-client action client against the server,
+//! each test on its own DDS domain. The pipeline is a scripted one (known poses, set stage
+//! times and failures), so what is checked is the ROS layer: goal semantics, feedback,
+//! results, cancel, busy policy, time limit, and steadiness over many goals.
+
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use densegrasp::serve::client::{PickClient, PickOutcome};
+use densegrasp::serve::codes::{ErrorCode, Stage};
+use densegrasp::serve::config::{BusyPolicy, ServerConfig};
+use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
+use densegrasp::serve::node::{new_node, spin, NodeThread};
+use densegrasp::serve::pipeline::{
+    GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+};
+use nalgebra::{Isometry3, Vector3};
+use ros2_client::action::GoalStatusEnum;
+use ros2_client::Node;
+
+const WAIT: Duration = Duration::from_secs(10);
+
+/// Known pose of the scripted object and the grasp's offset from it.
+fn object_pose() -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(0.05, -0.02, 0.61), Vector3::new(0.2, -0.4, 1.1))
+}
+fn grasp_offset() -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(0.0, 0.0, -0.12), Vector3::zeros())
+}
+const SCORE: f64 = 0.75;
+const OBJECTS: [&str; 2] = ["011_banana", "021_bleach_cleanser"];
+
+/// A pipeline with set stage durations whose first `failed_verifies` verify calls fail.
+struct Scripted {
+    stage_time: Duration,
+    failed_verifies: Arc<AtomicU32>,
+}
+
+impl Scripted {
+    fn boxed(stage_time: Duration, failed_verifies: u32) -> Box<dyn PickPipeline> {
+        Box::new(Scripted {
+            stage_time,
+            failed_verifies: Arc::new(AtomicU32::new(failed_verifies)),
+        })
+    }
+}
+
+impl PickPipeline for Scripted {
+    fn object_names(&self) -> Vec<String> {
+        OBJECTS.map(String::from).to_vec()
+    }
+    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+        std::thread::sleep(self.stage_time);
+        let name = match target {
+            Target::Named(name) => name.clone(),
+            Target::Any => OBJECTS[0].to_owned(),
+        };
+        Ok(Perception {
+            object_name: name,
+            object_pose: object_pose(),
+            confidence: 0.9,
+        })
+    }
+    fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
+        std::thread::sleep(self.stage_time);
+        Ok(GraspPlan {
+            grasp_pose: perception.object_pose * grasp_offset(),
+            score: SCORE,
+            motion: None,
+        })
+    }
+    fn execute(&mut self, _: &GraspPlan, _: MotionStep) -> StageResult<()> {
+        std::thread::sleep(self.stage_time);
+        Ok(())
+    }
+    fn verify(&mut self, _: &GraspPlan) -> StageResult<()> {
+        std::thread::sleep(self.stage_time);
+        let left = self.failed_verifies.load(Ordering::SeqCst);
+        if left > 0 {
+            self.failed_verifies.store(left - 1, Ordering::SeqCst);
+            return Err(StageError::new(ErrorCode::GraspFailed, "object slipped during the lift"));
+        }
+        Ok(())
+    }
+}
+
+fn config(policy: BusyPolicy) -> ServerConfig {
+    let mut config = ServerConfig::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/server.yaml"
+    )))
+    .unwrap();
+    config.goals.busy_policy = policy;
+    config.goals.result_wait = 5.0;
+    config
+}
+
+/// Server on its own thread and a client node, both on `domain`.
+struct Rig {
+    _server: NodeThread,
+    node: Node,
+    client: PickClient,
+}
+
+fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -> Rig {
+    let server = NodeThread::spawn(config.clone(), domain, Box::new(move |_| Ok(pipeline))).unwrap();
+    let mut node = new_node("/test", "pick_client", domain).unwrap();
+    let client = PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
+    Rig {
+        _server: server,
+        node,
+        client,
+    }
+}
+
+impl Rig {
+    /// Runs `work` with the client node's spinner beside it.
+    fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient) -> T) -> T {
+        let spinner = spin(&mut self.node).unwrap();
+        let client = &self.client;
+        let node = &self.node;
+        smol::block_on(smol::future::or(
+            async {
+                client.wait_for_server(node, WAIT).await.unwrap();
+                work(client).await
+            },
+            async {
+                spinner.await;
+                unreachable!("the spinner ends only when the node stops")
+            },
+        ))
+    }
+}
+
+fn goal(name: &str) -> PickGoal {
+    PickGoal {
+        object_name: name.into(),
+        max_attempts: 0,
+        plan_only: false,
+        time_limit: 0.0,
+    }
+}
+
+fn finished(outcome: PickOutcome) -> (GoalStatusEnum, PickResult, Vec<PickFeedback>) {
+    match outcome {
+        PickOutcome::Finished {
+            status,
+            result,
+            feedback,
+        } => (status, result, feedback),
+        PickOutcome::Rejected(r) => panic!("goal rejected: {r:?}"),
+    }
+}
+
+fn stages(feedback: &[PickFeedback]) -> Vec<(u32, Stage)> {
+    feedback
+        .iter()
+        .map(|f| (f.attempt, Stage::from_u8(f.stage).expect("a known stage")))
+        .collect()
+}
+
+#[test]
+fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
+    let stage_time = Duration::from_millis(20);
+    let mut rig = rig(61, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 1));
+    let outcome = rig.run(async |c| c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await);
+    let (status, result, feedback) = finished(outcome.unwrap());
+    assert_eq!(status, GoalStatusEnum::Succeeded);
+    assert!(result.success);
+    assert_eq!(result.error_code, ErrorCode::None as u8);
+    assert_eq!(result.object_name, "021_bleach_cleanser");
+    let expected: Vec<(u32, Stage)> = [1, 2]
+        .into_iter()
+        .flat_map(|n| Stage::FULL_ATTEMPT.map(|s| (n, s)))
+        .collect();
+    assert_eq!(stages(&feedback), expected);
+    assert_eq!(feedback[0].best_score, 0.0, "no plan before the first planning stage");
+    assert_eq!(feedback[2].best_score, SCORE);
+    assert!(feedback.windows(2).all(|w| w[1].elapsed >= w[0].elapsed));
+    // Attempts: the first failed in verify with its reason, the second succeeded.
+    assert_eq!(result.attempts.len(), 2);
+    assert_eq!(result.attempts[0].failure_code, ErrorCode::GraspFailed as u8);
+    assert!(result.attempts[0].failure_reason.contains("slipped"));
+    assert!(result.attempts[1].success && result.attempts[1].number == 2);
+    // Poses come back as sent by the pipeline, in the configured camera frame.
+    let frame = config(BusyPolicy::Reject).frames.camera;
+    assert_eq!(result.object_pose.header.frame_id, frame);
+    let got = result.object_pose.pose.to_isometry();
+    assert!((got.translation.vector - object_pose().translation.vector).norm() < 1e-12);
+    assert!(got.rotation.angle_to(&object_pose().rotation) < 1e-9);
+    let grasp = result.grasp_pose.pose.to_isometry();
+    let want = object_pose() * grasp_offset();
+    assert!((grasp.translation.vector - want.translation.vector).norm() < 1e-12);
+    // Timings: each stage slept `stage_time` per call (2 attempts × 1 perceive, 3 execute…).
+    let t = &result.timings;
+    let s = stage_time.as_secs_f64();
+    assert!(t.perceive >= 2.0 * s && t.execute >= 6.0 * s && t.verify >= 2.0 * s, "{t:?}");
+    assert!(t.total >= t.perceive + t.plan + t.execute + t.verify - 1e-9, "{t:?}");
+}
+
+#[test]
+fn plan_only_stops_after_planning() {
+    let mut rig = rig(62, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
+    let outcome = rig.run(async |c| {
+        c.pick(PickGoal { plan_only: true, ..goal("any") }, WAIT, |_| false).await
+    });
+    let (status, result, feedback) = finished(outcome.unwrap());
+    assert_eq!(status, GoalStatusEnum::Succeeded);
+    assert_eq!(stages(&feedback), vec![(1, Stage::Perceiving), (1, Stage::Planning)]);
+    assert_eq!(result.object_name, OBJECTS[0], "`any` resolves to the object perceived");
+    assert_eq!(result.attempts[0].grasp_score, SCORE);
+}
+
+#[test]
+fn cancel_mid_way_ends_canceled_and_the_node_keeps_serving() {
+    let mut rig = rig(63, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(60), 0));
+    let (canceled, next) = rig.run(async |c| {
+        let canceled = c
+            .pick(goal("011_banana"), WAIT, |f| f.stage == Stage::Approaching as u8)
+            .await;
+        let next = c.pick(PickGoal { plan_only: true, ..goal("011_banana") }, WAIT, |_| false).await;
+        (canceled, next)
+    });
+    let (status, result, feedback) = finished(canceled.unwrap());
+    assert_eq!(status, GoalStatusEnum::Canceled);
+    assert_eq!(result.error_code, ErrorCode::Canceled as u8);
+    assert!(!result.success);
+    // The cancel lands during Approaching; the server stops before the next stage but one at most.
+    let seen: Vec<Stage> = stages(&feedback).into_iter().map(|(_, s)| s).collect();
+    assert!(seen.starts_with(&[Stage::Perceiving, Stage::Planning, Stage::Approaching]), "{seen:?}");
+    assert!(!seen.contains(&Stage::Verifying) && seen.len() <= 4, "{seen:?}");
+    assert_eq!(finished(next.unwrap()).0, GoalStatusEnum::Succeeded);
+}
+
+#[test]
+fn busy_server_rejects_under_reject_policy() {
+    let mut rig = rig(64, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(50), 0));
+    let (first, second) = rig.run(async |c| {
+        let first = c.pick(goal("011_banana"), WAIT, |_| false);
+        let second = async {
+            smol::Timer::after(Duration::from_millis(120)).await;
+            c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await
+        };
+        futures::join!(first, second)
+    });
+    assert_eq!(finished(first.unwrap()).0, GoalStatusEnum::Succeeded);
+    match second.unwrap() {
+        PickOutcome::Rejected(r) => {
+            assert_eq!(r.error_code, ErrorCode::Busy as u8);
+            assert!(r.reason.contains("busy_policy: reject"), "{}", r.reason);
+        }
+        other => panic!("expected a rejection, got {other:?}"),
+    }
+}
+
+#[test]
+fn busy_server_queues_under_queue_policy() {
+    let mut rig = rig(65, config(BusyPolicy::Queue), Scripted::boxed(Duration::from_millis(40), 0));
+    let ((first, first_done), second) = rig.run(async |c| {
+        let first = async {
+            let outcome = c.pick(goal("011_banana"), WAIT, |_| false).await;
+            (outcome, Instant::now())
+        };
+        let second = async {
+            smol::Timer::after(Duration::from_millis(100)).await;
+            let sent = Instant::now();
+            (c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await, sent)
+        };
+        futures::join!(first, second)
+    });
+    let (second, second_sent) = second;
+    assert_eq!(finished(first.unwrap()).0, GoalStatusEnum::Succeeded);
+    let (status, result, _) = finished(second.unwrap());
+    assert_eq!(status, GoalStatusEnum::Succeeded);
+    // It waited: its own run is shorter than the time from sending it to the first's end and on.
+    assert!(first_done > second_sent);
+    assert_eq!(result.object_name, "021_bleach_cleanser");
+}
+
+#[test]
+fn unknown_objects_and_bad_limits_are_rejected_with_the_reason() {
+    let mut rig = rig(66, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
+    let (unknown, negative, too_many) = rig.run(async |c| {
+        (
+            c.pick(goal("012_strawberry"), WAIT, |_| false).await,
+            c.pick(PickGoal { time_limit: -1.0, ..goal("any") }, WAIT, |_| false).await,
+            c.pick(PickGoal { max_attempts: 1000, ..goal("any") }, WAIT, |_| false).await,
+        )
+    });
+    let rejection = |o: Result<PickOutcome, _>| match o.unwrap() {
+        PickOutcome::Rejected(r) => r,
+        other => panic!("expected a rejection, got {other:?}"),
+    };
+    let r = rejection(unknown);
+    assert_eq!(r.error_code, ErrorCode::UnknownObject as u8);
+    assert!(r.reason.contains("012_strawberry") && r.reason.contains("011_banana"), "{}", r.reason);
+    let r = rejection(negative);
+    assert_eq!(r.error_code, ErrorCode::InvalidGoal as u8);
+    assert!(r.reason.contains("time_limit"), "{}", r.reason);
+    let r = rejection(too_many);
+    assert_eq!(r.error_code, ErrorCode::InvalidGoal as u8);
+    assert!(r.reason.contains("max_attempts"), "{}", r.reason);
+}
+
+#[test]
+fn the_time_limit_aborts_with_the_timeout_code() {
+    let stage_time = Duration::from_millis(200);
+    let mut rig = rig(67, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 0));
+    let limit = 0.5;
+    let (outcome, took) = rig.run(async |c| {
+        let sent = Instant::now();
+        let outcome = c.pick(PickGoal { time_limit: limit, ..goal("011_banana") }, WAIT, |_| false).await;
+        (outcome, sent.elapsed())
+    });
+    let (status, result, _) = finished(outcome.unwrap());
+    assert_eq!(status, GoalStatusEnum::Aborted);
+    assert_eq!(result.error_code, ErrorCode::Timeout as u8);
+    assert!(result.message.contains("time limit"), "{}", result.message);
+    // Aborted at the limit (mid-stage), not at the end of the stage in flight or later.
+    assert!(result.timings.total >= limit && result.timings.total < limit + 0.15, "{:?}", result.timings);
+    assert!(took < Duration::from_secs_f64(limit + 1.0), "{took:?}");
+}
+
+fn threads() -> usize {
+    std::fs::read_dir("/proc/self/task").unwrap().count()
+}
+
+fn rss_kib() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .unwrap()
+}
+
+#[test]
+fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
+    let mut rig = rig(68, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
+    let (before, after) = rig.run(async |c| {
+        let run = async |n: usize| {
+            for i in 0..n {
+                let name = OBJECTS[i % 2];
+                let (status, result, feedback) = finished(c.pick(goal(name), WAIT, |_| false).await.unwrap());
+                assert_eq!(status, GoalStatusEnum::Succeeded, "goal {i}");
+                assert_eq!(result.object_name, name, "goal {i} got another goal's result");
+                assert_eq!(feedback.len(), Stage::FULL_ATTEMPT.len(), "goal {i}");
+            }
+        };
+        run(20).await; // warm up: DDS buffers, allocator pools
+        let before = (threads(), rss_kib());
+        run(100).await;
+        (before, (threads(), rss_kib()))
+    });
+    assert_eq!(after.0, before.0, "thread count changed over 100 goals");
+    let grown = after.1.saturating_sub(before.1);
+    assert!(grown < 2048, "RSS grew by {grown} KiB over 100 goals ({before:?} → {after:?})");
+    assert_eq!(rig.client.unclaimed_results(), 0, "a goal got more than one result");
+}
