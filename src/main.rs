@@ -15,6 +15,10 @@ struct Cli {
 enum Command {
     /// Render a synthetic BOP dataset of the simulated table.
     Synth(cmd::synth::Args),
+    /// Estimate object poses in one RGB-D frame (JSON and an overlay PNG).
+    Estimate(cmd::estimate::Args),
+    /// Evaluate pose accuracy on a BOP dataset (the paper's Tables 1 and 3).
+    Eval(cmd::eval::Args),
     /// Print speed figures of a component.
     Bench {
         #[command(subcommand)]
@@ -34,6 +38,8 @@ fn main() -> anyhow::Result<()> {
         .init();
     match Cli::parse().command {
         Command::Synth(args) => cmd::synth::run(args),
+        Command::Estimate(args) => cmd::estimate::run(args),
+        Command::Eval(args) => cmd::eval::run(args),
         Command::Bench { which } => cmd::bench::run(which),
         Command::Serve(args) => cmd::serve::run(args),
     }

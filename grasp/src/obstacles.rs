@@ -93,7 +93,7 @@ impl<'a> SceneObstacles<'a> {
             .cloud
             .as_ref()
             .map(|c| (Obstacle::Cloud, c as &dyn Shape, &*IDENTITY));
-        table.chain(target).chain(others).chain(cloud)
+        table.into_iter().chain(target).chain(others).chain(cloud)
     }
 
     /// The first obstacle any part overlaps, with the parts where they are.

@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 use robot_model::{
-    swept_hand_motion, CollisionModel, Environment, IkFailure, IkOptions, JointConfig, Obstacle, RobotModel,
+    swept_hand_motion, BasePose, CollisionModel, Environment, IkFailure, IkOptions, JointConfig, Obstacle, RobotModel,
     SweepFailure, SweepOptions, WholeBodyIk,
 };
 
@@ -81,8 +81,15 @@ impl<'m> HsrReach<'m> {
         };
         let mut initial = self.initial.clone();
         initial.set(MOTOR_JOINT, motor(request.opening));
+        // Prefer the base to stay where it stands.
+        let preferred_base = Some(BasePose {
+            x: initial.get("base_x_joint"),
+            y: initial.get("base_y_joint"),
+            yaw: initial.get("base_yaw_joint"),
+        });
         let ik_options = IkOptions {
             initial: Some(initial),
+            preferred_base,
             max_restarts: self.config.ik_max_restarts,
             seed: self.config.seed,
             ..IkOptions::default()

@@ -1,8 +1,8 @@
 """Writes a tiny model folder (manifest + three ONNX files + points) with analytic behaviour,
 for the Rust runtime's loading, shape-check and pipeline tests.
 
-usage: make_test_models.py OUT_DIR [VARIANT]
-VARIANT: ok (default) | wrong_points | wrong_dtype | wrong_name
+usage: make_test_models.py OUT_ROOT
+writes one folder per variant: OUT_ROOT/{ok, wrong_points, wrong_dtype, wrong_name}
 
 Networks (N = 16 points, S = 8 crop, E = 6, segmentation 24 x 32, two objects):
 - segmentation: logits = [0, x_R - x_G - 1, x_G - x_R - 1] per pixel of the normalised image,
@@ -138,9 +138,10 @@ def refiner(path):
     save(graph, path)
 
 
-def main():
-    out = Path(sys.argv[1])
-    variant = sys.argv[2] if len(sys.argv) > 2 else "ok"
+VARIANTS = ["ok", "wrong_points", "wrong_dtype", "wrong_name"]
+
+
+def write_folder(out, variant):
     (out / "points").mkdir(parents=True, exist_ok=True)
     segmentation(out / "segmentation.onnx")
     estimator(out / "estimator.onnx", variant)
@@ -170,4 +171,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    for name in VARIANTS:
+        write_folder(Path(sys.argv[1]) / name, name)

@@ -17,17 +17,17 @@ fn python() -> PathBuf {
     venv
 }
 
-/// Builds the model folder of `variant` once per test process.
+/// Builds the model folders of every variant once per test process.
 fn model_dir(variant: &str) -> PathBuf {
     static ROOT: OnceLock<tempfile::TempDir> = OnceLock::new();
-    let root = ROOT.get_or_init(|| tempfile::tempdir().unwrap());
-    let dir = root.path().join(variant);
-    if !dir.join("manifest.yaml").exists() {
+    let root = ROOT.get_or_init(|| {
+        let root = tempfile::tempdir().unwrap();
         let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/make_test_models.py");
-        let status = Command::new(python()).arg(&script).arg(&dir).arg(variant).status().unwrap();
-        assert!(status.success(), "make_test_models.py {variant} failed");
-    }
-    dir
+        let status = Command::new(python()).arg(&script).arg(root.path()).status().unwrap();
+        assert!(status.success(), "make_test_models.py failed");
+        root
+    });
+    root.path().join(variant)
 }
 
 fn estimator() -> PoseEstimator {

@@ -25,7 +25,12 @@ pub struct IkBenchConfig {
 
 impl Default for IkBenchConfig {
     fn default() -> Self {
-        Self { targets: 1000, seed: 0, cloud_points: 2000, ik: IkOptions::default() }
+        Self {
+            targets: 1000,
+            seed: 0,
+            cloud_points: 2000,
+            ik: IkOptions::default(),
+        }
     }
 }
 
@@ -44,7 +49,8 @@ pub struct IkBenchReport {
 /// Runs the benchmark; `progress` is called after each target.
 pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBenchReport {
     let robot = RobotModel::hsrb();
-    let ik = WholeBodyIk::new(&robot).unwrap_or_else(|e| unreachable!("the built-in HSR-B has the IK joints (tested): {e}"));
+    let ik = WholeBodyIk::new(&robot)
+        .unwrap_or_else(|e| unreachable!("the built-in HSR-B has the IK joints (tested): {e}"));
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mut times = Vec::with_capacity(config.targets);
     let mut solutions = Vec::new();
@@ -53,7 +59,9 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
         let mut q = robot.random_config(&mut rng);
         q.set("base_x_joint", rng.random_range(-2.0..=2.0));
         q.set("base_y_joint", rng.random_range(-2.0..=2.0));
-        let Ok(target) = robot.fk_link(&q, HAND_LINK) else { continue };
+        let Ok(target) = robot.fk_link(&q, HAND_LINK) else {
+            continue;
+        };
         let started = Instant::now();
         let result = ik.solve(&target, &config.ik);
         times.push(started.elapsed().as_secs_f64());
@@ -66,17 +74,39 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
     }
     let total: f64 = times.iter().sum();
     times.sort_by(f64::total_cmp);
-    let quantile = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
+    let quantile = |p: f64| {
+        times
+            .get(((times.len() as f64 - 1.0) * p).round() as usize)
+            .copied()
+            .unwrap_or(f64::NAN)
+    };
 
     // Collision checks of the solutions against a table, two objects and a point cloud.
     let environment = Environment {
-        table: Some(Table { half_extents: Vector3::new(0.4, 0.8, 0.36), pose: Translation3::new(0.9, 0.0, 0.36).into() }),
+        table: Some(Table {
+            half_extents: Vector3::new(0.4, 0.8, 0.36),
+            pose: Translation3::new(0.9, 0.0, 0.36).into(),
+        }),
         objects: vec![
-            Obstacle { name: "can".into(), shape: SharedShape::cylinder(0.05, 0.035), pose: Translation3::new(0.8, 0.1, 0.77).into() },
-            Obstacle { name: "box".into(), shape: SharedShape::cuboid(0.05, 0.08, 0.1), pose: Translation3::new(0.9, -0.2, 0.82).into() },
+            Obstacle {
+                name: "can".into(),
+                shape: SharedShape::cylinder(0.05, 0.035),
+                pose: Translation3::new(0.8, 0.1, 0.77).into(),
+            },
+            Obstacle {
+                name: "box".into(),
+                shape: SharedShape::cuboid(0.05, 0.08, 0.1),
+                pose: Translation3::new(0.9, -0.2, 0.82).into(),
+            },
         ],
         points: (0..config.cloud_points)
-            .map(|_| Point3::new(rng.random_range(0.5..1.3), rng.random_range(-0.8..0.8), rng.random_range(0.72..0.9)))
+            .map(|_| {
+                Point3::new(
+                    rng.random_range(0.5..1.3),
+                    rng.random_range(-0.8..0.8),
+                    rng.random_range(0.72..0.9),
+                )
+            })
             .collect(),
         point_radius: 0.005,
     };

@@ -82,16 +82,20 @@ impl JointInfo {
             JointKind::Revolute { axis } => {
                 self.origin * UnitQuaternion::from_axis_angle(&axis, value)
             }
-            JointKind::Prismatic { axis } => self.origin * Translation3::from(axis.into_inner() * value),
+            JointKind::Prismatic { axis } => {
+                self.origin * Translation3::from(axis.into_inner() * value)
+            }
         }
     }
 }
 
+/// Collision shapes with their poses in a link's frame.
+pub type LinkShapes = Vec<(SharedShape, Isometry3<f64>)>;
+
 #[derive(Clone)]
 pub struct LinkInfo {
     pub name: String,
-    /// Collision shapes with their poses in the link frame.
-    pub shapes: Vec<(SharedShape, Isometry3<f64>)>,
+    pub shapes: LinkShapes,
 }
 
 /// A checked robot: links, joints in parent-before-child order, and the parsed URDF for `k`.
@@ -172,7 +176,10 @@ impl Description {
     }
 }
 
-fn index_links(urdf: &urdf_rs::Robot, file: &Path) -> Result<HashMap<String, usize>, RobotModelError> {
+fn index_links(
+    urdf: &urdf_rs::Robot,
+    file: &Path,
+) -> Result<HashMap<String, usize>, RobotModelError> {
     let mut index = HashMap::new();
     for (i, link) in urdf.links.iter().enumerate() {
         if index.insert(link.name.clone(), i).is_some() {
@@ -204,12 +211,15 @@ fn check_tree(
             });
         }
         let find = |field: &'static str, link: &str| {
-            links.get(link).copied().ok_or_else(|| RobotModelError::MissingLink {
-                file: file.to_owned(),
-                joint: joint.name.clone(),
-                field,
-                link: link.to_owned(),
-            })
+            links
+                .get(link)
+                .copied()
+                .ok_or_else(|| RobotModelError::MissingLink {
+                    file: file.to_owned(),
+                    joint: joint.name.clone(),
+                    field,
+                    link: link.to_owned(),
+                })
         };
         let parent = find("parent", &joint.parent.link)?;
         let child = find("child", &joint.child.link)?;
@@ -223,20 +233,30 @@ fn check_tree(
         }
         unordered.push(joint_info(joint, parent, child, file)?);
     }
-    let roots: Vec<usize> = (0..urdf.links.len()).filter(|l| !parent_of.contains_key(l)).collect();
+    let roots: Vec<usize> = (0..urdf.links.len())
+        .filter(|l| !parent_of.contains_key(l))
+        .collect();
     let root = match roots.as_slice() {
         [root] => *root,
         [] => {
             return Err(RobotModelError::Cycle {
                 file: file.to_owned(),
-                link: urdf.links.first().map(|l| l.name.clone()).unwrap_or_default(),
+                link: urdf
+                    .links
+                    .first()
+                    .map(|l| l.name.clone())
+                    .unwrap_or_default(),
             })
         }
         _ => {
             return Err(RobotModelError::Roots {
                 file: file.to_owned(),
                 count: roots.len(),
-                roots: roots.iter().map(|&l| urdf.links[l].name.as_str()).collect::<Vec<_>>().join(", "),
+                roots: roots
+                    .iter()
+                    .map(|&l| urdf.links[l].name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
             })
         }
     };
@@ -253,14 +273,23 @@ fn check_tree(
     }
     if ordered_ids.len() != unordered.len() {
         let reached: HashSet<usize> = ordered_ids.iter().copied().collect();
-        let stray = (0..unordered.len()).find(|id| !reached.contains(id)).unwrap_or(0);
+        let stray = (0..unordered.len())
+            .find(|id| !reached.contains(id))
+            .unwrap_or(0);
         return Err(RobotModelError::Cycle {
             file: file.to_owned(),
             link: urdf.links[unordered[stray].child].name.clone(),
         });
     }
-    let new_index: HashMap<usize, usize> = ordered_ids.iter().enumerate().map(|(new, &old)| (old, new)).collect();
-    let mut ordered: Vec<JointInfo> = ordered_ids.iter().map(|&old| unordered[old].clone()).collect();
+    let new_index: HashMap<usize, usize> = ordered_ids
+        .iter()
+        .enumerate()
+        .map(|(new, &old)| (old, new))
+        .collect();
+    let mut ordered: Vec<JointInfo> = ordered_ids
+        .iter()
+        .map(|&old| unordered[old].clone())
+        .collect();
     resolve_mimics(&mut ordered, urdf, &new_index, file)?;
     Ok((ordered, root))
 }
@@ -288,7 +317,10 @@ fn joint_info(
         if lower.is_finite() && upper.is_finite() && lower <= upper {
             Ok(Some((lower, upper)))
         } else {
-            Err(bad("limit", format!("lower {lower} and upper {upper} are not an interval")))
+            Err(bad(
+                "limit",
+                format!("lower {lower} and upper {upper} are not an interval"),
+            ))
         }
     };
     use urdf_rs::JointType as U;
@@ -337,10 +369,18 @@ fn resolve_mimics(
             joint: joint.name.clone(),
             target: mimic.joint.clone(),
         };
-        let target = joints.iter().position(|j| j.name == mimic.joint).ok_or_else(bad)?;
+        let target = joints
+            .iter()
+            .position(|j| j.name == mimic.joint)
+            .ok_or_else(bad)?;
         // `k` propagates one level only, so a mimic of a mimic would silently stay put.
         let target_joint = &joints[target];
-        if target_joint.kind == JointKind::Fixed || urdf.joints.iter().any(|j| j.name == mimic.joint && j.mimic.is_some()) {
+        if target_joint.kind == JointKind::Fixed
+            || urdf
+                .joints
+                .iter()
+                .any(|j| j.name == mimic.joint && j.mimic.is_some())
+        {
             return Err(bad());
         }
         joints[new_index[&old]].mimic = Some(Mimic {
@@ -357,7 +397,7 @@ fn link_shapes(
     file: &Path,
     dir: &Path,
     packages: &PackageMap,
-) -> Result<Vec<(SharedShape, Isometry3<f64>)>, RobotModelError> {
+) -> Result<LinkShapes, RobotModelError> {
     let geometry_error = |message: String| RobotModelError::Geometry {
         file: file.to_owned(),
         link: link.name.clone(),
@@ -376,26 +416,46 @@ fn link_shapes(
     for collision in &link.collision {
         let origin = Isometry3::from_parts(
             Translation3::from(Vector3::from(*collision.origin.xyz)),
-            UnitQuaternion::from_euler_angles(collision.origin.rpy[0], collision.origin.rpy[1], collision.origin.rpy[2]),
+            UnitQuaternion::from_euler_angles(
+                collision.origin.rpy[0],
+                collision.origin.rpy[1],
+                collision.origin.rpy[2],
+            ),
         );
         use urdf_rs::Geometry as G;
         let (shape, pose) = match &collision.geometry {
             G::Box { size } => {
-                let half = Vector3::new(positive("box x", size[0])?, positive("box y", size[1])?, positive("box z", size[2])?) / 2.0;
+                let half = Vector3::new(
+                    positive("box x", size[0])?,
+                    positive("box y", size[1])?,
+                    positive("box z", size[2])?,
+                ) / 2.0;
                 (SharedShape::cuboid(half.x, half.y, half.z), origin)
             }
             G::Cylinder { radius, length } => (
-                SharedShape::cylinder(positive("cylinder length", *length)? / 2.0, positive("cylinder radius", *radius)?),
+                SharedShape::cylinder(
+                    positive("cylinder length", *length)? / 2.0,
+                    positive("cylinder radius", *radius)?,
+                ),
                 origin * z_to_y,
             ),
             G::Capsule { radius, length } => (
-                SharedShape::capsule_y(positive("capsule length", *length)? / 2.0, positive("capsule radius", *radius)?),
+                SharedShape::capsule_y(
+                    positive("capsule length", *length)? / 2.0,
+                    positive("capsule radius", *radius)?,
+                ),
                 origin * z_to_y,
             ),
-            G::Sphere { radius } => (SharedShape::ball(positive("sphere radius", *radius)?), origin),
+            G::Sphere { radius } => (
+                SharedShape::ball(positive("sphere radius", *radius)?),
+                origin,
+            ),
             G::Mesh { filename, scale } => {
                 let scale = scale.as_ref().map(|s| **s).unwrap_or([1.0; 3]);
-                (load_mesh_hull(filename, scale, link, file, dir, packages)?, origin)
+                (
+                    load_mesh_hull(filename, scale, link, file, dir, packages)?,
+                    origin,
+                )
             }
         };
         shapes.push((shape, pose));
@@ -418,15 +478,19 @@ fn load_mesh_hull(
         message,
     };
     let path = packages.resolve(filename, dir).map_err(mesh_error)?;
-    let is_stl = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    let is_stl = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
     if !is_stl {
         return Err(mesh_error("only STL collision meshes are supported".into()));
     }
     let bytes = std::fs::read(&path).map_err(|e| mesh_error(format!("{}: {e}", path.display())))?;
-    let vertices = read_stl_vertices(&bytes).map_err(|e| mesh_error(format!("{}: {e}", path.display())))?;
+    let vertices =
+        read_stl_vertices(&bytes).map_err(|e| mesh_error(format!("{}: {e}", path.display())))?;
     let points: Vec<Point3<f64>> = vertices
         .iter()
         .map(|v| Point3::new(v[0] * scale[0], v[1] * scale[1], v[2] * scale[2]))
         .collect();
-    SharedShape::convex_hull(&points).ok_or_else(|| mesh_error("its vertices have no convex hull".into()))
+    SharedShape::convex_hull(&points)
+        .ok_or_else(|| mesh_error("its vertices have no convex hull".into()))
 }

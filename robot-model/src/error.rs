@@ -41,7 +41,9 @@ pub enum RobotModelError {
         joint: String,
         joint_type: String,
     },
-    #[error("{file}: joint `{joint}` mimics `{target}`, which is not a movable joint of this robot")]
+    #[error(
+        "{file}: joint `{joint}` mimics `{target}`, which is not a movable joint of this robot"
+    )]
     BadMimic {
         file: PathBuf,
         joint: String,

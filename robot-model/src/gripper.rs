@@ -6,8 +6,8 @@
 //! collision model are the same geometry.
 
 use nalgebra::{Isometry3, Vector3};
-use parry3d_f64::shape::SharedShape;
 
+use crate::description::LinkShapes;
 use crate::error::RobotModelError;
 use crate::model::{JointConfig, RobotModel, HAND_LINK};
 
@@ -17,7 +17,7 @@ const TIPS: [&str; 2] = ["hand_l_finger_tip_frame", "hand_r_finger_tip_frame"];
 /// The two-finger hand.
 pub struct Gripper {
     /// Hand links below the palm (palm included) with their shapes in the link frame.
-    links: Vec<(usize, Vec<(SharedShape, Isometry3<f64>)>)>,
+    links: Vec<(usize, LinkShapes)>,
     model_tips: [usize; 2],
     palm: usize,
     motor: (f64, f64),
@@ -42,19 +42,28 @@ impl Gripper {
 
     /// The built-in HSR-B hand.
     pub fn hsrb() -> Self {
-        Self::from_model(RobotModel::hsrb()).unwrap_or_else(|e| unreachable!("the built-in URDF has a hand (tested): {e}"))
+        Self::from_model(RobotModel::hsrb())
+            .unwrap_or_else(|e| unreachable!("the built-in URDF has a hand (tested): {e}"))
     }
 
     /// The hand of any model with `hand_palm_link`, `hand_motor_joint` and fingertip frames.
     pub fn from_model(model: RobotModel) -> Result<Self, RobotModelError> {
         let description = model.description();
-        let palm = description.link_index(HAND_LINK).ok_or_else(|| RobotModelError::UnknownLink(HAND_LINK.into()))?;
-        let motor_id = description
-            .joint_index(MOTOR_JOINT)
-            .ok_or(RobotModelError::MissingJoint { joint: MOTOR_JOINT.into(), user: "the gripper" })?;
+        let palm = description
+            .link_index(HAND_LINK)
+            .ok_or_else(|| RobotModelError::UnknownLink(HAND_LINK.into()))?;
+        let motor_id =
+            description
+                .joint_index(MOTOR_JOINT)
+                .ok_or(RobotModelError::MissingJoint {
+                    joint: MOTOR_JOINT.into(),
+                    user: "the gripper",
+                })?;
         let mut model_tips = [0; 2];
         for (slot, tip) in model_tips.iter_mut().zip(TIPS) {
-            *slot = description.link_index(tip).ok_or_else(|| RobotModelError::UnknownLink(tip.into()))?;
+            *slot = description
+                .link_index(tip)
+                .ok_or_else(|| RobotModelError::UnknownLink(tip.into()))?;
         }
         let joints = &description.joints;
         // Finger travel: the motor's limits, narrowed by those of the mimics it drives.
@@ -62,25 +71,44 @@ impl Gripper {
         for joint in joints.iter() {
             if let (Some(m), Some((lo, hi))) = (joint.mimic, joint.limits) {
                 if m.joint == motor_id && m.multiplier != 0.0 {
-                    let (a, b) = ((lo - m.offset) / m.multiplier, (hi - m.offset) / m.multiplier);
+                    let (a, b) = (
+                        (lo - m.offset) / m.multiplier,
+                        (hi - m.offset) / m.multiplier,
+                    );
                     motor = (motor.0.max(a.min(b)), motor.1.min(a.max(b)));
                 }
             }
         }
         let links = (0..description.links.len())
-            .filter(|&l| l == palm || description.path_to(l).iter().any(|&j| joints[j].parent == palm))
+            .filter(|&l| {
+                l == palm
+                    || description
+                        .path_to(l)
+                        .iter()
+                        .any(|&j| joints[j].parent == palm)
+            })
             .filter(|&l| !description.links[l].shapes.is_empty())
             .map(|l| (l, description.links[l].shapes.clone()))
             .collect();
         let joint_count = joints.len();
-        Ok(Self { links, model_tips, palm, motor, joint_count, model })
+        Ok(Self {
+            links,
+            model_tips,
+            palm,
+            motor,
+            joint_count,
+            model,
+        })
     }
 
     /// Link poses in the palm frame at a motor angle.
     fn hand_poses(&self, motor: f64) -> Vec<Isometry3<f64>> {
         let q = JointConfig::new().with(MOTOR_JOINT, motor);
         // Values in range by construction; fall back to the raw vector without checks.
-        let values = self.model.joint_values(&q).unwrap_or_else(|_| vec![0.0; self.joint_count]);
+        let values = self
+            .model
+            .joint_values(&q)
+            .unwrap_or_else(|_| vec![0.0; self.joint_count]);
         let poses = self.model.link_poses(&values);
         let palm_inverse = poses[self.palm].inverse();
         poses.iter().map(|p| palm_inverse * p).collect()
@@ -94,19 +122,31 @@ impl Gripper {
 
     /// Fingertip (pad) distance range (m): 0 where the pads meet, up to fully open.
     pub fn opening_range(&self) -> (f64, f64) {
-        (0.0_f64.max(self.opening_at(self.motor.0)), self.opening_at(self.motor.1))
+        (
+            0.0_f64.max(self.opening_at(self.motor.0)),
+            self.opening_at(self.motor.1),
+        )
     }
 
     /// The motor angle giving a fingertip distance, by bisection (the opening grows with it).
     pub fn motor_angle(&self, opening: f64) -> Result<f64, RobotModelError> {
         let (min, max) = self.opening_range();
         if !(opening.is_finite() && (min..=max).contains(&opening)) {
-            return Err(RobotModelError::OutOfLimits { joint: "gripper opening".into(), value: opening, lower: min, upper: max });
+            return Err(RobotModelError::OutOfLimits {
+                joint: "gripper opening".into(),
+                value: opening,
+                lower: min,
+                upper: max,
+            });
         }
         let (mut lo, mut hi) = self.motor;
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
-            if self.opening_at(mid) < opening { lo = mid } else { hi = mid }
+            if self.opening_at(mid) < opening {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         Ok(0.5 * (lo + hi))
     }
@@ -114,18 +154,24 @@ impl Gripper {
     /// How far along the approach axis the fingertips reach beyond the palm origin (m).
     pub fn fingertip_depth(&self, opening: f64) -> Result<f64, RobotModelError> {
         let poses = self.hand_poses(self.motor_angle(opening)?);
-        Ok(self.model_tips.iter().map(|&t| poses[t].translation.vector.dot(&Self::approach_axis())).fold(f64::INFINITY, f64::min))
+        Ok(self
+            .model_tips
+            .iter()
+            .map(|&t| poses[t].translation.vector.dot(&Self::approach_axis()))
+            .fold(f64::INFINITY, f64::min))
     }
 
     /// Palm and finger shapes with their poses in the palm frame, for a fingertip distance.
-    pub fn shapes(&self, opening: f64) -> Result<Vec<(SharedShape, Isometry3<f64>)>, RobotModelError> {
+    pub fn shapes(&self, opening: f64) -> Result<LinkShapes, RobotModelError> {
         let poses = self.hand_poses(self.motor_angle(opening)?);
         Ok(self
             .links
             .iter()
             .flat_map(|(link, shapes)| {
                 let pose = poses[*link];
-                shapes.iter().map(move |(shape, local)| (shape.clone(), pose * local))
+                shapes
+                    .iter()
+                    .map(move |(shape, local)| (shape.clone(), pose * local))
             })
             .collect())
     }

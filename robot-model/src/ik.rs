@@ -8,7 +8,9 @@
 //! preferred pose, arm joints near the middle of their ranges). Seeded restarts cover the
 //! arm's branches.
 
-use nalgebra::{Isometry3, Matrix6, SMatrix, SVector, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    Isometry3, Matrix6, SMatrix, SVector, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -119,8 +121,14 @@ struct ChainJoint {
 enum Motion {
     /// Fixed, or a joint the IK holds at its initial value (baked into `origin`).
     None,
-    Revolute { axis: Unit<Vector3<f64>>, variable: usize },
-    Prismatic { axis: Unit<Vector3<f64>>, variable: usize },
+    Revolute {
+        axis: Unit<Vector3<f64>>,
+        variable: usize,
+    },
+    Prismatic {
+        axis: Unit<Vector3<f64>>,
+        variable: usize,
+    },
 }
 
 /// Whole-body IK for the hand of a model with the [`WHOLE_BODY_JOINTS`].
@@ -144,9 +152,14 @@ impl<'m> WholeBodyIk<'m> {
             let id = description
                 .joint_index(name)
                 .filter(|&id| description.joints[id].kind != JointKind::Fixed)
-                .ok_or(RobotModelError::MissingJoint { joint: (*name).to_owned(), user: "whole-body IK" })?;
+                .ok_or(RobotModelError::MissingJoint {
+                    joint: (*name).to_owned(),
+                    user: "whole-body IK",
+                })?;
             joint_ids[i] = id;
-            let (lo, hi) = description.joints[id].limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+            let (lo, hi) = description.joints[id]
+                .limits
+                .unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
             lower[i] = lo;
             upper[i] = hi;
         }
@@ -162,12 +175,21 @@ impl<'m> WholeBodyIk<'m> {
                 )));
             }
         }
-        let shoulder_at = path.iter().position(|&j| j == joint_ids[SHOULDER]).unwrap_or(0);
+        let shoulder_at = path
+            .iter()
+            .position(|&j| j == joint_ids[SHOULDER])
+            .unwrap_or(0);
         let reach = path[shoulder_at + 1..]
             .iter()
             .map(|&j| description.joints[j].origin.translation.vector.norm())
             .sum();
-        Ok(Self { model, lower, upper, joint_ids, reach })
+        Ok(Self {
+            model,
+            lower,
+            upper,
+            joint_ids,
+            reach,
+        })
     }
 
     /// The world-to-palm chain with every joint but the eight frozen at `values`.
@@ -180,24 +202,38 @@ impl<'m> WholeBodyIk<'m> {
             let joint = &description.joints[joint_id];
             let variable = self.joint_ids.iter().position(|&id| id == joint_id);
             let motion = match (variable, joint.kind) {
-                (Some(variable), JointKind::Revolute { axis }) => Motion::Revolute { axis, variable },
-                (Some(variable), JointKind::Prismatic { axis }) => Motion::Prismatic { axis, variable },
+                (Some(variable), JointKind::Revolute { axis }) => {
+                    Motion::Revolute { axis, variable }
+                }
+                (Some(variable), JointKind::Prismatic { axis }) => {
+                    Motion::Prismatic { axis, variable }
+                }
                 _ => Motion::None,
             };
             match motion {
                 Motion::None => pending *= joint.transform(values[joint_id]),
                 _ => {
-                    chain.push(ChainJoint { origin: pending * joint.origin, motion });
+                    chain.push(ChainJoint {
+                        origin: pending * joint.origin,
+                        motion,
+                    });
                     pending = Isometry3::identity();
                 }
             }
         }
-        chain.push(ChainJoint { origin: pending, motion: Motion::None });
+        chain.push(ChainJoint {
+            origin: pending,
+            motion: Motion::None,
+        });
         chain
     }
 
     /// Solves for a world-frame palm pose.
-    pub fn solve(&self, target: &Isometry3<f64>, options: &IkOptions) -> Result<IkSolution, IkFailure> {
+    pub fn solve(
+        &self,
+        target: &Isometry3<f64>,
+        options: &IkOptions,
+    ) -> Result<IkSolution, IkFailure> {
         check_target(target)?;
         let initial = options.initial.clone().unwrap_or_default();
         let values = self
@@ -220,23 +256,34 @@ impl<'m> WholeBodyIk<'m> {
                 (0, Some(warm)) => warm,
                 _ => self.seed(&chain, target, restart, &mut rng),
             };
-            let (q, position_error, orientation_error, used) = self.descend(&chain, target, seed, &preferred, options);
+            let (q, position_error, orientation_error, used) =
+                self.descend(&chain, target, seed, &preferred, options);
             iterations += used;
-            if position_error <= options.position_tolerance && orientation_error <= options.orientation_tolerance {
+            if position_error <= options.position_tolerance
+                && orientation_error <= options.orientation_tolerance
+            {
                 let mut config = initial;
                 for (name, value) in WHOLE_BODY_JOINTS.iter().zip(q.iter()) {
                     config.set(name, *value);
                 }
-                return Ok(IkSolution { config, position_error, orientation_error, iterations, restarts: restart });
+                return Ok(IkSolution {
+                    config,
+                    position_error,
+                    orientation_error,
+                    iterations,
+                    restarts: restart,
+                });
             }
             let score = position_error + 0.1 * orientation_error;
             if best.is_none_or(|(_, p, o)| score < p + 0.1 * o) {
                 best = Some((q, position_error, orientation_error));
             }
         }
-        let (q, position_error, orientation_error) = best.unwrap_or((Q::zeros(), f64::INFINITY, f64::INFINITY));
+        let (q, position_error, orientation_error) =
+            best.unwrap_or((Q::zeros(), f64::INFINITY, f64::INFINITY));
         let at_limit = (0..8).find(|&i| {
-            (self.lower[i].is_finite() && q[i] <= self.lower[i] + 1e-9) || (self.upper[i].is_finite() && q[i] >= self.upper[i] - 1e-9)
+            (self.lower[i].is_finite() && q[i] <= self.lower[i] + 1e-9)
+                || (self.upper[i].is_finite() && q[i] >= self.upper[i] - 1e-9)
         });
         Err(match at_limit {
             Some(i) if i >= BASE_JOINTS => IkFailure::JointLimits {
@@ -244,7 +291,11 @@ impl<'m> WholeBodyIk<'m> {
                 position_error,
                 orientation_error,
             },
-            _ => IkFailure::NoConvergence { restarts: options.max_restarts, position_error, orientation_error },
+            _ => IkFailure::NoConvergence {
+                restarts: options.max_restarts,
+                position_error,
+                orientation_error,
+            },
         })
     }
 
@@ -257,11 +308,19 @@ impl<'m> WholeBodyIk<'m> {
             match joint.motion {
                 Motion::None => {}
                 Motion::Revolute { axis, variable } => {
-                    axes[variable] = (pose.rotation * axis.into_inner(), pose.translation.vector, true);
+                    axes[variable] = (
+                        pose.rotation * axis.into_inner(),
+                        pose.translation.vector,
+                        true,
+                    );
                     pose *= UnitQuaternion::from_axis_angle(&axis, q[variable]);
                 }
                 Motion::Prismatic { axis, variable } => {
-                    axes[variable] = (pose.rotation * axis.into_inner(), pose.translation.vector, false);
+                    axes[variable] = (
+                        pose.rotation * axis.into_inner(),
+                        pose.translation.vector,
+                        false,
+                    );
                     pose *= Translation3::from(axis.into_inner() * q[variable]);
                 }
             }
@@ -269,7 +328,11 @@ impl<'m> WholeBodyIk<'m> {
         let end = pose.translation.vector;
         let mut jacobian = Jacobian::zeros();
         for (i, (axis, point, revolute)) in axes.iter().enumerate() {
-            let (linear, angular) = if *revolute { (axis.cross(&(end - point)), *axis) } else { (*axis, Vector3::zeros()) };
+            let (linear, angular) = if *revolute {
+                (axis.cross(&(end - point)), *axis)
+            } else {
+                (*axis, Vector3::zeros())
+            };
             jacobian.fixed_view_mut::<3, 1>(0, i).copy_from(&linear);
             jacobian.fixed_view_mut::<3, 1>(3, i).copy_from(&angular);
         }
@@ -277,12 +340,22 @@ impl<'m> WholeBodyIk<'m> {
     }
 
     /// Damped least-squares descent from `q`; returns the end point and its errors.
-    fn descend(&self, chain: &[ChainJoint], target: &Isometry3<f64>, mut q: Q, preferred: &Preference, options: &IkOptions) -> (Q, f64, f64, usize) {
+    fn descend(
+        &self,
+        chain: &[ChainJoint],
+        target: &Isometry3<f64>,
+        mut q: Q,
+        preferred: &Preference,
+        options: &IkOptions,
+    ) -> (Q, f64, f64, usize) {
         const MAX_STEP: f64 = 0.25;
         for iteration in 0..options.max_iterations {
             let (pose, jacobian) = self.forward(chain, &q);
             let error = pose_error(&pose, target);
-            let errors = (error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm());
+            let errors = (
+                error.fixed_rows::<3>(0).norm(),
+                error.fixed_rows::<3>(3).norm(),
+            );
             if errors.0 <= options.position_tolerance && errors.1 <= options.orientation_tolerance {
                 return (q, errors.0, errors.1, iteration);
             }
@@ -316,7 +389,12 @@ impl<'m> WholeBodyIk<'m> {
         }
         let (pose, _) = self.forward(chain, &q);
         let error = pose_error(&pose, target);
-        (q, error.fixed_rows::<3>(0).norm(), error.fixed_rows::<3>(3).norm(), options.max_iterations)
+        (
+            q,
+            error.fixed_rows::<3>(0).norm(),
+            error.fixed_rows::<3>(3).norm(),
+            options.max_iterations,
+        )
     }
 
     /// The lowest and highest palm heights any configuration reaches.
@@ -326,14 +404,23 @@ impl<'m> WholeBodyIk<'m> {
             for joint in chain {
                 pose *= joint.origin;
                 match joint.motion {
-                    Motion::Revolute { variable, .. } if variable == SHOULDER => return pose.translation.z,
-                    Motion::Prismatic { axis, variable } => pose *= Translation3::from(axis.into_inner() * if variable == 3 { lift } else { 0.0 }),
+                    Motion::Revolute { variable, .. } if variable == SHOULDER => {
+                        return pose.translation.z
+                    }
+                    Motion::Prismatic { axis, variable } => {
+                        pose *= Translation3::from(
+                            axis.into_inner() * if variable == 3 { lift } else { 0.0 },
+                        )
+                    }
                     _ => {}
                 }
             }
             pose.translation.z
         };
-        let (low, high) = (shoulder_height(self.lower[3]), shoulder_height(self.upper[3]));
+        let (low, high) = (
+            shoulder_height(self.lower[3]),
+            shoulder_height(self.upper[3]),
+        );
         (low.min(high) - self.reach, low.max(high) + self.reach)
     }
 
@@ -345,7 +432,9 @@ impl<'m> WholeBodyIk<'m> {
         let mut target = Q::zeros();
         let mut weight = Q::zeros();
         if let Some(base) = options.preferred_base {
-            target.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(base.x, base.y, base.yaw));
+            target
+                .fixed_rows_mut::<3>(0)
+                .copy_from(&Vector3::new(base.x, base.y, base.yaw));
             weight.fixed_rows_mut::<3>(0).fill(1.0);
         }
         for i in BASE_JOINTS..8 {
@@ -359,10 +448,22 @@ impl<'m> WholeBodyIk<'m> {
 
     /// Restart 0 places the base so that a canonical arm posture puts the palm on the
     /// target; later restarts perturb posture and heading at random.
-    fn seed(&self, chain: &[ChainJoint], target: &Isometry3<f64>, restart: usize, rng: &mut ChaCha8Rng) -> Q {
+    fn seed(
+        &self,
+        chain: &[ChainJoint],
+        target: &Isometry3<f64>,
+        restart: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Q {
         use std::f64::consts::FRAC_PI_2;
         let approach = target.rotation * Vector3::z();
-        let wrist_flex = if approach.z < -0.5 { -FRAC_PI_2 } else if approach.z > 0.5 { 1.2 } else { 0.0 };
+        let wrist_flex = if approach.z < -0.5 {
+            -FRAC_PI_2
+        } else if approach.z > 0.5 {
+            1.2
+        } else {
+            0.0
+        };
         let mut q = Q::from_column_slice(&[0.0, 0.0, 0.0, 0.3, -FRAC_PI_2, 0.0, wrist_flex, 0.0]);
         let mut heading_noise = 0.0;
         if restart > 0 {
@@ -377,7 +478,11 @@ impl<'m> WholeBodyIk<'m> {
         let (hand, _) = self.forward(chain, &q);
         let pick = |r: &UnitQuaternion<f64>| {
             let a = r * Vector3::z();
-            if a.xy().norm() > 0.3 { a.xy() } else { (r * Vector3::x()).xy() }
+            if a.xy().norm() > 0.3 {
+                a.xy()
+            } else {
+                (r * Vector3::x()).xy()
+            }
         };
         let (want, have) = (pick(&target.rotation), pick(&hand.rotation));
         let yaw = wrap_angle(want.y.atan2(want.x) - have.y.atan2(have.x) + heading_noise);
@@ -410,7 +515,9 @@ fn damped_step(jacobian: &Jacobian, error: &Vector6<f64>, posture: &Q, free: &Q)
     let jf = jacobian * SMatrix::<f64, 8, 8>::from_diagonal(free);
     let damping = 1e-6 + 1e-2 * error.norm_squared();
     let a = jf * jf.transpose() + Matrix6::identity() * damping;
-    let Some(cholesky) = a.cholesky() else { return Q::zeros() };
+    let Some(cholesky) = a.cholesky() else {
+        return Q::zeros();
+    };
     let z = posture.component_mul(free);
     let task = jf.transpose() * cholesky.solve(error);
     let null = z - jf.transpose() * cholesky.solve(&(jf * z));
@@ -421,23 +528,34 @@ fn damped_step(jacobian: &Jacobian, error: &Vector6<f64>, posture: &Q, free: &Q)
 fn pose_error(pose: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<f64> {
     let linear = target.translation.vector - pose.translation.vector;
     let angular = (target.rotation * pose.rotation.inverse()).scaled_axis();
-    Vector6::new(linear.x, linear.y, linear.z, angular.x, angular.y, angular.z)
+    Vector6::new(
+        linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
+    )
 }
 
 fn wrap_angle(angle: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let wrapped = (angle + PI).rem_euclid(TAU) - PI;
-    if wrapped.is_finite() { wrapped } else { 0.0 }
+    if wrapped.is_finite() {
+        wrapped
+    } else {
+        0.0
+    }
 }
 
 fn check_target(target: &Isometry3<f64>) -> Result<(), IkFailure> {
     let t = target.translation.vector;
     let q = target.rotation.quaternion().coords;
     if !t.iter().chain(q.iter()).all(|v| v.is_finite()) {
-        return Err(IkFailure::InvalidTarget(format!("pose has a non-finite component: translation {t:?}, quaternion {q:?}")));
+        return Err(IkFailure::InvalidTarget(format!(
+            "pose has a non-finite component: translation {t:?}, quaternion {q:?}"
+        )));
     }
     if (q.norm() - 1.0).abs() > 1e-6 {
-        return Err(IkFailure::InvalidTarget(format!("rotation quaternion has norm {}", q.norm())));
+        return Err(IkFailure::InvalidTarget(format!(
+            "rotation quaternion has norm {}",
+            q.norm()
+        )));
     }
     Ok(())
 }

@@ -40,6 +40,8 @@ mod tests {
         // The same point maps to the same place on both sides.
         let p = k_pose * na30::Point3::new(0.1, 0.2, 0.3);
         let q = pose * na::Point3::new(0.1, 0.2, 0.3);
-        assert!((p.x - q.x).abs() < 1e-15 && (p.y - q.y).abs() < 1e-15 && (p.z - q.z).abs() < 1e-15);
+        assert!(
+            (p.x - q.x).abs() < 1e-15 && (p.y - q.y).abs() < 1e-15 && (p.z - q.z).abs() < 1e-15
+        );
     }
 }

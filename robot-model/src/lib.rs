@@ -41,8 +41,8 @@ pub mod model;
 mod stl;
 
 pub use collision::{
-    swept_hand_motion, Collider, CollisionModel, CollisionReport, Contact, Environment, Obstacle, SweepFailure, SweepOptions,
-    SweptMotion, Table, HSRB_ALLOWED_PAIRS,
+    swept_hand_motion, Collider, CollisionModel, CollisionReport, Contact, Environment, Obstacle,
+    SweepFailure, SweepOptions, SweptMotion, Table, HSRB_ALLOWED_PAIRS,
 };
 pub use description::PackageMap;
 pub use error::RobotModelError;

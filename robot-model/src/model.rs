@@ -60,8 +60,13 @@ impl RobotModel {
     /// The built-in HSR-B (`urdf/hsrb.urdf`), with base joints `base_x_joint`,
     /// `base_y_joint`, `base_yaw_joint`.
     pub fn hsrb() -> Self {
-        Self::from_urdf_str(HSRB_URDF, Path::new("robot-model/urdf/hsrb.urdf"), Path::new("."), &PackageMap::new())
-            .unwrap_or_else(|e| unreachable!("the built-in URDF is checked by the tests: {e}"))
+        Self::from_urdf_str(
+            HSRB_URDF,
+            Path::new("robot-model/urdf/hsrb.urdf"),
+            Path::new("."),
+            &PackageMap::new(),
+        )
+        .unwrap_or_else(|e| unreachable!("the built-in URDF is checked by the tests: {e}"))
     }
 
     /// Any URDF file; `package://` mesh paths resolve through `packages`.
@@ -70,7 +75,12 @@ impl RobotModel {
     }
 
     /// URDF text; `file` names it in errors and `dir` anchors relative mesh paths.
-    pub fn from_urdf_str(text: &str, file: &Path, dir: &Path, packages: &PackageMap) -> Result<Self, RobotModelError> {
+    pub fn from_urdf_str(
+        text: &str,
+        file: &Path,
+        dir: &Path,
+        packages: &PackageMap,
+    ) -> Result<Self, RobotModelError> {
         Self::from_description(Description::from_str(text, file, dir, packages)?)
     }
 
@@ -80,9 +90,12 @@ impl RobotModel {
         let k_order = chain
             .iter_joints()
             .map(|joint| {
-                description
-                    .joint_index(&joint.name)
-                    .ok_or_else(|| RobotModelError::Kinematics(format!("k joint `{}` is not in the URDF", joint.name)))
+                description.joint_index(&joint.name).ok_or_else(|| {
+                    RobotModelError::Kinematics(format!(
+                        "k joint `{}` is not in the URDF",
+                        joint.name
+                    ))
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
@@ -111,7 +124,10 @@ impl RobotModel {
                 .joint_index(name)
                 .ok_or_else(|| RobotModelError::UnknownJoint(name.clone()))?;
             if !value.is_finite() {
-                return Err(RobotModelError::NonFiniteJointValue { joint: name.clone(), value });
+                return Err(RobotModelError::NonFiniteJointValue {
+                    joint: name.clone(),
+                    value,
+                });
             }
             if joints[index].kind != JointKind::Fixed && joints[index].mimic.is_none() {
                 values[index] = value;
@@ -125,7 +141,12 @@ impl RobotModel {
                 let value = values[index];
                 // A hair of slack for values computed in floating point (mimics, IK clamps).
                 if value < lower - 1e-9 || value > upper + 1e-9 {
-                    return Err(RobotModelError::OutOfLimits { joint: joint.name.clone(), value, lower, upper });
+                    return Err(RobotModelError::OutOfLimits {
+                        joint: joint.name.clone(),
+                        value,
+                        lower,
+                        upper,
+                    });
                 }
             }
         }
@@ -138,13 +159,18 @@ impl RobotModel {
         if link == self.description.links[self.description.root].name {
             return Ok(Isometry3::identity());
         }
-        let chain = self.chain.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let chain = self
+            .chain
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         let positions: Vec<f64> = self.k_order.iter().map(|&j| values[j]).collect();
         chain
             .set_joint_positions(&positions)
             .map_err(|e| RobotModelError::Kinematics(e.to_string()))?;
         chain.update_transforms();
-        let node = chain.find_link(link).ok_or_else(|| RobotModelError::UnknownLink(link.to_owned()))?;
+        let node = chain
+            .find_link(link)
+            .ok_or_else(|| RobotModelError::UnknownLink(link.to_owned()))?;
         let pose = node
             .world_transform()
             .ok_or_else(|| RobotModelError::Kinematics(format!("no transform for `{link}`")))?;
@@ -180,7 +206,9 @@ impl RobotModel {
                 if joint.kind == JointKind::Fixed || joint.mimic.is_some() {
                     continue;
                 }
-                let (lower, upper) = joint.limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                let (lower, upper) = joint
+                    .limits
+                    .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
                 q.set(&joint.name, rng.random_range(lower..=upper));
             }
             if self.joint_values(&q).is_ok() {
@@ -191,7 +219,10 @@ impl RobotModel {
     }
 
     /// World poses of all links by name.
-    pub fn fk_all(&self, q: &JointConfig) -> Result<BTreeMap<String, Isometry3<f64>>, RobotModelError> {
+    pub fn fk_all(
+        &self,
+        q: &JointConfig,
+    ) -> Result<BTreeMap<String, Isometry3<f64>>, RobotModelError> {
         let poses = self.link_poses(&self.joint_values(q)?);
         Ok(self.link_names().map(str::to_owned).zip(poses).collect())
     }

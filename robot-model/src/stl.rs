@@ -30,7 +30,8 @@ fn read_binary(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
             bytes.len()
         ));
     }
-    let float = |at: usize| f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+    let float =
+        |at: usize| f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
     let mut vertices = Vec::with_capacity(3 * count);
     for triangle in 0..count {
         let start = 84 + 50 * triangle + 12; // skip the normal
@@ -71,7 +72,9 @@ mod tests {
         let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 2 0\nendloop\nendfacet\nendsolid t\n";
         let mut binary = vec![0u8; 80];
         binary.extend_from_slice(&1u32.to_le_bytes());
-        for v in [0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0] {
+        for v in [
+            0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0,
+        ] {
             binary.extend_from_slice(&v.to_le_bytes());
         }
         binary.extend_from_slice(&[0, 0]);
@@ -84,7 +87,9 @@ mod tests {
     fn truncated_binary_is_an_error() {
         let mut binary = vec![0u8; 80];
         binary.extend_from_slice(&3u32.to_le_bytes());
-        assert!(read_stl_vertices(&binary).unwrap_err().contains("3 triangles"));
+        assert!(read_stl_vertices(&binary)
+            .unwrap_err()
+            .contains("3 triangles"));
         assert!(read_stl_vertices(b"tiny").is_err());
     }
 }

@@ -15,7 +15,12 @@ fn official_config(q: &JointConfig) -> JointConfig {
     let mut out = q.clone();
     // Its distal finger limits are narrower than the motor's range; the hand does not
     // move the palm or the camera.
-    for base in ["base_x_joint", "base_y_joint", "base_yaw_joint", "hand_motor_joint"] {
+    for base in [
+        "base_x_joint",
+        "base_y_joint",
+        "base_yaw_joint",
+        "hand_motor_joint",
+    ] {
         out.values.remove(base);
     }
     out
@@ -39,7 +44,10 @@ fn hand_and_camera_match_the_official_urdf_on_1000_configurations() {
             worst_r = worst_r.max(dr);
         }
     }
-    assert!(worst_t <= 1e-6 && worst_r <= 1e-6, "worst gap {worst_t} m, {worst_r} rad");
+    assert!(
+        worst_t <= 1e-6 && worst_r <= 1e-6,
+        "worst gap {worst_t} m, {worst_r} rad"
+    );
 }
 
 #[test]
@@ -47,10 +55,18 @@ fn fingertips_match_the_official_urdf() {
     let ours = RobotModel::hsrb();
     let theirs = official();
     for motor in [0.0, 0.4, 1.0] {
-        let q = JointConfig::new().with("hand_motor_joint", motor).with("arm_flex_joint", -0.7);
+        let q = JointConfig::new()
+            .with("hand_motor_joint", motor)
+            .with("arm_flex_joint", -0.7);
         for tip in ["hand_l_finger_tip_frame", "hand_r_finger_tip_frame"] {
-            let (dt, dr) = pose_gap(&ours.fk_link(&q, tip).unwrap(), &theirs.fk_link(&q, tip).unwrap());
-            assert!(dt < 1e-9 && dr < 1e-9, "{tip} at motor {motor}: {dt} m, {dr} rad");
+            let (dt, dr) = pose_gap(
+                &ours.fk_link(&q, tip).unwrap(),
+                &theirs.fk_link(&q, tip).unwrap(),
+            );
+            assert!(
+                dt < 1e-9 && dr < 1e-9,
+                "{tip} at motor {motor}: {dt} m, {dr} rad"
+            );
         }
     }
 }
@@ -77,12 +93,32 @@ fn internal_tree_equals_k_for_every_link() {
 #[test]
 fn torso_follows_half_the_arm_lift() {
     let robot = RobotModel::hsrb();
-    let at = |lift: f64| robot.fk_link(&JointConfig::new().with("arm_lift_joint", lift), "torso_lift_link").unwrap().translation.z;
+    let at = |lift: f64| {
+        robot
+            .fk_link(
+                &JointConfig::new().with("arm_lift_joint", lift),
+                "torso_lift_link",
+            )
+            .unwrap()
+            .translation
+            .z
+    };
     assert!((at(0.0) - 0.752).abs() < 1e-12);
     assert!((at(0.6) - (0.752 + 0.3)).abs() < 1e-12);
     // A value given for the mimic itself is ignored.
-    let forced = JointConfig::new().with("arm_lift_joint", 0.2).with("torso_lift_joint", 0.3);
-    assert!((robot.fk_link(&forced, "torso_lift_link").unwrap().translation.z - 0.852).abs() < 1e-12);
+    let forced = JointConfig::new()
+        .with("arm_lift_joint", 0.2)
+        .with("torso_lift_joint", 0.3);
+    assert!(
+        (robot
+            .fk_link(&forced, "torso_lift_link")
+            .unwrap()
+            .translation
+            .z
+            - 0.852)
+            .abs()
+            < 1e-12
+    );
 }
 
 #[test]
@@ -97,7 +133,11 @@ fn analytic_poses_of_simple_configurations() {
     let palm = robot.fk_link(&q, HAND_LINK).unwrap();
     let (bx, by) = (0.141 + 0.005 + 0.012, 0.078);
     let expected = nalgebra::Vector3::new(1.0 - by, 2.0 + bx, 0.34 + 0.345 + 0.1405);
-    assert!((palm.translation.vector - expected).norm() < 1e-12, "{:?}", palm.translation);
+    assert!(
+        (palm.translation.vector - expected).norm() < 1e-12,
+        "{:?}",
+        palm.translation
+    );
     // The palm's approach axis points up, its x axis backward (the hand joint turns it by π).
     let approach = palm.rotation * nalgebra::Vector3::z();
     assert!((approach - nalgebra::Vector3::z()).norm() < 1e-12);
@@ -106,12 +146,26 @@ fn analytic_poses_of_simple_configurations() {
 #[test]
 fn bad_joint_values_are_typed_errors() {
     let robot = RobotModel::hsrb();
-    let err = robot.fk_link(&JointConfig::new().with("arm_flex_joint", 0.5), HAND_LINK).unwrap_err();
-    assert!(err.to_string().contains("arm_flex_joint") && err.to_string().contains("outside"), "{err}");
-    let err = robot.fk_link(&JointConfig::new().with("elbow", 0.1), HAND_LINK).unwrap_err();
+    let err = robot
+        .fk_link(&JointConfig::new().with("arm_flex_joint", 0.5), HAND_LINK)
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("arm_flex_joint") && err.to_string().contains("outside"),
+        "{err}"
+    );
+    let err = robot
+        .fk_link(&JointConfig::new().with("elbow", 0.1), HAND_LINK)
+        .unwrap_err();
     assert!(err.to_string().contains("elbow"), "{err}");
-    let err = robot.fk_link(&JointConfig::new().with("arm_roll_joint", f64::NAN), HAND_LINK).unwrap_err();
+    let err = robot
+        .fk_link(
+            &JointConfig::new().with("arm_roll_joint", f64::NAN),
+            HAND_LINK,
+        )
+        .unwrap_err();
     assert!(err.to_string().contains("not finite"), "{err}");
-    let err = robot.fk_link(&JointConfig::new(), "no_such_link").unwrap_err();
+    let err = robot
+        .fk_link(&JointConfig::new(), "no_such_link")
+        .unwrap_err();
     assert!(err.to_string().contains("no_such_link"), "{err}");
 }

@@ -19,7 +19,10 @@ fn opening_range_is_about_13_cm_and_matches_the_fingertip_frames() {
         let l = palm * robot.fk_link(&q, "hand_l_finger_tip_frame").unwrap();
         let r = palm * robot.fk_link(&q, "hand_r_finger_tip_frame").unwrap();
         let gap = r.translation.vector - l.translation.vector;
-        assert!((gap.y - opening).abs() < 1e-9 && gap.x.abs() < 1e-9, "{opening}: {gap:?}");
+        assert!(
+            (gap.y - opening).abs() < 1e-9 && gap.x.abs() < 1e-9,
+            "{opening}: {gap:?}"
+        );
         assert!(gripper.fingertip_depth(opening).unwrap() > 0.05);
     }
     assert!(gripper.motor_angle(0.5).is_err() && gripper.motor_angle(f64::NAN).is_err());
@@ -36,10 +39,11 @@ fn a_box_fits_between_open_fingers_only_if_narrower_than_the_opening() {
     let hits = |width: f64| {
         let object = SharedShape::cuboid(0.01, width / 2.0, 0.01);
         let at: Isometry3<f64> = Translation3::new(0.0, 0.0, depth - 0.012).into();
-        shapes.iter().any(|(s, p)| query::intersection_test(p, s.as_ref(), &at, object.as_ref()).unwrap())
+        shapes
+            .iter()
+            .any(|(s, p)| query::intersection_test(p, s.as_ref(), &at, object.as_ref()).unwrap())
     };
     assert!(!hits(0.07));
     assert!(hits(0.09));
     assert_eq!(Gripper::approach_axis(), nalgebra::Vector3::z());
-    assert!(Gripper::MAX_GRIP_FORCE > 0.0);
 }

@@ -14,11 +14,14 @@ pub enum Which {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Milliseconds per 640×480 five-object frame of the perception pipeline, by stage.
+    Perception(super::bench_perception::Args),
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
     match which {
         Which::Render { .. } => anyhow::bail!("bench render: under construction (issue 2)"),
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),
+        Which::Perception(args) => super::bench_perception::run(args),
     }
 }

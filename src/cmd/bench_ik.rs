@@ -19,13 +19,18 @@ pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
         report.position_error_mm_max,
         report.orientation_error_deg_max
     );
-    println!("collision checks: {:.0} /s (table, 2 objects, {} cloud points)", report.collision_checks_per_s, config.cloud_points);
+    println!(
+        "collision checks: {:.0} /s (table, 2 objects, {} cloud points)",
+        report.collision_checks_per_s, config.cloud_points
+    );
     if let Some(path) = json {
         // Write next to the target and rename, so a crash leaves no half-written file.
         let text = serde_json::to_string_pretty(&report)?;
         let temporary = path.with_extension("json.tmp");
-        std::fs::write(&temporary, text).with_context(|| format!("writing {}", temporary.display()))?;
-        std::fs::rename(&temporary, path).with_context(|| format!("renaming to {}", path.display()))?;
+        std::fs::write(&temporary, text)
+            .with_context(|| format!("writing {}", temporary.display()))?;
+        std::fs::rename(&temporary, path)
+            .with_context(|| format!("renaming to {}", path.display()))?;
     }
     Ok(())
 }

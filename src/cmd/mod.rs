@@ -2,5 +2,8 @@
 
 pub mod bench;
 pub mod bench_ik;
+pub mod bench_perception;
+pub mod estimate;
+pub mod eval;
 pub mod serve;
 pub mod synth;

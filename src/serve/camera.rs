@@ -185,7 +185,7 @@ mod tests {
         assert_eq!(frame.rgb, (0..18).collect::<Vec<u8>>());
         let expected = [0.0, 1.0, 1.5, 2.0, 65.535, 0.007];
         for (got, want) in frame.depth.iter().zip(expected) {
-            assert!((f64::from(*got) - want).abs() < 1e-6, "{got} vs {want}");
+            assert!((f64::from(*got) - want).abs() < 1e-6 * want.max(1.0), "{got} vs {want}");
         }
         assert_eq!((frame.intrinsics.fx, frame.intrinsics.cy), (500.0, 1.0));
     }

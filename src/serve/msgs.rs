@@ -153,14 +153,32 @@ pub struct CameraInfo {
 }
 impl Message for CameraInfo {}
 
-/// `trajectory_msgs/JointTrajectoryPoint` (`time_from_start` is a `builtin_interfaces/Duration`).
+/// `builtin_interfaces/Duration`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DurationMsg {
+    pub sec: i32,
+    pub nanosec: u32,
+}
+
+impl DurationMsg {
+    /// From seconds ≥ 0, rounded to the nanosecond.
+    pub fn from_secs_f64(seconds: f64) -> Self {
+        let nanos = (seconds * 1e9).round() as i64;
+        DurationMsg {
+            sec: (nanos.div_euclid(1_000_000_000)) as i32,
+            nanosec: nanos.rem_euclid(1_000_000_000) as u32,
+        }
+    }
+}
+
+/// `trajectory_msgs/JointTrajectoryPoint`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointTrajectoryPoint {
     pub positions: Vec<f64>,
     pub velocities: Vec<f64>,
     pub accelerations: Vec<f64>,
     pub effort: Vec<f64>,
-    pub time_from_start: ros2_client::builtin_interfaces::Duration,
+    pub time_from_start: DurationMsg,
 }
 
 /// `trajectory_msgs/JointTrajectory`.

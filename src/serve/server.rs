@@ -179,7 +179,7 @@ impl PickServer {
                     continue;
                 }
             };
-            let Some(goal) = self.action.get_new_goal(handle) else {
+            let Some(goal) = self.action.get_new_goal(handle.clone()) else {
                 continue;
             };
             let decision = validate_goal(&goal, &self.config.goals, &self.objects).and_then(|spec| {
@@ -249,11 +249,14 @@ impl PickServer {
                     continue;
                 }
             };
-            let feedback = |message: PickFeedback| async move {
-                // Fails only once a cancel has moved the goal to CANCELING; the stage that is
-                // running then ends the goal anyway.
-                if let Err(e) = self.action.publish_feedback(executing, message).await {
-                    debug!("feedback not published: {e:?}");
+            let feedback = |message: PickFeedback| {
+                let handle = executing.clone();
+                async move {
+                    // Fails only once a cancel has moved the goal to CANCELING; the stage that
+                    // is running then ends the goal anyway.
+                    if let Err(e) = self.action.publish_feedback(handle, message).await {
+                        debug!("feedback not published: {e:?}");
+                    }
                 }
             };
             let run = GoalRun::new(&self.worker, &spec, &self.config.frames.camera, &cancel, feedback);
@@ -289,8 +292,9 @@ impl PickServer {
             }
             let dequeued: Vec<Waiting> = {
                 let mut queue = waiting.borrow_mut();
-                let (hit, keep) = queue.drain(..).partition(|w| request.contains_goal(&w.handle.goal_id()));
-                *queue = keep;
+                let (hit, keep): (Vec<Waiting>, Vec<Waiting>) =
+                    queue.drain(..).partition(|w| request.contains_goal(&w.handle.goal_id()));
+                *queue = keep.into();
                 hit
             };
             // A result can only be sent for an executing goal, so a waiting goal is moved to
@@ -321,6 +325,7 @@ impl PickServer {
     async fn delivery(&self, to_deliver: &Receiver<Finished>) {
         let wait = Duration::from_secs_f64(self.config.goals.result_wait);
         while let Ok((executing, ending, result)) = to_deliver.recv().await {
+            let goal = executing.goal_id();
             let status = match ending {
                 Ending::Succeeded => GoalEndStatus::Succeeded,
                 Ending::Aborted => GoalEndStatus::Aborted,
@@ -331,9 +336,9 @@ impl PickServer {
                 _ = FutureExt::fuse(smol::Timer::after(wait)) => None,
             };
             match sent {
-                Some(Ok(())) => debug!(goal = ?executing.goal_id(), "result delivered"),
-                Some(Err(e)) => warn!(goal = ?executing.goal_id(), "sending a result: {e:?}"),
-                None => warn!(goal = ?executing.goal_id(), "no client asked for the result within {wait:?}"),
+                Some(Ok(())) => debug!(?goal, "result delivered"),
+                Some(Err(e)) => warn!(?goal, "sending a result: {e:?}"),
+                None => warn!(?goal, "no client asked for the result within {wait:?}"),
             }
         }
     }

@@ -12,7 +12,7 @@ use super::camera::rgbd_frame;
 use super::codes::ErrorCode;
 use super::config::TopicsConfig;
 use super::msgs::{
-    CameraInfo, Header, Image, JointTrajectory, JointTrajectoryPoint, Pose, PoseStamped,
+    CameraInfo, DurationMsg, Header, Image, JointTrajectory, JointTrajectoryPoint, Pose, PoseStamped,
 };
 use super::pipeline::{
     GraspPlan, JointMotion, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
@@ -200,9 +200,7 @@ pub fn joint_trajectory(motion: &JointMotion, frame_id: &str) -> JointTrajectory
                 velocities: Vec::new(),
                 accelerations: Vec::new(),
                 effort: Vec::new(),
-                time_from_start: ros2_client::builtin_interfaces::Duration::from_nanos(
-                    (t * 1e9).round() as i64,
-                ),
+                time_from_start: DurationMsg::from_secs_f64(*t),
             })
             .collect(),
     }
@@ -267,7 +265,10 @@ mod tests {
         assert_eq!(t.points[1].positions, vec![0.1, -0.5]);
         assert_eq!(
             t.points[1].time_from_start,
-            ros2_client::builtin_interfaces::Duration::from_nanos(1_250_000_000)
+            DurationMsg {
+                sec: 1,
+                nanosec: 250_000_000
+            }
         );
     }
 }

@@ -115,24 +115,43 @@ class FrameRecord:
             )
 
 
+def open_dataset(data_cfg) -> BopDataset:
+    """The dataset of a DataConfig, restricted to its objects."""
+    return BopDataset(data_cfg.root, data_cfg.objects, data_cfg.object_names)
+
+
 class BopDataset:
     """Objects of DATASET/models and the frames of one split."""
 
-    def __init__(self, root: str | Path):
+    def __init__(
+        self,
+        root: str | Path,
+        object_ids: list[int] | None = None,
+        names: dict[int, str] | None = None,
+    ):
         self.root = Path(root)
         if not self.root.is_dir():
             raise DataError(self.root, "dataset", "directory not found")
-        self.objects = self._read_objects()
+        self.model_ids, self.objects = self._read_objects(object_ids, names or {})
         self.class_of = {o.obj_id: k for k, o in enumerate(self.objects)}
 
-    def _read_objects(self) -> list[ObjectInfo]:
+    def _read_objects(self, object_ids, names_given) -> tuple[set[int], list[ObjectInfo]]:
         models = self.root / "models"
         info_path = models / "models_info.json"
+        if not info_path.is_file() and (self.root / "models_info.json").is_file():
+            info_path = self.root / "models_info.json"  # some BOP copies keep it at the root
         info = read_json(info_path)
         names_path = models / "models_names.json"
         names = read_json(names_path) if names_path.is_file() else {}
+        names.update({str(k): v for k, v in names_given.items()})
+        model_ids = {int(k) for k in info}
+        for obj_id in object_ids or []:
+            if obj_id not in model_ids:
+                raise DataError(info_path, "objects", f"data.objects names {obj_id}, absent here")
         objects = []
         for key in sorted(info, key=int):
+            if object_ids is not None and int(key) not in object_ids:
+                continue
             entry = info[key]
             obj_id = int(key)
             diameter_mm = float(field(entry, "diameter", info_path, key))
@@ -166,7 +185,7 @@ class BopDataset:
             )
         if not objects:
             raise DataError(info_path, "objects", "no object listed")
-        return objects
+        return model_ids, objects
 
     def frames(self, split: str) -> list[FrameRecord]:
         split_dir = self.root / split
@@ -204,7 +223,7 @@ class BopDataset:
             for gt_index, gt in enumerate(gts[im_key]):
                 where = f"{im_key}[{gt_index}]"
                 obj_id = int(field(gt, "obj_id", gt_path, where))
-                if obj_id not in self.class_of:
+                if obj_id not in self.model_ids:
                     raise DataError(
                         gt_path,
                         f"{where}.obj_id",
@@ -221,6 +240,8 @@ class BopDataset:
                         f"z = {t_mm[2]} is not a "
                         "distance in mm (BOP poses are in millimetres; metres?)",
                     )
+                if obj_id not in self.class_of:
+                    continue  # a modelled object the networks do not learn (a distractor)
                 info = infos.get(im_key, [{}] * (gt_index + 1))
                 visible = info[gt_index].get("px_count_visib") if gt_index < len(info) else None
                 instances.append(Instance(gt_index, obj_id, r, t_mm / 1000.0, visible))

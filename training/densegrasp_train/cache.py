@@ -41,6 +41,7 @@ def cache_key(cfg: Config, split: str) -> str:
         "crop_margin": d.crop_margin,
         "candidates": d.candidates,
         "mask": d.mask,
+        "objects": d.objects,
         "seg": [cfg.model.segmentation.input_height, cfg.model.segmentation.input_width],
     }
     return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]

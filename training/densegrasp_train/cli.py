@@ -37,6 +37,11 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--resume", type=Path, help="checkpoint to continue from (its config wins)")
     t.add_argument("--time-budget", type=float, help="seconds; stop cleanly and save")
     t.add_argument("--max-steps", type=int, help="stop after this many steps in total")
+    t.add_argument(
+        "--start-refiner",
+        action="store_true",
+        help="train the refiner from now on (estimator frozen) without waiting for the threshold",
+    )
 
     e = sub.add_parser("eval", help="ADD / ADD-S / AUC of a checkpoint or of a results CSV")
     e.add_argument("--checkpoint", type=Path, help="pose checkpoint (pose_*.pt)")
@@ -85,12 +90,20 @@ def cmd_train(args) -> None:
     cfg = load_config(args.preset, args.config, overrides)
     if cfg.data.root is None and not args.resume:
         raise ConfigError("data.root", "give --data")
-    path = train(cfg, args.run_dir, args.stage, args.resume, args.time_budget, args.max_steps)
+    path = train(
+        cfg,
+        args.run_dir,
+        args.stage,
+        args.resume,
+        args.time_budget,
+        args.max_steps,
+        args.start_refiner,
+    )
     print(path)
 
 
 def cmd_eval(args) -> dict:
-    from .bop import BopDataset
+    from .bop import BopDataset, open_dataset
     from .evaluate import evaluate_pipeline, evaluate_results
 
     if args.results:
@@ -102,14 +115,14 @@ def cmd_eval(args) -> dict:
     from .inference import load_pipeline
 
     pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
-    dataset = BopDataset(pipeline.cfg.data.root)
+    dataset = open_dataset(pipeline.cfg.data)
     return evaluate_pipeline(
         pipeline, dataset, args.split, args.masks, args.limit, args.write_results
     )
 
 
 def cmd_export(args) -> None:
-    from .bop import BopDataset
+    from .bop import open_dataset
     from .evaluate import evaluate_pipeline
     from .export import export_model
     from .inference import load_pipeline
@@ -117,7 +130,7 @@ def cmd_export(args) -> None:
     metrics = None
     if args.eval_frames:
         pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
-        dataset = BopDataset(pipeline.cfg.data.root)
+        dataset = open_dataset(pipeline.cfg.data)
         metrics = {
             m: evaluate_pipeline(
                 pipeline,

@@ -29,6 +29,8 @@ class DataConfig:
     candidates: int = 2000  # pixels kept per instance in the cache to sample from
     min_pixels: int = 50  # instances with fewer visible valid pixels are skipped in training
     mask: str = "mask_visib"
+    objects: list[int] | None = None  # object ids the networks know; None = all in models/
+    object_names: dict[int, str] = field(default_factory=dict)  # names for the manifest
 
 
 @dataclass
@@ -86,7 +88,6 @@ class TrainConfig:
     epochs: int = 1000
     epoch_instances: int | None = None  # instances per epoch; None = the whole train split
     eval_instances: int | None = 400  # held-out instances evaluated each epoch
-    num_workers: int = 0
     channels_last: bool = True
     seg_lr: float = 1e-3
     seg_batch_size: int = 4

@@ -13,7 +13,7 @@ import onnxruntime as ort
 import torch
 from PIL import Image
 
-from .bop import BopDataset
+from .bop import BopDataset, open_dataset
 from .dataset import IMAGE_MEAN, IMAGE_STD
 from .errors import DataError
 from .inference import Pipeline, load_pipeline
@@ -141,7 +141,7 @@ def export_model(
     if pipeline.segmentation is None:
         raise DataError(pose_checkpoint, "segmentation", "export needs --seg-checkpoint")
     cfg, objects = pipeline.cfg, pipeline.objects
-    dataset = BopDataset(cfg.data.root)
+    dataset = open_dataset(cfg.data)
     tmp = out_dir.with_name(out_dir.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)

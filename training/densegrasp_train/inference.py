@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from .bop import BopDataset, ObjectInfo
+from .bop import ObjectInfo, open_dataset
 from .config import Config, config_from_dict
 from .crops import PreparedObject, normalise_rgb, prepare_object, resize_nearest
 from .dataset import IMAGE_MEAN, IMAGE_STD
@@ -113,7 +113,7 @@ def load_pipeline(
     cfg = config_from_dict(state["config"])
     if data_root:
         cfg.data.root = data_root
-    objects = BopDataset(cfg.data.root).objects
+    objects = open_dataset(cfg.data).objects
     ids = [o.obj_id for o in objects]
     if ids != state["stage"]["objects"]:
         from .errors import DataError

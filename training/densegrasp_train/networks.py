@@ -125,6 +125,17 @@ class ColourEmbedding(nn.Module):
 
 
 # ---------------------------------------------------------------- fusion and heads
+class PointConv(nn.Conv1d):
+    """A 1×1 Conv1d (the reference's per-point MLP layer, same parameters) computed as a
+    matrix product: on the CPU, torch runs Conv1d through a slow im2col path."""
+
+    def __init__(self, in_channels: int, out_channels: int):
+        super().__init__(in_channels, out_channels, 1)
+
+    def forward(self, x):
+        return torch.matmul(self.weight.squeeze(-1), x) + self.bias[:, None]
+
+
 class DenseFusionFeat(nn.Module):
     """Per-point geometry (PointNet) and colour features fused at two levels, plus a global
     feature from a shared MLP and average pooling. `refiner=True` is the refiner's variant
@@ -134,10 +145,10 @@ class DenseFusionFeat(nn.Module):
         super().__init__()
         (g0, g1), (c0, c1), (f0, f1) = cfg.geometry, cfg.colour, cfg.fusion
         e = cfg.embedding.dim
-        self.conv1, self.conv2 = nn.Conv1d(3, g0, 1), nn.Conv1d(g0, g1, 1)
-        self.e_conv1, self.e_conv2 = nn.Conv1d(e, c0, 1), nn.Conv1d(c0, c1, 1)
+        self.conv1, self.conv2 = PointConv(3, g0), PointConv(g0, g1)
+        self.e_conv1, self.e_conv2 = PointConv(e, c0), PointConv(c0, c1)
         mlp_in = g0 + c0 + g1 + c1 if refiner else g1 + c1
-        self.conv5, self.conv6 = nn.Conv1d(mlp_in, f0, 1), nn.Conv1d(f0, f1, 1)
+        self.conv5, self.conv6 = PointConv(mlp_in, f0), PointConv(f0, f1)
         self.refiner = refiner
 
     def levels(self, x, emb):
@@ -160,7 +171,7 @@ class DenseFusionFeat(nn.Module):
 def head(in_dim: int, widths: list[int], out_dim: int) -> nn.ModuleList:
     """Shared per-point MLP (1×1 convolutions) ending in `out_dim` channels."""
     dims = [in_dim, *widths, out_dim]
-    return nn.ModuleList(nn.Conv1d(a, b, 1) for a, b in zip(dims[:-1], dims[1:], strict=True))
+    return nn.ModuleList(PointConv(a, b) for a, b in zip(dims[:-1], dims[1:], strict=True))
 
 
 def run_head(layers: nn.ModuleList, x):

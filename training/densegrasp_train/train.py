@@ -16,7 +16,7 @@ import torch.distributed as dist
 from torch import nn
 from tqdm import tqdm
 
-from .bop import BopDataset
+from .bop import open_dataset
 from .cache import build_cache, load_cache
 from .config import Config, config_from_dict
 from .dataset import PoseDataset, SegmentationDataset
@@ -98,7 +98,7 @@ class PoseStage:
 
     def __init__(self, cfg: Config, device: torch.device):
         self.cfg, self.device = cfg, device
-        dataset = BopDataset(cfg.data.root)
+        dataset = open_dataset(cfg.data)
         self.objects = dataset.objects
         self.train_set = PoseDataset(
             load_cache(build_cache(cfg, dataset, cfg.data.train_split)), self.objects, cfg, True
@@ -222,11 +222,17 @@ class PoseStage:
             s["decayed"], s["lr"], s["w"] = True, s["lr"] * t.decay_factor, s["w"] * t.decay_factor
             self.optimiser = self._optimiser()
             log.info("decay: lr %.3g, w %.3g", s["lr"], s["w"])
-        if self.model.refiner is not None and not s["refining"] and score < t.refine_threshold:
-            s["refining"] = True
-            self.optimiser = self._optimiser()
-            log.info("refiner training starts (estimator frozen)")
+        if not s["refining"] and score < t.refine_threshold:
+            self.start_refiner()
         return score
+
+    def start_refiner(self) -> None:
+        """Freezes the estimator and trains the refiner from now on (variant iterative)."""
+        if self.model.refiner is None or self.schedule["refining"]:
+            return
+        self.schedule["refining"] = True
+        self.optimiser = self._optimiser()
+        log.info("refiner training starts (estimator frozen)")
 
     def state_dict(self) -> dict:
         return {
@@ -248,7 +254,7 @@ class SegmentationStage:
 
     def __init__(self, cfg: Config, device: torch.device):
         self.cfg, self.device = cfg, device
-        dataset = BopDataset(cfg.data.root)
+        dataset = open_dataset(cfg.data)
         self.objects = dataset.objects
         self.train_set = SegmentationDataset(
             load_cache(build_cache(cfg, dataset, cfg.data.train_split)), cfg, True
@@ -327,9 +333,11 @@ def train(
     resume: Path | None = None,
     time_budget: float | None = None,
     max_steps: int | None = None,
+    start_refiner: bool = False,
 ) -> Path:
     """Runs (or resumes) one stage until its epochs, the time budget or max_steps run out;
-    always leaves a complete checkpoint. Returns the checkpoint path."""
+    always leaves a complete checkpoint. Returns the checkpoint path. `start_refiner` starts
+    the refiner stage now instead of waiting for the held-out threshold (short runs)."""
     started = time.monotonic()
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
@@ -346,6 +354,8 @@ def train(
         stage.load_state_dict(state["stage"])
         position, history = state["position"], state["history"]
         torch.set_rng_state(state["torch_rng"])
+    if start_refiner and isinstance(stage, PoseStage):
+        stage.start_refiner()
     if rank == 0:
         write_yaml(run_dir / f"{stage.name}_config.yaml", cfg.to_dict())
         write_yaml(

@@ -2,6 +2,7 @@
 
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -77,3 +78,30 @@ def test_empty_mask(copy, tiny_config):
     with pytest.raises(DataError) as err:
         cache(tiny_config, copy)
     assert "000001_000000.png" in str(err.value) and "empty" in str(err.value)
+
+
+SHARED_LMO = Path(__file__).resolve().parents[2] / ".." / "shared" / "assets" / "lmo"
+
+
+@pytest.mark.skipif(not SHARED_LMO.is_dir(), reason="../shared/assets/lmo not present")
+def test_reads_linemod_occluded_in_bop_format():
+    """A real BOP dataset: PLY with normals and colours, mm → m, 200 images, 1517 instances."""
+    ds = BopDataset(SHARED_LMO)
+    assert [o.obj_id for o in ds.objects] == [1, 5, 6, 8, 9, 10, 11, 12]
+    ape = ds.objects[0]
+    assert 0.09 < ape.diameter < 0.11  # 102.1 mm
+    extent = ape.points.max(0) - ape.points.min(0)
+    assert 0.5 * ape.diameter < np.linalg.norm(extent) < 1.8 * ape.diameter
+    frames = ds.frames("test")
+    assert len(frames) == 200 and sum(len(f.instances) for f in frames) == 1517
+    assert all(0.3 < i.translation[2] < 2.0 for f in frames for i in f.instances)
+
+
+def test_object_subset_drops_other_instances(tiny_dataset):
+    ds = BopDataset(tiny_dataset, [1, 3], {1: "flat_box"})
+    assert [o.obj_id for o in ds.objects] == [1, 3] and ds.class_of == {1: 0, 3: 1}
+    assert ds.objects[0].name == "flat_box" and ds.objects[1].name == "obj_000003"
+    ids = {i.obj_id for f in ds.frames("train") for i in f.instances}
+    assert ids == {1, 3}
+    with pytest.raises(DataError, match="data.objects"):
+        BopDataset(tiny_dataset, [1, 7])

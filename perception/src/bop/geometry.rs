@@ -4,8 +4,9 @@ use nalgebra::{Isometry3, Matrix3, Matrix4};
 
 use crate::pose::{isometry_from_rt, rotation_row_major};
 
-/// Largest deviation of RᵀR from the identity accepted as a rotation (files keep ~8 digits).
-const ORTHONORMAL_TOLERANCE: f64 = 1e-3;
+/// Largest deviation of RᵀR from the identity accepted as a rotation: LM-O's annotations
+/// deviate by up to 2e-3; a corrupt matrix by far more. Accepted ones are re-orthonormalised.
+const ORTHONORMAL_TOLERANCE: f64 = 1e-2;
 
 /// A pose in metres from a row-major rotation and a translation in mm; `Err` explains why the
 /// rotation is not one.

@@ -1,6 +1,5 @@
 //! The PNG images of a BOP scene: 8-bit RGB colour, 16-bit depth, 8-bit masks (0 / 255).
 
-use std::io::Cursor;
 use std::path::Path;
 
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};

@@ -60,8 +60,11 @@ pub struct Manifest {
 impl Manifest {
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
-        let manifest: Self =
-            serde_saphyr::from_str(&text).map_err(|e| PerceptionError::format(path, "manifest", e.to_string()))?;
+        // The free-form `metrics` may hold `.inf` (e.g. a median of missed instances).
+        let mut options = serde_saphyr::Options::default();
+        options.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
+        let manifest: Self = serde_saphyr::from_str_with_options(&text, options)
+            .map_err(|e| PerceptionError::format(path, "manifest", e.to_string()))?;
         manifest.validate(path)?;
         Ok(manifest)
     }

@@ -25,8 +25,8 @@ pub fn segmentation_input(frame: &RgbdFrame, h: usize, w: usize, n: &Normalisati
         for i in 0..w {
             let u = nearest(i, width, w);
             let x = normalise(frame.rgb_at(u as u32, v as u32), n);
-            for c in 0..3 {
-                out[(c * h + j) * w + i] = x[c];
+            for (c, value) in x.into_iter().enumerate() {
+                out[(c * h + j) * w + i] = value;
             }
         }
     }
@@ -118,8 +118,8 @@ pub fn crop_image(frame: &RgbdFrame, window: &CropWindow, n: &Normalisation) -> 
             let inside = (0..width).contains(&u) && (0..height).contains(&v);
             let rgb = if inside { frame.rgb_at(u as u32, v as u32) } else { [0, 0, 0] };
             let x = normalise(rgb, n);
-            for c in 0..3 {
-                out[(c * s + j) * s + i] = x[c];
+            for (c, value) in x.into_iter().enumerate() {
+                out[(c * s + j) * s + i] = value;
             }
         }
     }

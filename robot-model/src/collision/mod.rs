@@ -11,13 +11,18 @@ use parry3d_f64::bounding_volume::BoundingVolume;
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
-use crate::description::{Description, JointKind};
+use crate::description::{Description, JointKind, LinkShapes};
 use crate::error::RobotModelError;
 use crate::model::{JointConfig, RobotModel};
 
 /// Link pairs of the HSR-B that cannot meet although they are not adjacent: the wrist roll
-/// housing turns inside the arm roll link's fork around the wrist flex axis.
-pub const HSRB_ALLOWED_PAIRS: [(&str, &str); 1] = [("arm_roll_link", "wrist_roll_link")];
+/// housing turns inside the arm roll link's fork around the wrist flex axis, and the
+/// proximal finger links pivot inside the palm housing on the wrist roll link.
+pub const HSRB_ALLOWED_PAIRS: [(&str, &str); 3] = [
+    ("arm_roll_link", "wrist_roll_link"),
+    ("wrist_roll_link", "hand_l_proximal_link"),
+    ("wrist_roll_link", "hand_r_proximal_link"),
+];
 
 /// A box-shaped table: half extents along its own axes, and its pose in the world.
 #[derive(Clone, Debug)]
@@ -68,7 +73,7 @@ pub struct CollisionReport {
 
 struct Body {
     link: usize,
-    shapes: Vec<(SharedShape, Isometry3<f64>)>,
+    shapes: LinkShapes,
 }
 
 /// The robot's collision geometry, with the link pairs checked for self-collision.
@@ -91,7 +96,10 @@ impl<'m> CollisionModel<'m> {
             .iter()
             .enumerate()
             .filter(|(_, link)| !link.shapes.is_empty())
-            .map(|(link, info)| Body { link, shapes: info.shapes.clone() })
+            .map(|(link, info)| Body {
+                link,
+                shapes: info.shapes.clone(),
+            })
             .collect();
         let nearest_body_ancestor = |link: usize| {
             let mut current = link;
@@ -105,20 +113,28 @@ impl<'m> CollisionModel<'m> {
         };
         let named = |a: usize, b: usize| {
             let (a, b) = (&description.links[a].name, &description.links[b].name);
-            allowed.iter().any(|(x, y)| (x == a && y == b) || (x == b && y == a))
+            allowed
+                .iter()
+                .any(|(x, y)| (x == a && y == b) || (x == b && y == a))
         };
         let mut self_pairs = Vec::new();
         for i in 0..bodies.len() {
             for j in i + 1..bodies.len() {
                 let (a, b) = (bodies[i].link, bodies[j].link);
-                let adjacent = nearest_body_ancestor(a) == Some(b) || nearest_body_ancestor(b) == Some(a);
+                let adjacent =
+                    nearest_body_ancestor(a) == Some(b) || nearest_body_ancestor(b) == Some(a);
                 if !adjacent && !named(a, b) {
                     self_pairs.push((i, j));
                 }
             }
         }
         let lever = lever_arms(description);
-        Self { model, bodies, self_pairs, lever }
+        Self {
+            model,
+            bodies,
+            self_pairs,
+            lever,
+        }
     }
 
     /// The built-in HSR-B's collision model.
@@ -133,52 +149,92 @@ impl<'m> CollisionModel<'m> {
     /// Self-collision pairs checked, by link name.
     pub fn self_pairs(&self) -> impl Iterator<Item = (&str, &str)> {
         let links = &self.model.description().links;
-        self.self_pairs
-            .iter()
-            .map(|&(i, j)| (links[self.bodies[i].link].name.as_str(), links[self.bodies[j].link].name.as_str()))
+        self.self_pairs.iter().map(|&(i, j)| {
+            (
+                links[self.bodies[i].link].name.as_str(),
+                links[self.bodies[j].link].name.as_str(),
+            )
+        })
     }
 
     /// All contacts at `q`, or `None` when it is free.
-    pub fn check(&self, q: &JointConfig, env: &Environment) -> Result<Option<CollisionReport>, RobotModelError> {
+    pub fn check(
+        &self,
+        q: &JointConfig,
+        env: &Environment,
+    ) -> Result<Option<CollisionReport>, RobotModelError> {
         self.check_with_margin(q, env, 0.0)
     }
 
     /// As [`CollisionModel::check`], but anything closer than `margin` to the environment
     /// counts as a contact (self-collision stays exact).
-    pub fn check_with_margin(&self, q: &JointConfig, env: &Environment, margin: f64) -> Result<Option<CollisionReport>, RobotModelError> {
+    pub fn check_with_margin(
+        &self,
+        q: &JointConfig,
+        env: &Environment,
+        margin: f64,
+    ) -> Result<Option<CollisionReport>, RobotModelError> {
         let values = self.model.joint_values(q)?;
         Ok(self.check_values(&values, env, margin))
     }
 
-    pub(crate) fn check_values(&self, values: &[f64], env: &Environment, margin: f64) -> Option<CollisionReport> {
+    pub(crate) fn check_values(
+        &self,
+        values: &[f64],
+        env: &Environment,
+        margin: f64,
+    ) -> Option<CollisionReport> {
         let poses = self.model.link_poses(values);
         let world: Vec<Vec<(&SharedShape, Isometry3<f64>)>> = self
             .bodies
             .iter()
-            .map(|body| body.shapes.iter().map(|(shape, local)| (shape, poses[body.link] * local)).collect())
+            .map(|body| {
+                body.shapes
+                    .iter()
+                    .map(|(shape, local)| (shape, poses[body.link] * local))
+                    .collect()
+            })
             .collect();
         let links = &self.model.description().links;
         let name = |body: usize| links[self.bodies[body].link].name.clone();
         let mut contacts = Vec::new();
         for &(i, j) in &self.self_pairs {
             if any_pair_within(&world[i], &world[j], 0.0) {
-                contacts.push(Contact { link: name(i), other: Collider::Link(name(j)) });
+                contacts.push(Contact {
+                    link: name(i),
+                    other: Collider::Link(name(j)),
+                });
             }
         }
-        let table = env.table.as_ref().map(|t| (SharedShape::cuboid(t.half_extents.x, t.half_extents.y, t.half_extents.z), t.pose));
+        let table = env.table.as_ref().map(|t| {
+            (
+                SharedShape::cuboid(t.half_extents.x, t.half_extents.y, t.half_extents.z),
+                t.pose,
+            )
+        });
         for (body, shapes) in world.iter().enumerate() {
             if let Some((shape, pose)) = &table {
                 if any_pair_within(shapes, &[(shape, *pose)], margin) {
-                    contacts.push(Contact { link: name(body), other: Collider::Table });
+                    contacts.push(Contact {
+                        link: name(body),
+                        other: Collider::Table,
+                    });
                 }
             }
             for object in &env.objects {
                 if any_pair_within(shapes, &[(&object.shape, object.pose)], margin) {
-                    contacts.push(Contact { link: name(body), other: Collider::Object(object.name.clone()) });
+                    contacts.push(Contact {
+                        link: name(body),
+                        other: Collider::Object(object.name.clone()),
+                    });
                 }
             }
-            if let Some(point) = first_point_within(shapes, &env.points, env.point_radius + margin) {
-                contacts.push(Contact { link: name(body), other: Collider::Point(point) });
+            if let Some(point) = first_point_within(shapes, &env.points, env.point_radius + margin)
+            {
+                contacts.push(Contact {
+                    link: name(body),
+                    other: Collider::Point(point),
+                });
             }
         }
         (!contacts.is_empty()).then_some(CollisionReport { contacts })
@@ -187,11 +243,19 @@ impl<'m> CollisionModel<'m> {
     /// An upper bound on how far any point of any link moves when the joints move
     /// linearly from `from` to `to` (values as from [`RobotModel::joint_values`]).
     pub fn displacement_bound(&self, from: &[f64], to: &[f64]) -> f64 {
-        from.iter().zip(to).zip(&self.lever).map(|((a, b), lever)| (b - a).abs() * lever).sum()
+        from.iter()
+            .zip(to)
+            .zip(&self.lever)
+            .map(|((a, b), lever)| (b - a).abs() * lever)
+            .sum()
     }
 }
 
-fn any_pair_within(a: &[(&SharedShape, Isometry3<f64>)], b: &[(&SharedShape, Isometry3<f64>)], margin: f64) -> bool {
+fn any_pair_within(
+    a: &[(&SharedShape, Isometry3<f64>)],
+    b: &[(&SharedShape, Isometry3<f64>)],
+    margin: f64,
+) -> bool {
     a.iter().any(|(sa, pa)| {
         b.iter().any(|(sb, pb)| {
             // Unsupported pairs cannot occur for the primitive and convex shapes used here;
@@ -205,10 +269,16 @@ fn any_pair_within(a: &[(&SharedShape, Isometry3<f64>)], b: &[(&SharedShape, Iso
     })
 }
 
-fn first_point_within(shapes: &[(&SharedShape, Isometry3<f64>)], points: &[Point3<f64>], radius: f64) -> Option<usize> {
+fn first_point_within(
+    shapes: &[(&SharedShape, Isometry3<f64>)],
+    points: &[Point3<f64>],
+    radius: f64,
+) -> Option<usize> {
     shapes.iter().find_map(|(shape, pose)| {
         let aabb = shape.compute_aabb(pose).loosened(radius.max(0.0));
-        points.iter().position(|p| aabb.contains_local_point(p) && shape.distance_to_point(pose, p, true) < radius)
+        points.iter().position(|p| {
+            aabb.contains_local_point(p) && shape.distance_to_point(pose, p, true) < radius
+        })
     })
 }
 
@@ -222,7 +292,9 @@ fn lever_arms(description: &Description) -> Vec<f64> {
         .map(|link| {
             link.shapes
                 .iter()
-                .map(|(shape, local)| local.translation.vector.norm() + shape.compute_local_bounding_sphere().radius())
+                .map(|(shape, local)| {
+                    local.translation.vector.norm() + shape.compute_local_bounding_sphere().radius()
+                })
                 .fold(0.0, f64::max)
         })
         .collect();
@@ -250,7 +322,10 @@ fn lever_arms(description: &Description) -> Vec<f64> {
             JointKind::Fixed => 0.0,
             JointKind::Prismatic { .. } => 1.0,
             JointKind::Revolute { .. } => (0..description.links.len())
-                .filter(|&link| !description.links[link].shapes.is_empty() && description.path_to(link).contains(&id))
+                .filter(|&link| {
+                    !description.links[link].shapes.is_empty()
+                        && description.path_to(link).contains(&id)
+                })
                 .map(|link| reach_from(id, link))
                 .fold(0.0, f64::max),
         })

@@ -33,7 +33,11 @@ impl Default for SweepOptions {
             clearance: 0.01,
             max_displacement: 0.01,
             max_samples: 5000,
-            ik: IkOptions { max_restarts: 0, posture_gain: 0.0, ..IkOptions::default() },
+            ik: IkOptions {
+                max_restarts: 0,
+                posture_gain: 0.0,
+                ..IkOptions::default()
+            },
         }
     }
 }
@@ -53,7 +57,10 @@ pub enum SweepFailure {
     #[error("no IK solution at {fraction:.3} of the motion: {failure}")]
     Ik { fraction: f64, failure: IkFailure },
     #[error("collision at {fraction:.3} of the motion: {report:?}")]
-    Collision { fraction: f64, report: CollisionReport },
+    Collision {
+        fraction: f64,
+        report: CollisionReport,
+    },
     #[error("the motion needs more than {0} samples (the IK jumps between branches)")]
     TooManySamples(usize),
 }
@@ -71,7 +78,11 @@ pub fn swept_hand_motion(
     let model = collision.model();
     let hand_start = model.fk_link(start, HAND_LINK)?;
     let mut previous = (start.clone(), model.joint_values(start)?);
-    let check = |values: &[f64], displacement: f64, fraction: f64| match collision.check_values(values, env, options.clearance + displacement / 2.0) {
+    let check = |values: &[f64], displacement: f64, fraction: f64| match collision.check_values(
+        values,
+        env,
+        options.clearance + displacement / 2.0,
+    ) {
         Some(report) => Err(SweepFailure::Collision { fraction, report }),
         None => Ok(()),
     };
@@ -80,15 +91,24 @@ pub fn swept_hand_motion(
     let mut configs = vec![start.clone()];
     let mut worst = 0.0_f64;
     let mut done = 0.0;
-    let mut step = if length > 0.0 { (options.max_displacement / length).min(1.0) } else { 1.0 };
+    let mut step = if length > 0.0 {
+        (options.max_displacement / length).min(1.0)
+    } else {
+        1.0
+    };
     while done < 1.0 {
         if configs.len() >= options.max_samples {
             return Err(SweepFailure::TooManySamples(options.max_samples));
         }
         let fraction = (done + step).min(1.0);
         let target = Translation3::from(translation * fraction) * hand_start;
-        let ik_options = IkOptions { initial: Some(previous.0.clone()), ..options.ik.clone() };
-        let solution = ik.solve(&target, &ik_options).map_err(|failure| SweepFailure::Ik { fraction, failure })?;
+        let ik_options = IkOptions {
+            initial: Some(previous.0.clone()),
+            ..options.ik.clone()
+        };
+        let solution = ik
+            .solve(&target, &ik_options)
+            .map_err(|failure| SweepFailure::Ik { fraction, failure })?;
         let values = model.joint_values(&solution.config)?;
         let displacement = collision.displacement_bound(&previous.1, &values);
         if displacement > options.max_displacement && step > 1.0 / options.max_samples as f64 {
@@ -104,5 +124,8 @@ pub fn swept_hand_motion(
         previous = (solution.config, values);
         done = fraction;
     }
-    Ok(SweptMotion { configs, max_displacement: worst })
+    Ok(SweptMotion {
+        configs,
+        max_displacement: worst,
+    })
 }

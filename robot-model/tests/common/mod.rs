@@ -6,12 +6,19 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use robot_model::{JointConfig, PackageMap, RobotModel};
 
-pub const OFFICIAL_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/hsr/hsrb4s.urdf");
-pub const OFFICIAL_MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/hsr/hsrb_meshes");
+pub const OFFICIAL_URDF: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/assets/hsr/hsrb4s.urdf"
+);
+pub const OFFICIAL_MESHES: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/assets/hsr/hsrb_meshes"
+);
 
 pub fn official() -> RobotModel {
     let packages = PackageMap::new().with("hsrb_meshes", OFFICIAL_MESHES);
-    RobotModel::from_urdf(std::path::Path::new(OFFICIAL_URDF), &packages).expect("official URDF loads")
+    RobotModel::from_urdf(std::path::Path::new(OFFICIAL_URDF), &packages)
+        .expect("official URDF loads")
 }
 
 /// A random configuration of the built-in HSR-B within its limits, with the base within
@@ -25,5 +32,8 @@ pub fn random_config(robot: &RobotModel, rng: &mut ChaCha8Rng) -> JointConfig {
 
 /// Translation distance and rotation angle between two poses.
 pub fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
-    ((a.translation.vector - b.translation.vector).norm(), a.rotation.angle_to(&b.rotation))
+    (
+        (a.translation.vector - b.translation.vector).norm(),
+        a.rotation.angle_to(&b.rotation),
+    )
 }

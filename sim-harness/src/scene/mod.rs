@@ -18,7 +18,7 @@ pub mod resting;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::intersection_test;
 use perception::{CameraIntrinsics, Mesh, PerceptionError};
-use rand::seq::SliceRandom;
+use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

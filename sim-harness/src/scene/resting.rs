@@ -5,7 +5,6 @@
 
 use nalgebra::{Point2, Point3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::ConvexPolyhedron;
-use parry3d_f64::transformation::convex_hull2;
 use perception::{Mesh, ObjectModel};
 
 use super::SceneError;
@@ -100,7 +99,7 @@ fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFace> 
             });
             let v = normal.cross(&u);
             let flat = |p: &Point3<f64>| Point2::new(p.coords.dot(&u), p.coords.dot(&v));
-            let polygon = convex_hull2(&corners.iter().map(flat).collect::<Vec<_>>());
+            let polygon = convex_hull_2d(&corners.iter().map(flat).collect::<Vec<_>>());
             let area = polygon_area(&polygon);
             let inside = strictly_inside(&polygon, &flat(com));
             (area > 0.0 && inside).then(|| RestingFace {
@@ -110,6 +109,33 @@ fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFace> 
             })
         })
         .collect()
+}
+
+/// Convex hull of planar points, counter-clockwise (Andrew's monotone chain; collinear
+/// points dropped).
+pub fn convex_hull_2d(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    sorted.dedup();
+    if sorted.len() < 3 {
+        return sorted;
+    }
+    let turns_left = |h: &[Point2<f64>], p: &Point2<f64>| {
+        let (a, b) = (h[h.len() - 2], h[h.len() - 1]);
+        (b - a).perp(&(p - a)) > 0.0
+    };
+    let mut hull: Vec<Point2<f64>> = Vec::with_capacity(2 * sorted.len());
+    for pass in [sorted.clone(), sorted.into_iter().rev().collect()] {
+        let start = hull.len();
+        for p in pass {
+            while hull.len() >= start + 2 && !turns_left(&hull, &p) {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
 }
 
 /// Area of a counter-clockwise convex polygon.
@@ -147,6 +173,17 @@ mod tests {
     fn body(name: &str) -> RigidBody {
         let catalog = Catalog::builtin().unwrap();
         RigidBody::of(catalog.by_name(name).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn planar_hull_drops_inner_and_collinear_points() {
+        let p = |x: f64, y: f64| Point2::new(x, y);
+        let points = [p(0., 0.), p(2., 0.), p(1., 0.), p(2., 2.), p(1., 1.), p(0., 2.), p(0., 1.)];
+        let hull = convex_hull_2d(&points);
+        assert_eq!(hull, vec![p(0., 0.), p(2., 0.), p(2., 2.), p(0., 2.)]);
+        assert_eq!(polygon_area(&hull), 4.0);
+        assert!(strictly_inside(&hull, &p(1.0, 1.0)));
+        assert!(!strictly_inside(&hull, &p(2.0, 1.0)));
     }
 
     #[test]

@@ -1,6 +1,5 @@
 use nalgebra::Point2;
 use parry3d_f64::shape::ConvexPolyhedron;
-use parry3d_f64::transformation::convex_hull2;
 
 use super::*;
 
@@ -46,7 +45,7 @@ fn objects_rest_stably_on_the_table_without_touching_each_other() {
                 .filter(|v| v.z < table.height + 1e-7)
                 .map(|v| v.xy())
                 .collect();
-            let polygon = convex_hull2(&contact);
+            let polygon = resting::convex_hull_2d(&contact);
             assert!(polygon.len() >= 3, "obj {} touches in {} points", p.obj_id, contact.len());
             let n = polygon.len();
             let inside = (0..n).all(|i| {

@@ -1,0 +1,173 @@
+//! End-to-end planning on the five grasp objects' shapes in random stable poses.
+
+mod common;
+
+use common::*;
+use grasp::{GraspError, Obstacle, RejectReason, Stage};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use perception::Symmetry;
+
+/// The paper's expected closing direction for a resting pose: the narrowest horizontal axis
+/// of the model's box that fits, or for a symmetric object any direction across the axis.
+fn closing_error_deg(model: &perception::ObjectModel, pose: &Isometry3<f64>, closing: &Vector3<f64>) -> f64 {
+    if let Some(s) = model.symmetry.continuous.first() {
+        let axis = pose.rotation * s.axis.into_inner();
+        return (90.0 - axis.dot(closing).abs().acos().to_degrees()).abs();
+    }
+    let size = model.bbox.size();
+    let narrowest = (0..3)
+        .map(|k| (size[k], pose.rotation * Vector3::ith(k, 1.0)))
+        .filter(|(_, axis)| axis.z.abs() < 0.5)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, axis)| axis)
+        .expect("a resting box has horizontal axes");
+    narrowest.dot(closing).abs().min(1.0).acos().to_degrees()
+}
+
+#[test]
+fn every_object_in_random_stable_poses_gets_a_plan_along_its_narrow_dimension() {
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let planner = robot.planner(models.clone());
+    let mut rng = rng(11);
+    let scene = scene(Vec::new());
+    for model in &models {
+        for trial in 0..3 {
+            let pose = random_stable_pose(model, &mut rng);
+            let report = planner.plan(model.id, &[world_pose(model.id, pose)], &scene).unwrap();
+            let best = report.plans.first().unwrap_or_else(|| {
+                panic!(
+                    "{} trial {trial}: no plan; main failure {:?} of {} candidates",
+                    model.name,
+                    report.main_failure(),
+                    report.candidates()
+                )
+            });
+            let error = closing_error_deg(model, &pose, &best.candidate.closing);
+            assert!(error <= 5.0, "{} trial {trial}: closing axis {error:.1}° off", model.name);
+            // The plan's poses are consistent: lift straight above the grasp, pre-grasp behind it.
+            let up = best.lift.translation.vector - best.grasp.translation.vector;
+            assert!((up - Vector3::new(0.0, 0.0, 0.10)).norm() < 1e-9);
+            let back = best.grasp.translation.vector - best.pre_grasp.translation.vector;
+            assert!((back.normalize() - best.candidate.approach.into_inner()).norm() < 1e-9);
+            assert!(best.required_force > 0.0 && best.required_force * 1.5 <= 30.0);
+            assert!(best.closed_width <= best.opening);
+        }
+    }
+}
+
+#[test]
+fn object_wider_than_the_gripper_gets_no_plan_and_says_why() {
+    let robot = Robot::hsrb();
+    let crate_box = model(50, "crate", box_mesh([0.20, 0.18, 0.15]), Symmetry::none(), 1.0);
+    let planner = robot.planner(vec![crate_box.clone()]);
+    let pose = rest_on_table(&crate_box, UnitQuaternion::identity(), 0.65, 0.0, 0.3);
+    let report = planner.plan(50, &[world_pose(50, pose)], &scene(Vec::new())).unwrap();
+    assert!(report.plans.is_empty());
+    assert!(!report.rejected.is_empty());
+    match report.main_failure() {
+        Some(RejectReason::TooWide { extent, max_opening }) => {
+            assert!((extent - 0.15).abs() < 1e-9, "narrowest extent {extent}");
+            assert!(*max_opening < 0.15);
+        }
+        other => panic!("expected TooWide, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_candidate_through_the_table_is_rejected_for_the_table() {
+    // A flat box lying on the table: its narrowest axis is vertical, so the first tier's
+    // fingers would close from below the table top.
+    let robot = Robot::hsrb();
+    let slab = model(60, "slab", box_mesh([0.16, 0.09, 0.03]), Symmetry::none(), 0.2);
+    let planner = robot.planner(vec![slab.clone()]);
+    let pose = rest_on_table(&slab, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    let report = planner.plan(60, &[world_pose(60, pose)], &scene(Vec::new())).unwrap();
+    let vertical: Vec<_> = report.rejected.iter().filter(|r| r.candidate.tier == 0).collect();
+    assert!(!vertical.is_empty());
+    for r in &vertical {
+        assert!(r.candidate.closing.z.abs() > 0.99);
+        assert!(
+            matches!(r.reason, RejectReason::HandCollision { with: Obstacle::Table, .. }),
+            "{:?}",
+            r.reason
+        );
+    }
+    // The plan found closes across the 9 cm side instead.
+    let best = report.plans.first().expect("the 9 cm side fits");
+    assert!(best.candidate.tier == 1 && (best.candidate.closing.y.abs() - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_neighbour_in_the_way_blocks_the_hand() {
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let planner = robot.planner(models.clone());
+    let can = &models[0];
+    let bleach = &models[4];
+    let can_pose = rest_on_table(can, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    let report_alone = planner.plan(5, &[world_pose(5, can_pose)], &scene(Vec::new())).unwrap();
+    // The bleach bottle right beside the can: some candidates must now hit it.
+    let bleach_pose = rest_on_table(bleach, UnitQuaternion::identity(), 0.65, 0.095, 0.0);
+    let poses = [world_pose(5, can_pose), world_pose(21, bleach_pose)];
+    let report = planner.plan(5, &poses, &scene(Vec::new())).unwrap();
+    let hits = |r: &grasp::PlanReport| {
+        r.rejected
+            .iter()
+            .filter(|x| matches!(x.reason, RejectReason::HandCollision { with: Obstacle::Object(21), .. }))
+            .count()
+    };
+    assert_eq!(hits(&report_alone), 0);
+    assert!(hits(&report) > 0);
+    for plan in &report.plans {
+        assert!(plan.candidate.closing.y.abs() < 0.9, "fingers cannot go between can and bottle");
+    }
+    let stages: Vec<Stage> = report
+        .rejected
+        .iter()
+        .filter_map(|x| match x.reason {
+            RejectReason::HandCollision { stage, with: Obstacle::Object(21) } => Some(stage),
+            _ => None,
+        })
+        .collect();
+    assert!(stages.contains(&Stage::Grasp));
+}
+
+#[test]
+fn bad_input_gives_typed_errors() {
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let planner = robot.planner(models.clone());
+    let can_pose = rest_on_table(&models[0], UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    let mut nan = can_pose;
+    nan.translation.vector.x = f64::NAN;
+    assert!(matches!(
+        planner.plan(5, &[world_pose(5, nan)], &scene(Vec::new())),
+        Err(GraspError::InvalidPose { obj_id: 5, .. })
+    ));
+    assert!(matches!(
+        planner.plan(99, &[world_pose(99, can_pose)], &scene(Vec::new())),
+        Err(GraspError::UnknownObject { obj_id: 99, .. })
+    ));
+    let mut no_table = scene(Vec::new());
+    no_table.table = None;
+    assert!(matches!(
+        planner.plan(5, &[world_pose(5, can_pose)], &no_table),
+        Err(GraspError::NoTable)
+    ));
+    let flat = box_mesh([0.1, 0.1, 0.0]);
+    let flat_model = perception::ObjectModel {
+        id: 70,
+        name: "flat".into(),
+        bbox: flat.aabb(),
+        points: flat.positions.clone(),
+        diameter: 0.14,
+        mesh: flat,
+        symmetry: Symmetry::none(),
+        mass: 0.1,
+    };
+    match grasp::GraspPlanner::new(grasp::PlannerConfig::default(), vec![flat_model], &robot.robot, &robot.gripper) {
+        Err(GraspError::DegenerateModel { obj_id: 70, message, .. }) => assert!(message.contains("flat"), "{message}"),
+        other => panic!("expected DegenerateModel, got {:?}", other.err()),
+    }
+}

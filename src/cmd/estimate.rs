@@ -1,0 +1,167 @@
+//! `densegrasp estimate`: poses of the known objects in one RGB-D frame, as JSON and as an
+//! overlay PNG with the model contours drawn at the estimated poses.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use image::{Rgb, RgbImage};
+use nalgebra::Point3;
+use perception::atomic::write_atomic;
+use perception::bop::CameraInfo;
+use perception::pose::quaternion_wxyz;
+use perception::raster;
+use perception::runtime::{Detection, PoseEstimator, RuntimeConfig};
+use perception::RgbdFrame;
+use serde_json::json;
+
+/// Flags shared by the perception subcommands.
+#[derive(clap::Args, Clone, Debug, serde::Serialize)]
+pub struct RuntimeArgs {
+    /// Model folder (manifest.yaml + three ONNX files).
+    #[arg(long, default_value = "models/default")]
+    pub models: PathBuf,
+    /// ONNX Runtime library (else ORT_DYLIB_PATH, else the project's .venv).
+    #[arg(long)]
+    pub onnxruntime: Option<PathBuf>,
+    /// ONNX Runtime threads.
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
+    /// Overrides the manifest's refinement iterations.
+    #[arg(long)]
+    pub refine_iterations: Option<usize>,
+    /// Segments smaller than this many pixels are "not found".
+    #[arg(long, default_value_t = 50)]
+    pub min_mask_pixels: usize,
+}
+
+impl RuntimeArgs {
+    pub fn config(&self) -> RuntimeConfig {
+        RuntimeConfig {
+            onnxruntime_library: self.onnxruntime.clone(),
+            threads: self.threads,
+            min_mask_pixels: self.min_mask_pixels,
+            refine_iterations: self.refine_iterations,
+        }
+    }
+
+    pub fn load(&self) -> anyhow::Result<PoseEstimator> {
+        PoseEstimator::load(&self.models, self.config()).with_context(|| format!("loading the model folder {}", self.models.display()))
+    }
+}
+
+#[derive(clap::Args, Debug, serde::Serialize)]
+pub struct Args {
+    /// Colour image (PNG).
+    #[arg(long)]
+    pub rgb: PathBuf,
+    /// Depth image (16-bit PNG, units of the camera file's depth_scale mm).
+    #[arg(long)]
+    pub depth: PathBuf,
+    /// Camera in BOP camera.json form: fx, fy, cx, cy, width, height, depth_scale.
+    #[arg(long)]
+    pub camera: PathBuf,
+    /// Folder of given masks `mask_OBJID.png` (non-zero inside) instead of segmentation.
+    #[arg(long)]
+    pub masks: Option<PathBuf>,
+    /// Output folder for poses.json, overlay.png and config.json.
+    #[arg(long, default_value = "estimate-out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub runtime: RuntimeArgs,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let camera = CameraInfo::read(&args.camera)?;
+    let rgb = raster::read_rgb(&args.rgb)?;
+    raster::check_size(&args.rgb, rgb.width, rgb.height, (camera.intrinsics.width, camera.intrinsics.height))?;
+    let depth = raster::read_u16(&args.depth)?;
+    raster::check_size(&args.depth, depth.width, depth.height, (rgb.width, rgb.height))?;
+    let frame = RgbdFrame::new(
+        camera.intrinsics,
+        raster::rgb_bytes(&rgb.pixels),
+        raster::depth_metres(&depth.pixels, camera.depth_scale * 1e-3),
+    )?;
+    let mut estimator = args.runtime.load()?;
+    let estimate = match &args.masks {
+        Some(dir) => {
+            let masks = read_mask_folder(dir, &estimator)?;
+            estimator.estimate_with_masks(&frame, &masks)?
+        }
+        None => estimator.estimate(&frame)?,
+    };
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let objects: Vec<_> = estimate.detections.iter().map(detection_json).collect();
+    let poses = json!({ "timings_s": estimate.timings, "objects": objects });
+    write_atomic(args.out.join("poses.json"), serde_json::to_string_pretty(&poses)?.as_bytes())?;
+    write_atomic(args.out.join("config.json"), serde_json::to_string_pretty(&args)?.as_bytes())?;
+    let overlay = draw_overlay(&frame, &estimate.detections, &estimator);
+    let mut png = std::io::Cursor::new(Vec::new());
+    overlay.write_to(&mut png, image::ImageFormat::Png)?;
+    write_atomic(args.out.join("overlay.png"), png.get_ref())?;
+    println!("{}", serde_json::to_string_pretty(&poses)?);
+    Ok(())
+}
+
+/// Every `mask_OBJID.png` of the folder whose object the model knows.
+fn read_mask_folder(dir: &Path, estimator: &PoseEstimator) -> anyhow::Result<Vec<(u32, Vec<bool>)>> {
+    let mut masks = Vec::new();
+    for o in &estimator.model().manifest.objects {
+        let path = dir.join(format!("mask_{:06}.png", o.id));
+        if path.is_file() {
+            masks.push((o.id, raster::read_u8(&path)?.pixels.iter().map(|&p| p > 0).collect()));
+        }
+    }
+    anyhow::ensure!(!masks.is_empty(), "{}: no mask_OBJID.png of a model object", dir.display());
+    Ok(masks)
+}
+
+pub fn detection_json(d: &Detection) -> serde_json::Value {
+    match &d.result {
+        Ok(found) => json!({
+            "obj_id": d.obj_id, "name": d.name, "found": true, "mask_pixels": d.mask_pixels,
+            "score": found.pose.score,
+            "rotation_wxyz": quaternion_wxyz(&found.pose.pose.rotation),
+            "translation": found.pose.pose.translation.vector.as_slice(),
+            "per_pixel": {
+                "rotation_wxyz": quaternion_wxyz(&found.per_pixel.rotation),
+                "translation": found.per_pixel.translation.vector.as_slice(),
+            },
+        }),
+        Err(reason) => json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason }),
+    }
+}
+
+/// The frame with each found object's silhouette outline: model points projected at the
+/// estimated pose, dilated by a pixel, and the boundary of that silhouette drawn.
+pub fn draw_overlay(frame: &RgbdFrame, detections: &[Detection], estimator: &PoseEstimator) -> RgbImage {
+    const COLOURS: [[u8; 3]; 6] = [[0, 255, 0], [255, 0, 255], [0, 255, 255], [255, 255, 0], [255, 128, 0], [0, 128, 255]];
+    let (w, h) = (frame.width(), frame.height());
+    let mut img = RgbImage::from_fn(w, h, |u, v| Rgb(frame.rgb_at(u, v)));
+    let manifest = &estimator.model().manifest;
+    for (k, d) in detections.iter().enumerate() {
+        let (Ok(found), Some(class)) = (&d.result, manifest.class_index(d.obj_id)) else { continue };
+        let mut silhouette = vec![false; (w * h) as usize];
+        for p in &estimator.model().points[class] {
+            if let Some((u, v)) = frame.intrinsics.pixel_of(&(found.pose.pose * Point3::from(p.coords))) {
+                for (du, dv) in [(0i64, 0i64), (1, 0), (-1, 0), (0, 1), (0, -1)] {
+                    let (x, y) = (i64::from(u) + du, i64::from(v) + dv);
+                    if (0..i64::from(w)).contains(&x) && (0..i64::from(h)).contains(&y) {
+                        silhouette[(y * i64::from(w) + x) as usize] = true;
+                    }
+                }
+            }
+        }
+        let inside = |x: i64, y: i64| {
+            (0..i64::from(w)).contains(&x) && (0..i64::from(h)).contains(&y) && silhouette[(y * i64::from(w) + x) as usize]
+        };
+        for y in 0..i64::from(h) {
+            for x in 0..i64::from(w) {
+                let edge = inside(x, y) && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| !inside(x + dx, y + dy));
+                if edge {
+                    img.put_pixel(x as u32, y as u32, Rgb(COLOURS[k % COLOURS.len()]));
+                }
+            }
+        }
+    }
+    img
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Trains the built-in model's networks in three time-boxed phases, each resuming from the
+# last checkpoint when there is one: the estimator (the reference schedule may start the
+# refiner by itself), the refiner (started now if the schedule has not started it), and the
+# segmentation network.
+# Usage: train_default.sh [DATA] [RUN_DIR] [ESTIMATOR_S] [REFINER_S] [SEG_S] [--set KEY=VALUE ...]
+# (the --set overrides apply to fresh runs only; a resumed run keeps its checkpoint's config)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+train="$root/.venv/bin/densegrasp-train"
+data="${1:-$root/data/synth}"
+run="${2:-$root/runs/default}"
+budgets=("${3:-2400}" "${4:-600}" "${5:-900}")
+shift $(( $# < 5 ? $# : 5 ))
+config="$root/training/configs/default-model.yaml"
+
+phase() {  # STAGE BUDGET [EXTRA FLAGS]
+  local stage=$1 budget=$2
+  shift 2
+  if [[ -f "$run/${stage}_last.pt" ]]; then
+    "$train" train --stage "$stage" --resume "$run/${stage}_last.pt" --run-dir "$run" \
+      --time-budget "$budget" "$@"
+  else
+    "$train" train --stage "$stage" --config "$config" --data "$data" --run-dir "$run" \
+      --time-budget "$budget" "$@" "${overrides[@]}"
+  fi
+}
+overrides=("$@")
+echo "$(date -Is) estimator phase (${budgets[0]} s)"
+phase pose "${budgets[0]}"
+echo "$(date -Is) refiner phase (${budgets[1]} s)"
+phase pose "${budgets[1]}" --start-refiner
+echo "$(date -Is) segmentation phase (${budgets[2]} s)"
+phase segmentation "${budgets[2]}"
+echo "$(date -Is) done"
