@@ -3,162 +3,16 @@
 //! times and failures), so what is checked is the ROS layer: goal semantics, feedback,
 //! results, cancel, busy policy, time limit, and steadiness over many goals.
 
-use std::sync::atomic::{AtomicU32, Ordering};
-use std::sync::Arc;
+mod serve_support;
+
 use std::time::{Duration, Instant};
 
-use densegrasp::serve::client::{PickClient, PickOutcome};
+use densegrasp::serve::client::PickOutcome;
 use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::{BusyPolicy, ServerConfig};
-use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
-use densegrasp::serve::node::{new_node, spin, NodeThread};
-use densegrasp::serve::pipeline::{
-    GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
-};
-use nalgebra::{Isometry3, Vector3};
+use densegrasp::serve::config::BusyPolicy;
+use densegrasp::serve::msgs::PickGoal;
 use ros2_client::action::GoalStatusEnum;
-use ros2_client::Node;
-
-const WAIT: Duration = Duration::from_secs(10);
-
-/// Known pose of the scripted object and the grasp's offset from it.
-fn object_pose() -> Isometry3<f64> {
-    Isometry3::new(Vector3::new(0.05, -0.02, 0.61), Vector3::new(0.2, -0.4, 1.1))
-}
-fn grasp_offset() -> Isometry3<f64> {
-    Isometry3::new(Vector3::new(0.0, 0.0, -0.12), Vector3::zeros())
-}
-const SCORE: f64 = 0.75;
-const OBJECTS: [&str; 2] = ["011_banana", "021_bleach_cleanser"];
-
-/// A pipeline with set stage durations whose first `failed_verifies` verify calls fail.
-struct Scripted {
-    stage_time: Duration,
-    failed_verifies: Arc<AtomicU32>,
-}
-
-impl Scripted {
-    fn boxed(stage_time: Duration, failed_verifies: u32) -> Box<dyn PickPipeline> {
-        Box::new(Scripted {
-            stage_time,
-            failed_verifies: Arc::new(AtomicU32::new(failed_verifies)),
-        })
-    }
-}
-
-impl PickPipeline for Scripted {
-    fn object_names(&self) -> Vec<String> {
-        OBJECTS.map(String::from).to_vec()
-    }
-    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
-        std::thread::sleep(self.stage_time);
-        let name = match target {
-            Target::Named(name) => name.clone(),
-            Target::Any => OBJECTS[0].to_owned(),
-        };
-        Ok(Perception {
-            object_name: name,
-            object_pose: object_pose(),
-            confidence: 0.9,
-        })
-    }
-    fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
-        std::thread::sleep(self.stage_time);
-        Ok(GraspPlan {
-            grasp_pose: perception.object_pose * grasp_offset(),
-            score: SCORE,
-            motion: None,
-        })
-    }
-    fn execute(&mut self, _: &GraspPlan, _: MotionStep) -> StageResult<()> {
-        std::thread::sleep(self.stage_time);
-        Ok(())
-    }
-    fn verify(&mut self, _: &GraspPlan) -> StageResult<()> {
-        std::thread::sleep(self.stage_time);
-        let left = self.failed_verifies.load(Ordering::SeqCst);
-        if left > 0 {
-            self.failed_verifies.store(left - 1, Ordering::SeqCst);
-            return Err(StageError::new(ErrorCode::GraspFailed, "object slipped during the lift"));
-        }
-        Ok(())
-    }
-}
-
-fn config(policy: BusyPolicy) -> ServerConfig {
-    let mut config = ServerConfig::load(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/configs/server.yaml"
-    )))
-    .unwrap();
-    config.goals.busy_policy = policy;
-    config.goals.result_wait = 5.0;
-    config
-}
-
-/// Server on its own thread and a client node, both on `domain`.
-struct Rig {
-    _server: NodeThread,
-    node: Node,
-    client: PickClient,
-}
-
-fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -> Rig {
-    let server = NodeThread::spawn(config.clone(), domain, Box::new(move |_| Ok(pipeline))).unwrap();
-    let mut node = new_node("/test", "pick_client", domain).unwrap();
-    let client = PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
-    Rig {
-        _server: server,
-        node,
-        client,
-    }
-}
-
-impl Rig {
-    /// Runs `work` with the client node's spinner beside it.
-    fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient) -> T) -> T {
-        let spinner = spin(&mut self.node).unwrap();
-        let client = &self.client;
-        let node = &self.node;
-        smol::block_on(smol::future::or(
-            async {
-                client.wait_for_server(node, WAIT).await.unwrap();
-                work(client).await
-            },
-            async {
-                spinner.await;
-                unreachable!("the spinner ends only when the node stops")
-            },
-        ))
-    }
-}
-
-fn goal(name: &str) -> PickGoal {
-    PickGoal {
-        object_name: name.into(),
-        max_attempts: 0,
-        plan_only: false,
-        time_limit: 0.0,
-    }
-}
-
-fn finished(outcome: PickOutcome) -> (GoalStatusEnum, PickResult, Vec<PickFeedback>) {
-    match outcome {
-        PickOutcome::Finished {
-            status,
-            result,
-            feedback,
-        } => (status, result, feedback),
-        PickOutcome::Rejected(r) => panic!("goal rejected: {r:?}"),
-    }
-}
-
-fn stages(feedback: &[PickFeedback]) -> Vec<(u32, Stage)> {
-    feedback
-        .iter()
-        .map(|f| (f.attempt, Stage::from_u8(f.stage).expect("a known stage")))
-        .collect()
-}
+use serve_support::*;
 
 #[test]
 fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
@@ -257,7 +111,7 @@ fn busy_server_rejects_under_reject_policy() {
 #[test]
 fn busy_server_queues_under_queue_policy() {
     let mut rig = rig(65, config(BusyPolicy::Queue), Scripted::boxed(Duration::from_millis(40), 0));
-    let ((first, first_done), second) = rig.run(async |c| {
+    let ((first, first_done), (second, second_sent, second_done)) = rig.run(async |c| {
         let first = async {
             let outcome = c.pick(goal("011_banana"), WAIT, |_| false).await;
             (outcome, Instant::now())
@@ -265,17 +119,22 @@ fn busy_server_queues_under_queue_policy() {
         let second = async {
             smol::Timer::after(Duration::from_millis(100)).await;
             let sent = Instant::now();
-            (c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await, sent)
+            let outcome = c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await;
+            (outcome, sent, Instant::now())
         };
         futures::join!(first, second)
     });
-    let (second, second_sent) = second;
     assert_eq!(finished(first.unwrap()).0, GoalStatusEnum::Succeeded);
     let (status, result, _) = finished(second.unwrap());
     assert_eq!(status, GoalStatusEnum::Succeeded);
-    // It waited: its own run is shorter than the time from sending it to the first's end and on.
-    assert!(first_done > second_sent);
     assert_eq!(result.object_name, "021_bleach_cleanser");
+    // It waited for the first: from sending to its result took its own run plus the rest of
+    // the first goal's.
+    assert!(first_done < second_done);
+    let waited = first_done.duration_since(second_sent).as_secs_f64();
+    let round_trip = second_done.duration_since(second_sent).as_secs_f64();
+    assert!(waited > 0.05, "the second goal was sent after the first ended");
+    assert!(round_trip >= result.timings.total + 0.8 * waited, "{round_trip} vs {:?} + {waited}", result.timings);
 }
 
 #[test]
@@ -320,41 +179,4 @@ fn the_time_limit_aborts_with_the_timeout_code() {
     // Aborted at the limit (mid-stage), not at the end of the stage in flight or later.
     assert!(result.timings.total >= limit && result.timings.total < limit + 0.15, "{:?}", result.timings);
     assert!(took < Duration::from_secs_f64(limit + 1.0), "{took:?}");
-}
-
-fn threads() -> usize {
-    std::fs::read_dir("/proc/self/task").unwrap().count()
-}
-
-fn rss_kib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .unwrap()
-}
-
-#[test]
-fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
-    let mut rig = rig(68, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
-    let (before, after) = rig.run(async |c| {
-        let run = async |n: usize| {
-            for i in 0..n {
-                let name = OBJECTS[i % 2];
-                let (status, result, feedback) = finished(c.pick(goal(name), WAIT, |_| false).await.unwrap());
-                assert_eq!(status, GoalStatusEnum::Succeeded, "goal {i}");
-                assert_eq!(result.object_name, name, "goal {i} got another goal's result");
-                assert_eq!(feedback.len(), Stage::FULL_ATTEMPT.len(), "goal {i}");
-            }
-        };
-        run(20).await; // warm up: DDS buffers, allocator pools
-        let before = (threads(), rss_kib());
-        run(100).await;
-        (before, (threads(), rss_kib()))
-    });
-    assert_eq!(after.0, before.0, "thread count changed over 100 goals");
-    let grown = after.1.saturating_sub(before.1);
-    assert!(grown < 2048, "RSS grew by {grown} KiB over 100 goals ({before:?} → {after:?})");
-    assert_eq!(rig.client.unclaimed_results(), 0, "a goal got more than one result");
 }

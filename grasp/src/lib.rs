@@ -6,6 +6,7 @@
 //! scene); plans give `hand_palm_link` poses in the robot's base frame. Units: metres,
 //! radians, kilograms, newtons.
 
+pub mod bench;
 pub mod candidates;
 pub mod closing;
 pub mod config;

@@ -64,8 +64,17 @@ impl LinemodSequence {
                 .map(|(k, g)| {
                     let t = g.cam_t_m2c.map(|v| v / 1000.0);
                     ObjectPose::new(g.obj_id, isometry_from_rt(&g.cam_r_m2c, t), 1.0)
-                        .map(|pose| LinemodGt { pose, bbox: g.obj_bb })
-                        .map_err(|e| PerceptionError::format(&gt_path, format!("{im_id}[{k}]"), e.to_string()))
+                        .map(|pose| LinemodGt {
+                            pose,
+                            bbox: g.obj_bb,
+                        })
+                        .map_err(|e| {
+                            PerceptionError::format(
+                                &gt_path,
+                                format!("{im_id}[{k}]"),
+                                e.to_string(),
+                            )
+                        })
                 })
                 .collect::<Result<Vec<_>>>()?;
             gt.insert(im_id, instances);
@@ -75,11 +84,19 @@ impl LinemodSequence {
         let mut info = BTreeMap::new();
         for (im_id, i) in raw_info {
             if !(i.depth_scale.is_finite() && i.depth_scale > 0.0) {
-                return Err(PerceptionError::format(&info_path, format!("{im_id}.depth_scale"), format!("{} is not > 0", i.depth_scale)));
+                return Err(PerceptionError::format(
+                    &info_path,
+                    format!("{im_id}.depth_scale"),
+                    format!("{} is not > 0", i.depth_scale),
+                ));
             }
             info.insert(im_id, (i.cam_k, i.depth_scale / 1000.0));
         }
-        Ok(Self { dir: dir.to_path_buf(), gt, info })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            gt,
+            info,
+        })
     }
 
     /// Image ids of a split file (`train` or `test`), one id per line.
@@ -90,7 +107,13 @@ impl LinemodSequence {
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty())
             .map(|(i, l)| {
-                l.trim().parse().map_err(|_| PerceptionError::format(&path, format!("line {}", i + 1), format!("`{l}` is not an image id")))
+                l.trim().parse().map_err(|_| {
+                    PerceptionError::format(
+                        &path,
+                        format!("line {}", i + 1),
+                        format!("`{l}` is not an image id"),
+                    )
+                })
             })
             .collect()
     }
@@ -102,23 +125,35 @@ impl LinemodSequence {
     /// The RGB-D frame of an image, depth in metres.
     pub fn frame(&self, im_id: u32) -> Result<RgbdFrame> {
         let info_path = self.dir.join("info.yml");
-        let (k, metres_per_unit) = *self
-            .info
-            .get(&im_id)
-            .ok_or_else(|| PerceptionError::format(&info_path, im_id.to_string(), "no entry for this image"))?;
+        let (k, metres_per_unit) = *self.info.get(&im_id).ok_or_else(|| {
+            PerceptionError::format(&info_path, im_id.to_string(), "no entry for this image")
+        })?;
         let rgb_path = self.image_path("rgb", im_id);
         let rgb = raster::read_rgb(&rgb_path)?;
         let depth_path = self.image_path("depth", im_id);
         let depth = raster::read_u16(&depth_path)?;
-        raster::check_size(&depth_path, depth.width, depth.height, (rgb.width, rgb.height))?;
+        raster::check_size(
+            &depth_path,
+            depth.width,
+            depth.height,
+            (rgb.width, rgb.height),
+        )?;
         let intrinsics = CameraIntrinsics::from_k_row_major(&k, rgb.width, rgb.height);
-        RgbdFrame::new(intrinsics, raster::rgb_bytes(&rgb.pixels), raster::depth_metres(&depth.pixels, metres_per_unit))
-            .map_err(|e| PerceptionError::format(&info_path, format!("{im_id}.cam_K"), e.to_string()))
+        RgbdFrame::new(
+            intrinsics,
+            raster::rgb_bytes(&rgb.pixels),
+            raster::depth_metres(&depth.pixels, metres_per_unit),
+        )
+        .map_err(|e| PerceptionError::format(&info_path, format!("{im_id}.cam_K"), e.to_string()))
     }
 
     /// The object mask of an image (DenseFusion's masks are 255 on the object).
     pub fn mask(&self, im_id: u32) -> Result<Vec<bool>> {
-        Ok(raster::read_u8(&self.image_path("mask", im_id))?.pixels.iter().map(|&p| p > 0).collect())
+        Ok(raster::read_u8(&self.image_path("mask", im_id))?
+            .pixels
+            .iter()
+            .map(|&p| p > 0)
+            .collect())
     }
 }
 
@@ -141,12 +176,21 @@ mod tests {
         for sub in ["rgb", "depth", "mask"] {
             std::fs::create_dir(dir.join(sub)).unwrap();
         }
-        RgbImage::from_pixel(8, 6, image::Rgb([10, 20, 30])).save(dir.join("rgb/0000.png")).unwrap();
-        let depth: ImageBuffer<Luma<u16>, Vec<u16>> = ImageBuffer::from_fn(8, 6, |u, _| Luma([if u < 4 { 800 } else { 0 }]));
-        depth.save(dir.join("depth/0000.png")).unwrap();
-        GrayImage::from_fn(8, 6, |u, v| Luma([if (2..5).contains(&u) && (1..3).contains(&v) { 255 } else { 0 }]))
-            .save(dir.join("mask/0000.png"))
+        RgbImage::from_pixel(8, 6, image::Rgb([10, 20, 30]))
+            .save(dir.join("rgb/0000.png"))
             .unwrap();
+        let depth: ImageBuffer<Luma<u16>, Vec<u16>> =
+            ImageBuffer::from_fn(8, 6, |u, _| Luma([if u < 4 { 800 } else { 0 }]));
+        depth.save(dir.join("depth/0000.png")).unwrap();
+        GrayImage::from_fn(8, 6, |u, v| {
+            Luma([if (2..5).contains(&u) && (1..3).contains(&v) {
+                255
+            } else {
+                0
+            }])
+        })
+        .save(dir.join("mask/0000.png"))
+        .unwrap();
     }
 
     #[test]
@@ -180,10 +224,20 @@ mod tests {
         let err = seq.frame(4).unwrap_err().to_string();
         assert!(err.contains("rgb/0004.png"), "{err}");
         assert!(seq.frame(7).unwrap_err().to_string().contains("info.yml"));
-        std::fs::write(dir.path().join("info.yml"), "0:\n  cam_K: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n  depth_scale: -1\n").unwrap();
+        std::fs::write(
+            dir.path().join("info.yml"),
+            "0:\n  cam_K: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n  depth_scale: -1\n",
+        )
+        .unwrap();
         let err = LinemodSequence::open(dir.path()).unwrap_err().to_string();
-        assert!(err.contains("info.yml") && err.contains("0.depth_scale"), "{err}");
+        assert!(
+            err.contains("info.yml") && err.contains("0.depth_scale"),
+            "{err}"
+        );
         std::fs::write(dir.path().join("gt.yml"), "0:\n- cam_R_m2c: [1, 0]\n").unwrap();
-        assert!(LinemodSequence::open(dir.path()).unwrap_err().to_string().contains("gt.yml"));
+        assert!(LinemodSequence::open(dir.path())
+            .unwrap_err()
+            .to_string()
+            .contains("gt.yml"));
     }
 }

@@ -26,7 +26,11 @@ pub fn read_rgb(path: &Path) -> Result<Gray<[u8; 3]>> {
     let img = open(path)?.into_rgb8();
     let (width, height) = img.dimensions();
     let pixels = img.pixels().map(|p| p.0).collect();
-    Ok(Gray { width, height, pixels })
+    Ok(Gray {
+        width,
+        height,
+        pixels,
+    })
 }
 
 /// Flattens RGB pixels to the frame's byte layout.
@@ -39,7 +43,11 @@ pub fn read_u16(path: &Path) -> Result<Gray<u16>> {
     match open(path)? {
         DynamicImage::ImageLuma16(img) => {
             let (width, height) = img.dimensions();
-            Ok(Gray { width, height, pixels: img.into_raw() })
+            Ok(Gray {
+                width,
+                height,
+                pixels: img.into_raw(),
+            })
         }
         other => Err(PerceptionError::format(
             path,
@@ -56,16 +64,26 @@ pub fn read_u8(path: &Path) -> Result<Gray<u8>> {
     let pixels = match img {
         DynamicImage::ImageLuma8(g) => g.into_raw(),
         DynamicImage::ImageLuma16(_) => {
-            return Err(PerceptionError::format(path, "png.color_type", "expected 8 bits, found 16-bit greyscale"))
+            return Err(PerceptionError::format(
+                path,
+                "png.color_type",
+                "expected 8 bits, found 16-bit greyscale",
+            ))
         }
         other => other.into_rgb8().pixels().map(|p| p.0[0]).collect(),
     };
-    Ok(Gray { width, height, pixels })
+    Ok(Gray {
+        width,
+        height,
+        pixels,
+    })
 }
 
 /// Depth in metres from raw units (`metres_per_unit` each); 0 stays "no measurement".
 pub fn depth_metres(raw: &[u16], metres_per_unit: f64) -> Vec<f32> {
-    raw.iter().map(|&d| (f64::from(d) * metres_per_unit) as f32).collect()
+    raw.iter()
+        .map(|&d| (f64::from(d) * metres_per_unit) as f32)
+        .collect()
 }
 
 /// Checks that an image has the size the camera says.
@@ -74,7 +92,10 @@ pub fn check_size(path: &Path, width: u32, height: u32, expected: (u32, u32)) ->
         return Err(PerceptionError::format(
             path,
             "size",
-            format!("{width}x{height} image, but the camera is {}x{}", expected.0, expected.1),
+            format!(
+                "{width}x{height} image, but the camera is {}x{}",
+                expected.0, expected.1
+            ),
         ));
     }
     Ok(())

@@ -30,8 +30,13 @@ pub struct YcbvFrame {
     pub factor_depth: f64,
 }
 
-fn field<'a>(path: &Path, vars: &'a std::collections::BTreeMap<String, MatArray>, name: &str) -> Result<&'a MatArray> {
-    vars.get(name).ok_or_else(|| PerceptionError::format(path, name, "missing"))
+fn field<'a>(
+    path: &Path,
+    vars: &'a std::collections::BTreeMap<String, MatArray>,
+    name: &str,
+) -> Result<&'a MatArray> {
+    vars.get(name)
+        .ok_or_else(|| PerceptionError::format(path, name, "missing"))
 }
 
 /// Reads `DIR/PREFIX-{color,depth,label}.png` and `DIR/PREFIX-meta.mat`.
@@ -41,11 +46,23 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
     let vars = read_mat_file(&meta_path)?;
     let k = field(&meta_path, &vars, "intrinsic_matrix")?;
     if k.dims != [3, 3] {
-        return Err(PerceptionError::format(&meta_path, "intrinsic_matrix", format!("dimensions {:?}, 3x3 expected", k.dims)));
+        return Err(PerceptionError::format(
+            &meta_path,
+            "intrinsic_matrix",
+            format!("dimensions {:?}, 3x3 expected", k.dims),
+        ));
     }
-    let factor_depth = field(&meta_path, &vars, "factor_depth")?.data.first().copied().unwrap_or(0.0);
+    let factor_depth = field(&meta_path, &vars, "factor_depth")?
+        .data
+        .first()
+        .copied()
+        .unwrap_or(0.0);
     if !(factor_depth.is_finite() && factor_depth > 0.0) {
-        return Err(PerceptionError::format(&meta_path, "factor_depth", format!("{factor_depth} is not > 0")));
+        return Err(PerceptionError::format(
+            &meta_path,
+            "factor_depth",
+            format!("{factor_depth} is not > 0"),
+        ));
     }
     let color_path = file("color.png");
     let color = raster::read_rgb(&color_path)?;
@@ -60,37 +77,83 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
     };
     let depth_path = file("depth.png");
     let depth = raster::read_u16(&depth_path)?;
-    raster::check_size(&depth_path, depth.width, depth.height, (color.width, color.height))?;
+    raster::check_size(
+        &depth_path,
+        depth.width,
+        depth.height,
+        (color.width, color.height),
+    )?;
     let label_path = file("label.png");
     let labels = raster::read_u8(&label_path)?;
-    raster::check_size(&label_path, labels.width, labels.height, (color.width, color.height))?;
+    raster::check_size(
+        &label_path,
+        labels.width,
+        labels.height,
+        (color.width, color.height),
+    )?;
     let frame = RgbdFrame::new(
         intrinsics,
         raster::rgb_bytes(&color.pixels),
         raster::depth_metres(&depth.pixels, 1.0 / factor_depth),
     )
     .map_err(|e| PerceptionError::format(&meta_path, "frame", e.to_string()))?;
-    Ok(YcbvFrame { frame, labels: labels.pixels, poses: read_poses(&meta_path, &vars)?, factor_depth })
+    Ok(YcbvFrame {
+        frame,
+        labels: labels.pixels,
+        poses: read_poses(&meta_path, &vars)?,
+        factor_depth,
+    })
 }
 
-fn read_poses(path: &Path, vars: &std::collections::BTreeMap<String, MatArray>) -> Result<Vec<ObjectPose>> {
+fn read_poses(
+    path: &Path,
+    vars: &std::collections::BTreeMap<String, MatArray>,
+) -> Result<Vec<ObjectPose>> {
     let classes = field(path, vars, "cls_indexes")?;
     let poses = field(path, vars, "poses")?;
     let n = classes.data.len();
-    let dims_ok = poses.dims.len() >= 2 && poses.dims[0] == 3 && poses.dims[1] == 4 && poses.data.len() == 12 * n;
+    let dims_ok = poses.dims.len() >= 2
+        && poses.dims[0] == 3
+        && poses.dims[1] == 4
+        && poses.data.len() == 12 * n;
     if !dims_ok {
-        return Err(PerceptionError::format(path, "poses", format!("dimensions {:?} for {n} objects, 3x4xN expected", poses.dims)));
+        return Err(PerceptionError::format(
+            path,
+            "poses",
+            format!(
+                "dimensions {:?} for {n} objects, 3x4xN expected",
+                poses.dims
+            ),
+        ));
     }
     (0..n)
         .map(|i| {
             let cls = classes.data[i];
             if !(cls >= 1.0 && cls.fract() == 0.0) {
-                return Err(PerceptionError::format(path, format!("cls_indexes[{i}]"), format!("{cls} is not a class index")));
+                return Err(PerceptionError::format(
+                    path,
+                    format!("cls_indexes[{i}]"),
+                    format!("{cls} is not a class index"),
+                ));
             }
             let at = |r: usize, c: usize| poses.data[r + 3 * c + 12 * i];
-            let rot = [at(0, 0), at(0, 1), at(0, 2), at(1, 0), at(1, 1), at(1, 2), at(2, 0), at(2, 1), at(2, 2)];
-            ObjectPose::new(cls as u32, isometry_from_rt(&rot, [at(0, 3), at(1, 3), at(2, 3)]), 1.0)
-                .map_err(|e| PerceptionError::format(path, format!("poses[{i}]"), e.to_string()))
+            let rot = [
+                at(0, 0),
+                at(0, 1),
+                at(0, 2),
+                at(1, 0),
+                at(1, 1),
+                at(1, 2),
+                at(2, 0),
+                at(2, 1),
+                at(2, 2),
+            ];
+            ObjectPose::new(
+                cls as u32,
+                isometry_from_rt(&rot, [at(0, 3), at(1, 3), at(2, 3)]),
+                1.0,
+            )
+            .map_err(|e| PerceptionError::format(path, format!("poses[{i}]"), e.to_string()))
         })
         .collect()
 }
@@ -98,7 +161,12 @@ fn read_poses(path: &Path, vars: &std::collections::BTreeMap<String, MatArray>) 
 /// Class names in order (line k is class k + 1).
 pub fn read_classes(path: &Path) -> Result<Vec<String>> {
     let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
-    Ok(text.lines().map(str::trim).filter(|l| !l.is_empty()).map(String::from).collect())
+    Ok(text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(String::from)
+        .collect())
 }
 
 /// Points of an `x y z` per line file (metres).
@@ -108,12 +176,22 @@ pub fn read_xyz(path: &Path) -> Result<Vec<Point3<f64>>> {
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, line)| {
-            let v: Vec<f64> = line.split_whitespace().filter_map(|t| t.parse().ok()).collect();
+            let v: Vec<f64> = line
+                .split_whitespace()
+                .filter_map(|t| t.parse().ok())
+                .collect();
             match v.as_slice() {
-                [x, y, z, ..] if v.len() == line.split_whitespace().count() && [x, y, z].iter().all(|c| c.is_finite()) => {
+                [x, y, z, ..]
+                    if v.len() == line.split_whitespace().count()
+                        && [x, y, z].iter().all(|c| c.is_finite()) =>
+                {
                     Ok(Point3::new(*x, *y, *z))
                 }
-                _ => Err(PerceptionError::format(path, format!("line {}", i + 1), format!("`{line}` is not three numbers"))),
+                _ => Err(PerceptionError::format(
+                    path,
+                    format!("line {}", i + 1),
+                    format!("`{line}` is not three numbers"),
+                )),
             }
         })
         .collect()
@@ -141,17 +219,26 @@ mod tests {
     #[test]
     fn intrinsics_and_depth_scale_match_the_files() {
         let f = sample();
-        let rig: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(Path::new(ROOT).join("asus-uw.json")).unwrap()).unwrap();
+        let rig: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(Path::new(ROOT).join("asus-uw.json")).unwrap(),
+        )
+        .unwrap();
         let params = &rig["rig"]["camera"][0]["camera_model"]["params"];
         let p = |i: usize| params[i].as_f64().unwrap();
         let cam = f.frame.intrinsics;
         assert_eq!((cam.width, cam.height), (640, 480));
-        assert!((cam.fx - p(0)).abs() < 1e-3 && (cam.fy - p(1)).abs() < 1e-3, "{cam:?}");
-        assert!((cam.cx - p(2)).abs() < 1e-3 && (cam.cy - p(3)).abs() < 1e-3, "{cam:?}");
+        assert!(
+            (cam.fx - p(0)).abs() < 1e-3 && (cam.fy - p(1)).abs() < 1e-3,
+            "{cam:?}"
+        );
+        assert!(
+            (cam.cx - p(2)).abs() < 1e-3 && (cam.cy - p(3)).abs() < 1e-3,
+            "{cam:?}"
+        );
         assert_eq!(f.factor_depth, 10000.0);
         // Depth PNG units are 0.1 mm: the stored u16 divided by 10000 is the metric depth.
-        let raw = raster::read_u16(&Path::new(ROOT).join("frames/sample/000002-depth.png")).unwrap();
+        let raw =
+            raster::read_u16(&Path::new(ROOT).join("frames/sample/000002-depth.png")).unwrap();
         let i = raw.pixels.iter().position(|&d| d > 0).unwrap();
         assert!((f64::from(f.frame.depth[i]) - f64::from(raw.pixels[i]) / 10000.0).abs() < 1e-6);
         // A table-top scene lies between 0.3 and 3 m.
@@ -165,38 +252,69 @@ mod tests {
         let f = sample();
         let classes = read_classes(&Path::new(ROOT).join("classes.txt")).unwrap();
         // The box file lists the same objects as the meta file's classes.
-        let boxes = std::fs::read_to_string(Path::new(ROOT).join("frames/sample/000002-box.txt")).unwrap();
-        let names: Vec<&str> = boxes.lines().filter_map(|l| l.split_whitespace().next()).collect();
-        let ours: Vec<&str> = f.poses.iter().map(|p| classes[p.obj_id as usize - 1].as_str()).collect();
+        let boxes =
+            std::fs::read_to_string(Path::new(ROOT).join("frames/sample/000002-box.txt")).unwrap();
+        let names: Vec<&str> = boxes
+            .lines()
+            .filter_map(|l| l.split_whitespace().next())
+            .collect();
+        let ours: Vec<&str> = f
+            .poses
+            .iter()
+            .map(|p| classes[p.obj_id as usize - 1].as_str())
+            .collect();
         assert_eq!(ours, names);
         for gt in &f.poses {
             let name = &classes[gt.obj_id as usize - 1];
-            let model = ModelPoints::new(name, read_xyz(&points_path(Path::new(ROOT), name)).unwrap()).unwrap();
+            let model =
+                ModelPoints::new(name, read_xyz(&points_path(Path::new(ROOT), name)).unwrap())
+                    .unwrap();
             assert!(model.adds(&gt.pose, &gt.pose) < 1e-6);
             // A 1 cm shift: ADD is exactly 1 cm; ADD-S is at most that, and less because the
             // surface partly slides onto itself (a can shifted sideways: about 4 mm).
             let shift = |d: f64| Translation3::new(d, 0.0, 0.0) * gt.pose;
             let adds_1cm = model.adds(&shift(0.01), &gt.pose);
             assert!((model.add(&shift(0.01), &gt.pose) - 0.01).abs() < 1e-9);
-            assert!((0.002..=0.01 + 1e-9).contains(&adds_1cm), "{name}: {adds_1cm}");
+            assert!(
+                (0.002..=0.01 + 1e-9).contains(&adds_1cm),
+                "{name}: {adds_1cm}"
+            );
             assert!(model.adds(&shift(0.02), &gt.pose) > adds_1cm, "{name}");
             // Shifted far beyond its size, every point is at least (shift − diameter) away.
             let diameter = crate::mesh::farthest_pair_distance(model.points());
-            assert!(model.adds(&shift(0.5), &gt.pose) >= 0.5 - diameter, "{name}");
+            assert!(
+                model.adds(&shift(0.5), &gt.pose) >= 0.5 - diameter,
+                "{name}"
+            );
             // The labelled pixels of the class are where the posed model projects.
-            let centroid = model.points().iter().fold(nalgebra::Vector3::zeros(), |a, p| a + p.coords) / model.points().len() as f64;
-            let (u, v) = f.frame.intrinsics.pixel_of(&(gt.pose * Point3::from(centroid))).unwrap();
+            let centroid = model
+                .points()
+                .iter()
+                .fold(nalgebra::Vector3::zeros(), |a, p| a + p.coords)
+                / model.points().len() as f64;
+            let (u, v) = f
+                .frame
+                .intrinsics
+                .pixel_of(&(gt.pose * Point3::from(centroid)))
+                .unwrap();
             let near = (v.saturating_sub(15)..v + 15)
                 .flat_map(|y| (u.saturating_sub(15)..u + 15).map(move |x| (x, y)))
-                .filter(|&(x, y)| x < 640 && y < 480 && u32::from(f.labels[(y * 640 + x) as usize]) == gt.obj_id)
+                .filter(|&(x, y)| {
+                    x < 640 && y < 480 && u32::from(f.labels[(y * 640 + x) as usize]) == gt.obj_id
+                })
                 .count();
-            assert!(near > 0, "{name}: no label pixels near the projected centroid");
+            assert!(
+                near > 0,
+                "{name}: no label pixels near the projected centroid"
+            );
         }
     }
 
     #[test]
     fn missing_and_corrupt_files_are_named() {
-        let err = read_frame(&Path::new(ROOT).join("frames/sample"), "999999").unwrap_err().to_string();
+        let err = read_frame(&Path::new(ROOT).join("frames/sample"), "999999")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("999999-meta.mat"), "{err}");
         let dir = tempfile::tempdir().unwrap();
         let bad = dir.path().join("p.xyz");

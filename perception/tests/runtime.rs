@@ -13,7 +13,11 @@ const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn python() -> PathBuf {
     let venv = Path::new(WORKSPACE).join(".venv/bin/python");
-    assert!(venv.is_file(), "{} is missing: run scripts/setup-python.sh", venv.display());
+    assert!(
+        venv.is_file(),
+        "{} is missing: run scripts/setup-python.sh",
+        venv.display()
+    );
     venv
 }
 
@@ -23,7 +27,11 @@ fn model_dir(variant: &str) -> PathBuf {
     let root = ROOT.get_or_init(|| {
         let root = tempfile::tempdir().unwrap();
         let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/make_test_models.py");
-        let status = Command::new(python()).arg(&script).arg(root.path()).status().unwrap();
+        let status = Command::new(python())
+            .arg(&script)
+            .arg(root.path())
+            .status()
+            .unwrap();
         assert!(status.success(), "make_test_models.py failed");
         root
     });
@@ -38,7 +46,14 @@ const W: usize = 64;
 const H: usize = 48;
 
 fn camera() -> CameraIntrinsics {
-    CameraIntrinsics { width: W as u32, height: H as u32, fx: 60.0, fy: 60.0, cx: 31.5, cy: 23.5 }
+    CameraIntrinsics {
+        width: W as u32,
+        height: H as u32,
+        fx: 60.0,
+        fy: 60.0,
+        cx: 31.5,
+        cy: 23.5,
+    }
 }
 
 fn red(u: usize, v: usize) -> bool {
@@ -72,8 +87,15 @@ fn frame() -> RgbdFrame {
 }
 
 /// The contract's sampling, restated: pixels in row-major order, index floor(k·n/N).
-fn sampled_points(frame: &RgbdFrame, inside: fn(usize, usize) -> bool, count: usize) -> Vec<Point3<f64>> {
-    let pixels: Vec<(usize, usize)> = (0..H).flat_map(|v| (0..W).map(move |u| (u, v))).filter(|&(u, v)| inside(u, v)).collect();
+fn sampled_points(
+    frame: &RgbdFrame,
+    inside: fn(usize, usize) -> bool,
+    count: usize,
+) -> Vec<Point3<f64>> {
+    let pixels: Vec<(usize, usize)> = (0..H)
+        .flat_map(|v| (0..W).map(move |u| (u, v)))
+        .filter(|&(u, v)| inside(u, v))
+        .collect();
     (0..count)
         .map(|k| {
             let (u, v) = pixels[k * pixels.len() / count];
@@ -91,7 +113,13 @@ fn pipeline_gives_the_analytic_poses_of_both_objects() {
     let labels = est.segment(&f).unwrap();
     for v in 0..H {
         for u in 0..W {
-            let expected = if red(u, v) { 1 } else if green(u, v) { 2 } else { 0 };
+            let expected = if red(u, v) {
+                1
+            } else if green(u, v) {
+                2
+            } else {
+                0
+            };
             assert_eq!(labels[v * W + u], expected, "label at ({u}, {v})");
         }
     }
@@ -99,17 +127,28 @@ fn pipeline_gives_the_analytic_poses_of_both_objects() {
     assert_eq!(result.detections.len(), 2);
     let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2);
     let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
-    for (det, inside, name) in [(&result.detections[0], red as fn(usize, usize) -> bool, "red_cube"), (&result.detections[1], green, "green_cube")] {
+    for (det, inside, name) in [
+        (
+            &result.detections[0],
+            red as fn(usize, usize) -> bool,
+            "red_cube",
+        ),
+        (&result.detections[1], green, "green_cube"),
+    ] {
         assert_eq!(det.name, name);
         let found = det.result.as_ref().unwrap();
         let points = sampled_points(&f, inside, 16);
         // Confidence = sigmoid(z): the per-pixel pose sits at the deepest sampled point.
-        let deepest = points.iter().copied().fold(points[0], |a, p| if p.z > a.z { p } else { a });
+        let deepest = points
+            .iter()
+            .copied()
+            .fold(points[0], |a, p| if p.z > a.z { p } else { a });
         assert!((found.per_pixel.translation.vector - deepest.coords).norm() < 1e-6);
         assert!(found.per_pixel.rotation.angle_to(&rz) < 1e-6);
         assert!((found.pose.score - 1.0 / (1.0 + (-deepest.z).exp())).abs() < 1e-6);
         // Each refiner step returns the mean object-frame point as Δt: t becomes the centroid.
-        let centroid = points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64;
+        let centroid =
+            points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64;
         assert_eq!(found.iterations.len(), 2);
         assert!((found.pose.pose.translation.vector - centroid).norm() < 1e-5);
         // R ← R·ΔR twice, ΔR = 90° about x.
@@ -124,7 +163,10 @@ fn pipeline_gives_the_analytic_poses_of_both_objects() {
 
 #[test]
 fn refinement_iterations_can_be_overridden() {
-    let config = RuntimeConfig { refine_iterations: Some(0), ..RuntimeConfig::default() };
+    let config = RuntimeConfig {
+        refine_iterations: Some(0),
+        ..RuntimeConfig::default()
+    };
     let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
     let result = est.estimate(&frame()).unwrap();
     let found = result.detections[0].result.as_ref().unwrap();
@@ -137,33 +179,57 @@ fn given_masks_empty_masks_and_missing_depth_give_reasons() {
     let mut est = estimator();
     let mut f = frame();
     let red_mask: Vec<bool> = (0..W * H).map(|p| red(p % W, p / W)).collect();
-    let result = est.estimate_with_masks(&f, &[(1, red_mask.clone()), (2, vec![false; W * H])]).unwrap();
+    let result = est
+        .estimate_with_masks(&f, &[(1, red_mask.clone()), (2, vec![false; W * H])])
+        .unwrap();
     assert!(result.detections[0].result.is_ok());
-    assert_eq!(result.detections[1].result.as_ref().unwrap_err(), "empty mask");
+    assert_eq!(
+        result.detections[1].result.as_ref().unwrap_err(),
+        "empty mask"
+    );
     for (p, d) in f.depth.iter_mut().enumerate() {
         if red_mask[p] {
             *d = 0.0;
         }
     }
     let result = est.estimate_with_masks(&f, &[(1, red_mask)]).unwrap();
-    assert!(result.detections[0].result.as_ref().unwrap_err().contains("no valid depth"));
+    assert!(result.detections[0]
+        .result
+        .as_ref()
+        .unwrap_err()
+        .contains("no valid depth"));
     // A mask of the wrong size or an unknown object is a typed error, not a panic.
-    let err = est.estimate_with_masks(&f, &[(1, vec![true; 10])]).unwrap_err().to_string();
+    let err = est
+        .estimate_with_masks(&f, &[(1, vec![true; 10])])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("masks[obj 1]"), "{err}");
-    assert!(est.estimate_with_masks(&f, &[(7, vec![true; W * H])]).is_err());
+    assert!(est
+        .estimate_with_masks(&f, &[(7, vec![true; W * H])])
+        .is_err());
     // Intrinsics that disagree with the image size are rejected before inference.
     let mut bad = frame();
     bad.intrinsics.width = 32;
-    assert!(est.estimate(&bad).unwrap_err().to_string().contains("frame.rgb"));
+    assert!(est
+        .estimate(&bad)
+        .unwrap_err()
+        .to_string()
+        .contains("frame.rgb"));
 }
 
 #[test]
 fn small_segments_are_not_found_with_the_reason() {
-    let config = RuntimeConfig { min_mask_pixels: 130, ..RuntimeConfig::default() };
+    let config = RuntimeConfig {
+        min_mask_pixels: 130,
+        ..RuntimeConfig::default()
+    };
     let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
     let result = est.estimate(&frame()).unwrap();
     let reason = result.detections[0].result.as_ref().unwrap_err();
-    assert!(reason.contains("120 px") && reason.contains("min_mask_pixels 130"), "{reason}");
+    assert!(
+        reason.contains("120 px") && reason.contains("min_mask_pixels 130"),
+        "{reason}"
+    );
     assert!(result.detections[1].result.is_ok());
 }
 
@@ -175,10 +241,19 @@ fn models_that_break_the_contract_are_refused_at_load() {
         ("wrong_name", "output.confidence"),
     ];
     for (variant, field) in cases {
-        let err = PoseEstimator::load(&model_dir(variant), RuntimeConfig::default()).err().unwrap().to_string();
-        assert!(err.contains("estimator.onnx") && err.contains(field), "{variant}: {err}");
+        let err = PoseEstimator::load(&model_dir(variant), RuntimeConfig::default())
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            err.contains("estimator.onnx") && err.contains(field),
+            "{variant}: {err}"
+        );
     }
     let dir = tempfile::tempdir().unwrap();
-    let err = PoseEstimator::load(dir.path(), RuntimeConfig::default()).err().unwrap().to_string();
+    let err = PoseEstimator::load(dir.path(), RuntimeConfig::default())
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("manifest.yaml"), "{err}");
 }

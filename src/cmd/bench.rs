@@ -14,14 +14,21 @@ pub enum Which {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Grasp planning time per object (IK and collision checks included), plans found, candidates passing.
+    Grasp {
+        /// Also write the figures (and the planner config used) as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Milliseconds per 640×480 five-object frame of the perception pipeline, by stage.
     Perception(super::bench_perception::Args),
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
     match which {
-        Which::Render { .. } => anyhow::bail!("bench render: under construction (issue 2)"),
+        Which::Render { json } => super::bench_render::run(json.as_deref()),
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),
+        Which::Grasp { json } => super::bench_grasp::run(json.as_deref()),
         Which::Perception(args) => super::bench_perception::run(args),
     }
 }

@@ -30,7 +30,14 @@ const PATCH: usize = 90;
 
 /// Five patches in a row; each gets its own colour pattern and a depth that varies over it.
 fn five_object_frame() -> anyhow::Result<(RgbdFrame, Vec<[usize; 2]>)> {
-    let intrinsics = CameraIntrinsics { width: WIDTH as u32, height: HEIGHT as u32, fx: 537.4, fy: 537.4, cx: 319.5, cy: 239.5 };
+    let intrinsics = CameraIntrinsics {
+        width: WIDTH as u32,
+        height: HEIGHT as u32,
+        fx: 537.4,
+        fy: 537.4,
+        cx: 319.5,
+        cy: 239.5,
+    };
     let corners: Vec<[usize; 2]> = (0..5).map(|k| [40 + k * 115, 150 + (k % 2) * 60]).collect();
     let mut rgb = vec![0u8; 3 * WIDTH * HEIGHT];
     let mut depth = vec![0f32; WIDTH * HEIGHT];
@@ -43,7 +50,11 @@ fn five_object_frame() -> anyhow::Result<(RgbdFrame, Vec<[usize; 2]>)> {
             for (k, [x, y]) in corners.iter().enumerate() {
                 if (*x..x + PATCH).contains(&u) && (*y..y + PATCH).contains(&v) {
                     let shade = (((u - x) / 10 + (v - y) / 10) % 2) as u8 * 60;
-                    rgb[3 * p..3 * p + 3].copy_from_slice(&[40 * k as u8 + shade, 200 - 30 * k as u8, 90 + shade]);
+                    rgb[3 * p..3 * p + 3].copy_from_slice(&[
+                        40 * k as u8 + shade,
+                        200 - 30 * k as u8,
+                        90 + shade,
+                    ]);
                     depth[p] = 0.7 + 0.08 * k as f32 + 0.0003 * (u - x) as f32;
                 }
             }
@@ -60,12 +71,22 @@ fn median(mut v: Vec<f64>) -> f64 {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut estimator = args.runtime.load()?;
     let (frame, corners) = five_object_frame()?;
-    let ids: Vec<u32> = estimator.model().manifest.objects.iter().map(|o| o.id).collect();
+    let ids: Vec<u32> = estimator
+        .model()
+        .manifest
+        .objects
+        .iter()
+        .map(|o| o.id)
+        .collect();
     let masks: Vec<(u32, Vec<bool>)> = corners
         .iter()
         .enumerate()
         .map(|(k, [x, y])| {
-            let mask = (0..WIDTH * HEIGHT).map(|p| (*x..x + PATCH).contains(&(p % WIDTH)) && (*y..y + PATCH).contains(&(p / WIDTH))).collect();
+            let mask = (0..WIDTH * HEIGHT)
+                .map(|p| {
+                    (*x..x + PATCH).contains(&(p % WIDTH)) && (*y..y + PATCH).contains(&(p / WIDTH))
+                })
+                .collect();
             (ids[k % ids.len()], mask)
         })
         .collect();
@@ -76,10 +97,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let segmentation = start.elapsed().as_secs_f64();
         let estimate = estimator.estimate_with_masks(&frame, &masks)?;
         let total = start.elapsed().as_secs_f64();
-        let found = estimate.detections.iter().filter(|d| d.result.is_ok()).count();
-        anyhow::ensure!(found == masks.len(), "only {found} of {} objects estimated", masks.len());
+        let found = estimate
+            .detections
+            .iter()
+            .filter(|d| d.result.is_ok())
+            .count();
+        anyhow::ensure!(
+            found == masks.len(),
+            "only {found} of {} objects estimated",
+            masks.len()
+        );
         if i >= 2 {
-            rows.push([segmentation, estimate.timings.estimation, estimate.timings.refinement, total]);
+            rows.push([
+                segmentation,
+                estimate.timings.estimation,
+                estimate.timings.refinement,
+                total,
+            ]);
         }
     }
     let col = |k: usize| median(rows.iter().map(|r| r[k] * 1000.0).collect());

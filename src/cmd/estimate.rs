@@ -45,7 +45,8 @@ impl RuntimeArgs {
     }
 
     pub fn load(&self) -> anyhow::Result<PoseEstimator> {
-        PoseEstimator::load(&self.models, self.config()).with_context(|| format!("loading the model folder {}", self.models.display()))
+        PoseEstimator::load(&self.models, self.config())
+            .with_context(|| format!("loading the model folder {}", self.models.display()))
     }
 }
 
@@ -73,9 +74,19 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let camera = CameraInfo::read(&args.camera)?;
     let rgb = raster::read_rgb(&args.rgb)?;
-    raster::check_size(&args.rgb, rgb.width, rgb.height, (camera.intrinsics.width, camera.intrinsics.height))?;
+    raster::check_size(
+        &args.rgb,
+        rgb.width,
+        rgb.height,
+        (camera.intrinsics.width, camera.intrinsics.height),
+    )?;
     let depth = raster::read_u16(&args.depth)?;
-    raster::check_size(&args.depth, depth.width, depth.height, (rgb.width, rgb.height))?;
+    raster::check_size(
+        &args.depth,
+        depth.width,
+        depth.height,
+        (rgb.width, rgb.height),
+    )?;
     let frame = RgbdFrame::new(
         camera.intrinsics,
         raster::rgb_bytes(&rgb.pixels),
@@ -89,11 +100,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         None => estimator.estimate(&frame)?,
     };
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let objects: Vec<_> = estimate.detections.iter().map(detection_json).collect();
     let poses = json!({ "timings_s": estimate.timings, "objects": objects });
-    write_atomic(args.out.join("poses.json"), serde_json::to_string_pretty(&poses)?.as_bytes())?;
-    write_atomic(args.out.join("config.json"), serde_json::to_string_pretty(&args)?.as_bytes())?;
+    write_atomic(
+        args.out.join("poses.json"),
+        serde_json::to_string_pretty(&poses)?.as_bytes(),
+    )?;
+    write_atomic(
+        args.out.join("config.json"),
+        serde_json::to_string_pretty(&args)?.as_bytes(),
+    )?;
     let overlay = draw_overlay(&frame, &estimate.detections, &estimator);
     let mut png = std::io::Cursor::new(Vec::new());
     overlay.write_to(&mut png, image::ImageFormat::Png)?;
@@ -103,15 +121,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Every `mask_OBJID.png` of the folder whose object the model knows.
-fn read_mask_folder(dir: &Path, estimator: &PoseEstimator) -> anyhow::Result<Vec<(u32, Vec<bool>)>> {
+fn read_mask_folder(
+    dir: &Path,
+    estimator: &PoseEstimator,
+) -> anyhow::Result<Vec<(u32, Vec<bool>)>> {
     let mut masks = Vec::new();
     for o in &estimator.model().manifest.objects {
         let path = dir.join(format!("mask_{:06}.png", o.id));
         if path.is_file() {
-            masks.push((o.id, raster::read_u8(&path)?.pixels.iter().map(|&p| p > 0).collect()));
+            masks.push((
+                o.id,
+                raster::read_u8(&path)?
+                    .pixels
+                    .iter()
+                    .map(|&p| p > 0)
+                    .collect(),
+            ));
         }
     }
-    anyhow::ensure!(!masks.is_empty(), "{}: no mask_OBJID.png of a model object", dir.display());
+    anyhow::ensure!(
+        !masks.is_empty(),
+        "{}: no mask_OBJID.png of a model object",
+        dir.display()
+    );
     Ok(masks)
 }
 
@@ -127,22 +159,40 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
                 "translation": found.per_pixel.translation.vector.as_slice(),
             },
         }),
-        Err(reason) => json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason }),
+        Err(reason) => {
+            json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason })
+        }
     }
 }
 
 /// The frame with each found object's silhouette outline: model points projected at the
 /// estimated pose, dilated by a pixel, and the boundary of that silhouette drawn.
-pub fn draw_overlay(frame: &RgbdFrame, detections: &[Detection], estimator: &PoseEstimator) -> RgbImage {
-    const COLOURS: [[u8; 3]; 6] = [[0, 255, 0], [255, 0, 255], [0, 255, 255], [255, 255, 0], [255, 128, 0], [0, 128, 255]];
+pub fn draw_overlay(
+    frame: &RgbdFrame,
+    detections: &[Detection],
+    estimator: &PoseEstimator,
+) -> RgbImage {
+    const COLOURS: [[u8; 3]; 6] = [
+        [0, 255, 0],
+        [255, 0, 255],
+        [0, 255, 255],
+        [255, 255, 0],
+        [255, 128, 0],
+        [0, 128, 255],
+    ];
     let (w, h) = (frame.width(), frame.height());
     let mut img = RgbImage::from_fn(w, h, |u, v| Rgb(frame.rgb_at(u, v)));
     let manifest = &estimator.model().manifest;
     for (k, d) in detections.iter().enumerate() {
-        let (Ok(found), Some(class)) = (&d.result, manifest.class_index(d.obj_id)) else { continue };
+        let (Ok(found), Some(class)) = (&d.result, manifest.class_index(d.obj_id)) else {
+            continue;
+        };
         let mut silhouette = vec![false; (w * h) as usize];
         for p in &estimator.model().points[class] {
-            if let Some((u, v)) = frame.intrinsics.pixel_of(&(found.pose.pose * Point3::from(p.coords))) {
+            if let Some((u, v)) = frame
+                .intrinsics
+                .pixel_of(&(found.pose.pose * Point3::from(p.coords)))
+            {
                 for (du, dv) in [(0i64, 0i64), (1, 0), (-1, 0), (0, 1), (0, -1)] {
                     let (x, y) = (i64::from(u) + du, i64::from(v) + dv);
                     if (0..i64::from(w)).contains(&x) && (0..i64::from(h)).contains(&y) {
@@ -152,11 +202,16 @@ pub fn draw_overlay(frame: &RgbdFrame, detections: &[Detection], estimator: &Pos
             }
         }
         let inside = |x: i64, y: i64| {
-            (0..i64::from(w)).contains(&x) && (0..i64::from(h)).contains(&y) && silhouette[(y * i64::from(w) + x) as usize]
+            (0..i64::from(w)).contains(&x)
+                && (0..i64::from(h)).contains(&y)
+                && silhouette[(y * i64::from(w) + x) as usize]
         };
         for y in 0..i64::from(h) {
             for x in 0..i64::from(w) {
-                let edge = inside(x, y) && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| !inside(x + dx, y + dy));
+                let edge = inside(x, y)
+                    && [(1, 0), (-1, 0), (0, 1), (0, -1)]
+                        .iter()
+                        .any(|(dx, dy)| !inside(x + dx, y + dy));
                 if edge {
                     img.put_pixel(x as u32, y as u32, Rgb(COLOURS[k % COLOURS.len()]));
                 }

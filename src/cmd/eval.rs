@@ -10,7 +10,9 @@ use perception::atomic::write_atomic;
 use perception::bop::BopDataset;
 use perception::metrics::bop_results::{write_bop_results, BopResult};
 use perception::metrics::chart::write_occlusion_chart;
-use perception::metrics::{invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator};
+use perception::metrics::{
+    invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator,
+};
 use perception::runtime::{Detection, PoseEstimator, StageTimings};
 use serde_json::json;
 
@@ -67,8 +69,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.max_images > 0 {
         images.truncate(args.max_images);
     }
-    let bar = ProgressBar::new(images.len() as u64)
-        .with_style(ProgressStyle::with_template("eval {bar:40} {pos}/{len} images, {eta} left").unwrap_or_else(|_| ProgressStyle::default_bar()));
+    let bar = ProgressBar::new(images.len() as u64).with_style(
+        ProgressStyle::with_template("eval {bar:40} {pos}/{len} images, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
     let mut timing_sum = StageTimings::default();
     let mut results = Vec::new();
     let mut current_scene = None;
@@ -76,12 +80,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if current_scene.as_ref().is_none_or(|(id, _)| *id != scene_id) {
             current_scene = Some((scene_id, dataset.scene(&args.split, scene_id)?));
         }
-        let Some((_, scene)) = &current_scene else { continue };
+        let Some((_, scene)) = &current_scene else {
+            continue;
+        };
         let frame = scene.load_frame(im_id)?;
         let gt: Vec<_> = scene
             .gt
             .get(&im_id)
-            .map(|v| v.iter().enumerate().filter(|(_, g)| estimator.model().manifest.class_index(g.obj_id).is_some()).collect())
+            .map(|v| {
+                v.iter()
+                    .enumerate()
+                    .filter(|(_, g)| estimator.model().manifest.class_index(g.obj_id).is_some())
+                    .collect()
+            })
             .unwrap_or_default();
         let estimate = match args.masks {
             MaskSource::Gt => {
@@ -89,7 +100,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 // The first instance of each object id (the pipeline estimates one per id).
                 let mut given: Vec<(u32, Vec<bool>)> = Vec::new();
                 for (k, g) in &gt {
-                    if let (false, Some(m)) = (given.iter().any(|(id, _)| *id == g.obj_id), masks.get(*k)) {
+                    if let (false, Some(m)) =
+                        (given.iter().any(|(id, _)| *id == g.obj_id), masks.get(*k))
+                    {
                         given.push((g.obj_id, m.visible.clone()));
                     }
                 }
@@ -107,12 +120,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .find(|d| d.obj_id == g.obj_id && !used.contains(&g.obj_id))
                 .and_then(|d: &Detection| d.result.as_ref().ok());
             used.push(g.obj_id);
-            let points = per_pixel.object(g.obj_id).map(|o| o.points.points().to_vec()).unwrap_or_default();
-            let occlusion = invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
+            let points = per_pixel
+                .object(g.obj_id)
+                .map(|o| o.points.points().to_vec())
+                .unwrap_or_default();
+            let occlusion =
+                invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
             per_pixel.process(g.obj_id, &g.pose, found.map(|f| &f.per_pixel), occlusion)?;
             iterative.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
             if let Some(f) = found {
-                results.push(BopResult { scene_id, im_id, obj_id: g.obj_id, score: f.pose.score, pose: f.pose.pose, time_s: estimate.timings.total });
+                results.push(BopResult {
+                    scene_id,
+                    im_id,
+                    obj_id: g.obj_id,
+                    score: f.pose.score,
+                    pose: f.pose.pose,
+                    time_s: estimate.timings.total,
+                });
             }
         }
         bar.inc(1);
@@ -134,7 +158,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         });
         write_atomic(path, serde_json::to_string_pretty(&report)?.as_bytes())?;
         let config_path = PathBuf::from(format!("{}.config.json", path.display()));
-        write_atomic(&config_path, serde_json::to_string_pretty(&args)?.as_bytes())?;
+        write_atomic(
+            &config_path,
+            serde_json::to_string_pretty(&args)?.as_bytes(),
+        )?;
     }
     if let Some(path) = &args.results {
         write_bop_results(path, &results)?;
@@ -164,7 +191,8 @@ fn eval_objects(estimator: &PoseEstimator) -> anyhow::Result<Vec<EvalObject>> {
             Ok(EvalObject {
                 obj_id: o.id,
                 name: o.name.clone(),
-                points: ModelPoints::new(&o.name, points.clone()).with_context(|| format!("model points of {}", o.name))?,
+                points: ModelPoints::new(&o.name, points.clone())
+                    .with_context(|| format!("model points of {}", o.name))?,
                 diameter: o.diameter,
                 symmetric: o.symmetric,
             })
@@ -172,7 +200,13 @@ fn eval_objects(estimator: &PoseEstimator) -> anyhow::Result<Vec<EvalObject>> {
         .collect()
 }
 
-fn print_tables(args: &Args, images: usize, pp: &EvaluationSummary, it: &EvaluationSummary, t: &StageTimings) {
+fn print_tables(
+    args: &Args,
+    images: usize,
+    pp: &EvaluationSummary,
+    it: &EvaluationSummary,
+    t: &StageTimings,
+) {
     println!(
         "Table 1: ADD-S on {} / {} ({:?} masks), {} images, {} instances",
         args.data.display(),
@@ -181,8 +215,17 @@ fn print_tables(args: &Args, images: usize, pp: &EvaluationSummary, it: &Evaluat
         images,
         pp.all.count
     );
-    println!("{:<28} {:>6} | {:>9} {:>7} | {:>9} {:>7}", "object", "count", "pp AUC", "pp <2cm", "iter AUC", "it <2cm");
-    let mut rows: BTreeMap<&str, (&perception::metrics::MetricSummary, &perception::metrics::MetricSummary)> = BTreeMap::new();
+    println!(
+        "{:<28} {:>6} | {:>9} {:>7} | {:>9} {:>7}",
+        "object", "count", "pp AUC", "pp <2cm", "iter AUC", "it <2cm"
+    );
+    let mut rows: BTreeMap<
+        &str,
+        (
+            &perception::metrics::MetricSummary,
+            &perception::metrics::MetricSummary,
+        ),
+    > = BTreeMap::new();
     for (name, p) in &pp.objects {
         if let Some(i) = it.objects.get(name) {
             rows.insert(name, (p, i));
@@ -200,6 +243,12 @@ fn print_tables(args: &Args, images: usize, pp: &EvaluationSummary, it: &Evaluat
     );
     println!();
     println!("Table 3: seconds per frame");
-    println!("{:>13} {:>16} {:>11} {:>9}", "segmentation", "pose estimation", "refinement", "total");
-    println!("{:>13.4} {:>16.4} {:>11.4} {:>9.4}", t.segmentation, t.estimation, t.refinement, t.total);
+    println!(
+        "{:>13} {:>16} {:>11} {:>9}",
+        "segmentation", "pose estimation", "refinement", "total"
+    );
+    println!(
+        "{:>13.4} {:>16.4} {:>11.4} {:>9.4}",
+        t.segmentation, t.estimation, t.refinement, t.total
+    );
 }

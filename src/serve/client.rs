@@ -36,6 +36,9 @@ async fn within<T>(
     }
 }
 
+/// Time for the server to match us after we matched it.
+const DISCOVERY_SETTLE: Duration = Duration::from_millis(300);
+
 /// How a goal went, from the client's side.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PickOutcome {
@@ -80,18 +83,23 @@ impl PickClient {
         })
     }
 
-    /// Waits until the server's goal, cancel and result services are matched (the node's
-    /// spinner must run).
+    /// Waits until this side has matched the server's services and topics (the node's spinner
+    /// must run), then a moment more: discovery is not symmetric, and a reply the server sends
+    /// before it has matched our reader is lost.
     pub async fn wait_for_server(&self, node: &Node, wait: Duration) -> Result<(), ClientError> {
         within(wait, "action server", async {
             futures::join!(
                 self.action.goal_client().wait_for_service(node),
                 self.action.cancel_client().wait_for_service(node),
                 self.action.result_client().wait_for_service(node),
+                self.action.feedback_subscription().wait_for_publisher(node),
+                self.rejections.wait_for_publisher(node),
             );
             Ok(())
         })
-        .await
+        .await?;
+        smol::Timer::after(DISCOVERY_SETTLE).await;
+        Ok(())
     }
 
     /// Sends a goal and follows it to its end. `cancel_when` is asked at every feedback; the

@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 
 use grasp::{GraspPlanner, PlannerConfig, Scene, Table, WorldObjectPose};
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use perception::{Mesh, ObjectModel, Symmetry};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -114,11 +114,7 @@ pub fn grasp_objects() -> Vec<ObjectModel> {
 }
 
 pub fn table() -> Table {
-    Table {
-        top: Isometry3::translation(0.85, 0.0, TABLE_HEIGHT),
-        half_extents: Vector2::new(0.35, 0.6),
-        thickness: 0.04,
-    }
+    grasp::bench::bench_table(TABLE_HEIGHT)
 }
 
 pub fn scene(cloud: Vec<Point3<f64>>) -> Scene {
@@ -155,10 +151,7 @@ pub fn resting_rotations(model: &ObjectModel) -> Vec<UnitQuaternion<f64>> {
 
 /// A pose resting `rotation`'s lowest point on the table at (x, y) with a yaw.
 pub fn rest_on_table(model: &ObjectModel, rotation: UnitQuaternion<f64>, x: f64, y: f64, yaw: f64) -> Isometry3<f64> {
-    let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * rotation;
-    let lowest = model.mesh.positions.iter().map(|p| (r * p).z).fold(f64::INFINITY, f64::min);
-    let centre = r * model.bbox.center();
-    Isometry3::from_parts(Translation3::new(x - centre.x, y - centre.y, TABLE_HEIGHT - lowest), r)
+    grasp::bench::rest_on_table(model, TABLE_HEIGHT, rotation, x, y, yaw)
 }
 
 /// A random stable pose near the robot's side of the table.

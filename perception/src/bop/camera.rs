@@ -125,9 +125,16 @@ pub(crate) fn read_scene_camera(path: &Path) -> Result<BTreeMap<u32, SceneCamera
             validate_depth_scale(&field("depth_scale"), r.depth_scale)
                 .map_err(|e| e.in_file(path))?;
             let world_to_camera = match (r.cam_r_w2c, r.cam_t_w2c) {
-                (Some(rot), Some(t)) => Some(pose_from_mm(&rot, &t).map_err(|m| fail("cam_R_w2c", m))?),
+                (Some(rot), Some(t)) => {
+                    Some(pose_from_mm(&rot, &t).map_err(|m| fail("cam_R_w2c", m))?)
+                }
                 (None, None) => None,
-                _ => return Err(fail("cam_R_w2c", "cam_R_w2c and cam_t_w2c come together".into())),
+                _ => {
+                    return Err(fail(
+                        "cam_R_w2c",
+                        "cam_R_w2c and cam_t_w2c come together".into(),
+                    ))
+                }
             };
             Ok((
                 im_id,

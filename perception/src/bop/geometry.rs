@@ -74,7 +74,9 @@ mod tests {
         let scaled = [2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
         assert!(pose_from_mm(&scaled, &[0.0; 3]).is_err());
         let mirror = [-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-        assert!(pose_from_mm(&mirror, &[0.0; 3]).unwrap_err().contains("det"));
+        assert!(pose_from_mm(&mirror, &[0.0; 3])
+            .unwrap_err()
+            .contains("det"));
         let mut m = transform_to_mm(&Isometry3::identity());
         m[14] = 0.5;
         assert!(transform_from_mm(&m).is_err());

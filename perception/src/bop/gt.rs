@@ -81,7 +81,12 @@ fn bounding_box(mask: &[bool], width: u32) -> [i32; 4] {
         *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
     }
     match bounds {
-        Some([x0, y0, x1, y1]) => [x0 as i32, y0 as i32, (x1 - x0 + 1) as i32, (y1 - y0 + 1) as i32],
+        Some([x0, y0, x1, y1]) => [
+            x0 as i32,
+            y0 as i32,
+            (x1 - x0 + 1) as i32,
+            (y1 - y0 + 1) as i32,
+        ],
         None => [-1; 4],
     }
 }
@@ -153,7 +158,9 @@ mod tests {
     #[test]
     fn info_from_masks_counts_and_boxes() {
         // 4×3 image; the object covers columns 1..=2 of rows 0..=1; row 0 is occluded.
-        let full = [false, true, true, false, false, true, true, false, false, false, false, false];
+        let full = [
+            false, true, true, false, false, true, true, false, false, false, false, false,
+        ];
         let mut visible = full;
         visible[1] = false;
         visible[2] = false;
@@ -162,7 +169,10 @@ mod tests {
         let info = GtInfo::from_masks(&full, &visible, &depth, 4);
         assert_eq!(info.bbox_obj, [1, 0, 2, 2]);
         assert_eq!(info.bbox_visib, [1, 1, 2, 1]);
-        assert_eq!((info.px_count_all, info.px_count_valid, info.px_count_visib), (4, 3, 2));
+        assert_eq!(
+            (info.px_count_all, info.px_count_valid, info.px_count_visib),
+            (4, 3, 2)
+        );
         assert_eq!(info.visib_fract, 0.5);
         let empty = GtInfo::from_masks(&[false; 12], &[false; 12], &depth, 4);
         assert_eq!((empty.bbox_visib, empty.visib_fract), ([-1; 4], 0.0));

@@ -15,7 +15,13 @@ pub(crate) struct Raster<T> {
     pub data: Vec<T>,
 }
 
-fn encode(path: &Path, bytes: &[u8], width: u32, height: u32, color: ExtendedColorType) -> Result<()> {
+fn encode(
+    path: &Path,
+    bytes: &[u8],
+    width: u32,
+    height: u32,
+    color: ExtendedColorType,
+) -> Result<()> {
     let mut png = Vec::new();
     // Fast compression: datasets hold many images, and PNG stays lossless either way.
     PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
@@ -41,7 +47,8 @@ pub(crate) fn write_mask(path: &Path, width: u32, height: u32, mask: &[bool]) ->
 
 fn decode(path: &Path) -> Result<DynamicImage> {
     let bytes = std::fs::read(path).map_err(|e| PerceptionError::io(path, e))?;
-    image::load_from_memory(&bytes).map_err(|e| PerceptionError::format(path, "image", e.to_string()))
+    image::load_from_memory(&bytes)
+        .map_err(|e| PerceptionError::format(path, "image", e.to_string()))
 }
 
 pub(crate) fn read_rgb(path: &Path) -> Result<Raster<u8>> {

@@ -60,7 +60,10 @@ struct RawContinuousSymmetry {
 impl ModelsInfo {
     pub fn from_models(models: &[ObjectModel]) -> Self {
         Self {
-            objects: models.iter().map(|m| (m.id, ModelInfo::of_model(m))).collect(),
+            objects: models
+                .iter()
+                .map(|m| (m.id, ModelInfo::of_model(m)))
+                .collect(),
         }
     }
 
@@ -74,8 +77,11 @@ impl ModelsInfo {
     }
 
     pub fn write(&self, path: &Path) -> Result<()> {
-        let raw: BTreeMap<u32, RawModelInfo> =
-            self.objects.iter().map(|(&id, info)| (id, info_to_raw(info))).collect();
+        let raw: BTreeMap<u32, RawModelInfo> = self
+            .objects
+            .iter()
+            .map(|(&id, info)| (id, info_to_raw(info)))
+            .collect();
         write_json(path, &raw)
     }
 }
@@ -83,18 +89,26 @@ impl ModelsInfo {
 fn info_from_raw(path: &Path, id: u32, r: RawModelInfo) -> Result<ModelInfo> {
     let fail = |field: String, m: String| PerceptionError::format(path, format!("{id}.{field}"), m);
     if !r.diameter.is_finite() || r.diameter <= 0.0 {
-        return Err(fail("diameter".into(), format!("must be > 0 mm, got {}", r.diameter)));
+        return Err(fail(
+            "diameter".into(),
+            format!("must be > 0 mm, got {}", r.diameter),
+        ));
     }
     let min = Point3::new(r.min_x, r.min_y, r.min_z) * 1e-3;
     let size = Vector3::new(r.size_x, r.size_y, r.size_z) * 1e-3;
     if size.iter().any(|s| *s < 0.0) {
-        return Err(fail("size_x".into(), format!("sizes must be >= 0 mm, got {:?}", size * 1e3)));
+        return Err(fail(
+            "size_x".into(),
+            format!("sizes must be >= 0 mm, got {:?}", size * 1e3),
+        ));
     }
     let discrete = r
         .symmetries_discrete
         .iter()
         .enumerate()
-        .map(|(k, m)| transform_from_mm(m).map_err(|e| fail(format!("symmetries_discrete[{k}]"), e)))
+        .map(|(k, m)| {
+            transform_from_mm(m).map_err(|e| fail(format!("symmetries_discrete[{k}]"), e))
+        })
         .collect::<Result<_>>()?;
     let continuous = r
         .symmetries_continuous
@@ -102,7 +116,10 @@ fn info_from_raw(path: &Path, id: u32, r: RawModelInfo) -> Result<ModelInfo> {
         .enumerate()
         .map(|(k, s)| {
             let axis = Unit::try_new(Vector3::from(s.axis), 1e-9).ok_or_else(|| {
-                fail(format!("symmetries_continuous[{k}].axis"), "axis has zero length".into())
+                fail(
+                    format!("symmetries_continuous[{k}].axis"),
+                    "axis has zero length".into(),
+                )
             })?;
             Ok(ContinuousSymmetry {
                 axis,
@@ -164,7 +181,11 @@ pub fn write_models(dir: impl AsRef<Path>, models: &[ObjectModel]) -> Result<()>
                 format!("object id {} appears twice", model.id),
             ));
         }
-        write_ply(dir.join(model_file_name(model.id)), &model.mesh, LengthUnit::Millimetres)?;
+        write_ply(
+            dir.join(model_file_name(model.id)),
+            &model.mesh,
+            LengthUnit::Millimetres,
+        )?;
     }
     ModelsInfo::from_models(models).write(&dir.join("models_info.json"))
 }
@@ -193,9 +214,16 @@ pub fn load_models(dir: impl AsRef<Path>, loading: &ModelLoading) -> Result<Vec<
             let mesh = load_mesh(&ply, LengthUnit::Millimetres)?;
             let mass = loading.density * mesh.volume().abs();
             let name = format!("obj_{id:06}");
-            let mut model =
-                ObjectModel::from_mesh(id, name, mesh, info.symmetry, mass, loading.n_points, loading.seed + u64::from(id))
-                    .map_err(|e| e.in_file(&ply))?;
+            let mut model = ObjectModel::from_mesh(
+                id,
+                name,
+                mesh,
+                info.symmetry,
+                mass,
+                loading.n_points,
+                loading.seed + u64::from(id),
+            )
+            .map_err(|e| e.in_file(&ply))?;
             model.diameter = info.diameter;
             Ok(model)
         })

@@ -41,7 +41,11 @@ impl BopDataset {
                 .collect();
             if !scenes.is_empty() {
                 scenes.sort_unstable();
-                let name = dir.file_name().unwrap_or_default().to_string_lossy().into_owned();
+                let name = dir
+                    .file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned();
                 splits.insert(name, scenes);
             }
         }
@@ -188,7 +192,11 @@ impl Scene {
                 let visible_path = self.dir.join("mask_visib").join(&name);
                 let visible = read_mask(&visible_path)?;
                 if (full.width, full.height) != (visible.width, visible.height) {
-                    return Err(PerceptionError::format(visible_path, "image", "size differs from mask/"));
+                    return Err(PerceptionError::format(
+                        visible_path,
+                        "image",
+                        "size differs from mask/",
+                    ));
                 }
                 Ok(InstanceMasks {
                     full: full.data,

@@ -9,7 +9,9 @@ use crate::mesh::tests::unit_cube;
 use crate::object::{ObjectModel, Symmetry};
 
 fn lmo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/assets/lmo").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/assets/lmo")
+        .join(rel)
 }
 
 const W: u32 = 8;
@@ -35,7 +37,13 @@ fn sample_image() -> (RgbdFrame, Vec<GtInstance>, Vec<InstanceMasks>) {
     let n = (W * H) as usize;
     let rgb = (0..3 * n).map(|i| (i * 37 % 256) as u8).collect();
     let depth = (0..n)
-        .map(|i| if i % 7 == 0 { 0.0 } else { 0.3 + 0.0123457 * i as f32 })
+        .map(|i| {
+            if i % 7 == 0 {
+                0.0
+            } else {
+                0.3 + 0.0123457 * i as f32
+            }
+        })
         .collect();
     let frame = RgbdFrame::new(camera().intrinsics, rgb, depth).unwrap();
     let rect = |x0: u32, y0: u32, x1: u32, y1: u32| -> Vec<bool> {
@@ -45,7 +53,11 @@ fn sample_image() -> (RgbdFrame, Vec<GtInstance>, Vec<InstanceMasks>) {
     };
     let first = rect(1, 1, 3, 3);
     let second_full = rect(3, 2, 6, 4);
-    let second_visible = second_full.iter().zip(&first).map(|(s, f)| *s && !f).collect();
+    let second_visible = second_full
+        .iter()
+        .zip(&first)
+        .map(|(s, f)| *s && !f)
+        .collect();
     let pose = |t: [f64; 3], r: [f64; 3]| {
         Isometry3::from_parts(
             Translation3::new(t[0], t[1], t[2]),
@@ -103,7 +115,10 @@ fn write_sample(root: &Path) -> (RgbdFrame, Vec<GtInstance>, Vec<GtInfo>, Vec<In
     let writer = DatasetWriter::create(root, &camera(), IfExists::Refuse).unwrap();
     writer.write_models(&models()).unwrap();
     let mut scene = writer.scene("train_synt", 2).unwrap();
-    let world_to_camera = Some(Isometry3::new(Vector3::new(0.1, 0.2, 1.5), Vector3::new(2.0, 0.0, 0.0)));
+    let world_to_camera = Some(Isometry3::new(
+        Vector3::new(0.1, 0.2, 1.5),
+        Vector3::new(2.0, 0.0, 0.0),
+    ));
     scene
         .add_image(
             4,
@@ -133,8 +148,16 @@ fn dataset_round_trip() {
     let root = dir.path().join("synth");
     let (frame, instances, infos, masks) = write_sample(&root);
     assert!(!dir.path().join("synth.partial").exists());
-    for file in ["rgb/000004.png", "depth/000004.png", "mask/000004_000001.png", "mask_visib/000004_000000.png"] {
-        assert!(root.join("train_synt/000002").join(file).is_file(), "{file}");
+    for file in [
+        "rgb/000004.png",
+        "depth/000004.png",
+        "mask/000004_000001.png",
+        "mask_visib/000004_000000.png",
+    ] {
+        assert!(
+            root.join("train_synt/000002").join(file).is_file(),
+            "{file}"
+        );
     }
 
     let dataset = BopDataset::open(&root).unwrap();
@@ -198,7 +221,10 @@ fn existing_root_is_refused_unless_overwriting() {
     let root = dir.path().join("data");
     std::fs::create_dir(&root).unwrap();
     std::fs::write(root.join("keep.txt"), "precious").unwrap();
-    let err = DatasetWriter::create(&root, &camera(), IfExists::Refuse).err().unwrap().to_string();
+    let err = DatasetWriter::create(&root, &camera(), IfExists::Refuse)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("not empty") && err.contains("data"), "{err}");
     assert!(root.join("keep.txt").exists());
 
@@ -220,7 +246,10 @@ fn unfinished_scene_keeps_the_dataset_partial() {
     assert!(writer.scene("train", 0).is_err(), "a scene opens once");
     drop(scene);
     let err = writer.finish().unwrap_err().to_string();
-    assert!(err.contains("train/000000") && err.contains("not finished"), "{err}");
+    assert!(
+        err.contains("train/000000") && err.contains("not finished"),
+        "{err}"
+    );
     assert!(!root.exists());
     assert!(dir.path().join("data.partial").exists());
 }
@@ -242,9 +271,18 @@ fn bad_images_are_refused() {
         masks: &masks,
     };
     let err = scene.add_image(0, &record).unwrap_err().to_string();
-    assert!(err.contains("frame.depth[1, 1]") && err.contains("16-bit"), "{err}");
+    assert!(
+        err.contains("frame.depth[1, 1]") && err.contains("16-bit"),
+        "{err}"
+    );
     let err = scene
-        .add_image(0, &ImageRecord { infos: &infos[..1], ..record })
+        .add_image(
+            0,
+            &ImageRecord {
+                infos: &infos[..1],
+                ..record
+            },
+        )
         .unwrap_err()
         .to_string();
     assert!(err.contains("2 instances but 1 infos"), "{err}");
@@ -254,7 +292,10 @@ fn bad_images_are_refused() {
 fn reads_lmo_camera_scene_and_models_info() {
     let dataset = BopDataset::open(lmo("")).unwrap();
     let camera = dataset.camera().unwrap();
-    assert_eq!((camera.intrinsics.width, camera.intrinsics.height), (640, 480));
+    assert_eq!(
+        (camera.intrinsics.width, camera.intrinsics.height),
+        (640, 480)
+    );
     assert_eq!((camera.intrinsics.fx, camera.depth_scale), (572.4114, 1.0));
     assert_eq!(dataset.splits().collect::<Vec<_>>(), vec!["test"]);
     assert_eq!(dataset.scene_ids("test").unwrap(), &[2]);
@@ -269,8 +310,14 @@ fn reads_lmo_camera_scene_and_models_info() {
     let t = first.pose.translation.vector;
     assert!((t - Vector3::new(0.16168945982, -0.11374032768, 1.11283112737)).norm() < 1e-12);
     let info = &scene.gt_info[&3][0];
-    assert_eq!((info.bbox_obj, info.bbox_visib), ([388, 164, 34, 45], [401, 164, 20, 33]));
-    assert_eq!((info.px_count_all, info.px_count_valid, info.px_count_visib), (1127, 1105, 225));
+    assert_eq!(
+        (info.bbox_obj, info.bbox_visib),
+        ([388, 164, 34, 45], [401, 164, 20, 33])
+    );
+    assert_eq!(
+        (info.px_count_all, info.px_count_valid, info.px_count_visib),
+        (1127, 1105, 225)
+    );
 
     // Independent cross-check of poses, intrinsics and boxes: each object's origin (inside
     // its model) projects into its annotated box.
@@ -278,41 +325,71 @@ fn reads_lmo_camera_scene_and_models_info() {
     for (im_id, instances) in &scene.gt {
         let intrinsics = scene.cameras[im_id].intrinsics(640, 480);
         for (g, info) in instances.iter().zip(&scene.gt_info[im_id]) {
-            let uv = intrinsics.project(&Point3::from(g.pose.translation.vector)).unwrap();
+            let uv = intrinsics
+                .project(&Point3::from(g.pose.translation.vector))
+                .unwrap();
             let [x, y, w, h] = info.bbox_obj.map(f64::from);
             inside += usize::from(uv.x >= x && uv.x <= x + w && uv.y >= y && uv.y <= y + h);
         }
     }
-    assert!(inside >= 1500, "{inside} of 1517 origins inside their boxes");
+    assert!(
+        inside >= 1500,
+        "{inside} of 1517 origins inside their boxes"
+    );
 
     let models = dataset.models_info().unwrap();
-    assert_eq!(models.objects.keys().copied().collect::<Vec<_>>(), vec![1, 5, 6, 8, 9, 10, 11, 12]);
+    assert_eq!(
+        models.objects.keys().copied().collect::<Vec<_>>(),
+        vec![1, 5, 6, 8, 9, 10, 11, 12]
+    );
     let glue = &models.objects[&10];
     assert!((glue.diameter - 0.164628).abs() < 1e-12);
     assert!((glue.bbox.size() - Vector3::new(0.150185, 0.107075, 0.0692414)).norm() < 1e-9);
     let flip = glue.symmetry.discrete[0];
-    assert!((flip.translation.vector - Vector3::new(0.232611e-3, 0.694388e-3, -0.0792063e-3)).norm() < 1e-12);
+    assert!(
+        (flip.translation.vector - Vector3::new(0.232611e-3, 0.694388e-3, -0.0792063e-3)).norm()
+            < 1e-12
+    );
     // A 180° turn about (almost) z.
     assert!((flip.rotation.angle() - std::f64::consts::PI).abs() < 0.02);
     assert!(!models.objects[&1].symmetry.is_symmetric());
 }
 
 #[test]
-fn lmo_models_load_into_object_models() {
-    let models = load_models(
-        lmo("models"),
-        &ModelLoading {
-            n_points: 100,
-            seed: 5,
-            density: 1000.0,
-        },
+fn lmo_model_loads_into_an_object_model() {
+    // All eight LM-O models take seconds in the dev profile (exact O(n²) diameters): load the
+    // ape alone, from a folder that links its PLY and keeps only its models_info entry.
+    let dir = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink(
+        lmo("models/obj_000001.ply"),
+        dir.path().join("obj_000001.ply"),
     )
     .unwrap();
-    assert_eq!(models.len(), 8);
+    let mut info = ModelsInfo::read(&lmo("models/models_info.json")).unwrap();
+    info.objects.retain(|id, _| *id == 1);
+    info.write(&dir.path().join("models_info.json")).unwrap();
+    let loading = ModelLoading {
+        n_points: 100,
+        seed: 5,
+        density: 1000.0,
+    };
+    let models = load_models(dir.path(), &loading).unwrap();
+    assert_eq!(models.len(), 1);
     let ape = &models[0];
-    assert_eq!((ape.id, ape.mesh.positions.len(), ape.points.len()), (1, 5841, 100));
+    assert_eq!(
+        (ape.id, ape.mesh.positions.len(), ape.points.len()),
+        (1, 5841, 100)
+    );
     assert!((ape.diameter - 0.102099).abs() < 1e-12);
+    assert!((ape.bbox.min - Point3::new(-0.0379343, -0.0387996, -0.0458845)).norm() < 1e-6);
     assert!(ape.mesh.colors.is_some());
+    // The ape's volume is well below its box's (75.9 × 77.6 × 91.8 mm = 540 cm³).
+    assert!(ape.mass > 0.02 && ape.mass < 0.54, "{} kg", ape.mass);
+    assert_eq!(
+        load_models(dir.path(), &loading).unwrap(),
+        models,
+        "deterministic"
+    );
 }
 
 #[test]
@@ -329,13 +406,25 @@ fn missing_files_and_corrupt_fields_are_named() {
     )
     .unwrap();
     let rotation = "[1, 0, 0, 0, 1, 0, 0, 0, 1]";
-    let gt = |r: &str, t: &str| format!(r#"{{"12": [{{"cam_R_m2c": {r}, "cam_t_m2c": {t}, "obj_id": 3}}]}}"#);
+    let gt = |r: &str, t: &str| {
+        format!(r#"{{"12": [{{"cam_R_m2c": {r}, "cam_t_m2c": {t}, "obj_id": 3}}]}}"#)
+    };
     std::fs::write(scene_dir.join("scene_gt.json"), gt(rotation, "[1, 2]")).unwrap();
     let err = Scene::open(&scene_dir).unwrap_err().to_string();
-    assert!(err.contains("scene_gt.json: field `12[0].cam_t_m2c`"), "{err}");
-    std::fs::write(scene_dir.join("scene_gt.json"), gt("[2, 0, 0, 0, 1, 0, 0, 0, 1]", "[1, 2, 3]")).unwrap();
+    assert!(
+        err.contains("scene_gt.json: field `12[0].cam_t_m2c`"),
+        "{err}"
+    );
+    std::fs::write(
+        scene_dir.join("scene_gt.json"),
+        gt("[2, 0, 0, 0, 1, 0, 0, 0, 1]", "[1, 2, 3]"),
+    )
+    .unwrap();
     let err = Scene::open(&scene_dir).unwrap_err().to_string();
-    assert!(err.contains("scene_gt.json: field `12[0].cam_R_m2c`"), "{err}");
+    assert!(
+        err.contains("scene_gt.json: field `12[0].cam_R_m2c`"),
+        "{err}"
+    );
     std::fs::write(scene_dir.join("scene_gt.json"), gt(rotation, "[1, 2, 3]")).unwrap();
     let scene = Scene::open(&scene_dir).unwrap();
     assert!((scene.gt[&12][0].pose.translation.z - 0.003).abs() < 1e-15);
@@ -348,7 +437,14 @@ fn missing_files_and_corrupt_fields_are_named() {
     assert!(err.contains("depth/000003.png"), "{err}");
 
     let info = dir.path().join("models_info.json");
-    std::fs::write(&info, r#"{"3": {"diameter": 10, "min_x": 0, "min_y": 0, "min_z": 0, "size_x": 1, "size_y": 1}}"#).unwrap();
+    std::fs::write(
+        &info,
+        r#"{"3": {"diameter": 10, "min_x": 0, "min_y": 0, "min_z": 0, "size_x": 1, "size_y": 1}}"#,
+    )
+    .unwrap();
     let err = ModelsInfo::read(&info).unwrap_err().to_string();
-    assert!(err.contains("models_info.json: field `3`") && err.contains("size_z"), "{err}");
+    assert!(
+        err.contains("models_info.json: field `3`") && err.contains("size_z"),
+        "{err}"
+    );
 }

@@ -62,7 +62,11 @@ impl DatasetWriter {
     /// Starts a dataset at `root` (refusing an existing non-empty `root` unless told to
     /// overwrite) and writes `camera.json`. A `ROOT.partial` left by an interrupted run is
     /// removed.
-    pub fn create(root: impl AsRef<Path>, camera: &CameraInfo, if_exists: IfExists) -> Result<Self> {
+    pub fn create(
+        root: impl AsRef<Path>,
+        camera: &CameraInfo,
+        if_exists: IfExists,
+    ) -> Result<Self> {
         let root = root.as_ref().to_path_buf();
         if if_exists == IfExists::Refuse && !is_absent_or_empty(&root)? {
             return Err(PerceptionError::invalid(
@@ -97,8 +101,15 @@ impl DatasetWriter {
     /// Opens scene `scene_id` of `split` (e.g. `"train_pbr"`, `"test"`); each scene once.
     /// Scene writers may run on other threads.
     pub fn scene(&self, split: &str, scene_id: u32) -> Result<SceneWriter> {
-        if split.is_empty() || split.contains(['/', '\\']) || split.starts_with('.') || split == "models" {
-            return Err(PerceptionError::invalid("split", format!("`{split}` is not a split name")));
+        if split.is_empty()
+            || split.contains(['/', '\\'])
+            || split.starts_with('.')
+            || split == "models"
+        {
+            return Err(PerceptionError::invalid(
+                "split",
+                format!("`{split}` is not a split name"),
+            ));
         }
         let key = (split.to_string(), scene_id);
         let fresh = !self.finished.lock().map_err(poisoned)?.contains(&key)
@@ -106,10 +117,16 @@ impl DatasetWriter {
         if !fresh {
             return Err(PerceptionError::invalid(
                 "scene",
-                format!("{split}/{} was already opened", layout::scene_dir_name(scene_id)),
+                format!(
+                    "{split}/{} was already opened",
+                    layout::scene_dir_name(scene_id)
+                ),
             ));
         }
-        let dir = self.partial.join(split).join(layout::scene_dir_name(scene_id));
+        let dir = self
+            .partial
+            .join(split)
+            .join(layout::scene_dir_name(scene_id));
         for sub in ["rgb", "depth", "mask", "mask_visib"] {
             create_dir(&dir.join(sub))?;
         }
@@ -154,7 +171,10 @@ impl DatasetWriter {
         } else {
             return Err(PerceptionError::invalid(
                 "dataset root",
-                format!("{} was filled by someone else meanwhile", self.root.display()),
+                format!(
+                    "{} was filled by someone else meanwhile",
+                    self.root.display()
+                ),
             ));
         }
         Ok(self.root)
@@ -183,7 +203,10 @@ impl SceneWriter {
         frame.validate()?;
         validate_depth_scale("depth_scale", image.depth_scale)?;
         if self.cameras.contains_key(&im_id) {
-            return Err(PerceptionError::invalid("im_id", format!("image {im_id} was already added")));
+            return Err(PerceptionError::invalid(
+                "im_id",
+                format!("image {im_id} was already added"),
+            ));
         }
         let n = image.instances.len();
         if image.infos.len() != n || image.masks.len() != n {
@@ -201,10 +224,19 @@ impl SceneWriter {
             if m.full.len() != pixels || m.visible.len() != pixels {
                 return Err(PerceptionError::invalid(
                     format!("masks[{k}]"),
-                    format!("{} / {} pixels for a {pixels}-pixel image", m.full.len(), m.visible.len()),
+                    format!(
+                        "{} / {} pixels for a {pixels}-pixel image",
+                        m.full.len(),
+                        m.visible.len()
+                    ),
                 ));
             }
-            ObjectPose { obj_id: g.obj_id, pose: g.pose, score: 1.0 }.validate()?;
+            ObjectPose {
+                obj_id: g.obj_id,
+                pose: g.pose,
+                score: 1.0,
+            }
+            .validate()?;
         }
         let depth = quantise_depth(&frame.depth, image.depth_scale, frame.width())?;
 
@@ -249,7 +281,11 @@ fn quantise_depth(depth: &[f32], depth_scale: f64, width: u32) -> Result<Vec<u16
             let units = (f64::from(d) * units_per_metre).round();
             if units > f64::from(u16::MAX) {
                 return Err(PerceptionError::invalid(
-                    format!("frame.depth[{}, {}]", i % width as usize, i / width as usize),
+                    format!(
+                        "frame.depth[{}, {}]",
+                        i % width as usize,
+                        i / width as usize
+                    ),
                     format!("{d} m exceeds the 16-bit range at depth_scale {depth_scale} mm"),
                 ));
             }
@@ -269,7 +305,10 @@ fn is_absent_or_empty(dir: &Path) -> Result<bool> {
 /// `ROOT.SUFFIX` beside `ROOT`.
 fn sibling(root: &Path, suffix: &str) -> Result<PathBuf> {
     let name = root.file_name().ok_or_else(|| {
-        PerceptionError::invalid("dataset root", format!("{} has no folder name", root.display()))
+        PerceptionError::invalid(
+            "dataset root",
+            format!("{} has no folder name", root.display()),
+        )
     })?;
     Ok(root.with_file_name(format!("{}.{suffix}", name.to_string_lossy())))
 }

@@ -77,7 +77,10 @@ fn parse(path: &Path, text: &str, options: &MeshOptions) -> Result<ObjData> {
                     .collect::<std::result::Result<Vec<_>, _>>()
                     .map_err(fail)?;
                 if corners.len() < 3 {
-                    return Err(fail(format!("a face needs 3 or more vertices, got {}", corners.len())));
+                    return Err(fail(format!(
+                        "a face needs 3 or more vertices, got {}",
+                        corners.len()
+                    )));
                 }
                 data.faces.push(Face {
                     corners,
@@ -165,7 +168,9 @@ impl ObjData {
         let texture = resolve_texture(&texture_path, path, &field, options)?;
         if texture.is_some() {
             if let Some(face) = self.faces.iter().find(|f| {
-                f.material.and_then(|m| self.materials[m].map_kd.as_ref()).is_none()
+                f.material
+                    .and_then(|m| self.materials[m].map_kd.as_ref())
+                    .is_none()
                     || f.corners.iter().any(|c| c.vt.is_none())
             }) {
                 return Err(PerceptionError::format(
@@ -179,7 +184,12 @@ impl ObjData {
     }
 
     /// Splits vertices per unique (v, vt) pair when textured, per (v, material) otherwise.
-    fn build(self, path: &Path, texture: Option<Arc<Texture>>, options: &MeshOptions) -> Result<Mesh> {
+    fn build(
+        self,
+        path: &Path,
+        texture: Option<Arc<Texture>>,
+        options: &MeshOptions,
+    ) -> Result<Mesh> {
         let textured = texture.is_some();
         let color_of = |material: Option<usize>| {
             material

@@ -50,8 +50,15 @@ impl Scalar {
 
 #[derive(Debug)]
 enum Property {
-    Scalar { name: String, ty: Scalar },
-    List { name: String, count: Scalar, item: Scalar },
+    Scalar {
+        name: String,
+        ty: Scalar,
+    },
+    List {
+        name: String,
+        count: Scalar,
+        item: Scalar,
+    },
 }
 
 impl Property {
@@ -112,7 +119,8 @@ pub(super) fn load(path: &Path, options: &MeshOptions) -> Result<Mesh> {
         for row in 0..element.count {
             values.clear();
             for property in &element.properties {
-                let at = |e: String| fail(&format!("{}[{row}].{}", element.name, property.name()), e);
+                let at =
+                    |e: String| fail(&format!("{}[{row}].{}", element.name, property.name()), e);
                 match property {
                     Property::Scalar { ty, .. } => values.push(reader.read(*ty).map_err(at)?),
                     Property::List { name, count, item } => {
@@ -174,9 +182,8 @@ impl VertexLayout {
         let uv = find(&["texture_u", "s"]).zip(find(&["texture_v", "t"]));
         Self {
             position: position.map(|((x, y), z)| [x, y, z]),
-            color: color.map(|((r, g), b)| {
-                ([r, g, b], matches!(scalars[r].1, Scalar::F32 | Scalar::F64))
-            }),
+            color: color
+                .map(|((r, g), b)| ([r, g, b], matches!(scalars[r].1, Scalar::F32 | Scalar::F64))),
             uv: uv.map(|(u, v)| [u, v]),
         }
     }
@@ -212,7 +219,10 @@ impl Geometry {
 
     fn add_face(&mut self, corners: &[f64]) -> std::result::Result<(), String> {
         if corners.len() < 3 {
-            return Err(format!("a face needs 3 or more vertices, got {}", corners.len()));
+            return Err(format!(
+                "a face needs 3 or more vertices, got {}",
+                corners.len()
+            ));
         }
         let first = as_index(corners[0])?;
         for pair in corners[1..].windows(2) {
@@ -222,7 +232,12 @@ impl Geometry {
         Ok(())
     }
 
-    fn finish(self, path: &Path, texture_file: Option<&str>, options: &MeshOptions) -> Result<Mesh> {
+    fn finish(
+        self,
+        path: &Path,
+        texture_file: Option<&str>,
+        options: &MeshOptions,
+    ) -> Result<Mesh> {
         if self.positions.is_empty() {
             return Err(PerceptionError::format(
                 path,
@@ -341,7 +356,9 @@ impl Body<'_> {
     fn read(&mut self, ty: Scalar) -> std::result::Result<f64, String> {
         match self {
             Self::Ascii(words) => {
-                let word = words.next().ok_or("unexpected end of data (file truncated)")?;
+                let word = words
+                    .next()
+                    .ok_or("unexpected end of data (file truncated)")?;
                 word.parse::<f64>()
                     .map_err(|_| format!("`{word}` is not a number"))
             }

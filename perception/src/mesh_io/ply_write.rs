@@ -20,8 +20,11 @@ pub fn write_ply(path: impl AsRef<Path>, mesh: &Mesh, unit: LengthUnit) -> Resul
             "too many vertices for PLY `int` indices",
         ));
     }
-    let colors = (mesh.texture.is_some() || mesh.colors.is_some())
-        .then(|| (0..mesh.positions.len()).map(|i| mesh.vertex_color(i)).collect::<Vec<_>>());
+    let colors = (mesh.texture.is_some() || mesh.colors.is_some()).then(|| {
+        (0..mesh.positions.len())
+            .map(|i| mesh.vertex_color(i))
+            .collect::<Vec<_>>()
+    });
     let mut header = format!(
         "ply\nformat binary_little_endian 1.0\ncomment densegrasp perception, units: {unit}\n\
          element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",

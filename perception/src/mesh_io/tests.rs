@@ -6,7 +6,9 @@ use super::*;
 use crate::mesh::tests::unit_cube;
 
 fn shared(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/assets").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/assets")
+        .join(rel)
 }
 
 /// Extents of a mesh in mm, sorted ascending.
@@ -19,7 +21,11 @@ fn sorted_extents_mm(mesh: &Mesh) -> [f64; 3] {
 
 #[test]
 fn ycb_banana_is_textured_and_banana_sized() {
-    let mesh = load_mesh(shared("ycbv/models/011_banana/textured.obj"), LengthUnit::Metres).unwrap();
+    let mesh = load_mesh(
+        shared("ycbv/models/011_banana/textured.obj"),
+        LengthUnit::Metres,
+    )
+    .unwrap();
     let texture = mesh.texture.as_ref().expect("banana has texture_map.png");
     assert_eq!((texture.width, texture.height), (4096, 4096));
     let uvs = mesh.uvs.as_ref().unwrap();
@@ -39,15 +45,23 @@ fn ycb_banana_is_textured_and_banana_sized() {
         (0..3).for_each(|k| acc[k] += f64::from(c[k]) / n);
         acc
     });
-    assert!(mean[0] > mean[2] + 40.0 && mean[1] > mean[2] + 40.0, "mean colour {mean:?}");
+    assert!(
+        mean[0] > mean[2] + 40.0 && mean[1] > mean[2] + 40.0,
+        "mean colour {mean:?}"
+    );
 }
 
 #[test]
 fn untextured_ycb_can_needs_a_fallback_colour() {
     let path = shared("ycbv/models/005_tomato_soup_can/textured.obj");
     // Its MTL names texture_map.png, which this copy of the model does not ship.
-    let err = load_mesh(&path, LengthUnit::Metres).unwrap_err().to_string();
-    assert!(err.contains("textured.obj") && err.contains("texture_map.png"), "{err}");
+    let err = load_mesh(&path, LengthUnit::Metres)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("textured.obj") && err.contains("texture_map.png"),
+        "{err}"
+    );
     assert!(err.contains("map_Kd"), "{err}");
 
     let red = [190, 30, 30];
@@ -97,12 +111,20 @@ fn check_against_models_info(ply: &str, info: &str, with_colors: bool) {
         assert!((got - want).abs() < 0.1, "{ply}: {got} mm vs {want} mm");
     }
     let diameter = mesh.diameter() * 1000.0;
-    assert!((diameter / want.diameter - 1.0).abs() < 0.01, "{diameter} vs {}", want.diameter);
+    assert!(
+        (diameter / want.diameter - 1.0).abs() < 0.01,
+        "{diameter} vs {}",
+        want.diameter
+    );
 }
 
 #[test]
 fn lmo_ascii_ply_matches_models_info() {
-    check_against_models_info("lmo/models/obj_000001.ply", "lmo/models/models_info.json", true);
+    check_against_models_info(
+        "lmo/models/obj_000001.ply",
+        "lmo/models/models_info.json",
+        true,
+    );
     let mesh = load_mesh(shared("lmo/models/obj_000001.ply"), LengthUnit::Millimetres).unwrap();
     assert_eq!((mesh.positions.len(), mesh.triangles.len()), (5841, 11678));
     // First vertex of the file: -23.0565 17.4191 -6.756, colour 148 57 57.
@@ -122,25 +144,45 @@ fn lmo_binary_ply_matches_models_info() {
 #[test]
 fn truncated_ply_names_the_file_and_the_element() {
     let dir = tempfile::tempdir().unwrap();
-    for source in ["lmo/models/obj_000001.ply", "lmo/models_eval/obj_000001.ply"] {
+    for source in [
+        "lmo/models/obj_000001.ply",
+        "lmo/models_eval/obj_000001.ply",
+    ] {
         let bytes = std::fs::read(shared(source)).unwrap();
         let cut = dir.path().join("cut.ply");
         std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
-        let err = load_mesh(&cut, LengthUnit::Millimetres).unwrap_err().to_string();
-        assert!(err.contains("cut.ply") && err.contains("face["), "{source}: {err}");
+        let err = load_mesh(&cut, LengthUnit::Millimetres)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("cut.ply") && err.contains("face["),
+            "{source}: {err}"
+        );
         assert!(err.contains("truncated"), "{err}");
         std::fs::write(&cut, &bytes[..100]).unwrap();
-        let err = load_mesh(&cut, LengthUnit::Millimetres).unwrap_err().to_string();
-        assert!(err.contains("header") && err.contains("end_header"), "{err}");
+        let err = load_mesh(&cut, LengthUnit::Millimetres)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("header") && err.contains("end_header"),
+            "{err}"
+        );
     }
 }
 
 #[test]
 fn missing_file_and_unknown_extension_are_errors() {
-    let err = load_mesh("/no/such/mesh.ply", LengthUnit::Metres).unwrap_err().to_string();
+    let err = load_mesh("/no/such/mesh.ply", LengthUnit::Metres)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("/no/such/mesh.ply"), "{err}");
-    let err = load_mesh("/no/such/mesh.stl", LengthUnit::Metres).unwrap_err().to_string();
-    assert!(err.contains("mesh.stl") && err.contains("extension"), "{err}");
+    let err = load_mesh("/no/such/mesh.stl", LengthUnit::Metres)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("mesh.stl") && err.contains("extension"),
+        "{err}"
+    );
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -152,27 +194,45 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 #[test]
 fn obj_bad_index_names_the_line() {
     let dir = tempfile::tempdir().unwrap();
-    let obj = write(dir.path(), "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");
+    let obj = write(
+        dir.path(),
+        "bad.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n",
+    );
     let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
-    assert!(err.contains("bad.obj") && err.contains("line 5") && err.contains("index 4"), "{err}");
-    let obj = write(dir.path(), "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
-    assert!(load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string().contains("line 4"));
+    assert!(
+        err.contains("bad.obj") && err.contains("line 5") && err.contains("index 4"),
+        "{err}"
+    );
+    let obj = write(
+        dir.path(),
+        "zero.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+    );
+    assert!(load_mesh(&obj, LengthUnit::Metres)
+        .unwrap_err()
+        .to_string()
+        .contains("line 4"));
     let obj = write(dir.path(), "nan.obj", "v 0 0 nan\n");
-    assert!(load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string().contains("line 1"));
+    assert!(load_mesh(&obj, LengthUnit::Metres)
+        .unwrap_err()
+        .to_string()
+        .contains("line 1"));
 }
 
 /// A unit square in the z = 0 plane as one quad, textured with a 2×2 image whose texels
 /// are red (top left), green (top right), blue (bottom left), white (bottom right).
 fn textured_square(dir: &Path, map_kd: &str) -> PathBuf {
     let png = dir.join("tex.png");
-    let image = image::RgbImage::from_raw(
-        2,
-        2,
-        vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255],
-    )
-    .unwrap();
+    let image =
+        image::RgbImage::from_raw(2, 2, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255])
+            .unwrap();
     image.save(&png).unwrap();
-    write(dir, "square.mtl", &format!("newmtl skin\nKd 0.5 0.5 0.5\nmap_Kd {map_kd}\n"));
+    write(
+        dir,
+        "square.mtl",
+        &format!("newmtl skin\nKd 0.5 0.5 0.5\nmap_Kd {map_kd}\n"),
+    );
     // Corners at UV texel centres; negative indices and the v/vt/vn form.
     write(
         dir,
@@ -191,7 +251,10 @@ fn obj_polygon_with_texture_and_negative_indices() {
     assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3]]);
     assert_eq!(mesh.positions[2], Point3::new(0.001, 0.001, 0.0));
     let colors: Vec<_> = (0..4).map(|i| mesh.vertex_color(i)).collect();
-    assert_eq!(colors, vec![[0, 0, 255], [255, 255, 255], [0, 255, 0], [255, 0, 0]]);
+    assert_eq!(
+        colors,
+        vec![[0, 0, 255], [255, 255, 255], [0, 255, 0], [255, 0, 0]]
+    );
 }
 
 #[test]
@@ -199,7 +262,10 @@ fn obj_missing_texture_is_an_error_unless_a_fallback_is_given() {
     let dir = tempfile::tempdir().unwrap();
     let obj = textured_square(dir.path(), "gone.png");
     let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
-    assert!(err.contains("square.obj") && err.contains("gone.png"), "{err}");
+    assert!(
+        err.contains("square.obj") && err.contains("gone.png"),
+        "{err}"
+    );
     let options = MeshOptions {
         unit: LengthUnit::Metres,
         fallback_color: Some([1, 2, 3]),
@@ -250,7 +316,9 @@ fn ascii_ply_with_polygons_float_colours_and_uint_indices() {
 fn ply_round_trip_in_millimetres() {
     let dir = tempfile::tempdir().unwrap();
     let mut cube = unit_cube();
-    cube.positions.iter_mut().for_each(|p| *p = Point3::from(p.coords * 0.05 - nalgebra::Vector3::repeat(0.02)));
+    cube.positions
+        .iter_mut()
+        .for_each(|p| *p = Point3::from(p.coords * 0.05 - nalgebra::Vector3::repeat(0.02)));
     cube.colors = Some((0..8).map(|i| [i * 30, 255 - i * 30, 7]).collect());
     let path = dir.path().join("cube.ply");
     write_ply(&path, &cube, LengthUnit::Millimetres).unwrap();

@@ -46,7 +46,9 @@ impl FromStr for LengthUnit {
         match s {
             "m" => Ok(Self::Metres),
             "mm" => Ok(Self::Millimetres),
-            other => Err(format!("unknown length unit `{other}` (expected `m` or `mm`)")),
+            other => Err(format!(
+                "unknown length unit `{other}` (expected `m` or `mm`)"
+            )),
         }
     }
 }
@@ -74,14 +76,25 @@ mod tests {
         let m: LengthUnit = serde_saphyr::from_str("mm").unwrap();
         assert_eq!(m, LengthUnit::Millimetres);
         assert_eq!(m.metres_per_unit(), 1e-3);
-        assert_eq!(LengthUnit::parse("unit", "m").unwrap().metres_per_unit(), 1.0);
-        assert_eq!(serde_json::to_string(&LengthUnit::Millimetres).unwrap(), "\"mm\"");
+        assert_eq!(
+            LengthUnit::parse("unit", "m").unwrap().metres_per_unit(),
+            1.0
+        );
+        assert_eq!(
+            serde_json::to_string(&LengthUnit::Millimetres).unwrap(),
+            "\"mm\""
+        );
     }
 
     #[test]
     fn unknown_unit_names_the_field() {
-        let err = LengthUnit::parse("objects[2].unit", "cm").unwrap_err().to_string();
-        assert!(err.contains("objects[2].unit") && err.contains("`cm`"), "{err}");
+        let err = LengthUnit::parse("objects[2].unit", "cm")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("objects[2].unit") && err.contains("`cm`"),
+            "{err}"
+        );
         let err = serde_saphyr::from_str::<MeshEntry>("path: a.ply\nunit: cm\n")
             .unwrap_err()
             .to_string();

@@ -91,7 +91,11 @@ mod tests {
         // 0.1 − mean(d) + max(d)/n; check the identity on a spread.
         let d = [0.003, 0.011, 0.027, 0.05, 0.081];
         let n = d.len() as f64;
-        let expected: f64 = 100.0 * d.iter().map(|x| (AUC_MAX_DISTANCE - x) / AUC_MAX_DISTANCE).sum::<f64>() / n
+        let expected: f64 = 100.0
+            * d.iter()
+                .map(|x| (AUC_MAX_DISTANCE - x) / AUC_MAX_DISTANCE)
+                .sum::<f64>()
+            / n
             + 100.0 * d[d.len() - 1] / AUC_MAX_DISTANCE / n;
         assert!((ycb_auc(&d) - expected).abs() < 1e-9);
     }

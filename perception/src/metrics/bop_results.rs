@@ -24,7 +24,11 @@ pub struct BopResult {
 }
 
 fn join(values: impl IntoIterator<Item = f64>) -> String {
-    values.into_iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(" ")
+    values
+        .into_iter()
+        .map(|v| format!("{v}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 pub fn format_bop_results(rows: &[BopResult]) -> String {
@@ -56,7 +60,11 @@ pub fn write_bop_results(path: &Path, rows: &[BopResult]) -> Result<()> {
 pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
     let mut lines = text.lines();
     if lines.next().map(str::trim) != Some(HEADER) {
-        return Err(PerceptionError::format(path, "header", format!("expected `{HEADER}`")));
+        return Err(PerceptionError::format(
+            path,
+            "header",
+            format!("expected `{HEADER}`"),
+        ));
     }
     lines
         .enumerate()
@@ -66,19 +74,40 @@ pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
             let field = |name: &str| format!("line {row}.{name}");
             let cols: Vec<&str> = line.split(',').collect();
             if cols.len() != 7 {
-                return Err(PerceptionError::format(path, field("columns"), format!("{} columns, 7 expected", cols.len())));
+                return Err(PerceptionError::format(
+                    path,
+                    field("columns"),
+                    format!("{} columns, 7 expected", cols.len()),
+                ));
             }
             let num = |c: usize, name: &str| -> Result<f64> {
-                cols[c].trim().parse().map_err(|_| PerceptionError::format(path, field(name), format!("`{}` is not a number", cols[c])))
+                cols[c].trim().parse().map_err(|_| {
+                    PerceptionError::format(
+                        path,
+                        field(name),
+                        format!("`{}` is not a number", cols[c]),
+                    )
+                })
             };
             let id = |c: usize, name: &str| -> Result<u32> {
-                cols[c].trim().parse().map_err(|_| PerceptionError::format(path, field(name), format!("`{}` is not an id", cols[c])))
+                cols[c].trim().parse().map_err(|_| {
+                    PerceptionError::format(
+                        path,
+                        field(name),
+                        format!("`{}` is not an id", cols[c]),
+                    )
+                })
             };
             let numbers = |c: usize, name: &str, n: usize| -> Result<Vec<f64>> {
-                let v: std::result::Result<Vec<f64>, _> = cols[c].split_whitespace().map(str::parse).collect();
+                let v: std::result::Result<Vec<f64>, _> =
+                    cols[c].split_whitespace().map(str::parse).collect();
                 match v {
                     Ok(v) if v.len() == n && v.iter().all(|x| x.is_finite()) => Ok(v),
-                    _ => Err(PerceptionError::format(path, field(name), format!("expected {n} finite numbers"))),
+                    _ => Err(PerceptionError::format(
+                        path,
+                        field(name),
+                        format!("expected {n} finite numbers"),
+                    )),
                 }
             };
             let r = numbers(4, "R", 9)?;
@@ -106,29 +135,69 @@ mod tests {
     fn round_trip_keeps_poses_and_writes_millimetres() {
         let pose = Isometry3::new(Vector3::new(0.1, -0.02, 0.75), Vector3::new(0.3, -0.2, 1.1));
         let rows = vec![
-            BopResult { scene_id: 48, im_id: 1, obj_id: 5, score: 0.9, pose, time_s: 0.061 },
-            BopResult { scene_id: 48, im_id: 1, obj_id: 6, score: 0.4, pose: Isometry3::identity(), time_s: 0.061 },
+            BopResult {
+                scene_id: 48,
+                im_id: 1,
+                obj_id: 5,
+                score: 0.9,
+                pose,
+                time_s: 0.061,
+            },
+            BopResult {
+                scene_id: 48,
+                im_id: 1,
+                obj_id: 6,
+                score: 0.4,
+                pose: Isometry3::identity(),
+                time_s: 0.061,
+            },
         ];
         let text = format_bop_results(&rows);
         assert!(text.starts_with("scene_id,im_id,obj_id,score,R,t,time\n48,1,5,0.9,"));
-        let t_mm: Vec<f64> = text.lines().nth(1).unwrap().split(',').nth(5).unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+        let t_mm: Vec<f64> = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(5)
+            .unwrap()
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert!((t_mm[0] - 100.0).abs() < 1e-9 && (t_mm[2] - 750.0).abs() < 1e-9);
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("results.csv");
         write_bop_results(&path, &rows).unwrap();
         let back = parse_bop_results(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
         assert_eq!(back.len(), 2);
-        assert!((back[0].pose.to_homogeneous() - pose.to_homogeneous()).abs().max() < 1e-12);
-        assert_eq!((back[1].obj_id, back[1].score, back[1].time_s), (6, 0.4, 0.061));
+        assert!(
+            (back[0].pose.to_homogeneous() - pose.to_homogeneous())
+                .abs()
+                .max()
+                < 1e-12
+        );
+        assert_eq!(
+            (back[1].obj_id, back[1].score, back[1].time_s),
+            (6, 0.4, 0.061)
+        );
     }
 
     #[test]
     fn bad_rows_name_line_and_field() {
         let path = Path::new("results.csv");
-        let err = parse_bop_results(path, "scene_id,im_id,obj_id,score,R,t,time\n1,2,3,0.5,1 0 0 0 1 0 0 0,0 0 1,0.1\n")
+        let err = parse_bop_results(
+            path,
+            "scene_id,im_id,obj_id,score,R,t,time\n1,2,3,0.5,1 0 0 0 1 0 0 0,0 0 1,0.1\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("results.csv") && err.contains("line 2.R"),
+            "{err}"
+        );
+        assert!(parse_bop_results(path, "bad header\n")
             .unwrap_err()
-            .to_string();
-        assert!(err.contains("results.csv") && err.contains("line 2.R"), "{err}");
-        assert!(parse_bop_results(path, "bad header\n").unwrap_err().to_string().contains("header"));
+            .to_string()
+            .contains("header"));
     }
 }

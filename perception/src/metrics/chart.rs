@@ -19,7 +19,8 @@ const RIGHT: u32 = 620;
 const TOP: u32 = 20;
 const BOTTOM: u32 = 370;
 /// Series colours in order (blue, orange, green, red).
-pub const SERIES_COLOURS: [[u8; 3]; 4] = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40]];
+pub const SERIES_COLOURS: [[u8; 3]; 4] =
+    [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40]];
 const BACKGROUND: [u8; 3] = [255, 255, 255];
 const GRID: [u8; 3] = [220, 220, 220];
 const AXIS: [u8; 3] = [0, 0, 0];
@@ -33,11 +34,17 @@ fn row_of(percent: f64) -> u32 {
 /// Draws the chart; every series must have the same bins.
 pub fn draw_occlusion_chart(series: &[&[OcclusionBin]]) -> Result<RgbImage> {
     if series.is_empty() || series.len() > SERIES_COLOURS.len() {
-        return Err(PerceptionError::invalid("chart.series", format!("{} series (1 to 4 can be drawn)", series.len())));
+        return Err(PerceptionError::invalid(
+            "chart.series",
+            format!("{} series (1 to 4 can be drawn)", series.len()),
+        ));
     }
     let n_bins = series[0].len();
     if n_bins == 0 || series.iter().any(|s| s.len() != n_bins) {
-        return Err(PerceptionError::invalid("chart.series", "series are empty or differ in their number of bins"));
+        return Err(PerceptionError::invalid(
+            "chart.series",
+            "series are empty or differ in their number of bins",
+        ));
     }
     let mut img = RgbImage::from_pixel(CHART_WIDTH, CHART_HEIGHT, Rgb(BACKGROUND));
     let fill = |img: &mut RgbImage, x0: u32, x1: u32, y0: u32, y1: u32, c: [u8; 3]| {
@@ -59,7 +66,14 @@ pub fn draw_occlusion_chart(series: &[&[OcclusionBin]]) -> Result<RgbImage> {
                 continue;
             }
             let x0 = LEFT + b as u32 * bin_px + bin_px / 10 + s as u32 * bar_px;
-            fill(&mut img, x0, x0 + bar_px, row_of(bin.adds_lt_2cm), BOTTOM, SERIES_COLOURS[s]);
+            fill(
+                &mut img,
+                x0,
+                x0 + bar_px,
+                row_of(bin.adds_lt_2cm),
+                BOTTOM,
+                SERIES_COLOURS[s],
+            );
         }
     }
     fill(&mut img, LEFT, RIGHT, BOTTOM, BOTTOM + 1, AXIS);
@@ -88,13 +102,20 @@ mod tests {
     fn bins(acc: &[(usize, f64)]) -> Vec<OcclusionBin> {
         acc.iter()
             .enumerate()
-            .map(|(i, &(count, adds_lt_2cm))| OcclusionBin { lower: 25.0 * i as f64, upper: 25.0 * (i + 1) as f64, count, adds_lt_2cm })
+            .map(|(i, &(count, adds_lt_2cm))| OcclusionBin {
+                lower: 25.0 * i as f64,
+                upper: 25.0 * (i + 1) as f64,
+                count,
+                adds_lt_2cm,
+            })
             .collect()
     }
 
     /// Height in pixels of the run of `colour` in column `x` above the axis.
     fn bar_height(img: &RgbImage, x: u32, colour: [u8; 3]) -> u32 {
-        (TOP..BOTTOM).filter(|&y| img.get_pixel(x, y).0 == colour).count() as u32
+        (TOP..BOTTOM)
+            .filter(|&y| img.get_pixel(x, y).0 == colour)
+            .count() as u32
     }
 
     #[test]
@@ -111,7 +132,10 @@ mod tests {
         let bar_px = (bin_px * 4 / 5) / 2;
         let centre = |bin: u32, s: u32| LEFT + bin * bin_px + bin_px / 10 + s * bar_px + bar_px / 2;
         assert_eq!(bar_height(&img, centre(0, 0), SERIES_COLOURS[0]), span);
-        assert_eq!(bar_height(&img, centre(0, 1), SERIES_COLOURS[1]), (0.8 * f64::from(span)).round() as u32);
+        assert_eq!(
+            bar_height(&img, centre(0, 1), SERIES_COLOURS[1]),
+            (0.8 * f64::from(span)).round() as u32
+        );
         assert_eq!(bar_height(&img, centre(1, 0), SERIES_COLOURS[0]), span / 2);
         assert_eq!(bar_height(&img, centre(2, 0), SERIES_COLOURS[0]), 0);
         assert_eq!(bar_height(&img, centre(3, 1), SERIES_COLOURS[1]), 0);

@@ -22,7 +22,10 @@ impl ModelPoints {
                 "no model points",
             ));
         }
-        if let Some(i) = points.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        if let Some(i) = points
+            .iter()
+            .position(|p| !p.coords.iter().all(|c| c.is_finite()))
+        {
             return Err(PerceptionError::invalid(
                 format!("{name}.points[{i}]"),
                 "model point is not finite",
@@ -66,7 +69,12 @@ impl ModelPoints {
     }
 
     /// ADD for objects without symmetry, ADD-S for symmetric ones (the LineMOD convention).
-    pub fn add_or_adds(&self, estimate: &Isometry3<f64>, truth: &Isometry3<f64>, symmetric: bool) -> f64 {
+    pub fn add_or_adds(
+        &self,
+        estimate: &Isometry3<f64>,
+        truth: &Isometry3<f64>,
+        symmetric: bool,
+    ) -> f64 {
         if symmetric {
             self.adds(estimate, truth)
         } else {
@@ -98,11 +106,21 @@ mod tests {
     fn random_points(n: usize, seed: u64) -> Vec<Point3<f64>> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n)
-            .map(|_| Point3::new(rng.random_range(-0.1..0.1), rng.random_range(-0.05..0.05), rng.random_range(-0.02..0.2)))
+            .map(|_| {
+                Point3::new(
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.02..0.2),
+                )
+            })
             .collect()
     }
 
-    fn adds_brute_force(points: &[Point3<f64>], estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> f64 {
+    fn adds_brute_force(
+        points: &[Point3<f64>],
+        estimate: &Isometry3<f64>,
+        truth: &Isometry3<f64>,
+    ) -> f64 {
         let sum: f64 = points
             .iter()
             .map(|p| {
@@ -151,9 +169,16 @@ mod tests {
         for _ in 0..5 {
             let truth = Isometry3::new(
                 Vector3::new(rng.random_range(-0.2..0.2), 0.0, rng.random_range(0.5..1.5)),
-                Vector3::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0), 0.5),
+                Vector3::new(
+                    rng.random_range(-2.0..2.0),
+                    rng.random_range(-2.0..2.0),
+                    0.5,
+                ),
             );
-            let estimate = Isometry3::new(Vector3::new(0.01, -0.02, 0.03), Vector3::new(0.2, -0.1, 0.3)) * truth;
+            let estimate = Isometry3::new(
+                Vector3::new(0.01, -0.02, 0.03),
+                Vector3::new(0.2, -0.1, 0.3),
+            ) * truth;
             let fast = model.adds(&estimate, &truth);
             let slow = adds_brute_force(&points, &estimate, &truth);
             assert!((fast - slow).abs() < 1e-12, "{fast} vs {slow}");
@@ -169,7 +194,9 @@ mod tests {
         assert!(model.adds(&pose, &pose) < 1e-7);
         let err = ModelPoints::new("mug", vec![]).unwrap_err().to_string();
         assert!(err.contains("mug.points"), "{err}");
-        let err = ModelPoints::new("mug", vec![Point3::new(f64::NAN, 0.0, 0.0)]).unwrap_err().to_string();
+        let err = ModelPoints::new("mug", vec![Point3::new(f64::NAN, 0.0, 0.0)])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("mug.points[0]"), "{err}");
     }
 }

@@ -53,9 +53,13 @@ pub struct MetricSummary {
 
 impl MetricSummary {
     fn of(records: &[&InstanceRecord]) -> Self {
-        let column = |f: fn(&InstanceRecord) -> f64| records.iter().map(|r| f(r)).collect::<Vec<_>>();
+        let column =
+            |f: fn(&InstanceRecord) -> f64| records.iter().map(|r| f(r)).collect::<Vec<_>>();
         let adds = column(|r| r.adds);
-        let per_diameter: Vec<(f64, f64)> = records.iter().map(|r| (r.add_s, 0.1 * r.diameter)).collect();
+        let per_diameter: Vec<(f64, f64)> = records
+            .iter()
+            .map(|r| (r.add_s, 0.1 * r.diameter))
+            .collect();
         Self {
             count: records.len(),
             missed: records.iter().filter(|r| !r.adds.is_finite()).count(),
@@ -96,7 +100,10 @@ impl PoseEvaluator {
     /// `bin_width` in percent (the occlusion bins), e.g. 10.
     pub fn new(objects: Vec<EvalObject>, bin_width: f64) -> Result<Self> {
         if !(bin_width.is_finite() && bin_width > 0.0 && bin_width <= 100.0) {
-            return Err(PerceptionError::invalid("occlusion_bin_width", format!("{bin_width} is not in (0, 100]")));
+            return Err(PerceptionError::invalid(
+                "occlusion_bin_width",
+                format!("{bin_width} is not in (0, 100]"),
+            ));
         }
         Ok(Self {
             objects: objects.into_iter().map(|o| (o.obj_id, o)).collect(),
@@ -122,7 +129,10 @@ impl PoseEvaluator {
         occlusion: Option<f64>,
     ) -> Result<InstanceRecord> {
         let object = self.objects.get(&obj_id).ok_or_else(|| {
-            PerceptionError::invalid("obj_id", format!("object {obj_id} is not among the evaluated models"))
+            PerceptionError::invalid(
+                "obj_id",
+                format!("object {obj_id} is not among the evaluated models"),
+            )
         })?;
         let (add, adds) = match estimate {
             Some(e) => (object.points.add(e, truth), object.points.adds(e, truth)),
@@ -150,7 +160,11 @@ impl PoseEvaluator {
             .objects
             .values()
             .filter_map(|o| {
-                let mine: Vec<&InstanceRecord> = all.iter().copied().filter(|r| r.obj_id == o.obj_id).collect();
+                let mine: Vec<&InstanceRecord> = all
+                    .iter()
+                    .copied()
+                    .filter(|r| r.obj_id == o.obj_id)
+                    .collect();
                 (!mine.is_empty()).then(|| (o.name.clone(), MetricSummary::of(&mine)))
             })
             .collect();
@@ -171,10 +185,18 @@ impl PoseEvaluator {
                 let adds: Vec<f64> = self
                     .records
                     .iter()
-                    .filter(|r| r.occlusion.is_some_and(|o| o >= lower && (o < upper || last)))
+                    .filter(|r| {
+                        r.occlusion
+                            .is_some_and(|o| o >= lower && (o < upper || last))
+                    })
                     .map(|r| r.adds)
                     .collect();
-                OcclusionBin { lower, upper, count: adds.len(), adds_lt_2cm: share_below(&adds, SUCCESS_DISTANCE) }
+                OcclusionBin {
+                    lower,
+                    upper,
+                    count: adds.len(),
+                    adds_lt_2cm: share_below(&adds, SUCCESS_DISTANCE),
+                }
             })
             .collect()
     }
@@ -186,13 +208,23 @@ mod tests {
     use nalgebra::{Point3, Translation3};
 
     fn object(obj_id: u32, name: &str, symmetric: bool) -> EvalObject {
-        let points = (0..20).map(|i| Point3::new(0.01 * i as f64, 0.0, 0.0)).collect();
-        EvalObject { obj_id, name: name.into(), points: ModelPoints::new(name, points).unwrap(), diameter: 0.19, symmetric }
+        let points = (0..20)
+            .map(|i| Point3::new(0.01 * i as f64, 0.0, 0.0))
+            .collect();
+        EvalObject {
+            obj_id,
+            name: name.into(),
+            points: ModelPoints::new(name, points).unwrap(),
+            diameter: 0.19,
+            symmetric,
+        }
     }
 
     #[test]
     fn shifted_instances_give_the_toolbox_numbers_per_object_and_pooled() {
-        let mut eval = PoseEvaluator::new(vec![object(1, "can", true), object(2, "box", false)], 25.0).unwrap();
+        let mut eval =
+            PoseEvaluator::new(vec![object(1, "can", true), object(2, "box", false)], 25.0)
+                .unwrap();
         let truth = Isometry3::translation(0.0, 0.0, 1.0);
         // Shift along y: no model point is nearer than the shifted one, so ADD = ADD-S = d.
         let shifted = Translation3::new(0.0, 0.01, 0.0) * truth;
@@ -211,7 +243,11 @@ mod tests {
         assert_eq!((bx.count, bx.missed, bx.adds_auc), (1, 1, 0.0));
         assert_eq!(summary.all.count, 11);
         assert!((summary.all.adds_lt_2cm - 100.0 * 10.0 / 11.0).abs() < 1e-9);
-        let bins: Vec<(usize, f64)> = summary.occlusion_bins.iter().map(|b| (b.count, b.adds_lt_2cm)).collect();
+        let bins: Vec<(usize, f64)> = summary
+            .occlusion_bins
+            .iter()
+            .map(|b| (b.count, b.adds_lt_2cm))
+            .collect();
         assert_eq!(bins, vec![(10, 100.0), (0, 0.0), (0, 0.0), (1, 0.0)]);
         eval.reset();
         assert_eq!(eval.evaluate().all.count, 0);
@@ -221,7 +257,11 @@ mod tests {
     fn unknown_object_and_bad_bin_width_are_errors() {
         let mut eval = PoseEvaluator::new(vec![object(1, "can", true)], 10.0).unwrap();
         let pose = Isometry3::identity();
-        assert!(eval.process(9, &pose, Some(&pose), None).unwrap_err().to_string().contains("object 9"));
+        assert!(eval
+            .process(9, &pose, Some(&pose), None)
+            .unwrap_err()
+            .to_string()
+            .contains("object 9"));
         assert!(PoseEvaluator::new(vec![], 0.0).is_err());
     }
 }

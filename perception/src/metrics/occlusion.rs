@@ -27,7 +27,8 @@ pub fn invisible_surface_percentage(
             let q = truth * *p;
             match intrinsics.pixel_of(&q) {
                 Some((u, v)) => {
-                    let measured = f64::from(depth[v as usize * intrinsics.width as usize + u as usize]);
+                    let measured =
+                        f64::from(depth[v as usize * intrinsics.width as usize + u as usize]);
                     measured <= 0.0 || (q.z - measured).abs() > VISIBILITY_TOLERANCE
                 }
                 None => true,
@@ -43,13 +44,23 @@ mod tests {
     use nalgebra::Vector3;
 
     fn camera() -> CameraIntrinsics {
-        CameraIntrinsics { width: 64, height: 48, fx: 60.0, fy: 60.0, cx: 31.5, cy: 23.5 }
+        CameraIntrinsics {
+            width: 64,
+            height: 48,
+            fx: 60.0,
+            fy: 60.0,
+            cx: 31.5,
+            cy: 23.5,
+        }
     }
 
     /// A flat square of points facing the camera at 1 m.
     fn square() -> Vec<Point3<f64>> {
         (0..10)
-            .flat_map(|i| (0..10).map(move |j| Point3::new(-0.1 + 0.02 * i as f64, -0.1 + 0.02 * j as f64, 0.0)))
+            .flat_map(|i| {
+                (0..10)
+                    .map(move |j| Point3::new(-0.1 + 0.02 * i as f64, -0.1 + 0.02 * j as f64, 0.0))
+            })
             .collect()
     }
 
@@ -58,17 +69,26 @@ mod tests {
         let cam = camera();
         let truth = Isometry3::translation(0.0, 0.0, 1.0);
         let mut depth = vec![1.0f32; cam.pixel_count()];
-        assert_eq!(invisible_surface_percentage(&square(), &truth, &cam, &depth), Some(0.0));
+        assert_eq!(
+            invisible_surface_percentage(&square(), &truth, &cam, &depth),
+            Some(0.0)
+        );
         // An occluder 10 cm in front of the left half (x < 0 ⇔ u < 31.5).
         for v in 0..48 {
             for u in 0..32 {
                 depth[v * 64 + u] = 0.9;
             }
         }
-        assert_eq!(invisible_surface_percentage(&square(), &truth, &cam, &depth), Some(50.0));
+        assert_eq!(
+            invisible_surface_percentage(&square(), &truth, &cam, &depth),
+            Some(50.0)
+        );
         // Within the 20 mm tolerance the point stays visible.
         let depth = vec![1.015f32; cam.pixel_count()];
-        assert_eq!(invisible_surface_percentage(&square(), &truth, &cam, &depth), Some(0.0));
+        assert_eq!(
+            invisible_surface_percentage(&square(), &truth, &cam, &depth),
+            Some(0.0)
+        );
     }
 
     #[test]
@@ -76,10 +96,19 @@ mod tests {
         let cam = camera();
         let far_right = Isometry3::translation(10.0, 0.0, 1.0);
         let depth = vec![1.0f32; cam.pixel_count()];
-        assert_eq!(invisible_surface_percentage(&square(), &far_right, &cam, &depth), Some(100.0));
+        assert_eq!(
+            invisible_surface_percentage(&square(), &far_right, &cam, &depth),
+            Some(100.0)
+        );
         let no_depth = vec![0.0f32; cam.pixel_count()];
         let truth = Isometry3::new(Vector3::new(0.0, 0.0, 1.0), Vector3::zeros());
-        assert_eq!(invisible_surface_percentage(&square(), &truth, &cam, &no_depth), Some(100.0));
-        assert_eq!(invisible_surface_percentage(&[], &truth, &cam, &depth), None);
+        assert_eq!(
+            invisible_surface_percentage(&square(), &truth, &cam, &no_depth),
+            Some(100.0)
+        );
+        assert_eq!(
+            invisible_surface_percentage(&[], &truth, &cam, &depth),
+            None
+        );
     }
 }

@@ -21,14 +21,20 @@ pub fn find_onnxruntime(configured: Option<&Path>) -> Result<PathBuf> {
         return if path.is_file() {
             Ok(path)
         } else {
-            Err(PerceptionError::invalid(origin, format!("{} is not a file", path.display())))
+            Err(PerceptionError::invalid(
+                origin,
+                format!("{} is not a file", path.display()),
+            ))
         };
     }
     let mut roots = Vec::new();
     if let Ok(cwd) = std::env::current_dir() {
         roots.push(cwd);
     }
-    if let Some(dir) = std::env::current_exe().ok().and_then(|e| e.parent().map(Path::to_path_buf)) {
+    if let Some(dir) = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(Path::to_path_buf))
+    {
         roots.push(dir);
     }
     roots
@@ -49,7 +55,10 @@ fn in_venv(venv: &Path) -> Option<PathBuf> {
     let mut pythons: Vec<PathBuf> = std::fs::read_dir(&lib)
         .ok()?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("python3")))
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("python3"))
+        })
         .collect();
     pythons.sort();
     pythons.iter().find_map(|py| {
@@ -57,7 +66,10 @@ fn in_venv(venv: &Path) -> Option<PathBuf> {
         let mut libs: Vec<PathBuf> = std::fs::read_dir(&capi)
             .ok()?
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("libonnxruntime.so.")))
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("libonnxruntime.so."))
+            })
             .collect();
         libs.sort();
         libs.pop()
@@ -91,18 +103,28 @@ mod tests {
         let lib = dir.path().join("libonnxruntime.so.1.32.0");
         std::fs::write(&lib, b"").unwrap();
         assert_eq!(find_onnxruntime(Some(&lib)).unwrap(), lib);
-        let err = find_onnxruntime(Some(&dir.path().join("nope.so"))).unwrap_err().to_string();
-        assert!(err.contains("runtime.onnxruntime_library") && err.contains("nope.so"), "{err}");
+        let err = find_onnxruntime(Some(&dir.path().join("nope.so")))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("runtime.onnxruntime_library") && err.contains("nope.so"),
+            "{err}"
+        );
     }
 
     #[test]
     fn venv_layout_is_searched() {
         let dir = tempfile::tempdir().unwrap();
-        let capi = dir.path().join(".venv/lib/python3.12/site-packages/onnxruntime/capi");
+        let capi = dir
+            .path()
+            .join(".venv/lib/python3.12/site-packages/onnxruntime/capi");
         std::fs::create_dir_all(&capi).unwrap();
         assert_eq!(in_venv(&dir.path().join(".venv")), None);
         std::fs::write(capi.join("libonnxruntime.so.1.32.0"), b"").unwrap();
         std::fs::write(capi.join("libonnxruntime_providers_shared.so"), b"").unwrap();
-        assert_eq!(in_venv(&dir.path().join(".venv")), Some(capi.join("libonnxruntime.so.1.32.0")));
+        assert_eq!(
+            in_venv(&dir.path().join(".venv")),
+            Some(capi.join("libonnxruntime.so.1.32.0"))
+        );
     }
 }

@@ -72,14 +72,23 @@ impl Manifest {
     fn validate(&self, path: &Path) -> Result<()> {
         let bad = |field: &str, msg: String| Err(PerceptionError::format(path, field, msg));
         if self.format_version != FORMAT_VERSION {
-            return bad("format_version", format!("{} (this runtime reads {FORMAT_VERSION})", self.format_version));
+            return bad(
+                "format_version",
+                format!(
+                    "{} (this runtime reads {FORMAT_VERSION})",
+                    self.format_version
+                ),
+            );
         }
         if self.objects.is_empty() {
             return bad("objects", "no objects".into());
         }
         for (i, o) in self.objects.iter().enumerate() {
             if !(o.diameter.is_finite() && o.diameter > 0.0) {
-                return bad(&format!("objects[{i}].diameter"), format!("{} is not > 0 m", o.diameter));
+                return bad(
+                    &format!("objects[{i}].diameter"),
+                    format!("{} is not > 0 m", o.diameter),
+                );
             }
         }
         for (field, v) in [
@@ -96,7 +105,12 @@ impl Manifest {
         if !(self.crop_margin.is_finite() && self.crop_margin >= 1.0) {
             return bad("crop_margin", format!("{} is not >= 1", self.crop_margin));
         }
-        if self.image_normalisation.std.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        if self
+            .image_normalisation
+            .std
+            .iter()
+            .any(|s| !(s.is_finite() && *s > 0.0))
+        {
             return bad("image_normalisation.std", "must be finite and > 0".into());
         }
         Ok(())

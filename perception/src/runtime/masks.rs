@@ -55,7 +55,10 @@ mod tests {
         let mask: Vec<bool> = m.iter().map(|&x| x == 1).collect();
         let (largest, size) = largest_component(&mask, 5).unwrap();
         assert_eq!(size, 4);
-        let expected: Vec<bool> = [0, 0, 0, 1, 1, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0].iter().map(|&x| x == 1).collect();
+        let expected: Vec<bool> = [0, 0, 0, 1, 1, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0]
+            .iter()
+            .map(|&x| x == 1)
+            .collect();
         assert_eq!(largest, expected);
         assert_eq!(largest_component(&[false; 6], 3), None);
     }

@@ -30,7 +30,12 @@ pub struct RuntimeConfig {
 
 impl Default for RuntimeConfig {
     fn default() -> Self {
-        Self { onnxruntime_library: None, threads: 2, min_mask_pixels: 50, refine_iterations: None }
+        Self {
+            onnxruntime_library: None,
+            threads: 2,
+            min_mask_pixels: 50,
+            refine_iterations: None,
+        }
     }
 }
 
@@ -59,7 +64,10 @@ fn check_outlets(path: &Path, role: &str, outlets: &[Outlet], specs: &[Spec]) ->
     let names: Vec<&str> = outlets.iter().map(|o| o.name()).collect();
     for s in specs {
         let Some(outlet) = outlets.iter().find(|o| o.name() == s.name) else {
-            return bad(format!("{role}.{}", s.name), format!("missing (the model has {names:?})"));
+            return bad(
+                format!("{role}.{}", s.name),
+                format!("missing (the model has {names:?})"),
+            );
         };
         let field = format!("{role}.{}", s.name);
         let ValueType::Tensor { ty, shape, .. } = outlet.dtype() else {
@@ -84,12 +92,22 @@ fn check_outlets(path: &Path, role: &str, outlets: &[Outlet], specs: &[Spec]) ->
                     Dim::OneOrDynamic => "1".to_string(),
                 })
                 .collect();
-            return bad(field, format!("shape {:?}, the manifest implies [{}]", &shape[..], expected.join(", ")));
+            return bad(
+                field,
+                format!(
+                    "shape {:?}, the manifest implies [{}]",
+                    &shape[..],
+                    expected.join(", ")
+                ),
+            );
         }
     }
     if role == "input" {
         if let Some(extra) = names.iter().find(|n| !specs.iter().any(|s| s.name == **n)) {
-            return bad(format!("input.{extra}"), "is not an input of the contract".into());
+            return bad(
+                format!("input.{extra}"),
+                "is not an input of the contract".into(),
+            );
         }
     }
     Ok(())
@@ -113,10 +131,16 @@ impl DenseFusionModel {
         let open = |file: &Path| -> Result<(PathBuf, Session)> {
             let path = dir.join(file);
             if !path.is_file() {
-                return Err(PerceptionError::io(&path, std::io::Error::new(std::io::ErrorKind::NotFound, "ONNX file not found")));
+                return Err(PerceptionError::io(
+                    &path,
+                    std::io::Error::new(std::io::ErrorKind::NotFound, "ONNX file not found"),
+                ));
             }
             let session = Session::builder(env)
-                .and_then(|b| b.with_intra_threads(config.threads.max(1)).map_err(Into::into))
+                .and_then(|b| {
+                    b.with_intra_threads(config.threads.max(1))
+                        .map_err(Into::into)
+                })
                 .and_then(|mut b| b.commit_from_file(&path))
                 .map_err(|e| PerceptionError::format(&path, "onnx", e.to_string()))?;
             Ok((path, session))
@@ -127,11 +151,28 @@ impl DenseFusionModel {
         use Dim::{Batch, Fixed, OneOrDynamic};
         use TensorElementType::{Float32, Int64};
         let fixed = |v: usize| Fixed(v as i64);
-        let (h, w) = (fixed(manifest.segmentation.input_height), fixed(manifest.segmentation.input_width));
-        let (n, s, e) = (fixed(manifest.num_points), fixed(manifest.crop_size), fixed(manifest.embedding_dim));
+        let (h, w) = (
+            fixed(manifest.segmentation.input_height),
+            fixed(manifest.segmentation.input_width),
+        );
+        let (n, s, e) = (
+            fixed(manifest.num_points),
+            fixed(manifest.crop_size),
+            fixed(manifest.embedding_dim),
+        );
         let classes = fixed(manifest.objects.len() + 1);
-        check_outlets(&seg_path, "input", segmentation.inputs(), &[spec("rgb", Float32, vec![OneOrDynamic, Fixed(3), h, w])])?;
-        check_outlets(&seg_path, "output", segmentation.outputs(), &[spec("logits", Float32, vec![OneOrDynamic, classes, h, w])])?;
+        check_outlets(
+            &seg_path,
+            "input",
+            segmentation.inputs(),
+            &[spec("rgb", Float32, vec![OneOrDynamic, Fixed(3), h, w])],
+        )?;
+        check_outlets(
+            &seg_path,
+            "output",
+            segmentation.outputs(),
+            &[spec("logits", Float32, vec![OneOrDynamic, classes, h, w])],
+        )?;
         check_outlets(
             &est_path,
             "input",
@@ -168,21 +209,39 @@ impl DenseFusionModel {
             &ref_path,
             "output",
             refiner.outputs(),
-            &[spec("rotation", Float32, vec![Batch, Fixed(4)]), spec("translation", Float32, vec![Batch, Fixed(3)])],
+            &[
+                spec("rotation", Float32, vec![Batch, Fixed(4)]),
+                spec("translation", Float32, vec![Batch, Fixed(3)]),
+            ],
         )?;
         let points = manifest
             .objects
             .iter()
             .map(|o| read_xyz(&dir.join(&o.points)))
             .collect::<Result<Vec<_>>>()?;
-        Ok(Self { dir: dir.to_path_buf(), manifest, points, segmentation, estimator, refiner })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            manifest,
+            points,
+            segmentation,
+            estimator,
+            refiner,
+        })
     }
 
     /// Segmentation logits [C + 1, h, w] of a normalised [3, h, w] image.
     pub(crate) fn run_segmentation(&mut self, image: Vec<f32>) -> Result<Vec<f32>> {
-        let (h, w) = (self.manifest.segmentation.input_height, self.manifest.segmentation.input_width);
+        let (h, w) = (
+            self.manifest.segmentation.input_height,
+            self.manifest.segmentation.input_width,
+        );
         let path = self.dir.join(&self.manifest.segmentation.file);
-        let mut out = run(&mut self.segmentation, &path, vec![("rgb", f32_tensor(&path, vec![1, 3, h, w], image)?)], &["logits"])?;
+        let mut out = run(
+            &mut self.segmentation,
+            &path,
+            vec![("rgb", f32_tensor(&path, vec![1, 3, h, w], image)?)],
+            &["logits"],
+        )?;
         Ok(out.remove("logits").unwrap_or_default())
     }
 
@@ -194,7 +253,11 @@ impl DenseFusionModel {
         choose: Vec<i64>,
         obj_index: Vec<i64>,
     ) -> Result<HashMap<String, Vec<f32>>> {
-        let (b, n, s) = (obj_index.len(), self.manifest.num_points, self.manifest.crop_size);
+        let (b, n, s) = (
+            obj_index.len(),
+            self.manifest.num_points,
+            self.manifest.crop_size,
+        );
         let path = self.dir.join(&self.manifest.estimator.file);
         let inputs = vec![
             ("rgb_crop", f32_tensor(&path, vec![b, 3, s, s], crops)?),
@@ -202,28 +265,59 @@ impl DenseFusionModel {
             ("choose", i64_tensor(&path, vec![b, n], choose)?),
             ("obj_index", i64_tensor(&path, vec![b], obj_index)?),
         ];
-        run(&mut self.estimator, &path, inputs, &["rotation", "translation", "confidence", "embedding"])
+        run(
+            &mut self.estimator,
+            &path,
+            inputs,
+            &["rotation", "translation", "confidence", "embedding"],
+        )
     }
 
     /// Refiner outputs (rotation [B, 4], translation [B, 3]).
-    pub(crate) fn run_refiner(&mut self, points: Vec<f32>, embedding: Vec<f32>, obj_index: Vec<i64>) -> Result<HashMap<String, Vec<f32>>> {
-        let (b, n, e) = (obj_index.len(), self.manifest.num_points, self.manifest.embedding_dim);
+    pub(crate) fn run_refiner(
+        &mut self,
+        points: Vec<f32>,
+        embedding: Vec<f32>,
+        obj_index: Vec<i64>,
+    ) -> Result<HashMap<String, Vec<f32>>> {
+        let (b, n, e) = (
+            obj_index.len(),
+            self.manifest.num_points,
+            self.manifest.embedding_dim,
+        );
         let path = self.dir.join(&self.manifest.refiner.file);
         let inputs = vec![
             ("points", f32_tensor(&path, vec![b, n, 3], points)?),
             ("embedding", f32_tensor(&path, vec![b, e, n], embedding)?),
             ("obj_index", i64_tensor(&path, vec![b], obj_index)?),
         ];
-        run(&mut self.refiner, &path, inputs, &["rotation", "translation"])
+        run(
+            &mut self.refiner,
+            &path,
+            inputs,
+            &["rotation", "translation"],
+        )
     }
 }
 
-fn f32_tensor(path: &Path, shape: Vec<usize>, data: Vec<f32>) -> Result<SessionInputValue<'static>> {
-    Tensor::from_array((shape, data)).map(Into::into).map_err(|e| PerceptionError::format(path, "input", e.to_string()))
+fn f32_tensor(
+    path: &Path,
+    shape: Vec<usize>,
+    data: Vec<f32>,
+) -> Result<SessionInputValue<'static>> {
+    Tensor::from_array((shape, data))
+        .map(Into::into)
+        .map_err(|e| PerceptionError::format(path, "input", e.to_string()))
 }
 
-fn i64_tensor(path: &Path, shape: Vec<usize>, data: Vec<i64>) -> Result<SessionInputValue<'static>> {
-    Tensor::from_array((shape, data)).map(Into::into).map_err(|e| PerceptionError::format(path, "input", e.to_string()))
+fn i64_tensor(
+    path: &Path,
+    shape: Vec<usize>,
+    data: Vec<i64>,
+) -> Result<SessionInputValue<'static>> {
+    Tensor::from_array((shape, data))
+        .map(Into::into)
+        .map_err(|e| PerceptionError::format(path, "input", e.to_string()))
 }
 
 /// Runs a session and copies the named f32 outputs out.
@@ -233,16 +327,22 @@ fn run(
     inputs: Vec<(&'static str, SessionInputValue<'static>)>,
     outputs: &[&str],
 ) -> Result<HashMap<String, Vec<f32>>> {
-    let result = session.run(inputs).map_err(|e| PerceptionError::format(path, "run", e.to_string()))?;
+    let result = session
+        .run(inputs)
+        .map_err(|e| PerceptionError::format(path, "run", e.to_string()))?;
     outputs
         .iter()
         .map(|name| {
-            let value = result
-                .get(*name)
-                .ok_or_else(|| PerceptionError::format(path, format!("output.{name}"), "missing from the run's outputs"))?;
-            let (_, data) = value
-                .try_extract_tensor::<f32>()
-                .map_err(|e| PerceptionError::format(path, format!("output.{name}"), e.to_string()))?;
+            let value = result.get(*name).ok_or_else(|| {
+                PerceptionError::format(
+                    path,
+                    format!("output.{name}"),
+                    "missing from the run's outputs",
+                )
+            })?;
+            let (_, data) = value.try_extract_tensor::<f32>().map_err(|e| {
+                PerceptionError::format(path, format!("output.{name}"), e.to_string())
+            })?;
             Ok((name.to_string(), data.to_vec()))
         })
         .collect()

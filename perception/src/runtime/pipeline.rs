@@ -12,7 +12,9 @@ use crate::frame::RgbdFrame;
 use crate::pose::{quaternion_from_wxyz, ObjectPose};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
-use crate::runtime::preprocess::{argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput};
+use crate::runtime::preprocess::{
+    argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
+};
 
 /// Seconds spent per stage of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -60,7 +62,10 @@ pub struct PoseEstimator {
 
 impl PoseEstimator {
     pub fn load(model_dir: &Path, config: RuntimeConfig) -> Result<Self> {
-        Ok(Self { model: DenseFusionModel::load(model_dir, &config)?, config })
+        Ok(Self {
+            model: DenseFusionModel::load(model_dir, &config)?,
+            config,
+        })
     }
 
     pub fn model(&self) -> &DenseFusionModel {
@@ -68,7 +73,9 @@ impl PoseEstimator {
     }
 
     pub fn refine_iterations(&self) -> usize {
-        self.config.refine_iterations.unwrap_or(self.model.manifest.refine_iterations)
+        self.config
+            .refine_iterations
+            .unwrap_or(self.model.manifest.refine_iterations)
     }
 
     /// Full-resolution label image (0 = background, c + 1 = manifest object c).
@@ -79,9 +86,21 @@ impl PoseEstimator {
         let classes = self.model.manifest.objects.len() + 1;
         let input = segmentation_input(frame, h, w, &self.model.manifest.image_normalisation);
         let logits = self.model.run_segmentation(input)?;
-        expect_len(&self.model, "segmentation", "logits", logits.len(), classes * h * w)?;
+        expect_len(
+            &self.model,
+            "segmentation",
+            "logits",
+            logits.len(),
+            classes * h * w,
+        )?;
         let low = argmax_labels(&logits, classes, h, w);
-        Ok(upsample_labels(&low, h, w, frame.width() as usize, frame.height() as usize))
+        Ok(upsample_labels(
+            &low,
+            h,
+            w,
+            frame.width() as usize,
+            frame.height() as usize,
+        ))
     }
 
     /// Segments the frame and estimates the pose of every manifest object it finds.
@@ -102,7 +121,10 @@ impl PoseEstimator {
                     None => (o.id, Err("not segmented".to_string()), 0),
                     Some((_, size)) if size < self.config.min_mask_pixels => (
                         o.id,
-                        Err(format!("largest segment has {size} px, fewer than min_mask_pixels {}", self.config.min_mask_pixels)),
+                        Err(format!(
+                            "largest segment has {size} px, fewer than min_mask_pixels {}",
+                            self.config.min_mask_pixels
+                        )),
                         size,
                     ),
                     Some((component, size)) => (o.id, Ok(component), size),
@@ -118,18 +140,29 @@ impl PoseEstimator {
 
     /// Estimates poses from given masks (ground truth or another segmenter), row-major on the
     /// frame's grid, one per object id.
-    pub fn estimate_with_masks(&mut self, frame: &RgbdFrame, masks: &[(u32, Vec<bool>)]) -> Result<FrameEstimate> {
+    pub fn estimate_with_masks(
+        &mut self,
+        frame: &RgbdFrame,
+        masks: &[(u32, Vec<bool>)],
+    ) -> Result<FrameEstimate> {
         let start = Instant::now();
         frame.validate()?;
         let mut list = Vec::with_capacity(masks.len());
         for (obj_id, mask) in masks {
             if self.model.manifest.class_index(*obj_id).is_none() {
-                return Err(PerceptionError::invalid(format!("masks[obj {obj_id}]"), "object is not in the model's manifest"));
+                return Err(PerceptionError::invalid(
+                    format!("masks[obj {obj_id}]"),
+                    "object is not in the model's manifest",
+                ));
             }
             if mask.len() != frame.intrinsics.pixel_count() {
                 return Err(PerceptionError::invalid(
                     format!("masks[obj {obj_id}]"),
-                    format!("{} pixels, the frame has {}", mask.len(), frame.intrinsics.pixel_count()),
+                    format!(
+                        "{} pixels, the frame has {}",
+                        mask.len(),
+                        frame.intrinsics.pixel_count()
+                    ),
                 ));
             }
             let size = mask.iter().filter(|m| **m).count();
@@ -160,22 +193,52 @@ impl PoseEstimator {
                 }
                 Err(reason) => Err(reason),
             };
-            detections.push(Detection { obj_id, name, mask_pixels, result });
+            detections.push(Detection {
+                obj_id,
+                name,
+                mask_pixels,
+                result,
+            });
         }
         let mut timings = StageTimings::default();
         if batch.is_empty() {
             timings.estimation = t0.elapsed().as_secs_f64();
-            return Ok(FrameEstimate { detections, timings });
+            return Ok(FrameEstimate {
+                detections,
+                timings,
+            });
         }
         let (n, e) = (manifest.num_points, manifest.embedding_dim);
         let b = batch.len();
         let obj_index: Vec<i64> = batch.iter().map(|(_, c, _)| *c as i64).collect();
-        let crops: Vec<f32> = batch.iter().flat_map(|(_, _, i)| i.crop.iter().copied()).collect();
-        let points: Vec<f32> = batch.iter().flat_map(|(_, _, i)| i.points.iter().flatten().copied()).collect();
-        let choose: Vec<i64> = batch.iter().flat_map(|(_, _, i)| i.choose.iter().copied()).collect();
-        let out = self.model.run_estimator(crops, points, choose, obj_index.clone())?;
-        for (name, len) in [("rotation", b * n * 4), ("translation", b * n * 3), ("confidence", b * n), ("embedding", b * e * n)] {
-            expect_len(&self.model, "estimator", name, out.get(name).map_or(0, Vec::len), len)?;
+        let crops: Vec<f32> = batch
+            .iter()
+            .flat_map(|(_, _, i)| i.crop.iter().copied())
+            .collect();
+        let points: Vec<f32> = batch
+            .iter()
+            .flat_map(|(_, _, i)| i.points.iter().flatten().copied())
+            .collect();
+        let choose: Vec<i64> = batch
+            .iter()
+            .flat_map(|(_, _, i)| i.choose.iter().copied())
+            .collect();
+        let out = self
+            .model
+            .run_estimator(crops, points, choose, obj_index.clone())?;
+        for (name, len) in [
+            ("rotation", b * n * 4),
+            ("translation", b * n * 3),
+            ("confidence", b * n),
+            ("embedding", b * e * n),
+        ] {
+            expect_len(
+                &self.model,
+                "estimator",
+                name,
+                out.get(name).map_or(0, Vec::len),
+                len,
+            )?;
         }
         let (rot, trans, conf) = (&out["rotation"], &out["translation"], &out["confidence"]);
         let mut current: Vec<Option<(Isometry3<f64>, f64)>> = (0..b)
@@ -202,10 +265,13 @@ impl PoseEstimator {
             let mut object_points = Vec::with_capacity(active.len() * n * 3);
             let mut emb = Vec::with_capacity(active.len() * e * n);
             for &k in &active {
-                let Some((pose, _)) = current[k] else { continue };
+                let Some((pose, _)) = current[k] else {
+                    continue;
+                };
                 let inverse = pose.inverse();
                 for p in &batch[k].2.points {
-                    let q = inverse * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+                    let q =
+                        inverse * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
                     object_points.extend([q.x as f32, q.y as f32, q.z as f32]);
                 }
                 emb.extend_from_slice(&embedding[k * e * n..(k + 1) * e * n]);
@@ -213,10 +279,25 @@ impl PoseEstimator {
             let index: Vec<i64> = active.iter().map(|&k| obj_index[k]).collect();
             let delta = self.model.run_refiner(object_points, emb, index)?;
             let m = active.len();
-            expect_len(&self.model, "refiner", "rotation", delta.get("rotation").map_or(0, Vec::len), m * 4)?;
-            expect_len(&self.model, "refiner", "translation", delta.get("translation").map_or(0, Vec::len), m * 3)?;
+            expect_len(
+                &self.model,
+                "refiner",
+                "rotation",
+                delta.get("rotation").map_or(0, Vec::len),
+                m * 4,
+            )?;
+            expect_len(
+                &self.model,
+                "refiner",
+                "translation",
+                delta.get("translation").map_or(0, Vec::len),
+                m * 3,
+            )?;
             for (row, &k) in active.iter().enumerate() {
-                let step = pose_from(&delta["rotation"][row * 4..row * 4 + 4], &delta["translation"][row * 3..row * 3 + 3]);
+                let step = pose_from(
+                    &delta["rotation"][row * 4..row * 4 + 4],
+                    &delta["translation"][row * 3..row * 3 + 3],
+                );
                 current[k] = match (current[k], step) {
                     // p ← p · Δp: R ← R·ΔR, t ← R·Δt + t.
                     (Some((pose, score)), Some(step)) => Some((pose * step, score)),
@@ -233,12 +314,20 @@ impl PoseEstimator {
             let det = &mut detections[det_index];
             det.result = match (per_pixel[k], current[k]) {
                 (Some((first, score)), Some((last, _))) => ObjectPose::new(det.obj_id, last, score)
-                    .map(|pose| FoundPose { pose, per_pixel: first, iterations: std::mem::take(&mut iterations[k]), input })
+                    .map(|pose| FoundPose {
+                        pose,
+                        per_pixel: first,
+                        iterations: std::mem::take(&mut iterations[k]),
+                        input,
+                    })
                     .map_err(|e| format!("network output is not a pose: {e}")),
                 _ => Err("network output is not a pose (NaN or zero quaternion)".to_string()),
             };
         }
-        Ok(FrameEstimate { detections, timings })
+        Ok(FrameEstimate {
+            detections,
+            timings,
+        })
     }
 }
 
@@ -247,10 +336,18 @@ fn pose_from(q: &[f32], t: &[f32]) -> Option<Isometry3<f64>> {
     let rotation: UnitQuaternion<f64> =
         quaternion_from_wxyz([q[0], q[1], q[2], q[3]].map(f64::from)).ok()?;
     let t = Vector3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2]));
-    t.iter().all(|v| v.is_finite()).then(|| Isometry3::from_parts(Translation3::from(t), rotation))
+    t.iter()
+        .all(|v| v.is_finite())
+        .then(|| Isometry3::from_parts(Translation3::from(t), rotation))
 }
 
-fn expect_len(model: &DenseFusionModel, network: &str, name: &str, got: usize, expected: usize) -> Result<()> {
+fn expect_len(
+    model: &DenseFusionModel,
+    network: &str,
+    name: &str,
+    got: usize,
+    expected: usize,
+) -> Result<()> {
     if got == expected {
         return Ok(());
     }

@@ -87,7 +87,12 @@ impl CropWindow {
         let cx = (x_min + x_max + 1) as f64 / 2.0;
         let cy = (y_min + y_max + 1) as f64 / 2.0;
         let side = margin * (x_max - x_min + 1).max(y_max - y_min + 1) as f64;
-        Some(Self { x0: cx - side / 2.0, y0: cy - side / 2.0, side, size })
+        Some(Self {
+            x0: cx - side / 2.0,
+            y0: cy - side / 2.0,
+            side,
+            size,
+        })
     }
 
     /// Source pixel sampled by crop pixel (i, j); may lie outside the image.
@@ -102,7 +107,9 @@ impl CropWindow {
     /// `choose` of source pixel (u, v): `j · S + i`, each clamped to the crop.
     pub fn choose(&self, u: usize, v: usize) -> i64 {
         let s = self.size as f64;
-        let axis = |p: usize, origin: f64| (((p as f64 + 0.5 - origin) * s / self.side).floor()).clamp(0.0, s - 1.0) as i64;
+        let axis = |p: usize, origin: f64| {
+            (((p as f64 + 0.5 - origin) * s / self.side).floor()).clamp(0.0, s - 1.0) as i64
+        };
         axis(v, self.y0) * self.size as i64 + axis(u, self.x0)
     }
 }
@@ -116,7 +123,11 @@ pub fn crop_image(frame: &RgbdFrame, window: &CropWindow, n: &Normalisation) -> 
         for i in 0..s {
             let (u, v) = window.source_pixel(i, j);
             let inside = (0..width).contains(&u) && (0..height).contains(&v);
-            let rgb = if inside { frame.rgb_at(u as u32, v as u32) } else { [0, 0, 0] };
+            let rgb = if inside {
+                frame.rgb_at(u as u32, v as u32)
+            } else {
+                [0, 0, 0]
+            };
             let x = normalise(rgb, n);
             for (c, value) in x.into_iter().enumerate() {
                 out[(c * s + j) * s + i] = value;
@@ -149,12 +160,18 @@ pub struct ObjectInput {
 }
 
 /// Crops and samples one object; `Err(reason)` when it cannot be estimated.
-pub fn prepare_object(frame: &RgbdFrame, mask: &[bool], manifest: &Manifest) -> Result<ObjectInput, String> {
+pub fn prepare_object(
+    frame: &RgbdFrame,
+    mask: &[bool],
+    manifest: &Manifest,
+) -> Result<ObjectInput, String> {
     let width = frame.width() as usize;
     let window = CropWindow::from_mask(mask, width, manifest.crop_margin, manifest.crop_size)
         .ok_or_else(|| "empty mask".to_string())?;
     // Row-major order (v, then u) falls out of the flat index order.
-    let pixels: Vec<usize> = (0..mask.len()).filter(|&p| mask[p] && frame.depth[p] > 0.0).collect();
+    let pixels: Vec<usize> = (0..mask.len())
+        .filter(|&p| mask[p] && frame.depth[p] > 0.0)
+        .collect();
     if pixels.is_empty() {
         return Err("no valid depth inside the mask".into());
     }
@@ -185,7 +202,9 @@ mod tests {
     fn crop_window_follows_the_contract() {
         // Mask box x 10..=29, y 5..=14: centre (20, 10), side 1.5 · 20 = 30, origin (5, −5).
         let (w, h) = (40, 20);
-        let mask: Vec<bool> = (0..w * h).map(|p| (10..30).contains(&(p % w)) && (5..15).contains(&(p / w))).collect();
+        let mask: Vec<bool> = (0..w * h)
+            .map(|p| (10..30).contains(&(p % w)) && (5..15).contains(&(p / w)))
+            .collect();
         let win = CropWindow::from_mask(&mask, w, 1.5, 10).unwrap();
         assert_eq!((win.x0, win.y0, win.side), (5.0, -5.0, 30.0));
         // Crop pixel (0, 0) samples floor(5 + 0.5·3) = 6, floor(−5 + 1.5) = −4 (outside).
@@ -209,7 +228,10 @@ mod tests {
     #[test]
     fn resize_and_upsample_use_pixel_centres() {
         // 6 → 4: (i + 0.5)·1.5 → 0, 2, 3, 5.
-        assert_eq!((0..4).map(|i| nearest(i, 6, 4)).collect::<Vec<_>>(), vec![0, 2, 3, 5]);
+        assert_eq!(
+            (0..4).map(|i| nearest(i, 6, 4)).collect::<Vec<_>>(),
+            vec![0, 2, 3, 5]
+        );
         // 2×2 labels to 4×4: each label covers a 2×2 block.
         let up = upsample_labels(&[1, 2, 3, 4], 2, 2, 4, 4);
         assert_eq!(up, vec![1, 1, 2, 2, 1, 1, 2, 2, 3, 3, 4, 4, 3, 3, 4, 4]);

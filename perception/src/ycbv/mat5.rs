@@ -50,10 +50,17 @@ pub fn parse_mat(path: &Path, bytes: &[u8]) -> Result<BTreeMap<String, MatArray>
         return Err(err("header", "not a MATLAB 5.0 MAT-file".into()));
     }
     if &bytes[126..128] != b"IM" {
-        return Err(err("header.endian", "only little-endian MAT-files are supported".into()));
+        return Err(err(
+            "header.endian",
+            "only little-endian MAT-files are supported".into(),
+        ));
     }
     let mut out = BTreeMap::new();
-    let mut reader = Cursor { path, bytes, pos: HEADER_LEN };
+    let mut reader = Cursor {
+        path,
+        bytes,
+        pos: HEADER_LEN,
+    };
     while reader.pos < bytes.len() {
         let (ty, body) = reader.element()?;
         let matrix = match ty {
@@ -62,9 +69,16 @@ pub fn parse_mat(path: &Path, bytes: &[u8]) -> Result<BTreeMap<String, MatArray>
                 flate2::read::ZlibDecoder::new(body)
                     .read_to_end(&mut inflated)
                     .map_err(|e| err("miCOMPRESSED", format!("zlib stream is corrupt: {e}")))?;
-                let mut inner = Cursor { path, bytes: &inflated, pos: 0 };
+                let mut inner = Cursor {
+                    path,
+                    bytes: &inflated,
+                    pos: 0,
+                };
                 let (ty, body) = inner.element()?;
-                (ty == MI_MATRIX).then(|| parse_matrix(path, body)).transpose()?.flatten()
+                (ty == MI_MATRIX)
+                    .then(|| parse_matrix(path, body))
+                    .transpose()?
+                    .flatten()
             }
             MI_MATRIX => parse_matrix(path, body)?,
             _ => None,
@@ -87,7 +101,9 @@ impl<'a> Cursor<'a> {
         self.bytes
             .get(pos..pos + 4)
             .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .ok_or_else(|| PerceptionError::format(self.path, "element", format!("truncated at byte {pos}")))
+            .ok_or_else(|| {
+                PerceptionError::format(self.path, "element", format!("truncated at byte {pos}"))
+            })
     }
 
     /// Next data element: (type, body). Handles the small-element format (data packed in the
@@ -97,7 +113,11 @@ impl<'a> Cursor<'a> {
         if first >> 16 != 0 {
             let (ty, len) = (first & 0xffff, (first >> 16) as usize);
             if len > 4 {
-                return Err(PerceptionError::format(self.path, "element", format!("small element of {len} bytes at byte {}", self.pos)));
+                return Err(PerceptionError::format(
+                    self.path,
+                    "element",
+                    format!("small element of {len} bytes at byte {}", self.pos),
+                ));
             }
             let body = &self.bytes[self.pos + 4..(self.pos + 4 + len).min(self.bytes.len())];
             self.pos += 8;
@@ -106,18 +126,35 @@ impl<'a> Cursor<'a> {
         let len = self.u32_at(self.pos + 4)? as usize;
         let start = self.pos + 8;
         let body = self.bytes.get(start..start + len).ok_or_else(|| {
-            PerceptionError::format(self.path, "element", format!("element at byte {} claims {len} bytes past the end", self.pos))
+            PerceptionError::format(
+                self.path,
+                "element",
+                format!(
+                    "element at byte {} claims {len} bytes past the end",
+                    self.pos
+                ),
+            )
         })?;
-        self.pos = if first == MI_COMPRESSED { start + len } else { start + len.div_ceil(8) * 8 };
+        self.pos = if first == MI_COMPRESSED {
+            start + len
+        } else {
+            start + len.div_ceil(8) * 8
+        };
         Ok((first, body))
     }
 }
 
 /// Parses a miMATRIX body; `None` for classes other than numeric, and for complex arrays.
 fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> {
-    let mut c = Cursor { path, bytes: body, pos: 0 };
+    let mut c = Cursor {
+        path,
+        bytes: body,
+        pos: 0,
+    };
     let (_, flags) = c.element()?;
-    let class = *flags.first().ok_or_else(|| PerceptionError::format(path, "array flags", "empty"))?;
+    let class = *flags
+        .first()
+        .ok_or_else(|| PerceptionError::format(path, "array flags", "empty"))?;
     let is_complex = flags.get(1).is_some_and(|f| f & 0x08 != 0);
     let (_, dims_raw) = c.element()?;
     let dims: Vec<usize> = dims_raw
@@ -130,8 +167,13 @@ fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> 
         return Ok(None);
     }
     let (ty, real) = c.element()?;
-    let data = decode_numbers(ty, real)
-        .ok_or_else(|| PerceptionError::format(path, format!("{name}.data"), format!("unsupported storage type {ty}")))?;
+    let data = decode_numbers(ty, real).ok_or_else(|| {
+        PerceptionError::format(
+            path,
+            format!("{name}.data"),
+            format!("unsupported storage type {ty}"),
+        )
+    })?;
     let expected: usize = dims.iter().product();
     if data.len() != expected {
         return Err(PerceptionError::format(
@@ -146,7 +188,9 @@ fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> 
 /// MAT-files may store a double array in a narrower type (e.g. miUINT8); widen to f64.
 fn decode_numbers(ty: u32, raw: &[u8]) -> Option<Vec<f64>> {
     fn each<const N: usize>(raw: &[u8], f: impl Fn([u8; N]) -> f64) -> Vec<f64> {
-        raw.chunks_exact(N).map(|b| f(b.try_into().unwrap_or([0; N]))).collect()
+        raw.chunks_exact(N)
+            .map(|b| f(b.try_into().unwrap_or([0; N])))
+            .collect()
     }
     Some(match ty {
         1 => raw.iter().map(|&b| f64::from(b as i8)).collect(),
@@ -180,7 +224,13 @@ mod tests {
     /// A miMATRIX element of class double with the values stored as `storage` bytes.
     fn matrix(name: &str, dims: &[i32], storage: u32, values: &[u8]) -> Vec<u8> {
         let mut body = tag(6, &[6, 0, 0, 0, 0, 0, 0, 0]);
-        body.extend(tag(5, &dims.iter().flat_map(|d| d.to_le_bytes()).collect::<Vec<_>>()));
+        body.extend(tag(
+            5,
+            &dims
+                .iter()
+                .flat_map(|d| d.to_le_bytes())
+                .collect::<Vec<_>>(),
+        ));
         body.extend(tag(1, name.as_bytes()));
         body.extend(tag(storage, values));
         tag(MI_MATRIX, &body)
@@ -195,7 +245,10 @@ mod tests {
 
     #[test]
     fn plain_and_compressed_matrices_with_narrow_storage() {
-        let doubles: Vec<u8> = [1.5f64, -2.0, 3.25, 4.0, 5.0, 6.0].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let doubles: Vec<u8> = [1.5f64, -2.0, 3.25, 4.0, 5.0, 6.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
         let mut file = header();
         file.extend(matrix("poses", &[2, 3], 9, &doubles));
         let plain = matrix("cls_indexes", &[3, 1], 2, &[1, 4, 10]);
@@ -217,16 +270,27 @@ mod tests {
 
     #[test]
     fn corrupt_files_are_errors_naming_the_file() {
-        assert!(parse_mat(Path::new("x.mat"), b"hello").unwrap_err().to_string().contains("x.mat"));
+        assert!(parse_mat(Path::new("x.mat"), b"hello")
+            .unwrap_err()
+            .to_string()
+            .contains("x.mat"));
         let mut file = header();
         file.extend(14u32.to_le_bytes());
         file.extend(1000u32.to_le_bytes());
-        let err = parse_mat(Path::new("y.mat"), &file).unwrap_err().to_string();
-        assert!(err.contains("y.mat") && err.contains("past the end"), "{err}");
+        let err = parse_mat(Path::new("y.mat"), &file)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("y.mat") && err.contains("past the end"),
+            "{err}"
+        );
         let mut file = header();
         file.extend(15u32.to_le_bytes());
         file.extend(4u32.to_le_bytes());
         file.extend([1, 2, 3, 4]);
-        assert!(parse_mat(Path::new("z.mat"), &file).unwrap_err().to_string().contains("zlib"));
+        assert!(parse_mat(Path::new("z.mat"), &file)
+            .unwrap_err()
+            .to_string()
+            .contains("zlib"));
     }
 }

@@ -4,9 +4,9 @@
 //! previous one, and the robot is assumed to move joint-linearly between samples. With the
 //! lever arms of [`CollisionModel`] that motion moves no point of any link farther than a
 //! bound `D`; so a point is never farther than `D / 2` from where it was at one of the two
-//! samples. Samples are refined until `D ≤ max_displacement`, and each is checked with a
-//! margin of `clearance + D / 2`: the whole continuous motion then keeps `clearance` from
-//! the environment.
+//! samples. Samples are refined until `D ≤ max_displacement` for every pair of neighbours,
+//! and each sample is checked with a margin of `clearance + max_displacement / 2`: the whole
+//! continuous motion then keeps `clearance` from the environment.
 
 use nalgebra::{Translation3, Vector3};
 
@@ -78,15 +78,13 @@ pub fn swept_hand_motion(
     let model = collision.model();
     let hand_start = model.fk_link(start, HAND_LINK)?;
     let mut previous = (start.clone(), model.joint_values(start)?);
-    let check = |values: &[f64], displacement: f64, fraction: f64| match collision.check_values(
-        values,
-        env,
-        options.clearance + displacement / 2.0,
-    ) {
+    // Any point between two samples is within max_displacement / 2 of one of them.
+    let margin = options.clearance + options.max_displacement / 2.0;
+    let check = |values: &[f64], fraction: f64| match collision.check_values(values, env, margin) {
         Some(report) => Err(SweepFailure::Collision { fraction, report }),
         None => Ok(()),
     };
-    check(&previous.1, 0.0, 0.0)?;
+    check(&previous.1, 0.0)?;
     let length = translation.norm();
     let mut configs = vec![start.clone()];
     let mut worst = 0.0_f64;
@@ -118,7 +116,7 @@ pub fn swept_hand_motion(
         if displacement > options.max_displacement {
             return Err(SweepFailure::TooManySamples(options.max_samples));
         }
-        check(&values, displacement, fraction)?;
+        check(&values, fraction)?;
         worst = worst.max(displacement);
         configs.push(solution.config.clone());
         previous = (solution.config, values);

@@ -18,6 +18,7 @@
 //! so renders are bit-identical across thread pools. Run inside a `rayon::ThreadPool::install`
 //! to choose the threads.
 
+pub mod bench;
 mod mesh;
 mod raster;
 mod setup;

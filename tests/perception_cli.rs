@@ -1,0 +1,224 @@
+//! `densegrasp eval` and `estimate` end to end on a one-image BOP dataset, with the analytic
+//! test networks of perception/tests/make_test_models.py (real ONNX Runtime).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use nalgebra::{Isometry3, Translation3};
+use perception::bop::{
+    CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists, ImageRecord, InstanceMasks,
+};
+use perception::runtime::{PoseEstimator, RuntimeConfig};
+use perception::{CameraIntrinsics, RgbdFrame};
+use serde_json::Value;
+
+const W: usize = 64;
+const H: usize = 48;
+
+fn models(root: &Path) -> PathBuf {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let python = workspace.join(".venv/bin/python");
+    assert!(
+        python.is_file(),
+        "{} is missing: run scripts/setup-python.sh",
+        python.display()
+    );
+    let status = Command::new(python)
+        .arg(workspace.join("perception/tests/make_test_models.py"))
+        .arg(root)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    root.join("ok")
+}
+
+fn patch(obj: u32, u: usize, v: usize) -> bool {
+    match obj {
+        1 => (10..22).contains(&u) && (10..20).contains(&v),
+        _ => (40..52).contains(&u) && (20..32).contains(&v),
+    }
+}
+
+/// Red and green patches on grey; depth in whole 0.1 mm units so the dataset stores it exactly.
+fn frame() -> RgbdFrame {
+    let cam = CameraIntrinsics {
+        width: W as u32,
+        height: H as u32,
+        fx: 60.0,
+        fy: 60.0,
+        cx: 31.5,
+        cy: 23.5,
+    };
+    let (mut rgb, mut depth) = (Vec::new(), Vec::new());
+    for v in 0..H {
+        for u in 0..W {
+            let (c, units) = if patch(1, u, v) {
+                ([255, 0, 0], 8000 + 10 * u + v)
+            } else if patch(2, u, v) {
+                ([0, 255, 0], 10000 + 10 * u + v)
+            } else {
+                ([128, 128, 128], 15000)
+            };
+            rgb.extend(c);
+            depth.push((units as f64 * (0.1 * 1e-3)) as f32);
+        }
+    }
+    RgbdFrame::new(cam, rgb, depth).unwrap()
+}
+
+fn mask(obj: u32) -> Vec<bool> {
+    (0..W * H).map(|p| patch(obj, p % W, p / W)).collect()
+}
+
+#[test]
+fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let model_dir = models(&dir.path().join("models"));
+    let f = frame();
+    // Ground truth: object 1 exactly where the pipeline puts it, object 2 15 cm away from it.
+    let mut est = PoseEstimator::load(&model_dir, RuntimeConfig::default()).unwrap();
+    let result = est
+        .estimate_with_masks(&f, &[(1, mask(1)), (2, mask(2))])
+        .unwrap();
+    let pose =
+        |k: usize| -> Isometry3<f64> { result.detections[k].result.as_ref().unwrap().pose.pose };
+    let gt = [
+        GtInstance {
+            obj_id: 1,
+            pose: pose(0),
+        },
+        GtInstance {
+            obj_id: 2,
+            pose: Translation3::new(0.15, 0.0, 0.0) * pose(1),
+        },
+    ];
+    let masks: Vec<InstanceMasks> = [1, 2]
+        .iter()
+        .map(|&o| InstanceMasks {
+            full: mask(o),
+            visible: mask(o),
+        })
+        .collect();
+    let infos: Vec<GtInfo> = masks
+        .iter()
+        .map(|m| GtInfo::from_masks(&m.full, &m.visible, &f.depth, W as u32))
+        .collect();
+    let data = dir.path().join("data");
+    let camera = CameraInfo {
+        intrinsics: f.intrinsics,
+        depth_scale: 0.1,
+    };
+    let writer = DatasetWriter::create(&data, &camera, IfExists::Refuse).unwrap();
+    let mut scene = writer.scene("test", 0).unwrap();
+    let record = ImageRecord {
+        frame: &f,
+        depth_scale: 0.1,
+        world_to_camera: None,
+        instances: &gt,
+        infos: &infos,
+        masks: &masks,
+    };
+    scene.add_image(0, &record).unwrap();
+    scene.finish().unwrap();
+    writer.finish().unwrap();
+
+    let json_path = dir.path().join("eval.json");
+    let csv_path = dir.path().join("results.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+        .args(["eval", "--data"])
+        .arg(&data)
+        .arg("--models")
+        .arg(&model_dir)
+        .arg("--json")
+        .arg(&json_path)
+        .arg("--results")
+        .arg(&csv_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("Table 1") && stdout.contains("Table 3") && stdout.contains("red_cube"),
+        "{stdout}"
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let it = &report["iterative"];
+    let red = &it["objects"]["red_cube"];
+    assert!(red["adds_auc"].as_f64().unwrap() > 99.99, "{red}");
+    assert_eq!(red["adds_lt_2cm"].as_f64(), Some(100.0));
+    assert_eq!(red["count"].as_u64(), Some(1));
+    let green = &it["objects"]["green_cube"];
+    assert_eq!(green["add_auc"].as_f64(), Some(0.0), "{green}");
+    assert_eq!(it["all"]["count"].as_u64(), Some(2));
+    assert!((it["all"]["adds_lt_2cm"].as_f64().unwrap() - 50.0).abs() < 1e-9);
+    // The per-pixel pose differs from the refined one, so it is not exact.
+    assert!(
+        report["per_pixel"]["objects"]["red_cube"]["add_auc"]
+            .as_f64()
+            .unwrap()
+            < 99.99
+    );
+    for key in ["segmentation", "estimation", "refinement", "total"] {
+        assert!(report["timing_s"][key].as_f64().is_some(), "timing_s.{key}");
+    }
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    assert!(
+        csv.starts_with("scene_id,im_id,obj_id,score,R,t,time\n0,0,1,"),
+        "{csv}"
+    );
+    assert!(json_path.with_extension("json.config.json").is_file());
+
+    // estimate on the dataset's own files, segmenting with the network.
+    let out_dir = dir.path().join("estimate");
+    let scene_dir = data.join("test/000000");
+    let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+        .arg("estimate")
+        .arg("--rgb")
+        .arg(scene_dir.join("rgb/000000.png"))
+        .arg("--depth")
+        .arg(scene_dir.join("depth/000000.png"))
+        .arg("--camera")
+        .arg(data.join("camera.json"))
+        .arg("--models")
+        .arg(&model_dir)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let poses: Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("poses.json")).unwrap())
+            .unwrap();
+    let first = &poses["objects"][0];
+    assert_eq!(first["found"].as_bool(), Some(true), "{first}");
+    let t: Vec<f64> = first["translation"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        (t[0] - pose(0).translation.x).abs() < 1e-5 && (t[2] - pose(0).translation.z).abs() < 1e-5,
+        "{t:?}"
+    );
+    let overlay = image::open(out_dir.join("overlay.png"))
+        .unwrap()
+        .into_rgb8();
+    assert_eq!(overlay.dimensions(), (W as u32, H as u32));
+    // The first object's contour colour (green) appears on the left half, where the input
+    // image holds only red and grey.
+    let drawn = overlay
+        .enumerate_pixels()
+        .filter(|(u, _, p)| *u < 32 && p.0 == [0, 255, 0])
+        .count();
+    assert!(drawn > 0);
+}

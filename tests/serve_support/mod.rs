@@ -1,0 +1,162 @@
+//! Shared by the serve_* tests: a scripted pipeline (known poses, set stage times and
+//! failures), the shipped config, and a rig of server thread + client node on one DDS domain.
+// Each test binary uses a different subset of these helpers.
+#![allow(dead_code)]
+
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use densegrasp::serve::client::{PickClient, PickOutcome};
+use densegrasp::serve::codes::{ErrorCode, Stage};
+use densegrasp::serve::config::{BusyPolicy, ServerConfig};
+use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
+use densegrasp::serve::node::{new_node, spin, NodeThread};
+use densegrasp::serve::pipeline::{
+    GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+};
+use nalgebra::{Isometry3, Vector3};
+use ros2_client::action::GoalStatusEnum;
+use ros2_client::Node;
+
+pub const WAIT: Duration = Duration::from_secs(10);
+
+/// Known pose of the scripted object and the grasp's offset from it.
+pub fn object_pose() -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(0.05, -0.02, 0.61), Vector3::new(0.2, -0.4, 1.1))
+}
+pub fn grasp_offset() -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(0.0, 0.0, -0.12), Vector3::zeros())
+}
+pub const SCORE: f64 = 0.75;
+pub const OBJECTS: [&str; 2] = ["011_banana", "021_bleach_cleanser"];
+
+/// A pipeline with set stage durations whose first `failed_verifies` verify calls fail.
+pub struct Scripted {
+    stage_time: Duration,
+    failed_verifies: Arc<AtomicU32>,
+}
+
+impl Scripted {
+    pub fn boxed(stage_time: Duration, failed_verifies: u32) -> Box<dyn PickPipeline> {
+        Box::new(Scripted {
+            stage_time,
+            failed_verifies: Arc::new(AtomicU32::new(failed_verifies)),
+        })
+    }
+}
+
+impl PickPipeline for Scripted {
+    fn object_names(&self) -> Vec<String> {
+        OBJECTS.map(String::from).to_vec()
+    }
+    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+        std::thread::sleep(self.stage_time);
+        let name = match target {
+            Target::Named(name) => name.clone(),
+            Target::Any => OBJECTS[0].to_owned(),
+        };
+        Ok(Perception {
+            object_name: name,
+            object_pose: object_pose(),
+            confidence: 0.9,
+        })
+    }
+    fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
+        std::thread::sleep(self.stage_time);
+        Ok(GraspPlan {
+            grasp_pose: perception.object_pose * grasp_offset(),
+            score: SCORE,
+            motion: None,
+        })
+    }
+    fn execute(&mut self, _: &GraspPlan, _: MotionStep) -> StageResult<()> {
+        std::thread::sleep(self.stage_time);
+        Ok(())
+    }
+    fn verify(&mut self, _: &GraspPlan) -> StageResult<()> {
+        std::thread::sleep(self.stage_time);
+        let left = self.failed_verifies.load(Ordering::SeqCst);
+        if left > 0 {
+            self.failed_verifies.store(left - 1, Ordering::SeqCst);
+            return Err(StageError::new(ErrorCode::GraspFailed, "object slipped during the lift"));
+        }
+        Ok(())
+    }
+}
+
+pub fn config(policy: BusyPolicy) -> ServerConfig {
+    let mut config = ServerConfig::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/server.yaml"
+    )))
+    .unwrap();
+    config.goals.busy_policy = policy;
+    config.goals.result_wait = 5.0;
+    config
+}
+
+/// Server on its own thread and a client node, both on `domain`.
+pub struct Rig {
+    _server: NodeThread,
+    pub node: Node,
+    pub client: PickClient,
+}
+
+pub fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -> Rig {
+    let server = NodeThread::spawn(config.clone(), domain, Box::new(move |_| Ok(pipeline))).unwrap();
+    let mut node = new_node("/test", "pick_client", domain).unwrap();
+    let client = PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
+    Rig {
+        _server: server,
+        node,
+        client,
+    }
+}
+
+impl Rig {
+    /// Runs `work` with the client node's spinner beside it.
+    pub fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient) -> T) -> T {
+        let spinner = spin(&mut self.node).unwrap();
+        let client = &self.client;
+        let node = &self.node;
+        smol::block_on(smol::future::or(
+            async {
+                client.wait_for_server(node, WAIT).await.unwrap();
+                work(client).await
+            },
+            async {
+                spinner.await;
+                unreachable!("the spinner ends only when the node stops")
+            },
+        ))
+    }
+}
+
+pub fn goal(name: &str) -> PickGoal {
+    PickGoal {
+        object_name: name.into(),
+        max_attempts: 0,
+        plan_only: false,
+        time_limit: 0.0,
+    }
+}
+
+pub fn finished(outcome: PickOutcome) -> (GoalStatusEnum, PickResult, Vec<PickFeedback>) {
+    match outcome {
+        PickOutcome::Finished {
+            status,
+            result,
+            feedback,
+        } => (status, result, feedback),
+        PickOutcome::Rejected(r) => panic!("goal rejected: {r:?}"),
+    }
+}
+
+pub fn stages(feedback: &[PickFeedback]) -> Vec<(u32, Stage)> {
+    feedback
+        .iter()
+        .map(|f| (f.attempt, Stage::from_u8(f.stage).expect("a known stage")))
+        .collect()
+}
+
