@@ -18,7 +18,7 @@ use serve_support::*;
 fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
     let stage_time = Duration::from_millis(20);
     let mut rig = rig(61, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 1));
-    let outcome = rig.run(async |c| c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await);
+    let outcome = rig.run(async |c, _| c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await);
     let (status, result, feedback) = finished(outcome.unwrap());
     assert_eq!(status, GoalStatusEnum::Succeeded);
     assert!(result.success);
@@ -56,7 +56,7 @@ fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
 #[test]
 fn plan_only_stops_after_planning() {
     let mut rig = rig(62, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
-    let outcome = rig.run(async |c| {
+    let outcome = rig.run(async |c, _| {
         c.pick(PickGoal { plan_only: true, ..goal("any") }, WAIT, |_| false).await
     });
     let (status, result, feedback) = finished(outcome.unwrap());
@@ -69,7 +69,7 @@ fn plan_only_stops_after_planning() {
 #[test]
 fn cancel_mid_way_ends_canceled_and_the_node_keeps_serving() {
     let mut rig = rig(63, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(60), 0));
-    let (canceled, next) = rig.run(async |c| {
+    let (canceled, next) = rig.run(async |c, _| {
         let canceled = c
             .pick(goal("011_banana"), WAIT, |f| f.stage == Stage::Approaching as u8)
             .await;
@@ -90,7 +90,7 @@ fn cancel_mid_way_ends_canceled_and_the_node_keeps_serving() {
 #[test]
 fn busy_server_rejects_under_reject_policy() {
     let mut rig = rig(64, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(50), 0));
-    let (first, second) = rig.run(async |c| {
+    let (first, second) = rig.run(async |c, _| {
         let first = c.pick(goal("011_banana"), WAIT, |_| false);
         let second = async {
             smol::Timer::after(Duration::from_millis(120)).await;
@@ -111,7 +111,7 @@ fn busy_server_rejects_under_reject_policy() {
 #[test]
 fn busy_server_queues_under_queue_policy() {
     let mut rig = rig(65, config(BusyPolicy::Queue), Scripted::boxed(Duration::from_millis(40), 0));
-    let ((first, first_done), (second, second_sent, second_done)) = rig.run(async |c| {
+    let ((first, first_done), (second, second_sent, second_done)) = rig.run(async |c, _| {
         let first = async {
             let outcome = c.pick(goal("011_banana"), WAIT, |_| false).await;
             (outcome, Instant::now())
@@ -140,7 +140,7 @@ fn busy_server_queues_under_queue_policy() {
 #[test]
 fn unknown_objects_and_bad_limits_are_rejected_with_the_reason() {
     let mut rig = rig(66, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
-    let (unknown, negative, too_many) = rig.run(async |c| {
+    let (unknown, negative, too_many) = rig.run(async |c, _| {
         (
             c.pick(goal("012_strawberry"), WAIT, |_| false).await,
             c.pick(PickGoal { time_limit: -1.0, ..goal("any") }, WAIT, |_| false).await,
@@ -167,7 +167,7 @@ fn the_time_limit_aborts_with_the_timeout_code() {
     let stage_time = Duration::from_millis(200);
     let mut rig = rig(67, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 0));
     let limit = 0.5;
-    let (outcome, took) = rig.run(async |c| {
+    let (outcome, took) = rig.run(async |c, _| {
         let sent = Instant::now();
         let outcome = c.pick(PickGoal { time_limit: limit, ..goal("011_banana") }, WAIT, |_| false).await;
         (outcome, sent.elapsed())

@@ -24,7 +24,7 @@ fn rss_kib() -> u64 {
 #[test]
 fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
     let mut rig = rig(68, config(BusyPolicy::Reject), Scripted::boxed(std::time::Duration::ZERO, 0));
-    let (before, after) = rig.run(async |c| {
+    let (before, after) = rig.run(async |c, _| {
         let run = async |n: usize| {
             for i in 0..n {
                 let name = OBJECTS[i % 2];

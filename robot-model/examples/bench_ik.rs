@@ -2,6 +2,7 @@
 //! `cargo run --release -p robot-model --example bench_ik`.
 
 fn main() {
-    let report = robot_model::bench::run_ik_bench(&robot_model::bench::IkBenchConfig::default(), || {});
+    let report =
+        robot_model::bench::run_ik_bench(&robot_model::bench::IkBenchConfig::default(), || {});
     println!("{report:#?}");
 }

@@ -23,7 +23,14 @@ fn opening_range_is_about_13_cm_and_matches_the_fingertip_frames() {
             (gap.y - opening).abs() < 1e-9 && gap.x.abs() < 1e-9,
             "{opening}: {gap:?}"
         );
-        assert!(gripper.fingertip_depth(opening).unwrap() > 0.05);
+        // Proximal link turned by the motor angle, distal pad by −0.087 rad net (its mimic
+        // counter-rotates): the pad's tip frame depth along the approach axis.
+        let net = -0.087_f64;
+        let depth = -0.0175 + 0.07 * motor.cos() + 0.01865 * net.sin() + 0.04289 * net.cos();
+        assert!(
+            (gripper.fingertip_depth(opening).unwrap() - depth).abs() < 1e-9,
+            "{opening}"
+        );
     }
     assert!(gripper.motor_angle(0.5).is_err() && gripper.motor_angle(f64::NAN).is_err());
 }

@@ -52,7 +52,7 @@ fn every_builtin_mesh_is_closed_coloured_and_encloses_volume() {
         model.mesh.check_watertight(&model.name).unwrap();
         let volume = model.mesh.volume();
         let box_volume = model.bbox.size().product();
-        assert!(volume > 0.0 && volume < box_volume, "{}: {volume}", model.name);
+        assert!(volume > 0.0 && volume <= box_volume * (1.0 + 1e-9), "{}: {volume}", model.name);
         let colours = model.mesh.colors.as_ref().unwrap();
         assert_eq!(colours.len(), model.mesh.positions.len());
     }
@@ -70,6 +70,8 @@ fn cylinder_volumes_match_the_analytic_value() {
     let cylinder = std::f64::consts::PI * 0.034f64.powi(2) * 0.102;
     let v = can.mesh.volume();
     assert!(v < cylinder && v > 0.97 * cylinder, "{v} vs {cylinder}");
+    let cuboid = catalog.by_name("distractor_box").unwrap();
+    assert!((cuboid.mesh.volume() - 0.12 * 0.08 * 0.05).abs() < 1e-12);
     // Ball: 35 mm radius.
     let ball = catalog.by_name("distractor_ball").unwrap();
     let sphere = 4.0 / 3.0 * std::f64::consts::PI * 0.035f64.powi(3);

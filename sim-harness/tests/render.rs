@@ -247,8 +247,9 @@ fn sphere_silhouette_and_depth_match_the_analytic_sphere() {
             let r = ray(&cam, u, v);
             let b = r.dot(&centre);
             let disc = b * b - r.norm_squared() * d2;
-            // Skip the rim, where the inscribed mesh and the sphere part by more than a pixel.
-            if disc <= 0.1 * b * b {
+            // disc / (R²·|r|²) falls from 1 at the centre to 0 at the rim; skip the rim, where
+            // the inscribed mesh and the sphere part by more along the ray.
+            if disc <= 0.1 * radius * radius * r.norm_squared() {
                 continue;
             }
             let t = (b - disc.sqrt()) / r.norm_squared();

@@ -11,7 +11,7 @@ use densegrasp::serve::client::{PickClient, PickOutcome};
 use densegrasp::serve::codes::{ErrorCode, Stage};
 use densegrasp::serve::config::{BusyPolicy, ServerConfig};
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
-use densegrasp::serve::node::{new_node, spin, NodeThread};
+use densegrasp::serve::node::{new_node, spin, MakePipeline, NodeThread};
 use densegrasp::serve::pipeline::{
     GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
 };
@@ -98,17 +98,31 @@ pub fn config(policy: BusyPolicy) -> ServerConfig {
 
 /// Server on its own thread and a client node, both on `domain`.
 pub struct Rig {
-    _server: NodeThread,
+    _server: Option<NodeThread>,
     pub node: Node,
     pub client: PickClient,
 }
 
 pub fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -> Rig {
-    let server = NodeThread::spawn(config.clone(), domain, Box::new(move |_| Ok(pipeline))).unwrap();
-    let mut node = new_node("/test", "pick_client", domain).unwrap();
-    let client = PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
+    rig_with(domain, config, Box::new(move |_| Ok(pipeline)))
+}
+
+/// A rig whose pipeline is built on the server's node (topics mode).
+pub fn rig_with(domain: u16, config: ServerConfig, make_pipeline: MakePipeline) -> Rig {
+    let server = NodeThread::spawn(config.clone(), domain, make_pipeline).unwrap();
     Rig {
-        _server: server,
+        _server: Some(server),
+        ..client_rig(domain, &config)
+    }
+}
+
+/// A client for a server elsewhere (another process).
+pub fn client_rig(domain: u16, config: &ServerConfig) -> Rig {
+    let mut node = new_node("/test", "pick_client", domain).unwrap();
+    let client =
+        PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
+    Rig {
+        _server: None,
         node,
         client,
     }
@@ -116,14 +130,14 @@ pub fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -
 
 impl Rig {
     /// Runs `work` with the client node's spinner beside it.
-    pub fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient) -> T) -> T {
+    pub fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient, &Node) -> T) -> T {
         let spinner = spin(&mut self.node).unwrap();
         let client = &self.client;
         let node = &self.node;
         smol::block_on(smol::future::or(
             async {
                 client.wait_for_server(node, WAIT).await.unwrap();
-                work(client).await
+                work(client, node).await
             },
             async {
                 spinner.await;

@@ -14,6 +14,7 @@ from .crops import inference_indices, normalise_rgb, random_indices
 
 IMAGE_MEAN = (0.485, 0.456, 0.406)
 IMAGE_STD = (0.229, 0.224, 0.225)
+EVAL_MODEL_POINTS = 500  # model points of the held-out distance (fixed: comparable epochs)
 
 
 def sample_rng(seed: int, epoch: int, index: int) -> np.random.Generator:
@@ -58,7 +59,7 @@ class PoseDataset(Dataset):
         else:
             pick = inference_indices(len(points), d.num_points)
             points = points[pick]
-            model_pick = inference_indices(len(self.objects[cls].points), 500)
+            model_pick = inference_indices(len(self.objects[cls].points), EVAL_MODEL_POINTS)
         return {
             "rgb_crop": torch.from_numpy(normalise_rgb(crop, IMAGE_MEAN, IMAGE_STD)),
             "points": torch.from_numpy(np.ascontiguousarray(points)),

@@ -67,7 +67,8 @@ def epoch_batches(n: int, seed: int, epoch: int, batch: int, count: int | None) 
     count = count or n
     order = np.concatenate([rng.permutation(n) for _ in range(-(-count // n))])[:count]
     rank, world = dist_env()
-    order = order[rank::world]
+    # equal shares, so that DDP processes step in lockstep
+    order = order[: len(order) - len(order) % world][rank::world]
     return [order[k : k + batch] for k in range(0, len(order) - batch + 1, batch)]
 
 

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
-import pytest
-import torch
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")  # before torch loads OpenMP
+
+import pytest  # noqa: E402
+import torch  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 
@@ -15,7 +18,7 @@ from bop_fixture import write_dataset  # noqa: E402
 from densegrasp_train.config import load_config  # noqa: E402
 
 TINY = [
-    "threads=2",
+    "threads=1",  # tiny networks: one thread is fastest
     "data.crop_size=16",
     "data.num_points=32",
     "data.candidates=64",
@@ -46,7 +49,7 @@ def tiny_dataset(tmp_path_factory) -> Path:
 
 @pytest.fixture
 def tiny_config(tiny_dataset, tmp_path):
-    torch.set_num_threads(2)
+    torch.set_num_threads(1)
 
     def make(*extra: str):
         overrides = TINY + [f"data.root={tiny_dataset}", f"data.cache_dir={tmp_path / 'cache'}"]

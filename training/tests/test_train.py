@@ -14,10 +14,10 @@ def read_curves(path):
 
 
 def test_loss_decreases(tiny_config, tmp_path):
-    cfg = tiny_config("train.epochs=6", "model.variant=per-pixel")
+    cfg = tiny_config("train.epochs=4", "model.variant=per-pixel")
     train(cfg, tmp_path / "run")
     rows = read_curves(tmp_path / "run" / "pose_curves.csv")
-    assert len(rows) == 6
+    assert len(rows) == 4
     assert float(rows[-1]["train_loss"]) < 0.7 * float(rows[0]["train_loss"])
     assert float(rows[-1]["test_dist"]) < float(rows[0]["test_dist"])
     assert (tmp_path / "run" / "pose_curves.png").is_file()

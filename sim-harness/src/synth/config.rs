@@ -57,7 +57,8 @@ impl SynthConfig {
 
     /// Scenes of (train, test).
     pub fn split_sizes(&self) -> (usize, usize) {
-        let test = ((self.scenes as f64 * self.test_fraction).round() as usize).clamp(1, self.scenes);
+        let test =
+            ((self.scenes as f64 * self.test_fraction).round() as usize).clamp(1, self.scenes);
         (self.scenes - test, test)
     }
 
@@ -68,7 +69,10 @@ impl SynthConfig {
         };
         self.camera.validate()?;
         if !(self.depth_scale.is_finite() && self.depth_scale > 0.0) {
-            return Err(invalid("depth_scale", format!("must be > 0 mm, got {}", self.depth_scale)));
+            return Err(invalid(
+                "depth_scale",
+                format!("must be > 0 mm, got {}", self.depth_scale),
+            ));
         }
         if !(self.near.is_finite() && self.near > 0.0) {
             return Err(invalid("near", format!("must be > 0 m, got {}", self.near)));
@@ -77,13 +81,25 @@ impl SynthConfig {
             return Err(invalid("views_per_scene", "must be at least 1".into()));
         }
         if self.scenes < 2 {
-            return Err(invalid("scenes", format!("{} scenes cannot fill a train and a test split", self.scenes)));
+            return Err(invalid(
+                "scenes",
+                format!(
+                    "{} scenes cannot fill a train and a test split",
+                    self.scenes
+                ),
+            ));
         }
         if !(0.0..1.0).contains(&self.test_fraction) {
-            return Err(invalid("test_fraction", format!("must lie in [0, 1), got {}", self.test_fraction)));
+            return Err(invalid(
+                "test_fraction",
+                format!("must lie in [0, 1), got {}", self.test_fraction),
+            ));
         }
         if self.train_split == self.test_split {
-            return Err(invalid("test_split", format!("same name as train_split (`{}`)", self.test_split)));
+            return Err(invalid(
+                "test_split",
+                format!("same name as train_split (`{}`)", self.test_split),
+            ));
         }
         self.sensor.validate("sensor")?;
         self.scene.validate()?;

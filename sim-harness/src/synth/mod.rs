@@ -94,8 +94,16 @@ pub struct Occlusion {
     pub invisible_surface_percentage: f64,
 }
 
-/// Everything needed to render frames, prepared once.
-struct World {
+/// The dataset's splits, in the order of their seed streams.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Split {
+    Train,
+    Test,
+}
+
+/// Everything needed to render a config's frames, prepared once.
+pub struct Synthesizer {
+    config: SynthConfig,
     catalog: Catalog,
     builder: SceneBuilder,
     renderer: Renderer,
@@ -117,9 +125,9 @@ pub fn synthesize(
             path: out.to_path_buf(),
         });
     }
-    let world = prepare(config, config_dir)?;
+    let world = Synthesizer::new(config.clone(), config_dir)?;
     let staging = sibling(out, "staging");
-    let result = write_staged(config, &world, &staging, progress);
+    let result = world.write_staged(&staging, progress);
     let report = match result {
         Ok(report) => report,
         Err(e) => {
@@ -140,113 +148,6 @@ pub fn synthesize(
     })
 }
 
-fn prepare(config: &SynthConfig, config_dir: &Path) -> Result<World, SynthError> {
-    let catalog = Catalog::from_config(&config.objects, config_dir)?;
-    let builder = SceneBuilder::new(config.scene.clone(), &catalog, config.camera)?;
-    let renderer = Renderer::new(config.camera, config.near)?;
-    let sensor = Xtion::new(config.sensor.clone(), config.camera)?;
-    let meshes = catalog
-        .all()
-        .map(|m| Ok((m.id, RenderMesh::new(&m.mesh, &m.name)?)))
-        .collect::<Result<_, PerceptionError>>()?;
-    Ok(World {
-        catalog,
-        builder,
-        renderer,
-        sensor,
-        meshes,
-    })
-}
-
-/// Renders and writes every split into `staging`, then adds the occlusion files and the
-/// config copy.
-fn write_staged(
-    config: &SynthConfig,
-    world: &World,
-    staging: &Path,
-    progress: &ProgressBar,
-) -> Result<SynthReport, SynthError> {
-    let started = Instant::now();
-    let camera = CameraInfo {
-        intrinsics: config.camera,
-        depth_scale: config.depth_scale,
-    };
-    let writer = DatasetWriter::create(staging, &camera, IfExists::Overwrite)?;
-    writer.write_models(&world.catalog.objects)?;
-    let (n_train, n_test) = config.split_sizes();
-    progress.set_length(((n_train + n_test) * config.views_per_scene) as u64);
-    let mut occlusion_files = Vec::new();
-    for (split_index, (split, n)) in [(&config.train_split, n_train), (&config.test_split, n_test)]
-        .into_iter()
-        .enumerate()
-    {
-        let per_scene: Vec<(u32, BTreeMap<u32, Vec<Occlusion>>)> = (0..n as u32)
-            .into_par_iter()
-            .map(|scene_id| {
-                let seed = scene_seed(config.seed, split_index as u64, scene_id);
-                let occlusion = write_scene(config, world, &writer, split, scene_id, seed, progress)?;
-                Ok((scene_id, occlusion))
-            })
-            .collect::<Result<_, SynthError>>()?;
-        occlusion_files.extend(per_scene.into_iter().map(|(id, occ)| (split.clone(), id, occ)));
-    }
-    let root = writer.finish()?;
-    for (split, scene_id, occlusion) in occlusion_files {
-        let path = root
-            .join(&split)
-            .join(perception::bop::scene_dir_name(scene_id))
-            .join(SCENE_OCCLUSION);
-        let json = serde_json::to_vec_pretty(&occlusion).map_err(|e| SynthError::Config {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
-        perception::atomic::write_atomic(&path, &json)?;
-    }
-    perception::atomic::write_atomic(root.join(CONFIG_COPY), config.to_yaml()?.as_bytes())?;
-    Ok(SynthReport {
-        root,
-        frames: (n_train + n_test) * config.views_per_scene,
-        seconds: started.elapsed().as_secs_f64(),
-    })
-}
-
-/// Renders the views of one scene and writes them; returns their occlusion entries.
-fn write_scene(
-    config: &SynthConfig,
-    world: &World,
-    writer: &DatasetWriter,
-    split: &str,
-    scene_id: u32,
-    seed: u64,
-    progress: &ProgressBar,
-) -> Result<BTreeMap<u32, Vec<Occlusion>>, SynthError> {
-    let scene = world.builder.scene(seed)?;
-    let fixtures = scene
-        .fixtures
-        .iter()
-        .map(|f| RenderMesh::new(&f.mesh, f.name))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut scene_writer = writer.scene(split, scene_id)?;
-    let mut occlusion = BTreeMap::new();
-    for view in 0..config.views_per_scene as u32 {
-        let view_seed = mix(seed, 1 + u64::from(view));
-        let frame = render_view(world, &scene, &fixtures, view_seed)?;
-        let record = ImageRecord {
-            frame: &frame.rgbd,
-            depth_scale: config.depth_scale,
-            world_to_camera: Some(frame.world_from_camera.inverse()),
-            instances: &frame.instances,
-            infos: &frame.infos,
-            masks: &frame.masks,
-        };
-        scene_writer.add_image(view, &record)?;
-        occlusion.insert(view, frame.occlusion);
-        progress.inc(1);
-    }
-    scene_writer.finish()?;
-    Ok(occlusion)
-}
-
 /// One rendered, measured and annotated image.
 pub struct ViewFrame {
     pub world_from_camera: nalgebra::Isometry3<f64>,
@@ -257,83 +158,211 @@ pub struct ViewFrame {
     pub occlusion: Vec<Occlusion>,
 }
 
-/// Renders one view: annotated objects get render ids 1..=n in ground-truth order, then
-/// clutter and fixtures.
-fn render_view(
-    world: &World,
-    scene: &Scene,
-    fixtures: &[RenderMesh],
-    seed: u64,
-) -> Result<ViewFrame, SynthError> {
-    let world_from_camera = world.builder.camera(seed);
-    let camera_from_world = world_from_camera.inverse();
-    let mut placements: Vec<_> = scene.objects.iter().filter(|p| p.annotated).collect();
-    let annotated = placements.len();
-    placements.extend(scene.objects.iter().filter(|p| !p.annotated));
-    let mut instances: Vec<Instance> = placements
-        .iter()
-        .map(|p| Instance {
-            mesh: &world.meshes[&p.obj_id],
-            model_to_camera: camera_from_world * p.world_from_object,
-            id: 0,
+impl Synthesizer {
+    /// Checks the config and prepares catalog, scene builder, renderer and sensor (catalog
+    /// paths relative to `config_dir`).
+    pub fn new(config: SynthConfig, config_dir: &Path) -> Result<Self, SynthError> {
+        config.validate()?;
+        let catalog = Catalog::from_config(&config.objects, config_dir)?;
+        let builder = SceneBuilder::new(config.scene.clone(), &catalog, config.camera)?;
+        let renderer = Renderer::new(config.camera, config.near)?;
+        let sensor = Xtion::new(config.sensor.clone(), config.camera)?;
+        let meshes = catalog
+            .all()
+            .map(|m| Ok((m.id, RenderMesh::new(&m.mesh, &m.name)?)))
+            .collect::<Result<_, PerceptionError>>()?;
+        Ok(Self {
+            config,
+            catalog,
+            builder,
+            renderer,
+            sensor,
+            meshes,
         })
-        .collect();
-    instances.extend(fixtures.iter().map(|mesh| Instance {
-        mesh,
-        model_to_camera: camera_from_world,
-        id: 0,
-    }));
-    for (k, inst) in instances.iter_mut().enumerate() {
-        inst.id = u16::try_from(k + 1).map_err(|_| SynthError::Field {
-            field: "scene.distractors_per_scene".into(),
-            message: "more than 65535 instances in one view".into(),
-        })?;
     }
-    let light = scene.light_in(&world_from_camera);
-    let clean = world.renderer.render(&instances, &light, scene.background_colour)?;
-    let measured = world.sensor.observe(&clean, mix(seed, 0x5E45))?;
-    let intrinsics = *world.renderer.camera();
-    let rgbd = RgbdFrame::new(intrinsics, measured.rgb, measured.depth)?;
 
-    let mut frame = ViewFrame {
-        world_from_camera,
-        instances: Vec::with_capacity(annotated),
-        infos: Vec::with_capacity(annotated),
-        masks: Vec::with_capacity(annotated),
-        occlusion: Vec::with_capacity(annotated),
-        rgbd,
-    };
-    for (placement, instance) in placements.iter().zip(&instances).take(annotated) {
-        let model: &ObjectModel = world
-            .catalog
-            .by_id(placement.obj_id)
-            .expect("placements name catalog objects");
-        let masks = InstanceMasks {
-            full: world.renderer.silhouette(instance)?,
-            visible: clean.visible_mask(instance.id),
-        };
-        frame.infos.push(GtInfo::from_masks(
-            &masks.full,
-            &masks.visible,
-            &frame.rgbd.depth,
-            intrinsics.width,
-        ));
-        frame.occlusion.push(Occlusion {
-            obj_id: placement.obj_id,
-            invisible_surface_percentage: invisible_surface_percentage(
-                model,
-                &instance.model_to_camera,
-                &intrinsics,
-                &frame.rgbd.depth,
-            ),
-        });
-        frame.instances.push(GtInstance {
-            obj_id: placement.obj_id,
-            pose: instance.model_to_camera,
-        });
-        frame.masks.push(masks);
+    pub fn catalog(&self) -> &Catalog {
+        &self.catalog
     }
-    Ok(frame)
+
+    /// The views of scene `scene_id` of `split`, exactly as [`synthesize`] writes them.
+    pub fn scene_views(&self, split: Split, scene_id: u32) -> Result<Vec<ViewFrame>, SynthError> {
+        let seed = scene_seed(self.config.seed, split as u64, scene_id);
+        let scene = self.builder.scene(seed)?;
+        let fixtures = scene
+            .fixtures
+            .iter()
+            .map(|f| RenderMesh::new(&f.mesh, f.name))
+            .collect::<Result<Vec<_>, _>>()?;
+        (0..self.config.views_per_scene as u64)
+            .map(|view| self.render_view(&scene, &fixtures, mix(seed, 1 + view)))
+            .collect()
+    }
+
+    /// Renders and writes every split into `staging`, then adds the occlusion files and the
+    /// config copy.
+    fn write_staged(
+        &self,
+        staging: &Path,
+        progress: &ProgressBar,
+    ) -> Result<SynthReport, SynthError> {
+        let config = &self.config;
+        let started = Instant::now();
+        let camera = CameraInfo {
+            intrinsics: config.camera,
+            depth_scale: config.depth_scale,
+        };
+        let writer = DatasetWriter::create(staging, &camera, IfExists::Overwrite)?;
+        writer.write_models(&self.catalog.objects)?;
+        let (n_train, n_test) = config.split_sizes();
+        progress.set_length(((n_train + n_test) * config.views_per_scene) as u64);
+        let mut occlusion_files = Vec::new();
+        for (split, name, n) in [
+            (Split::Train, &config.train_split, n_train),
+            (Split::Test, &config.test_split, n_test),
+        ] {
+            let per_scene: Vec<(u32, BTreeMap<u32, Vec<Occlusion>>)> = (0..n as u32)
+                .into_par_iter()
+                .map(|scene_id| {
+                    let occlusion = self.write_scene(&writer, split, name, scene_id, progress)?;
+                    Ok((scene_id, occlusion))
+                })
+                .collect::<Result<_, SynthError>>()?;
+            occlusion_files.extend(
+                per_scene
+                    .into_iter()
+                    .map(|(id, occ)| (name.clone(), id, occ)),
+            );
+        }
+        let root = writer.finish()?;
+        for (split, scene_id, occlusion) in occlusion_files {
+            let path = root
+                .join(&split)
+                .join(perception::bop::scene_dir_name(scene_id))
+                .join(SCENE_OCCLUSION);
+            let json = serde_json::to_vec_pretty(&occlusion).map_err(|e| SynthError::Config {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            perception::atomic::write_atomic(&path, &json)?;
+        }
+        perception::atomic::write_atomic(root.join(CONFIG_COPY), config.to_yaml()?.as_bytes())?;
+        Ok(SynthReport {
+            root,
+            frames: (n_train + n_test) * config.views_per_scene,
+            seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Renders the views of one scene and writes them; returns their occlusion entries.
+    fn write_scene(
+        &self,
+        writer: &DatasetWriter,
+        split: Split,
+        split_name: &str,
+        scene_id: u32,
+        progress: &ProgressBar,
+    ) -> Result<BTreeMap<u32, Vec<Occlusion>>, SynthError> {
+        let views = self.scene_views(split, scene_id)?;
+        let mut scene_writer = writer.scene(split_name, scene_id)?;
+        let mut occlusion = BTreeMap::new();
+        for (view, frame) in (0u32..).zip(views) {
+            let record = ImageRecord {
+                frame: &frame.rgbd,
+                depth_scale: self.config.depth_scale,
+                world_to_camera: Some(frame.world_from_camera.inverse()),
+                instances: &frame.instances,
+                infos: &frame.infos,
+                masks: &frame.masks,
+            };
+            scene_writer.add_image(view, &record)?;
+            occlusion.insert(view, frame.occlusion);
+            progress.inc(1);
+        }
+        scene_writer.finish()?;
+        Ok(occlusion)
+    }
+
+    /// Renders one view: annotated objects get render ids 1..=n in ground-truth order, then
+    /// clutter and fixtures.
+    fn render_view(
+        &self,
+        scene: &Scene,
+        fixtures: &[RenderMesh],
+        seed: u64,
+    ) -> Result<ViewFrame, SynthError> {
+        let world_from_camera = self.builder.camera(seed);
+        let camera_from_world = world_from_camera.inverse();
+        let mut placements: Vec<_> = scene.objects.iter().filter(|p| p.annotated).collect();
+        let annotated = placements.len();
+        placements.extend(scene.objects.iter().filter(|p| !p.annotated));
+        let mut instances: Vec<Instance> = placements
+            .iter()
+            .map(|p| Instance {
+                mesh: &self.meshes[&p.obj_id],
+                model_to_camera: camera_from_world * p.world_from_object,
+                id: 0,
+            })
+            .collect();
+        instances.extend(fixtures.iter().map(|mesh| Instance {
+            mesh,
+            model_to_camera: camera_from_world,
+            id: 0,
+        }));
+        for (k, inst) in instances.iter_mut().enumerate() {
+            inst.id = u16::try_from(k + 1).map_err(|_| SynthError::Field {
+                field: "scene.distractors_per_scene".into(),
+                message: "more than 65535 instances in one view".into(),
+            })?;
+        }
+        let light = scene.light_in(&world_from_camera);
+        let clean = self
+            .renderer
+            .render(&instances, &light, scene.background_colour)?;
+        let measured = self.sensor.observe(&clean, mix(seed, 0x5E45))?;
+        let intrinsics = *self.renderer.camera();
+        let rgbd = RgbdFrame::new(intrinsics, measured.rgb, measured.depth)?;
+
+        let mut frame = ViewFrame {
+            world_from_camera,
+            instances: Vec::with_capacity(annotated),
+            infos: Vec::with_capacity(annotated),
+            masks: Vec::with_capacity(annotated),
+            occlusion: Vec::with_capacity(annotated),
+            rgbd,
+        };
+        for (placement, instance) in placements.iter().zip(&instances).take(annotated) {
+            let model: &ObjectModel = world
+                .catalog
+                .by_id(placement.obj_id)
+                .expect("placements name catalog objects");
+            let masks = InstanceMasks {
+                full: self.renderer.silhouette(instance)?,
+                visible: clean.visible_mask(instance.id),
+            };
+            frame.infos.push(GtInfo::from_masks(
+                &masks.full,
+                &masks.visible,
+                &frame.rgbd.depth,
+                intrinsics.width,
+            ));
+            frame.occlusion.push(Occlusion {
+                obj_id: placement.obj_id,
+                invisible_surface_percentage: invisible_surface_percentage(
+                    model,
+                    &instance.model_to_camera,
+                    &intrinsics,
+                    &frame.rgbd.depth,
+                ),
+            });
+            frame.instances.push(GtInstance {
+                obj_id: placement.obj_id,
+                pose: instance.model_to_camera,
+            });
+            frame.masks.push(masks);
+        }
+        Ok(frame)
+    }
 }
 
 /// Seed of scene `scene_id` of split `split_index`: distinct streams per split.
@@ -343,7 +372,9 @@ fn scene_seed(seed: u64, split_index: u64, scene_id: u32) -> u64 {
 
 /// SplitMix64 finaliser of `a` combined with `b`: well-spread, deterministic sub-seeds.
 fn mix(a: u64, b: u64) -> u64 {
-    let mut z = a ^ b.wrapping_add(0x9E37_79B9_7F4A_7C15).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    let mut z = a ^ b
+        .wrapping_add(0x9E37_79B9_7F4A_7C15)
+        .wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)

@@ -67,8 +67,14 @@ mod tests {
         let got = invisible_surface_percentage(ball, &pose, &cam(), &depth);
         assert!((got - expected).abs() < 3.0, "{got} vs {expected}");
         let far = vec![3.0f32; cam().pixel_count()];
-        assert_eq!(invisible_surface_percentage(ball, &pose, &cam(), &far), 100.0);
+        assert_eq!(
+            invisible_surface_percentage(ball, &pose, &cam(), &far),
+            100.0
+        );
         let outside = Isometry3::translation(5.0, 0.0, 0.8);
-        assert_eq!(invisible_surface_percentage(ball, &outside, &cam(), &depth), 100.0);
+        assert_eq!(
+            invisible_surface_percentage(ball, &outside, &cam(), &depth),
+            100.0
+        );
     }
 }

@@ -1,0 +1,60 @@
+//! `densegrasp serve` as its own process, in sim mode with the shipped config, answering a
+//! client in this process over DDS.
+
+mod serve_support;
+
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+use densegrasp::serve::client::PickOutcome;
+use densegrasp::serve::codes::ErrorCode;
+use densegrasp::serve::config::BusyPolicy;
+use ros2_client::action::GoalStatusEnum;
+use serve_support::*;
+
+const DOMAIN: u16 = 72;
+
+/// Kills the server process however the test ends.
+struct Server(Child);
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn the_serve_command_answers_goals_in_sim_mode() {
+    let config_path = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml");
+    let _server = Server(
+        Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+            .args(["serve", "--config", config_path, "--domain-id", &DOMAIN.to_string()])
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null())
+            .spawn()
+            .expect("densegrasp serve starts"),
+    );
+    let mut rig = client_rig(DOMAIN, &config(BusyPolicy::Reject));
+    let wait = Duration::from_secs(20);
+    let (known, unknown) = rig.run(async |c, _| {
+        (
+            c.pick(goal("011_banana"), wait, |_| false).await,
+            c.pick(goal("banana"), wait, |_| false).await,
+        )
+    });
+    // Sim mode accepts catalog objects; until the table scene exists the goal ends ABORTED
+    // with ERROR_UNAVAILABLE saying what is missing.
+    let (status, result, feedback) = finished(known.unwrap());
+    assert_eq!(status, GoalStatusEnum::Aborted);
+    assert_eq!(result.error_code, ErrorCode::Unavailable as u8);
+    assert!(result.message.contains("scene"), "{}", result.message);
+    assert_eq!(feedback.len(), 1, "stops at perceiving");
+    match unknown.unwrap() {
+        PickOutcome::Rejected(r) => {
+            assert_eq!(r.error_code, ErrorCode::UnknownObject as u8);
+            assert!(r.reason.contains("011_banana"), "{}", r.reason);
+        }
+        other => panic!("expected a rejection, got {other:?}"),
+    }
+}
