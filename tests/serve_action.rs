@@ -17,7 +17,11 @@ use serve_support::*;
 #[test]
 fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
     let stage_time = Duration::from_millis(20);
-    let mut rig = rig(61, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 1));
+    let mut rig = rig(
+        61,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(stage_time, 1),
+    );
     let outcome = rig.run(async |c, _| c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await);
     let (status, result, feedback) = finished(outcome.unwrap());
     assert_eq!(status, GoalStatusEnum::Succeeded);
@@ -29,12 +33,18 @@ fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
         .flat_map(|n| Stage::FULL_ATTEMPT.map(|s| (n, s)))
         .collect();
     assert_eq!(stages(&feedback), expected);
-    assert_eq!(feedback[0].best_score, 0.0, "no plan before the first planning stage");
+    assert_eq!(
+        feedback[0].best_score, 0.0,
+        "no plan before the first planning stage"
+    );
     assert_eq!(feedback[2].best_score, SCORE);
     assert!(feedback.windows(2).all(|w| w[1].elapsed >= w[0].elapsed));
     // Attempts: the first failed in verify with its reason, the second succeeded.
     assert_eq!(result.attempts.len(), 2);
-    assert_eq!(result.attempts[0].failure_code, ErrorCode::GraspFailed as u8);
+    assert_eq!(
+        result.attempts[0].failure_code,
+        ErrorCode::GraspFailed as u8
+    );
     assert!(result.attempts[0].failure_reason.contains("slipped"));
     assert!(result.attempts[1].success && result.attempts[1].number == 2);
     // Poses come back as sent by the pipeline, in the configured camera frame.
@@ -49,31 +59,70 @@ fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
     // Timings: each stage slept `stage_time` per call (2 attempts × 1 perceive, 3 execute…).
     let t = &result.timings;
     let s = stage_time.as_secs_f64();
-    assert!(t.perceive >= 2.0 * s && t.execute >= 6.0 * s && t.verify >= 2.0 * s, "{t:?}");
-    assert!(t.total >= t.perceive + t.plan + t.execute + t.verify - 1e-9, "{t:?}");
+    assert!(
+        t.perceive >= 2.0 * s && t.execute >= 6.0 * s && t.verify >= 2.0 * s,
+        "{t:?}"
+    );
+    assert!(
+        t.total >= t.perceive + t.plan + t.execute + t.verify - 1e-9,
+        "{t:?}"
+    );
 }
 
 #[test]
 fn plan_only_stops_after_planning() {
-    let mut rig = rig(62, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
+    let mut rig = rig(
+        62,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(Duration::ZERO, 0),
+    );
     let outcome = rig.run(async |c, _| {
-        c.pick(PickGoal { plan_only: true, ..goal("any") }, WAIT, |_| false).await
+        c.pick(
+            PickGoal {
+                plan_only: true,
+                ..goal("any")
+            },
+            WAIT,
+            |_| false,
+        )
+        .await
     });
     let (status, result, feedback) = finished(outcome.unwrap());
     assert_eq!(status, GoalStatusEnum::Succeeded);
-    assert_eq!(stages(&feedback), vec![(1, Stage::Perceiving), (1, Stage::Planning)]);
-    assert_eq!(result.object_name, OBJECTS[0], "`any` resolves to the object perceived");
+    assert_eq!(
+        stages(&feedback),
+        vec![(1, Stage::Perceiving), (1, Stage::Planning)]
+    );
+    assert_eq!(
+        result.object_name, OBJECTS[0],
+        "`any` resolves to the object perceived"
+    );
     assert_eq!(result.attempts[0].grasp_score, SCORE);
 }
 
 #[test]
 fn cancel_mid_way_ends_canceled_and_the_node_keeps_serving() {
-    let mut rig = rig(63, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(60), 0));
+    let mut rig = rig(
+        63,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(Duration::from_millis(60), 0),
+    );
     let (canceled, next) = rig.run(async |c, _| {
         let canceled = c
-            .pick(goal("011_banana"), WAIT, |f| f.stage == Stage::Approaching as u8)
+            .pick(goal("011_banana"), WAIT, |f| {
+                f.stage == Stage::Approaching as u8
+            })
             .await;
-        let next = c.pick(PickGoal { plan_only: true, ..goal("011_banana") }, WAIT, |_| false).await;
+        let next = c
+            .pick(
+                PickGoal {
+                    plan_only: true,
+                    ..goal("011_banana")
+                },
+                WAIT,
+                |_| false,
+            )
+            .await;
         (canceled, next)
     });
     let (status, result, feedback) = finished(canceled.unwrap());
@@ -82,14 +131,24 @@ fn cancel_mid_way_ends_canceled_and_the_node_keeps_serving() {
     assert!(!result.success);
     // The cancel lands during Approaching; the server stops before the next stage but one at most.
     let seen: Vec<Stage> = stages(&feedback).into_iter().map(|(_, s)| s).collect();
-    assert!(seen.starts_with(&[Stage::Perceiving, Stage::Planning, Stage::Approaching]), "{seen:?}");
-    assert!(!seen.contains(&Stage::Verifying) && seen.len() <= 4, "{seen:?}");
+    assert!(
+        seen.starts_with(&[Stage::Perceiving, Stage::Planning, Stage::Approaching]),
+        "{seen:?}"
+    );
+    assert!(
+        !seen.contains(&Stage::Verifying) && seen.len() <= 4,
+        "{seen:?}"
+    );
     assert_eq!(finished(next.unwrap()).0, GoalStatusEnum::Succeeded);
 }
 
 #[test]
 fn busy_server_rejects_under_reject_policy() {
-    let mut rig = rig(64, config(BusyPolicy::Reject), Scripted::boxed(Duration::from_millis(50), 0));
+    let mut rig = rig(
+        64,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(Duration::from_millis(50), 0),
+    );
     let (first, second) = rig.run(async |c, _| {
         let first = c.pick(goal("011_banana"), WAIT, |_| false);
         let second = async {
@@ -110,7 +169,11 @@ fn busy_server_rejects_under_reject_policy() {
 
 #[test]
 fn busy_server_queues_under_queue_policy() {
-    let mut rig = rig(65, config(BusyPolicy::Queue), Scripted::boxed(Duration::from_millis(40), 0));
+    let mut rig = rig(
+        65,
+        config(BusyPolicy::Queue),
+        Scripted::boxed(Duration::from_millis(40), 0),
+    );
     let ((first, first_done), (second, second_sent, second_done)) = rig.run(async |c, _| {
         let first = async {
             let outcome = c.pick(goal("011_banana"), WAIT, |_| false).await;
@@ -133,18 +196,45 @@ fn busy_server_queues_under_queue_policy() {
     assert!(first_done < second_done);
     let waited = first_done.duration_since(second_sent).as_secs_f64();
     let round_trip = second_done.duration_since(second_sent).as_secs_f64();
-    assert!(waited > 0.05, "the second goal was sent after the first ended");
-    assert!(round_trip >= result.timings.total + 0.8 * waited, "{round_trip} vs {:?} + {waited}", result.timings);
+    assert!(
+        waited > 0.05,
+        "the second goal was sent after the first ended"
+    );
+    assert!(
+        round_trip >= result.timings.total + 0.8 * waited,
+        "{round_trip} vs {:?} + {waited}",
+        result.timings
+    );
 }
 
 #[test]
 fn unknown_objects_and_bad_limits_are_rejected_with_the_reason() {
-    let mut rig = rig(66, config(BusyPolicy::Reject), Scripted::boxed(Duration::ZERO, 0));
+    let mut rig = rig(
+        66,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(Duration::ZERO, 0),
+    );
     let (unknown, negative, too_many) = rig.run(async |c, _| {
         (
             c.pick(goal("012_strawberry"), WAIT, |_| false).await,
-            c.pick(PickGoal { time_limit: -1.0, ..goal("any") }, WAIT, |_| false).await,
-            c.pick(PickGoal { max_attempts: 1000, ..goal("any") }, WAIT, |_| false).await,
+            c.pick(
+                PickGoal {
+                    time_limit: -1.0,
+                    ..goal("any")
+                },
+                WAIT,
+                |_| false,
+            )
+            .await,
+            c.pick(
+                PickGoal {
+                    max_attempts: 1000,
+                    ..goal("any")
+                },
+                WAIT,
+                |_| false,
+            )
+            .await,
         )
     });
     let rejection = |o: Result<PickOutcome, _>| match o.unwrap() {
@@ -153,7 +243,11 @@ fn unknown_objects_and_bad_limits_are_rejected_with_the_reason() {
     };
     let r = rejection(unknown);
     assert_eq!(r.error_code, ErrorCode::UnknownObject as u8);
-    assert!(r.reason.contains("012_strawberry") && r.reason.contains("011_banana"), "{}", r.reason);
+    assert!(
+        r.reason.contains("012_strawberry") && r.reason.contains("011_banana"),
+        "{}",
+        r.reason
+    );
     let r = rejection(negative);
     assert_eq!(r.error_code, ErrorCode::InvalidGoal as u8);
     assert!(r.reason.contains("time_limit"), "{}", r.reason);
@@ -165,11 +259,24 @@ fn unknown_objects_and_bad_limits_are_rejected_with_the_reason() {
 #[test]
 fn the_time_limit_aborts_with_the_timeout_code() {
     let stage_time = Duration::from_millis(200);
-    let mut rig = rig(67, config(BusyPolicy::Reject), Scripted::boxed(stage_time, 0));
+    let mut rig = rig(
+        67,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(stage_time, 0),
+    );
     let limit = 0.5;
     let (outcome, took) = rig.run(async |c, _| {
         let sent = Instant::now();
-        let outcome = c.pick(PickGoal { time_limit: limit, ..goal("011_banana") }, WAIT, |_| false).await;
+        let outcome = c
+            .pick(
+                PickGoal {
+                    time_limit: limit,
+                    ..goal("011_banana")
+                },
+                WAIT,
+                |_| false,
+            )
+            .await;
         (outcome, sent.elapsed())
     });
     let (status, result, _) = finished(outcome.unwrap());
@@ -177,6 +284,10 @@ fn the_time_limit_aborts_with_the_timeout_code() {
     assert_eq!(result.error_code, ErrorCode::Timeout as u8);
     assert!(result.message.contains("time limit"), "{}", result.message);
     // Aborted at the limit (mid-stage), not at the end of the stage in flight or later.
-    assert!(result.timings.total >= limit && result.timings.total < limit + 0.15, "{:?}", result.timings);
+    assert!(
+        result.timings.total >= limit && result.timings.total < limit + 0.15,
+        "{:?}",
+        result.timings
+    );
     assert!(took < Duration::from_secs_f64(limit + 1.0), "{took:?}");
 }

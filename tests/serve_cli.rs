@@ -29,7 +29,13 @@ fn the_serve_command_answers_goals_in_sim_mode() {
     let config_path = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml");
     let _server = Server(
         Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-            .args(["serve", "--config", config_path, "--domain-id", &DOMAIN.to_string()])
+            .args([
+                "serve",
+                "--config",
+                config_path,
+                "--domain-id",
+                &DOMAIN.to_string(),
+            ])
             .env("RUST_LOG", "warn")
             .stdin(Stdio::null())
             .spawn()

@@ -23,14 +23,22 @@ fn rss_kib() -> u64 {
 
 #[test]
 fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
-    let mut rig = rig(68, config(BusyPolicy::Reject), Scripted::boxed(std::time::Duration::ZERO, 0));
+    let mut rig = rig(
+        68,
+        config(BusyPolicy::Reject),
+        Scripted::boxed(std::time::Duration::ZERO, 0),
+    );
     let (before, after) = rig.run(async |c, _| {
         let run = async |n: usize| {
             for i in 0..n {
                 let name = OBJECTS[i % 2];
-                let (status, result, feedback) = finished(c.pick(goal(name), WAIT, |_| false).await.unwrap());
+                let (status, result, feedback) =
+                    finished(c.pick(goal(name), WAIT, |_| false).await.unwrap());
                 assert_eq!(status, GoalStatusEnum::Succeeded, "goal {i}");
-                assert_eq!(result.object_name, name, "goal {i} got another goal's result");
+                assert_eq!(
+                    result.object_name, name,
+                    "goal {i} got another goal's result"
+                );
                 assert_eq!(feedback.len(), Stage::FULL_ATTEMPT.len(), "goal {i}");
             }
         };
@@ -42,6 +50,13 @@ fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
     println!("threads, RSS KiB before {before:?}, after 100 goals {after:?}");
     assert_eq!(after.0, before.0, "thread count changed over 100 goals");
     let grown = after.1.saturating_sub(before.1);
-    assert!(grown < 2048, "RSS grew by {grown} KiB over 100 goals ({before:?} → {after:?})");
-    assert_eq!(rig.client.unclaimed_results(), 0, "a goal got more than one result");
+    assert!(
+        grown < 2048,
+        "RSS grew by {grown} KiB over 100 goals ({before:?} → {after:?})"
+    );
+    assert_eq!(
+        rig.client.unclaimed_results(),
+        0,
+        "a goal got more than one result"
+    );
 }

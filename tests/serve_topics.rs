@@ -110,14 +110,21 @@ fn camera_info() -> CameraInfo {
         d: vec![0.0; 5],
         k: [100.0, 0.0, 1.5, 0.0, 100.0, 1.0, 0.0, 0.0, 1.0],
         r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        p: [100.0, 0.0, 1.5, 0.0, 0.0, 100.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        p: [
+            100.0, 0.0, 1.5, 0.0, 0.0, 100.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ],
         binning_x: 0,
         binning_y: 0,
         roi: RegionOfInterest::default(),
     }
 }
 
-fn topic(node: &Node, name: &str, package: &str, type_name: &str) -> ros2_client::dds::rustdds::Topic {
+fn topic(
+    node: &Node,
+    name: &str,
+    package: &str,
+    type_name: &str,
+) -> ros2_client::dds::rustdds::Topic {
     node.create_topic(
         &Name::parse(name).unwrap(),
         MessageTypeName::new(package, type_name),
@@ -163,14 +170,27 @@ fn camera_messages_are_checked_and_the_node_keeps_serving() {
     );
     let node = &mut rig.node;
     let camera = Camera {
-        rgb: node.create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None).unwrap(),
-        depth: node.create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None).unwrap(),
-        info: node.create_publisher(&topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"), None).unwrap(),
+        rgb: node
+            .create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None)
+            .unwrap(),
+        depth: node
+            .create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None)
+            .unwrap(),
+        info: node
+            .create_publisher(
+                &topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"),
+                None,
+            )
+            .unwrap(),
     };
-    let poses: Subscription<PoseStamped> =
-        node.create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None).unwrap();
+    let poses: Subscription<PoseStamped> = node
+        .create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None)
+        .unwrap();
     let trajectories: Subscription<JointTrajectory> = node
-        .create_subscription(&topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"), None)
+        .create_subscription(
+            &topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"),
+            None,
+        )
         .unwrap();
     let plan = |name: &str| PickGoal {
         plan_only: true,
@@ -201,13 +221,30 @@ fn camera_messages_are_checked_and_the_node_keeps_serving() {
     });
     let mut ends = outcomes.into_iter().map(|o| finished(o.unwrap()));
     let (status, result, _) = ends.next().unwrap();
-    assert_eq!((status, result.error_code), (GoalStatusEnum::Aborted, ErrorCode::NoCameraData as u8));
-    assert!(result.message.contains("/cam/rgb") && result.message.contains("/cam/info"), "{}", result.message);
+    assert_eq!(
+        (status, result.error_code),
+        (GoalStatusEnum::Aborted, ErrorCode::NoCameraData as u8)
+    );
+    assert!(
+        result.message.contains("/cam/rgb") && result.message.contains("/cam/info"),
+        "{}",
+        result.message
+    );
     let (status, result, _) = ends.next().unwrap();
-    assert_eq!((status, result.error_code), (GoalStatusEnum::Aborted, ErrorCode::BadCameraData as u8));
-    assert!(result.message.contains("rgb.encoding") && result.message.contains("bgr8"), "{}", result.message);
+    assert_eq!(
+        (status, result.error_code),
+        (GoalStatusEnum::Aborted, ErrorCode::BadCameraData as u8)
+    );
+    assert!(
+        result.message.contains("rgb.encoding") && result.message.contains("bgr8"),
+        "{}",
+        result.message
+    );
     let (status, result, _) = ends.next().unwrap();
-    assert_eq!((status, result.error_code), (GoalStatusEnum::Aborted, ErrorCode::BadCameraData as u8));
+    assert_eq!(
+        (status, result.error_code),
+        (GoalStatusEnum::Aborted, ErrorCode::BadCameraData as u8)
+    );
     assert!(result.message.contains("depth.data"), "{}", result.message);
     let (status, result, _) = ends.next().unwrap();
     assert_eq!(status, GoalStatusEnum::Succeeded, "{}", result.message);
@@ -220,8 +257,17 @@ fn camera_messages_are_checked_and_the_node_keeps_serving() {
     let (pose, _) = poses.take().unwrap().expect("a pose was published");
     assert_eq!(pose.pose, result.object_pose.pose);
     assert_eq!(pose.header.frame_id, result.object_pose.header.frame_id);
-    let (trajectory, _) = trajectories.take().unwrap().expect("a trajectory was published");
+    let (trajectory, _) = trajectories
+        .take()
+        .unwrap()
+        .expect("a trajectory was published");
     assert_eq!(trajectory.joint_names, ["arm_lift_joint"]);
     assert!((trajectory.points[1].positions[0] - f64::from(DEPTH)).abs() < 1e-6);
-    assert_eq!((trajectory.points[1].time_from_start.sec, trajectory.points[1].time_from_start.nanosec), (2, 0));
+    assert_eq!(
+        (
+            trajectory.points[1].time_from_start.sec,
+            trajectory.points[1].time_from_start.nanosec
+        ),
+        (2, 0)
+    );
 }

@@ -68,7 +68,10 @@ pub fn bench_table(height: f64) -> Table {
 pub fn resting_rotations(model: &ObjectModel) -> Vec<UnitQuaternion<f64>> {
     let x = Vector3::x_axis();
     let y = Vector3::y_axis();
-    let ends = [UnitQuaternion::identity(), UnitQuaternion::from_axis_angle(&x, PI)];
+    let ends = [
+        UnitQuaternion::identity(),
+        UnitQuaternion::from_axis_angle(&x, PI),
+    ];
     let sides = [
         UnitQuaternion::from_axis_angle(&x, 0.5 * PI),
         UnitQuaternion::from_axis_angle(&x, -0.5 * PI),
@@ -98,13 +101,25 @@ pub fn rest_on_table(
     yaw: f64,
 ) -> Isometry3<f64> {
     let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * rotation;
-    let lowest = model.mesh.positions.iter().map(|p| (r * p).z).fold(f64::INFINITY, f64::min);
+    let lowest = model
+        .mesh
+        .positions
+        .iter()
+        .map(|p| (r * p).z)
+        .fold(f64::INFINITY, f64::min);
     let centre = r * model.bbox.center();
-    Isometry3::from_parts(Translation3::new(x - centre.x, y - centre.y, table_height - lowest), r)
+    Isometry3::from_parts(
+        Translation3::new(x - centre.x, y - centre.y, table_height - lowest),
+        r,
+    )
 }
 
 /// All models at random stable poses on random free spots near the robot's table edge.
-pub fn random_scene(models: &[ObjectModel], table_height: f64, rng: &mut ChaCha8Rng) -> Vec<WorldObjectPose> {
+pub fn random_scene(
+    models: &[ObjectModel],
+    table_height: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<WorldObjectPose> {
     let mut spots: Vec<(f64, f64)> = [0.62, 0.80]
         .iter()
         .flat_map(|&x| [-0.36, -0.18, 0.0, 0.18, 0.36].map(|y| (x, y)))
@@ -134,7 +149,12 @@ pub fn random_scene(models: &[ObjectModel], table_height: f64, rng: &mut ChaCha8
         .collect()
 }
 
-fn overlaps(models: &[ObjectModel], placed: &[(usize, Isometry3<f64>)], model: &ObjectModel, pose: &Isometry3<f64>) -> bool {
+fn overlaps(
+    models: &[ObjectModel],
+    placed: &[(usize, Isometry3<f64>)],
+    model: &ObjectModel,
+    pose: &Isometry3<f64>,
+) -> bool {
     let cuboid = |m: &ObjectModel, p: &Isometry3<f64>| {
         let c = m.bbox.center();
         (
@@ -150,7 +170,12 @@ fn overlaps(models: &[ObjectModel], placed: &[(usize, Isometry3<f64>)], model: &
 }
 
 /// What the camera would see: surface samples of the objects and a patch of the table top.
-pub fn observed_cloud(models: &[ObjectModel], poses: &[WorldObjectPose], table: &Table, per_object: usize) -> Vec<Point3<f64>> {
+pub fn observed_cloud(
+    models: &[ObjectModel],
+    poses: &[WorldObjectPose],
+    table: &Table,
+    per_object: usize,
+) -> Vec<Point3<f64>> {
     let mut cloud = Vec::new();
     for p in poses {
         if let Some(m) = models.iter().find(|m| m.id == p.obj_id) {
@@ -200,7 +225,12 @@ pub fn run_grasp_bench(
         progress();
     }
     times.sort_by(f64::total_cmp);
-    let quantile = |q: f64| times.get(((times.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(0.0);
+    let quantile = |q: f64| {
+        times
+            .get(((times.len() as f64 - 1.0) * q).round() as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
     let n = times.len().max(1) as f64;
     Ok(GraspBenchReport {
         objects_planned: times.len(),

@@ -85,11 +85,16 @@ pub fn tier_candidates(
                     let along_c = 0.5 * (c_lo + c_hi);
                     let along_l = 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo);
                     let along_a = 0.5 * (a_lo + a_hi) - depth;
-                    let centre_model = to_model * (closing.into_inner() * along_c
-                        + long * along_l
-                        + approach.into_inner() * along_a);
+                    let centre_model = to_model
+                        * (closing.into_inner() * along_c
+                            + long * along_l
+                            + approach.into_inner() * along_a);
                     let centre = pose * Point3::from(centre_model);
-                    let flips: &[f64] = if config.hand_flips { &[1.0, -1.0] } else { &[1.0] };
+                    let flips: &[f64] = if config.hand_flips {
+                        &[1.0, -1.0]
+                    } else {
+                        &[1.0]
+                    };
                     for &sign in flips {
                         out.push(Candidate {
                             id: first_id + out.len(),
@@ -126,7 +131,10 @@ mod tests {
         }
         assert!((approach_directions(&Vector3::x(), 7)[3].z + 1.0).abs() < 1e-12);
         for a in approach_directions(&Vector3::z(), 8) {
-            assert!(a.z.abs() < 1e-12, "vertical closing allows only horizontal approaches");
+            assert!(
+                a.z.abs() < 1e-12,
+                "vertical closing allows only horizontal approaches"
+            );
         }
     }
 

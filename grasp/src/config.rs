@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{GraspError, Result};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlannerConfig {
     pub candidates: CandidateConfig,
@@ -108,17 +108,6 @@ pub struct ScoreConfig {
     pub force_margin: f64,
 }
 
-impl Default for PlannerConfig {
-    fn default() -> Self {
-        Self {
-            candidates: CandidateConfig::default(),
-            checks: CheckConfig::default(),
-            reach: ReachConfig::default(),
-            score: ScoreConfig::default(),
-        }
-    }
-}
-
 impl Default for CandidateConfig {
     fn default() -> Self {
         Self {
@@ -158,10 +147,14 @@ impl Default for ReachConfig {
             sweep_step: 0.01,
             ik_max_restarts: 8,
             seed: 0,
-            initial_joints: [("arm_lift_joint", 0.0), ("arm_flex_joint", -0.5), ("wrist_flex_joint", -1.0)]
-                .into_iter()
-                .map(|(k, v)| (k.to_owned(), v))
-                .collect(),
+            initial_joints: [
+                ("arm_lift_joint", 0.0),
+                ("arm_flex_joint", -0.5),
+                ("wrist_flex_joint", -1.0),
+            ]
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect(),
         }
     }
 }
@@ -210,7 +203,11 @@ impl PlannerConfig {
         positive("candidates.roll_steps", c.roll_steps as f64)?;
         non_empty("candidates.long_axis_offsets", &c.long_axis_offsets)?;
         non_empty("candidates.depth_offsets", &c.depth_offsets)?;
-        if let Some(f) = c.long_axis_offsets.iter().find(|f| !(-1.0..=1.0).contains(*f)) {
+        if let Some(f) = c
+            .long_axis_offsets
+            .iter()
+            .find(|f| !(-1.0..=1.0).contains(*f))
+        {
             return Err(GraspError::invalid(
                 "candidates.long_axis_offsets",
                 format!("{f} is outside [-1, 1]"),
@@ -228,8 +225,7 @@ impl PlannerConfig {
         non_negative("checks.cloud_table_margin", k.cloud_table_margin)?;
         non_empty("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
         all_finite("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
-        if k.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0]) || k.edge_probe_offsets[0] <= 0.0
-        {
+        if k.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0]) || k.edge_probe_offsets[0] <= 0.0 {
             return Err(GraspError::invalid(
                 "checks.edge_probe_offsets",
                 "must be positive and increasing",
@@ -240,7 +236,12 @@ impl PlannerConfig {
         positive("checks.max_verified", k.max_verified as f64)?;
         non_negative("reach.arm_clearance", self.reach.arm_clearance)?;
         positive("reach.sweep_step", self.reach.sweep_step)?;
-        if let Some((joint, v)) = self.reach.initial_joints.iter().find(|(_, v)| !v.is_finite()) {
+        if let Some((joint, v)) = self
+            .reach
+            .initial_joints
+            .iter()
+            .find(|(_, v)| !v.is_finite())
+        {
             return Err(GraspError::invalid(
                 format!("reach.initial_joints.{joint}"),
                 format!("{v} is not finite"),
@@ -272,7 +273,10 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(GraspError::invalid(field, format!("must be finite and ≥ 0, got {v}")))
+        Err(GraspError::invalid(
+            field,
+            format!("must be finite and ≥ 0, got {v}"),
+        ))
     }
 }
 
@@ -306,7 +310,10 @@ mod tests {
 
     #[test]
     fn shipped_config_loads_and_matches_defaults() {
-        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/planner.yaml"));
+        let path = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../configs/planner.yaml"
+        ));
         assert_eq!(PlannerConfig::load(path).unwrap(), PlannerConfig::default());
     }
 
@@ -317,7 +324,10 @@ mod tests {
         let path = dir.join("planner.yaml");
         std::fs::write(&path, "checks:\n  friction_mu: -0.2\n").unwrap();
         let err = PlannerConfig::load(&path).unwrap_err().to_string();
-        assert!(err.contains("checks.friction_mu") && err.contains("planner.yaml"), "{err}");
+        assert!(
+            err.contains("checks.friction_mu") && err.contains("planner.yaml"),
+            "{err}"
+        );
         std::fs::write(&path, "checks:\n  frictoin_mu: 0.2\n").unwrap();
         let err = PlannerConfig::load(&path).unwrap_err().to_string();
         assert!(err.contains("frictoin_mu"), "{err}");

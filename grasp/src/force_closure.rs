@@ -186,7 +186,10 @@ mod tests {
                 forces.max_normal_force
             );
             let total: Vector3<f64> = forces.forces.iter().sum();
-            assert!((total + weight).norm() < 1e-6, "forces do not balance the weight");
+            assert!(
+                (total + weight).norm() < 1e-6,
+                "forces do not balance the weight"
+            );
         }
     }
 

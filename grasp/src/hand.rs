@@ -96,7 +96,8 @@ impl<'g> HandModel<'g> {
         let a = Gripper::approach_axis();
         // Rows: the palm-frame images of the grasp frame's x, y, z.
         let rows = Matrix3::from_rows(&[c.transpose(), a.cross(&c).transpose(), a.transpose()]);
-        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rows));
+        let rotation =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rows));
         let pad_centre: Vector3<f64> = a * self.sample(width).tip_depth;
         Isometry3::from_parts((-(rotation * pad_centre)).into(), rotation)
     }
@@ -108,7 +109,9 @@ impl<'g> HandModel<'g> {
         widest
             .parts
             .iter()
-            .map(|(s, p)| (p.translation.vector - centre).norm() + s.compute_local_bounding_sphere().radius)
+            .map(|(s, p)| {
+                (p.translation.vector - centre).norm() + s.compute_local_bounding_sphere().radius
+            })
             .fold(0.0, f64::max)
     }
 }
@@ -123,18 +126,31 @@ mod tests {
         let gripper = Gripper::hsrb();
         let hand = HandModel::new(&gripper).unwrap();
         let (lo, hi) = hand.opening_range();
-        assert!(lo >= 0.0 && hi > 0.1 && hi < 0.2, "HSR opens about 0.13 m: {lo}..{hi}");
+        assert!(
+            lo >= 0.0 && hi > 0.1 && hi < 0.2,
+            "HSR opens about 0.13 m: {lo}..{hi}"
+        );
         let width = 0.06;
         let t = hand.palm_in_grasp_frame(width);
         // Palm closing axis → grasp x, approach → grasp z, fingertips' depth → origin.
         assert!((t * Gripper::closing_axis() - Vector3::x()).norm() < 1e-12);
         assert!((t * Gripper::approach_axis() - Vector3::z()).norm() < 1e-12);
-        let depth = gripper.fingertip_depth(hand.sampled_opening(width)).unwrap();
-        assert!((t * Point3::from(Gripper::approach_axis() * depth)).coords.norm() < 1e-12);
+        let depth = gripper
+            .fingertip_depth(hand.sampled_opening(width))
+            .unwrap();
+        assert!(
+            (t * Point3::from(Gripper::approach_axis() * depth))
+                .coords
+                .norm()
+                < 1e-12
+        );
         // A query never gets a narrower hand than it asked for, and at most one step wider.
         for w in [0.0, 0.0404, 0.1, hi] {
             let s = hand.sampled_opening(w);
-            assert!(s >= w.min(hi) - 1e-12 && s <= w + OPENING_STEP + 1e-12, "{w} → {s}");
+            assert!(
+                s >= w.min(hi) - 1e-12 && s <= w + OPENING_STEP + 1e-12,
+                "{w} → {s}"
+            );
         }
     }
 }

@@ -31,19 +31,24 @@ impl PreparedModel {
             .validate(&model.name)
             .map_err(|e| degenerate(e.to_string()))?;
         let size = model.mesh.aabb().size();
-        if size.iter().any(|s| !(*s >= MIN_EXTENT)) {
+        if size.iter().any(|s| s.is_nan() || *s < MIN_EXTENT) {
             return Err(degenerate(format!(
                 "extent {:.4} × {:.4} × {:.4} m is flat (below {MIN_EXTENT} m)",
                 size.x, size.y, size.z
             )));
         }
         if !(model.mass.is_finite() && model.mass > 0.0) {
-            return Err(degenerate(format!("mass {} kg is not positive", model.mass)));
+            return Err(degenerate(format!(
+                "mass {} kg is not positive",
+                model.mass
+            )));
         }
-        let trimesh: TriMesh = TriMesh::new(model.mesh.positions.clone(), model.mesh.triangles.clone())
-            .map_err(|e| degenerate(format!("collision mesh: {e}")))?;
+        let trimesh: TriMesh =
+            TriMesh::new(model.mesh.positions.clone(), model.mesh.triangles.clone())
+                .map_err(|e| degenerate(format!("collision mesh: {e}")))?;
         let symmetry_axis = model.symmetry.continuous.first().map(|s| s.axis);
-        let centre_of_mass = volume_centroid(&model.mesh).unwrap_or_else(|| model.mesh.aabb().center());
+        let centre_of_mass =
+            volume_centroid(&model.mesh).unwrap_or_else(|| model.mesh.aabb().center());
         Ok(Self {
             model,
             shape: SharedShape::new(trimesh),

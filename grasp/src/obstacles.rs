@@ -78,13 +78,19 @@ impl<'a> SceneObstacles<'a> {
         }
     }
 
-    fn each(&self, include: Include) -> impl Iterator<Item = (Obstacle, &dyn Shape, &Isometry3<f64>)> {
-        let table = include
-            .table
-            .then_some((Obstacle::Table, &self.table.0 as &dyn Shape, &self.table.1));
-        let target = include
-            .target
-            .then_some((Obstacle::Target, self.target.0 as &dyn Shape, &self.target.1));
+    fn each(
+        &self,
+        include: Include,
+    ) -> impl Iterator<Item = (Obstacle, &dyn Shape, &Isometry3<f64>)> {
+        let table =
+            include
+                .table
+                .then_some((Obstacle::Table, &self.table.0 as &dyn Shape, &self.table.1));
+        let target = include.target.then_some((
+            Obstacle::Target,
+            self.target.0 as &dyn Shape,
+            &self.target.1,
+        ));
         let others = self
             .others
             .iter()
@@ -126,7 +132,15 @@ impl<'a> SceneObstacles<'a> {
         let mut first: Option<(Obstacle, f64)> = None;
         for (what, shape, pose) in self.each(include) {
             for (part, part_pose) in parts {
-                let hit = query::cast_shapes(part_pose, motion, part.as_ref(), pose, &still, shape, options);
+                let hit = query::cast_shapes(
+                    part_pose,
+                    motion,
+                    part.as_ref(),
+                    pose,
+                    &still,
+                    shape,
+                    options,
+                );
                 // An unsupported pair counts as a hit at the start: never pass unchecked.
                 let toi = match hit {
                     Ok(Some(h)) => h.time_of_impact,
@@ -154,7 +168,8 @@ impl<'a> SceneObstacles<'a> {
     }
 }
 
-static IDENTITY: std::sync::LazyLock<Isometry3<f64>> = std::sync::LazyLock::new(Isometry3::identity);
+static IDENTITY: std::sync::LazyLock<Isometry3<f64>> =
+    std::sync::LazyLock::new(Isometry3::identity);
 
 #[cfg(test)]
 mod tests {
@@ -168,7 +183,10 @@ mod tests {
 
     #[test]
     fn overlap_sweep_and_clearance_agree_with_the_geometry() {
-        let table = (Cuboid::new(Vector3::new(1.0, 1.0, 0.01)), Isometry3::translation(0.0, 0.0, -0.01));
+        let table = (
+            Cuboid::new(Vector3::new(1.0, 1.0, 0.01)),
+            Isometry3::translation(0.0, 0.0, -0.01),
+        );
         let target = cube_mesh(0.02);
         let other = cube_mesh(0.02);
         let scene = SceneObstacles::new(
@@ -179,21 +197,41 @@ mod tests {
             0.005,
         );
         let probe = |x: f64, z: f64| -> Vec<Placed> {
-            vec![(SharedShape::new(Ball::new(0.01)), Isometry3::translation(x, 0.0, z))]
+            vec![(
+                SharedShape::new(Ball::new(0.01)),
+                Isometry3::translation(x, 0.0, z),
+            )]
         };
         assert_eq!(scene.overlap(&probe(0.0, 0.2), Include::EVERYTHING), None);
-        assert_eq!(scene.overlap(&probe(0.0, 0.005), Include::EVERYTHING), Some(Obstacle::Table));
-        assert_eq!(scene.overlap(&probe(0.0, 0.04), Include::EVERYTHING), Some(Obstacle::Target));
-        assert_eq!(scene.overlap(&probe(0.0, 0.04), Include::ALL_BUT_TARGET), None);
+        assert_eq!(
+            scene.overlap(&probe(0.0, 0.005), Include::EVERYTHING),
+            Some(Obstacle::Table)
+        );
+        assert_eq!(
+            scene.overlap(&probe(0.0, 0.04), Include::EVERYTHING),
+            Some(Obstacle::Target)
+        );
+        assert_eq!(
+            scene.overlap(&probe(0.0, 0.04), Include::ALL_BUT_TARGET),
+            None
+        );
         // Moving down from 0.2 towards the other cube: meets its top (z = 0.04) after
         // 0.2 − 0.04 − 0.01 = 0.15 of a 0.3 m motion.
         let (what, toi) = scene
-            .first_hit(&probe(0.3, 0.2), &Vector3::new(0.0, 0.0, -0.3), Include::ALL_BUT_TARGET)
+            .first_hit(
+                &probe(0.3, 0.2),
+                &Vector3::new(0.0, 0.0, -0.3),
+                Include::ALL_BUT_TARGET,
+            )
             .unwrap();
         assert_eq!(what, Obstacle::Object(9));
         assert!((toi - 0.5).abs() < 1e-6, "{toi}");
         let (what, _) = scene
-            .first_hit(&probe(-0.3, 0.2), &Vector3::new(0.0, 0.0, -0.15), Include::ALL_BUT_TARGET)
+            .first_hit(
+                &probe(-0.3, 0.2),
+                &Vector3::new(0.0, 0.0, -0.15),
+                Include::ALL_BUT_TARGET,
+            )
             .unwrap();
         assert_eq!(what, Obstacle::Cloud);
         // Ball at height 0.1 above the table top, far from everything else.

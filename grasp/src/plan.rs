@@ -125,6 +125,9 @@ impl PlanReport {
                 None => counts.push((r.reason.kind(), 1, &r.reason)),
             }
         }
-        counts.into_iter().max_by_key(|(_, n, _)| *n).map(|(_, _, r)| r)
+        counts
+            .into_iter()
+            .max_by_key(|(_, n, _)| *n)
+            .map(|(_, _, r)| r)
     }
 }

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::{Cuboid, SharedShape};
 use perception::ObjectModel;
-use robot_model::{Gripper, RobotModel};
 use rayon::prelude::*;
+use robot_model::{Gripper, RobotModel};
 
 use crate::candidates::{tier_candidates, Candidate};
 use crate::closing::closing_tiers;
@@ -50,7 +50,12 @@ struct TargetContext<'a> {
 }
 
 impl<'m> GraspPlanner<'m> {
-    pub fn new(config: PlannerConfig, models: Vec<ObjectModel>, robot: &'m RobotModel, gripper: &'m Gripper) -> Result<Self> {
+    pub fn new(
+        config: PlannerConfig,
+        models: Vec<ObjectModel>,
+        robot: &'m RobotModel,
+        gripper: &'m Gripper,
+    ) -> Result<Self> {
         config.validate()?;
         let hand = HandModel::new(gripper)?;
         let reach = HsrReach::new(robot, &config.reach)?;
@@ -58,7 +63,10 @@ impl<'m> GraspPlanner<'m> {
         for model in models {
             let id = model.id;
             if prepared.insert(id, PreparedModel::new(model)?).is_some() {
-                return Err(GraspError::invalid("models", format!("object id {id} appears twice")));
+                return Err(GraspError::invalid(
+                    "models",
+                    format!("object id {id} appears twice"),
+                ));
             }
         }
         Ok(Self {
@@ -76,11 +84,19 @@ impl<'m> GraspPlanner<'m> {
     /// Plans every object the source gives a pose for.
     pub fn plan_all(&self, source: &dyn PoseSource, scene: &Scene) -> Result<Vec<PlanReport>> {
         let poses = source.poses()?;
-        poses.iter().map(|p| self.plan(p.obj_id, &poses, scene)).collect()
+        poses
+            .iter()
+            .map(|p| self.plan(p.obj_id, &poses, scene))
+            .collect()
     }
 
     /// Ranked plans for `target_id`; the other poses are obstacles.
-    pub fn plan(&self, target_id: u32, poses: &[WorldObjectPose], scene: &Scene) -> Result<PlanReport> {
+    pub fn plan(
+        &self,
+        target_id: u32,
+        poses: &[WorldObjectPose],
+        scene: &Scene,
+    ) -> Result<PlanReport> {
         scene.validate()?;
         let table = scene.require_table()?;
         for p in poses {
@@ -88,9 +104,15 @@ impl<'m> GraspPlanner<'m> {
             self.model(p.obj_id)?;
         }
         let model = self.model(target_id)?;
-        let target = poses.iter().find(|p| p.obj_id == target_id).ok_or_else(|| {
-            GraspError::invalid("poses", format!("no pose for the target object {target_id}"))
-        })?;
+        let target = poses
+            .iter()
+            .find(|p| p.obj_id == target_id)
+            .ok_or_else(|| {
+                GraspError::invalid(
+                    "poses",
+                    format!("no pose for the target object {target_id}"),
+                )
+            })?;
         let cloud = self.obstacle_points(scene, table, model, &target.pose);
         let others = poses
             .iter()
@@ -104,14 +126,20 @@ impl<'m> GraspPlanner<'m> {
             obstacles: SceneObstacles::new(
                 table.cuboid(),
                 (model.trimesh(), target.pose),
-                others.iter().map(|(id, m, pose)| (*id, m.trimesh(), *pose)).collect(),
+                others
+                    .iter()
+                    .map(|(id, m, pose)| (*id, m.trimesh(), *pose))
+                    .collect(),
                 &near_cloud,
                 self.config.checks.cloud_point_radius,
             ),
         };
         let reach_env = ReachEnvironment {
             table,
-            others: others.iter().map(|(id, m, pose)| (*id, m.shape.clone(), *pose)).collect(),
+            others: others
+                .iter()
+                .map(|(id, m, pose)| (*id, m.shape.clone(), *pose))
+                .collect(),
             target: (target_id, model.shape.clone(), target.pose),
             cloud: &cloud,
             point_radius: self.config.checks.cloud_point_radius,
@@ -128,32 +156,36 @@ impl<'m> GraspPlanner<'m> {
             .enumerate()
         {
             let first_id = report.candidates();
-            let candidates = tier_candidates(model, &target.pose, index, tier, &self.config.candidates, first_id);
+            let candidates = tier_candidates(
+                model,
+                &target.pose,
+                index,
+                tier,
+                &self.config.candidates,
+                first_id,
+            );
             if tier.extent + 2.0 * clearance > max_opening {
                 let reason = RejectReason::TooWide {
                     extent: tier.extent,
                     max_opening,
                 };
-                report.rejected.extend(candidates.into_iter().map(|candidate| Rejection {
-                    candidate,
-                    reason: reason.clone(),
-                }));
+                report
+                    .rejected
+                    .extend(candidates.into_iter().map(|candidate| Rejection {
+                        candidate,
+                        reason: reason.clone(),
+                    }));
                 continue;
             }
-            let checked: Vec<std::result::Result<HandChecked, Rejection>> = candidates
+            let checked: Vec<std::result::Result<HandChecked, RejectReason>> = candidates
                 .par_iter()
-                .map(|c| {
-                    self.check_hand(&ctx, c).map_err(|reason| Rejection {
-                        candidate: *c,
-                        reason,
-                    })
-                })
+                .map(|c| self.check_hand(&ctx, c))
                 .collect();
             let mut passed = Vec::new();
-            for result in checked {
+            for (candidate, result) in candidates.into_iter().zip(checked) {
                 match result {
                     Ok(h) => passed.push(h),
-                    Err(r) => report.rejected.push(r),
+                    Err(reason) => report.rejected.push(Rejection { candidate, reason }),
                 }
             }
             passed.sort_by(|a, b| b.prelim_score.total_cmp(&a.prelim_score));
@@ -178,15 +210,19 @@ impl<'m> GraspPlanner<'m> {
                 break;
             }
         }
-        report.plans.sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
+        report
+            .plans
+            .sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
         Ok(report)
     }
 
     fn model(&self, obj_id: u32) -> Result<&PreparedModel> {
-        self.models.get(&obj_id).ok_or_else(|| GraspError::UnknownObject {
-            obj_id,
-            known: self.models.keys().copied().collect(),
-        })
+        self.models
+            .get(&obj_id)
+            .ok_or_else(|| GraspError::UnknownObject {
+                obj_id,
+                known: self.models.keys().copied().collect(),
+            })
     }
 
     /// Observed points that are obstacles: not on the table top, not on the target.
@@ -214,7 +250,12 @@ impl<'m> GraspPlanner<'m> {
     }
 
     /// The points the hand can meet anywhere between pre-grasp and lift.
-    fn near_target(&self, cloud: &[Point3<f64>], model: &PreparedModel, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
+    fn near_target(
+        &self,
+        cloud: &[Point3<f64>],
+        model: &PreparedModel,
+        pose: &Isometry3<f64>,
+    ) -> Vec<Point3<f64>> {
         let c = &self.config.candidates;
         let hand_radius = self.hand.radius();
         let reach = 0.5 * model.model.mesh.aabb().size().norm()
@@ -224,11 +265,19 @@ impl<'m> GraspPlanner<'m> {
             + c.depth_offsets.iter().fold(0.0_f64, |m, d| m.max(d.abs()))
             + self.config.checks.cloud_point_radius;
         let centre = pose * model.box_centre();
-        cloud.iter().filter(|p| (*p - centre).norm() <= reach).copied().collect()
+        cloud
+            .iter()
+            .filter(|p| (*p - centre).norm() <= reach)
+            .copied()
+            .collect()
     }
 
     /// Hand at the grasp, along the approach, contacts, along the lift; then the margins.
-    fn check_hand(&self, ctx: &TargetContext, c: &Candidate) -> std::result::Result<HandChecked, RejectReason> {
+    fn check_hand(
+        &self,
+        ctx: &TargetContext,
+        c: &Candidate,
+    ) -> std::result::Result<HandChecked, RejectReason> {
         let cand = &self.config.candidates;
         let checks = &self.config.checks;
         let (min_opening, _) = self.hand.opening_range();
@@ -242,9 +291,13 @@ impl<'m> GraspPlanner<'m> {
             });
         }
         let approach = c.approach.into_inner() * cand.standoff;
-        let pre_grasp = Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
+        let pre_grasp =
+            Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
         let at_pre_grasp = self.hand.place(opening, &pre_grasp);
-        if let Some((with, toi)) = ctx.obstacles.first_hit(&at_pre_grasp, &approach, Include::EVERYTHING) {
+        if let Some((with, toi)) =
+            ctx.obstacles
+                .first_hit(&at_pre_grasp, &approach, Include::EVERYTHING)
+        {
             let stage = if toi <= 0.0 {
                 Stage::PreGrasp
             } else {
@@ -255,9 +308,7 @@ impl<'m> GraspPlanner<'m> {
         let pair = find_contacts(
             ctx.model.trimesh(),
             &ctx.pose,
-            &c.centre,
-            &c.closing,
-            &c.approach,
+            c,
             opening,
             &checks.edge_probe_offsets,
             checks.edge_normal_tolerance,
@@ -282,7 +333,9 @@ impl<'m> GraspPlanner<'m> {
                 with,
             });
         }
-        let clearance = ctx.obstacles.clearance(&open_hand, self.config.score.collision_margin_cap);
+        let clearance = ctx
+            .obstacles
+            .clearance(&open_hand, self.config.score.collision_margin_cap);
         let terms = self.score_terms(&pair, clearance, 1.0);
         Ok(HandChecked {
             candidate: *c,
@@ -309,10 +362,13 @@ impl<'m> GraspPlanner<'m> {
             torsional: checks.torsional_friction,
         };
         let centre_of_mass = ctx.pose * ctx.model.centre_of_mass;
-        let forces = min_grip_force(&h.pair.contacts, &centre_of_mass, &weight, friction).map_err(|e| match e {
-            ClosureFailure::Infeasible => RejectReason::NoForceClosure,
-            ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
-        })?;
+        let forces =
+            min_grip_force(&h.pair.contacts, &centre_of_mass, &weight, friction).map_err(|e| {
+                match e {
+                    ClosureFailure::Infeasible => RejectReason::NoForceClosure,
+                    ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
+                }
+            })?;
         let required = forces.max_normal_force * checks.grip_safety_factor;
         let limit = self.hand.max_grip_force();
         if required > limit {
@@ -320,7 +376,9 @@ impl<'m> GraspPlanner<'m> {
         }
         let c = &self.config.candidates;
         let palm = h.palm_in_world;
-        let shifted = |v: Vector3<f64>| Isometry3::from_parts((palm.translation.vector + v).into(), palm.rotation);
+        let shifted = |v: Vector3<f64>| {
+            Isometry3::from_parts((palm.translation.vector + v).into(), palm.rotation)
+        };
         let palms = [
             shifted(-h.candidate.approach.into_inner() * c.standoff),
             palm,
@@ -331,7 +389,9 @@ impl<'m> GraspPlanner<'m> {
             opening: h.opening,
             closed_width: h.pair.width,
         };
-        let bodies = self.reach.reach(&request, &scene.robot_base, &self.hand, env)?;
+        let bodies = self
+            .reach
+            .reach(&request, &scene.robot_base, &self.hand, env)?;
         let to_base = scene.robot_base.inverse();
         Ok(GraspPlan {
             obj_id: ctx.model.model.id,

@@ -73,7 +73,10 @@ impl PoseSource for CameraFramePoses {
             score: 1.0,
         };
         camera.validate().map_err(|_| {
-            GraspError::invalid("camera_in_world", "contains NaN, infinity or a non-unit rotation")
+            GraspError::invalid(
+                "camera_in_world",
+                "contains NaN, infinity or a non-unit rotation",
+            )
         })?;
         self.poses
             .iter()
@@ -121,7 +124,9 @@ mod tests {
             score: 1.0,
         }]);
         match source.poses() {
-            Err(GraspError::InvalidPose { obj_id: 7, field, .. }) => assert_eq!(field, "translation"),
+            Err(GraspError::InvalidPose {
+                obj_id: 7, field, ..
+            }) => assert_eq!(field, "translation"),
             other => panic!("expected InvalidPose, got {other:?}"),
         }
     }

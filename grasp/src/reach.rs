@@ -4,8 +4,8 @@
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 use robot_model::{
-    swept_hand_motion, BasePose, CollisionModel, Environment, IkFailure, IkOptions, JointConfig, Obstacle, RobotModel,
-    SweepFailure, SweepOptions, WholeBodyIk,
+    swept_hand_motion, BasePose, CollisionModel, Environment, IkFailure, IkOptions, JointConfig,
+    Obstacle, RobotModel, SweepFailure, SweepOptions, WholeBodyIk,
 };
 
 use crate::config::ReachConfig;
@@ -45,7 +45,8 @@ pub struct HsrReach<'m> {
 
 impl<'m> HsrReach<'m> {
     pub fn new(robot: &'m RobotModel, config: &ReachConfig) -> Result<Self> {
-        let ik = WholeBodyIk::new(robot).map_err(|e| GraspError::invalid("robot", e.to_string()))?;
+        let ik =
+            WholeBodyIk::new(robot).map_err(|e| GraspError::invalid("robot", e.to_string()))?;
         let mut initial = JointConfig::new();
         for (joint, value) in &config.initial_joints {
             initial.set(joint, *value);
@@ -109,11 +110,19 @@ impl<'m> HsrReach<'m> {
             max_displacement: self.config.sweep_step,
             ..SweepOptions::default()
         };
-        let approach = to_robot.rotation * (request.palms[1].translation.vector - request.palms[0].translation.vector);
-        let grasp = self.sweep(&pre.config, &approach, &without_target, &sweep, Stage::Approach)?;
+        let approach = to_robot.rotation
+            * (request.palms[1].translation.vector - request.palms[0].translation.vector);
+        let grasp = self.sweep(
+            &pre.config,
+            &approach,
+            &without_target,
+            &sweep,
+            Stage::Approach,
+        )?;
         let mut closed = grasp.clone();
         closed.set(MOTOR_JOINT, motor(request.closed_width));
-        let lift = to_robot.rotation * (request.palms[2].translation.vector - request.palms[1].translation.vector);
+        let lift = to_robot.rotation
+            * (request.palms[2].translation.vector - request.palms[1].translation.vector);
         let lifted = self.sweep(&closed, &lift, &without_target, &sweep, Stage::Lift)?;
         Ok([pre.config, closed, lifted].map(|joints| BodyPose {
             base_in_world: robot_base * base_of(&joints),
@@ -138,7 +147,11 @@ impl<'m> HsrReach<'m> {
         stage: Stage,
     ) -> std::result::Result<JointConfig, RejectReason> {
         match swept_hand_motion(&self.collision, &self.ik, start, translation, env, options) {
-            Ok(motion) => Ok(motion.configs.last().cloned().unwrap_or_else(|| start.clone())),
+            Ok(motion) => Ok(motion
+                .configs
+                .last()
+                .cloned()
+                .unwrap_or_else(|| start.clone())),
             Err(SweepFailure::Ik { failure, .. }) => Err(unreachable(stage, &failure)),
             Err(SweepFailure::Collision { report, .. }) => Err(RejectReason::ArmCollision {
                 stage,
@@ -172,7 +185,11 @@ fn base_of(q: &JointConfig) -> Isometry3<f64> {
 }
 
 /// The environment in the robot's frame, with or without the target.
-fn robot_environment(env: &ReachEnvironment, to_robot: &Isometry3<f64>, with_target: bool) -> Environment {
+fn robot_environment(
+    env: &ReachEnvironment,
+    to_robot: &Isometry3<f64>,
+    with_target: bool,
+) -> Environment {
     let (cuboid, table_pose) = env.table.cuboid();
     let obstacle = |(id, shape, pose): &(u32, SharedShape, Isometry3<f64>)| Obstacle {
         name: format!("object {id}"),

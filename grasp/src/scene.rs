@@ -18,7 +18,11 @@ pub struct Table {
 impl Table {
     /// The table as a solid box and its pose in the world.
     pub fn cuboid(&self) -> (Cuboid, Isometry3<f64>) {
-        let half = Vector3::new(self.half_extents.x, self.half_extents.y, 0.5 * self.thickness);
+        let half = Vector3::new(
+            self.half_extents.x,
+            self.half_extents.y,
+            0.5 * self.thickness,
+        );
         let centre = self.top * Isometry3::translation(0.0, 0.0, -0.5 * self.thickness);
         (Cuboid::new(half), centre)
     }
@@ -32,7 +36,10 @@ impl Table {
         let finite = self.top.translation.vector.iter().all(|v| v.is_finite())
             && self.top.rotation.coords.iter().all(|v| v.is_finite());
         if !finite {
-            return Err(GraspError::invalid("scene.table.top", "contains NaN or infinity"));
+            return Err(GraspError::invalid(
+                "scene.table.top",
+                "contains NaN or infinity",
+            ));
         }
         let dims_ok = self.half_extents.iter().all(|v| v.is_finite() && *v > 0.0)
             && self.thickness.is_finite()
@@ -69,16 +76,28 @@ impl Scene {
 
     pub fn validate(&self) -> Result<()> {
         self.require_table()?;
-        if let Some(i) = self.cloud.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        if let Some(i) = self
+            .cloud
+            .iter()
+            .position(|p| !p.coords.iter().all(|c| c.is_finite()))
+        {
             return Err(GraspError::invalid(
                 format!("scene.cloud[{i}]"),
                 "point is not finite",
             ));
         }
         let base = &self.robot_base;
-        if !(base.translation.vector.iter().chain(base.rotation.coords.iter())).all(|v| v.is_finite())
+        if !(base
+            .translation
+            .vector
+            .iter()
+            .chain(base.rotation.coords.iter()))
+        .all(|v| v.is_finite())
         {
-            return Err(GraspError::invalid("scene.robot_base", "contains NaN or infinity"));
+            return Err(GraspError::invalid(
+                "scene.robot_base",
+                "contains NaN or infinity",
+            ));
         }
         Ok(())
     }

@@ -9,7 +9,11 @@ use perception::Symmetry;
 
 /// The paper's expected closing direction for a resting pose: the narrowest horizontal axis
 /// of the model's box that fits, or for a symmetric object any direction across the axis.
-fn closing_error_deg(model: &perception::ObjectModel, pose: &Isometry3<f64>, closing: &Vector3<f64>) -> f64 {
+fn closing_error_deg(
+    model: &perception::ObjectModel,
+    pose: &Isometry3<f64>,
+    closing: &Vector3<f64>,
+) -> f64 {
     if let Some(s) = model.symmetry.continuous.first() {
         let axis = pose.rotation * s.axis.into_inner();
         return (90.0 - axis.dot(closing).abs().acos().to_degrees()).abs();
@@ -34,7 +38,9 @@ fn every_object_in_random_stable_poses_gets_a_plan_along_its_narrow_dimension() 
     for model in &models {
         for trial in 0..3 {
             let pose = random_stable_pose(model, &mut rng);
-            let report = planner.plan(model.id, &[world_pose(model.id, pose)], &scene).unwrap();
+            let report = planner
+                .plan(model.id, &[world_pose(model.id, pose)], &scene)
+                .unwrap();
             let best = report.plans.first().unwrap_or_else(|| {
                 panic!(
                     "{} trial {trial}: no plan; main failure {:?} of {} candidates",
@@ -44,7 +50,11 @@ fn every_object_in_random_stable_poses_gets_a_plan_along_its_narrow_dimension() 
                 )
             });
             let error = closing_error_deg(model, &pose, &best.candidate.closing);
-            assert!(error <= 5.0, "{} trial {trial}: closing axis {error:.1}° off", model.name);
+            assert!(
+                error <= 5.0,
+                "{} trial {trial}: closing axis {error:.1}° off",
+                model.name
+            );
             // The plan's poses are consistent: lift straight above the grasp, pre-grasp behind it.
             let up = best.lift.translation.vector - best.grasp.translation.vector;
             assert!((up - Vector3::new(0.0, 0.0, 0.10)).norm() < 1e-9);
@@ -59,14 +69,25 @@ fn every_object_in_random_stable_poses_gets_a_plan_along_its_narrow_dimension() 
 #[test]
 fn object_wider_than_the_gripper_gets_no_plan_and_says_why() {
     let robot = Robot::hsrb();
-    let crate_box = model(50, "crate", box_mesh([0.20, 0.18, 0.15]), Symmetry::none(), 1.0);
+    let crate_box = model(
+        50,
+        "crate",
+        box_mesh([0.20, 0.18, 0.15]),
+        Symmetry::none(),
+        1.0,
+    );
     let planner = robot.planner(vec![crate_box.clone()]);
     let pose = rest_on_table(&crate_box, UnitQuaternion::identity(), 0.65, 0.0, 0.3);
-    let report = planner.plan(50, &[world_pose(50, pose)], &scene(Vec::new())).unwrap();
+    let report = planner
+        .plan(50, &[world_pose(50, pose)], &scene(Vec::new()))
+        .unwrap();
     assert!(report.plans.is_empty());
     assert!(!report.rejected.is_empty());
     match report.main_failure() {
-        Some(RejectReason::TooWide { extent, max_opening }) => {
+        Some(RejectReason::TooWide {
+            extent,
+            max_opening,
+        }) => {
             assert!((extent - 0.15).abs() < 1e-9, "narrowest extent {extent}");
             assert!(*max_opening < 0.15);
         }
@@ -79,16 +100,34 @@ fn a_candidate_through_the_table_is_rejected_for_the_table() {
     // A flat box lying on the table: its narrowest axis is vertical, so the first tier's
     // fingers would close from below the table top.
     let robot = Robot::hsrb();
-    let slab = model(60, "slab", box_mesh([0.16, 0.09, 0.03]), Symmetry::none(), 0.2);
+    let slab = model(
+        60,
+        "slab",
+        box_mesh([0.16, 0.09, 0.03]),
+        Symmetry::none(),
+        0.2,
+    );
     let planner = robot.planner(vec![slab.clone()]);
     let pose = rest_on_table(&slab, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
-    let report = planner.plan(60, &[world_pose(60, pose)], &scene(Vec::new())).unwrap();
-    let vertical: Vec<_> = report.rejected.iter().filter(|r| r.candidate.tier == 0).collect();
+    let report = planner
+        .plan(60, &[world_pose(60, pose)], &scene(Vec::new()))
+        .unwrap();
+    let vertical: Vec<_> = report
+        .rejected
+        .iter()
+        .filter(|r| r.candidate.tier == 0)
+        .collect();
     assert!(!vertical.is_empty());
     for r in &vertical {
         assert!(r.candidate.closing.z.abs() > 0.99);
         assert!(
-            matches!(r.reason, RejectReason::HandCollision { with: Obstacle::Table, .. }),
+            matches!(
+                r.reason,
+                RejectReason::HandCollision {
+                    with: Obstacle::Table,
+                    ..
+                }
+            ),
             "{:?}",
             r.reason
         );
@@ -106,7 +145,9 @@ fn a_neighbour_in_the_way_blocks_the_hand() {
     let can = &models[0];
     let bleach = &models[4];
     let can_pose = rest_on_table(can, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
-    let report_alone = planner.plan(5, &[world_pose(5, can_pose)], &scene(Vec::new())).unwrap();
+    let report_alone = planner
+        .plan(5, &[world_pose(5, can_pose)], &scene(Vec::new()))
+        .unwrap();
     // The bleach bottle right beside the can: some candidates must now hit it.
     let bleach_pose = rest_on_table(bleach, UnitQuaternion::identity(), 0.65, 0.095, 0.0);
     let poses = [world_pose(5, can_pose), world_pose(21, bleach_pose)];
@@ -114,19 +155,33 @@ fn a_neighbour_in_the_way_blocks_the_hand() {
     let hits = |r: &grasp::PlanReport| {
         r.rejected
             .iter()
-            .filter(|x| matches!(x.reason, RejectReason::HandCollision { with: Obstacle::Object(21), .. }))
+            .filter(|x| {
+                matches!(
+                    x.reason,
+                    RejectReason::HandCollision {
+                        with: Obstacle::Object(21),
+                        ..
+                    }
+                )
+            })
             .count()
     };
     assert_eq!(hits(&report_alone), 0);
     assert!(hits(&report) > 0);
     for plan in &report.plans {
-        assert!(plan.candidate.closing.y.abs() < 0.9, "fingers cannot go between can and bottle");
+        assert!(
+            plan.candidate.closing.y.abs() < 0.9,
+            "fingers cannot go between can and bottle"
+        );
     }
     let stages: Vec<Stage> = report
         .rejected
         .iter()
         .filter_map(|x| match x.reason {
-            RejectReason::HandCollision { stage, with: Obstacle::Object(21) } => Some(stage),
+            RejectReason::HandCollision {
+                stage,
+                with: Obstacle::Object(21),
+            } => Some(stage),
             _ => None,
         })
         .collect();
@@ -166,8 +221,17 @@ fn bad_input_gives_typed_errors() {
         symmetry: Symmetry::none(),
         mass: 0.1,
     };
-    match grasp::GraspPlanner::new(grasp::PlannerConfig::default(), vec![flat_model], &robot.robot, &robot.gripper) {
-        Err(GraspError::DegenerateModel { obj_id: 70, message, .. }) => assert!(message.contains("flat"), "{message}"),
+    match grasp::GraspPlanner::new(
+        grasp::PlannerConfig::default(),
+        vec![flat_model],
+        &robot.robot,
+        &robot.gripper,
+    ) {
+        Err(GraspError::DegenerateModel {
+            obj_id: 70,
+            message,
+            ..
+        }) => assert!(message.contains("flat"), "{message}"),
         other => panic!("expected DegenerateModel, got {:?}", other.err()),
     }
 }

@@ -337,18 +337,18 @@ mod tests {
     fn disparity_quantisation_steps_grow_with_depth() {
         let cfg = XtionConfig::default();
         let step = |z: f64| {
-            // Distinct quantised values in a 2 cm window, per metre.
-            let mut values: Vec<f64> = (0..2000)
+            // Mean gap between the distinct quantised values of a 5 cm window above z.
+            let mut values: Vec<f64> = (0..5000)
                 .map(|i| cfg.quantise(z + i as f64 * 1e-5))
                 .collect();
             values.dedup();
-            0.02 / values.len() as f64
+            (values[values.len() - 1] - values[0]) / (values.len() - 1) as f64
         };
         // Analytic step z² / (b·f·steps): 2.92 mm at 1 m, 11.7 mm at 2 m.
         let expect = |z: f64| z * z / (0.075 * 570.0 * 8.0);
         for z in [1.0, 2.0] {
             assert!(
-                (step(z) / expect(z) - 1.0).abs() < 0.2,
+                (step(z) / expect(z) - 1.0).abs() < 0.06,
                 "z {z}: {} vs {}",
                 step(z),
                 expect(z)

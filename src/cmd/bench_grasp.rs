@@ -8,11 +8,17 @@ use grasp::{GraspPlanner, PlannerConfig};
 use robot_model::{Gripper, RobotModel};
 
 pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
-    let catalog = sim_harness::catalog::Catalog::builtin().context("building the object catalog")?;
+    let catalog =
+        sim_harness::catalog::Catalog::builtin().context("building the object catalog")?;
     let robot = RobotModel::hsrb();
     let gripper = Gripper::hsrb();
     let planner_config = PlannerConfig::default();
-    let planner = GraspPlanner::new(planner_config.clone(), catalog.objects.clone(), &robot, &gripper)?;
+    let planner = GraspPlanner::new(
+        planner_config.clone(),
+        catalog.objects.clone(),
+        &robot,
+        &gripper,
+    )?;
     let config = GraspBenchConfig::default();
     let bar = indicatif::ProgressBar::new(config.scenes as u64);
     let report = run_grasp_bench(&planner, &catalog.objects, &config, || bar.inc(1))?;
@@ -35,7 +41,8 @@ pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
         let temporary = path.with_extension("json.tmp");
         std::fs::write(&temporary, serde_json::to_string_pretty(&value)?)
             .with_context(|| format!("writing {}", temporary.display()))?;
-        std::fs::rename(&temporary, path).with_context(|| format!("renaming to {}", path.display()))?;
+        std::fs::rename(&temporary, path)
+            .with_context(|| format!("renaming to {}", path.display()))?;
     }
     Ok(())
 }

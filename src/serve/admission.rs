@@ -42,7 +42,10 @@ pub fn validate_goal(
         n if n > limits.max_attempts => {
             return Err(refuse(
                 ErrorCode::InvalidGoal,
-                format!("max_attempts {n} is above the server's limit of {}", limits.max_attempts),
+                format!(
+                    "max_attempts {n} is above the server's limit of {}",
+                    limits.max_attempts
+                ),
             ))
         }
         n => n,
@@ -58,7 +61,10 @@ pub fn validate_goal(
     } else if t > limits.max_time_limit {
         return Err(refuse(
             ErrorCode::InvalidGoal,
-            format!("time_limit {t} s is above the server's limit of {} s", limits.max_time_limit),
+            format!(
+                "time_limit {t} s is above the server's limit of {} s",
+                limits.max_time_limit
+            ),
         ));
     } else {
         t
@@ -112,7 +118,9 @@ mod tests {
     }
 
     fn objects() -> BTreeSet<String> {
-        ["011_banana", "021_bleach_cleanser"].map(String::from).into()
+        ["011_banana", "021_bleach_cleanser"]
+            .map(String::from)
+            .into()
     }
 
     #[test]
@@ -123,7 +131,10 @@ mod tests {
         assert_eq!(spec.time_limit, Duration::from_secs(20));
         assert_eq!(spec.target, Target::Named("011_banana".into()));
         let spec = validate_goal(&goal("any", 5, 2.5), &l, &objects()).unwrap();
-        assert_eq!((spec.attempts, spec.time_limit), (5, Duration::from_millis(2500)));
+        assert_eq!(
+            (spec.attempts, spec.time_limit),
+            (5, Duration::from_millis(2500))
+        );
         assert_eq!(spec.target, Target::Any);
     }
 
@@ -133,7 +144,13 @@ mod tests {
         let r = validate_goal(&goal("012_strawberry", 0, 0.0), &l, &objects()).unwrap_err();
         assert_eq!(r.code, ErrorCode::UnknownObject);
         assert!(r.reason.contains("012_strawberry") && r.reason.contains("011_banana"));
-        for (attempts, t) in [(6, 0.0), (0, -1.0), (0, f64::NAN), (0, f64::INFINITY), (0, 100.5)] {
+        for (attempts, t) in [
+            (6, 0.0),
+            (0, -1.0),
+            (0, f64::NAN),
+            (0, f64::INFINITY),
+            (0, 100.5),
+        ] {
             let r = validate_goal(&goal("any", attempts, t), &l, &objects()).unwrap_err();
             assert_eq!(r.code, ErrorCode::InvalidGoal, "{attempts} {t}");
         }

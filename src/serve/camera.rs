@@ -112,7 +112,10 @@ fn rows<'a>(
         return Err(bad(
             name,
             "step",
-            format!("{step} bytes per row is less than width {} × {bytes_per_pixel}", image.width),
+            format!(
+                "{step} bytes per row is less than width {} × {bytes_per_pixel}",
+                image.width
+            ),
         ));
     }
     let expected = step * image.height as usize;
@@ -127,7 +130,10 @@ fn rows<'a>(
             ),
         ));
     }
-    Ok(image.data.chunks_exact(step.max(1)).map(move |row| &row[..row_bytes]))
+    Ok(image
+        .data
+        .chunks_exact(step.max(1))
+        .map(move |row| &row[..row_bytes]))
 }
 
 #[cfg(test)]
@@ -166,7 +172,9 @@ mod tests {
     #[test]
     fn converts_padded_rgb_and_16uc1_depth() {
         // 3×2, rows padded to 12 bytes (rgb) and 8 bytes (depth).
-        let rgb_data: Vec<u8> = (0..2).flat_map(|r| (0..12).map(move |i| if i < 9 { (r * 9 + i) as u8 } else { 255 })).collect();
+        let rgb_data: Vec<u8> = (0..2)
+            .flat_map(|r| (0..12).map(move |i| if i < 9 { (r * 9 + i) as u8 } else { 255 }))
+            .collect();
         let depth_mm: [u16; 6] = [0, 1000, 1500, 2000, 65535, 7];
         let mut depth_data = Vec::new();
         for row in depth_mm.chunks(3) {
@@ -185,7 +193,10 @@ mod tests {
         assert_eq!(frame.rgb, (0..18).collect::<Vec<u8>>());
         let expected = [0.0, 1.0, 1.5, 2.0, 65.535, 0.007];
         for (got, want) in frame.depth.iter().zip(expected) {
-            assert!((f64::from(*got) - want).abs() < 1e-6 * want.max(1.0), "{got} vs {want}");
+            assert!(
+                (f64::from(*got) - want).abs() < 1e-6 * want.max(1.0),
+                "{got} vs {want}"
+            );
         }
         assert_eq!((frame.intrinsics.fx, frame.intrinsics.cy), (500.0, 1.0));
     }
@@ -196,7 +207,13 @@ mod tests {
         let data: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
         let mut depth = image(2, 2, "32FC1", 8, data);
         depth.is_bigendian = 1;
-        let frame = rgbd_frame(&image(2, 2, "rgb8", 6, vec![7; 12]), &depth, &info(2, 2), 0.001).unwrap();
+        let frame = rgbd_frame(
+            &image(2, 2, "rgb8", 6, vec![7; 12]),
+            &depth,
+            &info(2, 2),
+            0.001,
+        )
+        .unwrap();
         assert_eq!(frame.depth, vec![0.5, 0.0, 0.0, 2.25]);
     }
 
@@ -207,12 +224,45 @@ mod tests {
         let ok = rgbd_frame(&rgb, &depth, &info(2, 2), 0.001);
         assert!(ok.is_ok());
         let cases = [
-            (image(2, 2, "bgr8", 6, vec![0; 12]), depth.clone(), info(2, 2), ("rgb", "encoding")),
-            (image(2, 2, "rgb8", 6, vec![0; 11]), depth.clone(), info(2, 2), ("rgb", "data")),
-            (image(2, 2, "rgb8", 5, vec![0; 10]), depth.clone(), info(2, 2), ("rgb", "step")),
-            (rgb.clone(), image(2, 2, "8UC1", 2, vec![0; 4]), info(2, 2), ("depth", "encoding")),
-            (rgb.clone(), image(3, 2, "16UC1", 6, vec![0; 12]), info(2, 2), ("depth", "width/height")),
-            (rgb.clone(), depth.clone(), CameraInfo { k: [0.0; 9], ..info(2, 2) }, ("camera_info", "k")),
+            (
+                image(2, 2, "bgr8", 6, vec![0; 12]),
+                depth.clone(),
+                info(2, 2),
+                ("rgb", "encoding"),
+            ),
+            (
+                image(2, 2, "rgb8", 6, vec![0; 11]),
+                depth.clone(),
+                info(2, 2),
+                ("rgb", "data"),
+            ),
+            (
+                image(2, 2, "rgb8", 5, vec![0; 10]),
+                depth.clone(),
+                info(2, 2),
+                ("rgb", "step"),
+            ),
+            (
+                rgb.clone(),
+                image(2, 2, "8UC1", 2, vec![0; 4]),
+                info(2, 2),
+                ("depth", "encoding"),
+            ),
+            (
+                rgb.clone(),
+                image(3, 2, "16UC1", 6, vec![0; 12]),
+                info(2, 2),
+                ("depth", "width/height"),
+            ),
+            (
+                rgb.clone(),
+                depth.clone(),
+                CameraInfo {
+                    k: [0.0; 9],
+                    ..info(2, 2)
+                },
+                ("camera_info", "k"),
+            ),
         ];
         for (rgb, depth, info, (source, field)) in cases {
             let err = rgbd_frame(&rgb, &depth, &info, 0.001).unwrap_err();

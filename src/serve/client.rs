@@ -45,7 +45,7 @@ pub enum PickOutcome {
     Rejected(GoalRejection),
     Finished {
         status: GoalStatusEnum,
-        result: PickResult,
+        result: Box<PickResult>,
         /// Every feedback message of the goal, in arrival order.
         feedback: Vec<PickFeedback>,
     },
@@ -151,7 +151,7 @@ impl PickClient {
         let (status, result) = result;
         Ok(PickOutcome::Finished {
             status,
-            result,
+            result: Box::new(result),
             feedback,
         })
     }

@@ -110,9 +110,16 @@ mod tests {
         let constant = |name: &str| -> u8 {
             let line = action
                 .lines()
-                .find(|l| l.split_whitespace().nth(1).is_some_and(|n| n.starts_with(name) && n[name.len()..].starts_with('=')))
+                .find(|l| {
+                    l.split_whitespace()
+                        .nth(1)
+                        .is_some_and(|n| n.starts_with(name) && n[name.len()..].starts_with('='))
+                })
                 .unwrap_or_else(|| panic!("{name} missing from Pick.action"));
-            line.split('=').nth(1).and_then(|v| v.trim().parse().ok()).unwrap_or_else(|| panic!("bad value in {line}"))
+            line.split('=')
+                .nth(1)
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or_else(|| panic!("bad value in {line}"))
         };
         let names = [
             ("ERROR_NONE", ErrorCode::None),

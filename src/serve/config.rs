@@ -15,7 +15,10 @@ pub enum ConfigError {
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("server config field `{field}`: {message}")]
-    Invalid { field: &'static str, message: String },
+    Invalid {
+        field: &'static str,
+        message: String,
+    },
 }
 
 fn invalid(field: &'static str, message: impl Into<String>) -> ConfigError {
@@ -185,7 +188,10 @@ impl ServerConfig {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(invalid(field, format!("must be a positive number of seconds, got {v}")))
+                Err(invalid(
+                    field,
+                    format!("must be a positive number of seconds, got {v}"),
+                ))
             }
         };
         positive("goals.default_time_limit", g.default_time_limit)?;
@@ -198,14 +204,23 @@ impl ServerConfig {
             ));
         }
         if g.busy_policy == BusyPolicy::Queue && g.queue_capacity == 0 {
-            return Err(invalid("goals.queue_capacity", "must be ≥ 1 with busy_policy queue"));
+            return Err(invalid(
+                "goals.queue_capacity",
+                "must be ≥ 1 with busy_policy queue",
+            ));
         }
         if !self.node.action.starts_with('/') {
-            return Err(invalid("node.action", "must be a fully qualified name starting with /"));
+            return Err(invalid(
+                "node.action",
+                "must be a fully qualified name starting with /",
+            ));
         }
         if let WorldConfig::Topics(t) = &self.world {
             if !(t.depth_unit_16uc1.is_finite() && t.depth_unit_16uc1 > 0.0) {
-                return Err(invalid("world.depth_unit_16uc1", "must be a positive number of metres"));
+                return Err(invalid(
+                    "world.depth_unit_16uc1",
+                    "must be a positive number of metres",
+                ));
             }
         }
         Ok(())
@@ -213,7 +228,10 @@ impl ServerConfig {
 
     /// The DDS domain: the config's, else `ROS_DOMAIN_ID`, else 0.
     pub fn domain_id(&self) -> Result<u16, ConfigError> {
-        domain_id_from(self.ros.domain_id, std::env::var("ROS_DOMAIN_ID").ok().as_deref())
+        domain_id_from(
+            self.ros.domain_id,
+            std::env::var("ROS_DOMAIN_ID").ok().as_deref(),
+        )
     }
 }
 
@@ -252,8 +270,11 @@ mod tests {
     use super::*;
 
     fn shipped() -> ServerConfig {
-        ServerConfig::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml")))
-            .expect("the shipped config loads")
+        ServerConfig::load(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/configs/server.yaml"
+        )))
+        .expect("the shipped config loads")
     }
 
     #[test]
@@ -278,25 +299,37 @@ mod tests {
     fn bad_fields_are_named() {
         let mut config = shipped();
         config.ros.distro = "foxy".into();
-        assert!(config.validate().unwrap_err().to_string().contains("ros.distro"));
+        assert!(config
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("ros.distro"));
         let mut config = shipped();
         config.goals.default_time_limit = f64::NAN;
         let err = config.validate().unwrap_err().to_string();
         assert!(err.contains("goals.default_time_limit"), "{err}");
         let mut config = shipped();
         config.goals.default_attempts = config.goals.max_attempts + 1;
-        assert!(config.validate().unwrap_err().to_string().contains("default_attempts"));
+        assert!(config
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("default_attempts"));
     }
 
     #[test]
     fn unknown_yaml_field_is_refused_with_the_file_name() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("server.yaml");
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml"))
-            .unwrap()
-            .replace("busy_policy:", "busy_polcy:");
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml"))
+                .unwrap()
+                .replace("busy_policy:", "busy_polcy:");
         std::fs::write(&path, text).unwrap();
         let err = ServerConfig::load(&path).unwrap_err().to_string();
-        assert!(err.contains("server.yaml") && err.contains("busy_polcy"), "{err}");
+        assert!(
+            err.contains("server.yaml") && err.contains("busy_polcy"),
+            "{err}"
+        );
     }
 }

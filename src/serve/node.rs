@@ -14,12 +14,13 @@ pub fn create_node(config: &ServerConfig, domain_id: u16) -> Result<Node, ServeE
 
 /// A node with its own participant on `domain_id` (also what test clients use).
 pub fn new_node(namespace: &str, name: &str, domain_id: u16) -> Result<Node, ServeError> {
-    let context = Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(|e| {
-        ServeError::Create {
-            what: format!("a DDS participant on domain {domain_id}"),
-            message: format!("{e:?}"),
-        }
-    })?;
+    let context =
+        Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(|e| {
+            ServeError::Create {
+                what: format!("a DDS participant on domain {domain_id}"),
+                message: format!("{e:?}"),
+            }
+        })?;
     let node_name = NodeName::new(namespace, name).map_err(|e| ServeError::Create {
         what: format!("node name `{namespace}` `{name}`"),
         message: format!("{e:?}"),
@@ -63,7 +64,10 @@ pub fn run_node(
     let server = PickServer::new(&mut node, config, pipeline)?;
     let spinner = spin(&mut node)?;
     ready();
-    smol::block_on(smol::future::or(stop, smol::future::or(server.serve(), spinner)));
+    smol::block_on(smol::future::or(
+        stop,
+        smol::future::or(server.serve(), spinner),
+    ));
     node.stop_spinner();
     Ok(())
 }

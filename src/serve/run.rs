@@ -90,7 +90,11 @@ where
             match outcome {
                 Ok(()) => {
                     attempts.push(attempt_record(number, None, score));
-                    ending = (Ending::Succeeded, ErrorCode::None, success_message(self.spec));
+                    ending = (
+                        Ending::Succeeded,
+                        ErrorCode::None,
+                        success_message(self.spec),
+                    );
                     break;
                 }
                 Err(Interrupt::Failed(e)) => {
@@ -123,7 +127,11 @@ where
             success: ending.0 == Ending::Succeeded,
             error_code: ending.1 as u8,
             message: ending.2,
-            object_name: last.0.as_ref().map(|p| p.object_name.clone()).unwrap_or_default(),
+            object_name: last
+                .0
+                .as_ref()
+                .map(|p| p.object_name.clone())
+                .unwrap_or_default(),
             object_pose: pose(last.0.as_ref().map(|p| &p.object_pose)),
             grasp_pose: pose(last.1.as_ref().map(|p| &p.grasp_pose)),
             attempts,
@@ -156,7 +164,8 @@ where
             let plan = planned.clone();
             self.stage(stage, move |p| p.execute(&plan, step)).await?;
         }
-        self.stage(Stage::Verifying, move |p| p.verify(&planned)).await
+        self.stage(Stage::Verifying, move |p| p.verify(&planned))
+            .await
     }
 
     /// One stage: checks cancel and time, reports feedback, runs the call on the worker.
@@ -177,11 +186,16 @@ where
                 Ending::Aborted,
                 StageError::new(
                     ErrorCode::Timeout,
-                    format!("time limit of {:.3} s reached during {stage:?}", limit.as_secs_f64()),
+                    format!(
+                        "time limit of {:.3} s reached during {stage:?}",
+                        limit.as_secs_f64()
+                    ),
                 ),
             )
         };
-        let left = limit.checked_sub(self.started.elapsed()).ok_or_else(timeout)?;
+        let left = limit
+            .checked_sub(self.started.elapsed())
+            .ok_or_else(timeout)?;
         (self.feedback)(PickFeedback {
             stage: stage as u8,
             attempt: self.attempt,

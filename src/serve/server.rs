@@ -182,14 +182,15 @@ impl PickServer {
             let Some(goal) = self.action.get_new_goal(handle.clone()) else {
                 continue;
             };
-            let decision = validate_goal(&goal, &self.config.goals, &self.objects).and_then(|spec| {
-                admit(
-                    &self.config.goals,
-                    running.borrow().is_some(),
-                    waiting.borrow().len(),
-                )
-                .map(|()| spec)
-            });
+            let decision =
+                validate_goal(&goal, &self.config.goals, &self.objects).and_then(|spec| {
+                    admit(
+                        &self.config.goals,
+                        running.borrow().is_some(),
+                        waiting.borrow().len(),
+                    )
+                    .map(|()| spec)
+                });
             match decision {
                 Ok(spec) => match self.action.accept_goal(handle).await {
                     Ok(handle) => {
@@ -259,7 +260,13 @@ impl PickServer {
                     }
                 }
             };
-            let run = GoalRun::new(&self.worker, &spec, &self.config.frames.camera, &cancel, feedback);
+            let run = GoalRun::new(
+                &self.worker,
+                &spec,
+                &self.config.frames.camera,
+                &cancel,
+                feedback,
+            );
             let (ending, result) = run.run().await;
             info!(goal = ?executing.goal_id(), ?ending, code = result.error_code, message = %result.message, "goal ended");
             running.borrow_mut().take();
@@ -292,8 +299,9 @@ impl PickServer {
             }
             let dequeued: Vec<Waiting> = {
                 let mut queue = waiting.borrow_mut();
-                let (hit, keep): (Vec<Waiting>, Vec<Waiting>) =
-                    queue.drain(..).partition(|w| request.contains_goal(&w.handle.goal_id()));
+                let (hit, keep): (Vec<Waiting>, Vec<Waiting>) = queue
+                    .drain(..)
+                    .partition(|w| request.contains_goal(&w.handle.goal_id()));
                 *queue = keep.into();
                 hit
             };
@@ -309,12 +317,20 @@ impl PickServer {
                     Err(e) => warn!("canceling a waiting goal: {e:?}"),
                 }
             }
-            if let Err(e) = self.action.respond_to_cancel_requests(&request, canceling.into_iter()).await {
+            if let Err(e) = self
+                .action
+                .respond_to_cancel_requests(&request, canceling.into_iter())
+                .await
+            {
                 warn!("answering a cancel request: {e:?}");
             }
             for executing in ended {
                 let result = canceled_while_waiting();
-                if finished.send((executing, Ending::Canceled, result)).await.is_err() {
+                if finished
+                    .send((executing, Ending::Canceled, result))
+                    .await
+                    .is_err()
+                {
                     return;
                 }
             }

@@ -41,7 +41,10 @@ impl SimPipeline {
     fn missing(&self, part: &str) -> StageError {
         StageError::new(
             ErrorCode::Unavailable,
-            format!("sim mode (seed {}): {part} is not available in sim-harness yet", self.seed),
+            format!(
+                "sim mode (seed {}): {part} is not available in sim-harness yet",
+                self.seed
+            ),
         )
     }
 }

@@ -12,7 +12,8 @@ use super::camera::rgbd_frame;
 use super::codes::ErrorCode;
 use super::config::TopicsConfig;
 use super::msgs::{
-    CameraInfo, DurationMsg, Header, Image, JointTrajectory, JointTrajectoryPoint, Pose, PoseStamped,
+    CameraInfo, DurationMsg, Header, Image, JointTrajectory, JointTrajectoryPoint, Pose,
+    PoseStamped,
 };
 use super::pipeline::{
     GraspPlan, JointMotion, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
@@ -35,13 +36,19 @@ pub struct Unavailable(pub &'static str);
 
 impl FrameEstimator for Unavailable {
     fn estimate(&mut self, _: &RgbdFrame, _: &Target) -> StageResult<Perception> {
-        Err(StageError::new(ErrorCode::Unavailable, format!("no pose estimator: {}", self.0)))
+        Err(StageError::new(
+            ErrorCode::Unavailable,
+            format!("no pose estimator: {}", self.0),
+        ))
     }
 }
 
 impl MotionPlanner for Unavailable {
     fn plan(&mut self, _: &Perception) -> StageResult<GraspPlan> {
-        Err(StageError::new(ErrorCode::Unavailable, format!("no grasp planner: {}", self.0)))
+        Err(StageError::new(
+            ErrorCode::Unavailable,
+            format!("no grasp planner: {}", self.0),
+        ))
     }
 }
 
@@ -105,16 +112,34 @@ impl TopicsPipeline {
         let sensor = sensor_qos();
         let output = output_qos();
         let t = topic(node, &config.rgb, "sensor_msgs", "Image", &sensor)?;
-        let rgb = node.create_subscription(&t, None).map_err(|e| create(&config.rgb, &e))?;
+        let rgb = node
+            .create_subscription(&t, None)
+            .map_err(|e| create(&config.rgb, &e))?;
         let t = topic(node, &config.depth, "sensor_msgs", "Image", &sensor)?;
-        let depth = node.create_subscription(&t, None).map_err(|e| create(&config.depth, &e))?;
-        let t = topic(node, &config.camera_info, "sensor_msgs", "CameraInfo", &sensor)?;
+        let depth = node
+            .create_subscription(&t, None)
+            .map_err(|e| create(&config.depth, &e))?;
+        let t = topic(
+            node,
+            &config.camera_info,
+            "sensor_msgs",
+            "CameraInfo",
+            &sensor,
+        )?;
         let info = node
             .create_subscription(&t, None)
             .map_err(|e| create(&config.camera_info, &e))?;
         let t = topic(node, &config.poses, "geometry_msgs", "PoseStamped", &output)?;
-        let poses = node.create_publisher(&t, None).map_err(|e| create(&config.poses, &e))?;
-        let t = topic(node, &config.trajectory, "trajectory_msgs", "JointTrajectory", &output)?;
+        let poses = node
+            .create_publisher(&t, None)
+            .map_err(|e| create(&config.poses, &e))?;
+        let t = topic(
+            node,
+            &config.trajectory,
+            "trajectory_msgs",
+            "JointTrajectory",
+            &output,
+        )?;
         let trajectory = node
             .create_publisher(&t, None)
             .map_err(|e| create(&config.trajectory, &e))?;
@@ -135,10 +160,10 @@ impl TopicsPipeline {
 
     /// Takes everything queued on the camera topics, keeping the newest of each.
     fn drain(&mut self) {
-        fn newest<M: 'static>(sub: &Subscription<M>, slot: &mut Option<M>)
-        where
-            M: serde::de::DeserializeOwned,
-        {
+        fn newest<M: serde::de::DeserializeOwned + 'static>(
+            sub: &Subscription<M>,
+            slot: &mut Option<M>,
+        ) {
             while let Ok(Some((message, _))) = sub.take() {
                 *slot = Some(message);
             }
@@ -172,7 +197,10 @@ impl TopicsPipeline {
                 .collect();
                 return Err(StageError::new(
                     ErrorCode::NoCameraData,
-                    format!("nothing received on {} within {FRAME_WAIT:?}", missing.join(", ")),
+                    format!(
+                        "nothing received on {} within {FRAME_WAIT:?}",
+                        missing.join(", ")
+                    ),
                 ));
             }
             std::thread::sleep(POLL);
@@ -218,7 +246,10 @@ impl PickPipeline for TopicsPipeline {
     fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
         let frame = self.take_frame()?;
         let seen = self.estimator.estimate(&frame, target)?;
-        published(&self.config.poses, self.poses.publish(self.stamped(&seen.object_pose)))?;
+        published(
+            &self.config.poses,
+            self.poses.publish(self.stamped(&seen.object_pose)),
+        )?;
         Ok(seen)
     }
 
@@ -229,7 +260,8 @@ impl PickPipeline for TopicsPipeline {
         })?;
         published(
             &self.config.trajectory,
-            self.trajectory.publish(joint_trajectory(motion, &self.camera_frame)),
+            self.trajectory
+                .publish(joint_trajectory(motion, &self.camera_frame)),
         )?;
         Ok(plan)
     }
@@ -246,7 +278,10 @@ impl PickPipeline for TopicsPipeline {
     }
 
     fn verify(&mut self, _: &GraspPlan) -> StageResult<()> {
-        Err(StageError::new(ErrorCode::Unavailable, "topics mode cannot judge a grasp"))
+        Err(StageError::new(
+            ErrorCode::Unavailable,
+            "topics mode cannot judge a grasp",
+        ))
     }
 }
 

@@ -50,8 +50,12 @@ impl PipelineWorker {
             // The caller may have given up (time limit); then nobody wants the value.
             let _ = reply.send(outcome.map_err(|panic| panic_message(&panic)));
         });
-        let jobs = self.jobs.as_ref().ok_or_else(|| WorkerGone("shut down".into()))?;
-        jobs.send(job).map_err(|_| WorkerGone("thread exited".into()))?;
+        let jobs = self
+            .jobs
+            .as_ref()
+            .ok_or_else(|| WorkerGone("shut down".into()))?;
+        jobs.send(job)
+            .map_err(|_| WorkerGone("thread exited".into()))?;
         match answer.await {
             Ok(Ok(value)) => Ok(value),
             Ok(Err(panic)) => Err(WorkerGone(format!("a stage panicked: {panic}"))),

@@ -23,7 +23,10 @@ pub const WAIT: Duration = Duration::from_secs(10);
 
 /// Known pose of the scripted object and the grasp's offset from it.
 pub fn object_pose() -> Isometry3<f64> {
-    Isometry3::new(Vector3::new(0.05, -0.02, 0.61), Vector3::new(0.2, -0.4, 1.1))
+    Isometry3::new(
+        Vector3::new(0.05, -0.02, 0.61),
+        Vector3::new(0.2, -0.4, 1.1),
+    )
 }
 pub fn grasp_offset() -> Isometry3<f64> {
     Isometry3::new(Vector3::new(0.0, 0.0, -0.12), Vector3::zeros())
@@ -79,7 +82,10 @@ impl PickPipeline for Scripted {
         let left = self.failed_verifies.load(Ordering::SeqCst);
         if left > 0 {
             self.failed_verifies.store(left - 1, Ordering::SeqCst);
-            return Err(StageError::new(ErrorCode::GraspFailed, "object slipped during the lift"));
+            return Err(StageError::new(
+                ErrorCode::GraspFailed,
+                "object slipped during the lift",
+            ));
         }
         Ok(())
     }
@@ -119,8 +125,12 @@ pub fn rig_with(domain: u16, config: ServerConfig, make_pipeline: MakePipeline) 
 /// A client for a server elsewhere (another process).
 pub fn client_rig(domain: u16, config: &ServerConfig) -> Rig {
     let mut node = new_node("/test", "pick_client", domain).unwrap();
-    let client =
-        PickClient::new(&mut node, &config.node.action, config.ros.service_mapping.into()).unwrap();
+    let client = PickClient::new(
+        &mut node,
+        &config.node.action,
+        config.ros.service_mapping.into(),
+    )
+    .unwrap();
     Rig {
         _server: None,
         node,
@@ -162,7 +172,7 @@ pub fn finished(outcome: PickOutcome) -> (GoalStatusEnum, PickResult, Vec<PickFe
             status,
             result,
             feedback,
-        } => (status, result, feedback),
+        } => (status, *result, feedback),
         PickOutcome::Rejected(r) => panic!("goal rejected: {r:?}"),
     }
 }
@@ -173,4 +183,3 @@ pub fn stages(feedback: &[PickFeedback]) -> Vec<(u32, Stage)> {
         .map(|f| (f.attempt, Stage::from_u8(f.stage).expect("a known stage")))
         .collect()
 }
-

@@ -40,7 +40,12 @@ pub fn box_mesh(size: [f64; 3]) -> Mesh {
 }
 
 /// A closed tube around a centreline, `rings` × `around` vertices plus two cap centres.
-fn tube(centreline: &[Point3<f64>], frames: &[(Vector3<f64>, Vector3<f64>)], radius: f64, around: usize) -> Mesh {
+fn tube(
+    centreline: &[Point3<f64>],
+    frames: &[(Vector3<f64>, Vector3<f64>)],
+    radius: f64,
+    around: usize,
+) -> Mesh {
     let mut positions = Vec::new();
     for (c, (u, v)) in centreline.iter().zip(frames) {
         for k in 0..around {
@@ -69,8 +74,16 @@ fn tube(centreline: &[Point3<f64>], frames: &[(Vector3<f64>, Vector3<f64>)], rad
 
 /// A cylinder about z, centred on the origin.
 pub fn cylinder_mesh(diameter: f64, height: f64) -> Mesh {
-    let centreline = [Point3::new(0.0, 0.0, -0.5 * height), Point3::new(0.0, 0.0, 0.5 * height)];
-    tube(&centreline, &[(Vector3::x(), Vector3::y()); 2], 0.5 * diameter, 32)
+    let centreline = [
+        Point3::new(0.0, 0.0, -0.5 * height),
+        Point3::new(0.0, 0.0, 0.5 * height),
+    ];
+    tube(
+        &centreline,
+        &[(Vector3::x(), Vector3::y()); 2],
+        0.5 * diameter,
+        32,
+    )
 }
 
 /// A banana: a tube of `thickness` along an arc of `length` in the x-y plane, bent towards +y.
@@ -81,7 +94,11 @@ pub fn banana_mesh(length: f64, thickness: f64, bend_radius: f64) -> Mesh {
     let mut frames = Vec::new();
     for i in 0..=n {
         let a = -half_angle + 2.0 * half_angle * i as f64 / n as f64;
-        centreline.push(Point3::new(bend_radius * a.sin(), bend_radius * (1.0 - a.cos()), 0.0));
+        centreline.push(Point3::new(
+            bend_radius * a.sin(),
+            bend_radius * (1.0 - a.cos()),
+            0.0,
+        ));
         let tangent = Vector3::new(a.cos(), a.sin(), 0.0);
         let normal = Vector3::new(-a.sin(), a.cos(), 0.0);
         // (u, v) with u × v = tangent keeps the triangles facing outward.
@@ -106,10 +123,28 @@ pub fn grasp_objects() -> Vec<ObjectModel> {
     let about_z = || Symmetry::about_axis(Vector3::z());
     vec![
         model(5, "soup_can", cylinder_mesh(0.068, 0.102), about_z(), 0.35),
-        model(6, "mustard", box_mesh([0.097, 0.067, 0.191]), Symmetry::none(), 0.6),
+        model(
+            6,
+            "mustard",
+            box_mesh([0.097, 0.067, 0.191]),
+            Symmetry::none(),
+            0.6,
+        ),
         model(7, "tuna", cylinder_mesh(0.086, 0.034), about_z(), 0.17),
-        model(11, "banana", banana_mesh(0.178, 0.037, 0.2), Symmetry::none(), 0.12),
-        model(21, "bleach", box_mesh([0.102, 0.068, 0.251]), Symmetry::none(), 1.1),
+        model(
+            11,
+            "banana",
+            banana_mesh(0.178, 0.037, 0.2),
+            Symmetry::none(),
+            0.12,
+        ),
+        model(
+            21,
+            "bleach",
+            box_mesh([0.102, 0.068, 0.251]),
+            Symmetry::none(),
+            1.1,
+        ),
     ]
 }
 
@@ -150,7 +185,13 @@ pub fn resting_rotations(model: &ObjectModel) -> Vec<UnitQuaternion<f64>> {
 }
 
 /// A pose resting `rotation`'s lowest point on the table at (x, y) with a yaw.
-pub fn rest_on_table(model: &ObjectModel, rotation: UnitQuaternion<f64>, x: f64, y: f64, yaw: f64) -> Isometry3<f64> {
+pub fn rest_on_table(
+    model: &ObjectModel,
+    rotation: UnitQuaternion<f64>,
+    x: f64,
+    y: f64,
+    yaw: f64,
+) -> Isometry3<f64> {
     grasp::bench::rest_on_table(model, TABLE_HEIGHT, rotation, x, y, yaw)
 }
 
@@ -190,6 +231,7 @@ impl Robot {
     }
 
     pub fn planner(&self, models: Vec<ObjectModel>) -> GraspPlanner<'_> {
-        GraspPlanner::new(PlannerConfig::default(), models, &self.robot, &self.gripper).expect("planner builds")
+        GraspPlanner::new(PlannerConfig::default(), models, &self.robot, &self.gripper)
+            .expect("planner builds")
     }
 }

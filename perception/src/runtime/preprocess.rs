@@ -215,7 +215,7 @@ mod tests {
         // Far outside clamps to the border.
         assert_eq!(win.choose(0, 0), 0);
         assert_eq!(win.choose(39, 19), 8 * 10 + 9);
-        assert_eq!(CropWindow::from_mask(&vec![false; 4], 2, 1.2, 8), None);
+        assert_eq!(CropWindow::from_mask(&[false; 4], 2, 1.2, 8), None);
     }
 
     #[test]

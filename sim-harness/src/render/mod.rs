@@ -238,3 +238,63 @@ fn validate_instances(instances: &[Instance]) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point3;
+    use perception::Mesh;
+
+    use super::*;
+
+    /// A fan of triangles around a pixel centre, with corners on pixel centres, so many
+    /// pixel centres lie exactly on shared edges: each covered pixel is visited exactly once,
+    /// and there are no holes inside the fan.
+    #[test]
+    fn shared_edges_are_covered_exactly_once() {
+        let cam = CameraIntrinsics {
+            width: 64,
+            height: 48,
+            fx: 50.0,
+            fy: 50.0,
+            cx: 31.5,
+            cy: 23.5,
+        };
+        let at_pixel =
+            |u: f64, v: f64| Point3::new((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+        let rim = [
+            (40.0, 20.0),
+            (36.0, 30.0),
+            (24.0, 32.0),
+            (14.0, 22.0),
+            (20.0, 8.0),
+            (34.0, 6.0),
+        ];
+        let mut positions = vec![at_pixel(28.0, 20.0)];
+        positions.extend(rim.iter().map(|&(u, v)| at_pixel(u, v)));
+        // Counter-clockwise seen from the camera: the rim runs clockwise in image coordinates.
+        let triangles = (0..6u32).map(|k| [0, 1 + (k + 1) % 6, 1 + k]).collect();
+        let mesh = RenderMesh::new(&Mesh::uniform(positions, triangles, [1, 2, 3]), "fan").unwrap();
+        let instance = Instance {
+            mesh: &mesh,
+            model_to_camera: Isometry3::identity(),
+            id: 1,
+        };
+        let light = shade::ShadingLight::new(&Light::default());
+        let geometry = setup::build(std::slice::from_ref(&instance), &cam, 0.1, &light);
+        assert_eq!(geometry.raster.len(), 6);
+        let mut visits = vec![0u32; cam.pixel_count()];
+        let bins = raster::bin_by_band(&geometry.raster, cam.height);
+        for (band, bin) in bins.iter().enumerate() {
+            let rows = band * BAND_ROWS..((band + 1) * BAND_ROWS).min(48);
+            let offset = band * BAND_ROWS * 64;
+            raster::rasterize_band(&geometry.raster, bin, rows, 64, |i, _, _| {
+                visits[offset + i] += 1
+            });
+        }
+        assert!(visits.iter().all(|&n| n <= 1), "a pixel was covered twice");
+        // The fan's centre and the pixel centres along its spokes are covered.
+        assert_eq!(visits[20 * 64 + 28], 1);
+        assert_eq!(visits[20 * 64 + 34], 1, "on the spoke to (40, 20)");
+        assert!(visits.iter().sum::<u32>() > 300);
+    }
+}

@@ -332,7 +332,7 @@ impl Synthesizer {
             rgbd,
         };
         for (placement, instance) in placements.iter().zip(&instances).take(annotated) {
-            let model: &ObjectModel = world
+            let model: &ObjectModel = self
                 .catalog
                 .by_id(placement.obj_id)
                 .expect("placements name catalog objects");
