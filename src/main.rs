@@ -26,6 +26,10 @@ enum Command {
     },
     /// Run the ROS 2 node offering the /densegrasp/pick action.
     Serve(cmd::serve::Args),
+    /// The paper's 60-grasp experiment in simulation, with its report.
+    Protocol(cmd::protocol::Args),
+    /// Clear one simulated table with the full pipeline; an HTML page of the steps.
+    Demo(cmd::demo::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -42,5 +46,7 @@ fn main() -> anyhow::Result<()> {
         Command::Eval(args) => cmd::eval::run(args),
         Command::Bench { which } => cmd::bench::run(which),
         Command::Serve(args) => cmd::serve::run(args),
+        Command::Protocol(args) => cmd::protocol::run(args),
+        Command::Demo(args) => cmd::demo::run(args),
     }
 }

@@ -55,6 +55,18 @@ pub fn min_grip_force(
     load: &Vector3<f64>,
     friction: Friction,
 ) -> Result<ClosureForces, ClosureFailure> {
+    min_grip_wrench(contacts, centre_of_mass, load, &Vector3::zeros(), friction)
+}
+
+/// As [`min_grip_force`], with a load moment about the centre of mass as well (e.g. the
+/// inertial −I·α of a shake): the contacts must supply −`load` and −`moment`.
+pub fn min_grip_wrench(
+    contacts: &[Contact],
+    centre_of_mass: &Point3<f64>,
+    load: &Vector3<f64>,
+    moment: &Vector3<f64>,
+    friction: Friction,
+) -> Result<ClosureForces, ClosureFailure> {
     let n_contacts = contacts.len();
     let n_vars = VARS_PER_CONTACT * n_contacts + 1;
     let bound = n_vars - 1;
@@ -79,7 +91,7 @@ pub fn min_grip_force(
             }
         }
         rows.push(row);
-        b.push(if k < 3 { -load[k] } else { 0.0 });
+        b.push(if k < 3 { -load[k] } else { -moment[k - 3] });
     }
     let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(6)];
     // Friction cones: s = (μλ, tₐ, tᵦ) ∈ SOC, written as s = b − A·x with b = 0.

@@ -7,7 +7,10 @@ use perception::mesh_io::LengthUnit;
 use perception::{Aabb, ObjectModel};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 
-const YCB_MODELS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/ycbv/models");
+const YCB_MODELS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/assets/ycbv/models"
+);
 
 /// (name, bounding box x × y × z in mm, mass kg) of the paper's objects, in BOP id order.
 const TARGETS: [(&str, [f64; 3], f64); 5] = [
@@ -52,7 +55,11 @@ fn every_builtin_mesh_is_closed_coloured_and_encloses_volume() {
         model.mesh.check_watertight(&model.name).unwrap();
         let volume = model.mesh.volume();
         let box_volume = model.bbox.size().product();
-        assert!(volume > 0.0 && volume <= box_volume * (1.0 + 1e-9), "{}: {volume}", model.name);
+        assert!(
+            volume > 0.0 && volume <= box_volume * (1.0 + 1e-9),
+            "{}: {volume}",
+            model.name
+        );
         let colours = model.mesh.colors.as_ref().unwrap();
         assert_eq!(colours.len(), model.mesh.positions.len());
     }
@@ -103,7 +110,11 @@ fn assert_can_colours_are_rotation_invariant(model: &ObjectModel) {
     let colours = model.mesh.colors.as_ref().unwrap();
     let mut bands: std::collections::BTreeMap<(i64, i64, [u8; 3]), usize> = Default::default();
     for (p, c) in model.mesh.positions.iter().zip(colours) {
-        let key = ((p.z * 1e6).round() as i64, (p.coords.xy().norm() * 1e6).round() as i64, *c);
+        let key = (
+            (p.z * 1e6).round() as i64,
+            (p.coords.xy().norm() * 1e6).round() as i64,
+            *c,
+        );
         *bands.entry(key).or_default() += 1;
     }
     let mut per_ring: std::collections::BTreeMap<(i64, i64), usize> = Default::default();
@@ -112,7 +123,11 @@ fn assert_can_colours_are_rotation_invariant(model: &ObjectModel) {
     }
     // A seam ring holds two colours (below and above); never more, and no ring mixes
     // colours around its circumference otherwise.
-    assert!(per_ring.values().all(|&n| n <= 2), "{}: mixed ring colours", model.name);
+    assert!(
+        per_ring.values().all(|&n| n <= 2),
+        "{}: mixed ring colours",
+        model.name
+    );
 }
 
 #[test]
@@ -131,16 +146,17 @@ fn builtin_extents_match_the_real_ycb_scans() {
         let real = sorted_extents(Aabb::from_points(&points).size());
         let ours = sorted_extents(catalog.by_name(name).unwrap().bbox.size());
         for k in 0..3 {
-            assert!((real[k] - ours[k]).abs() < 0.003, "{name}: real {real:?}, ours {ours:?}");
+            assert!(
+                (real[k] - ours[k]).abs() < 0.003,
+                "{name}: real {real:?}, ours {ours:?}"
+            );
         }
     }
 }
 
 #[test]
 fn real_meshes_load_from_a_folder_by_config() {
-    let yaml = format!(
-        "dir: {YCB_MODELS}\nunit: m\nnames: [005_tomato_soup_can, 011_banana]\n"
-    );
+    let yaml = format!("dir: {YCB_MODELS}\nunit: m\nnames: [005_tomato_soup_can, 011_banana]\n");
     let config: CatalogConfig = serde_saphyr::from_str(&yaml).unwrap();
     let catalog = Catalog::from_config(&config, Path::new("/")).unwrap();
     assert_eq!(catalog.objects.len(), 2);
@@ -150,7 +166,10 @@ fn real_meshes_load_from_a_folder_by_config() {
     let real = sorted_extents(banana.bbox.size());
     let procedural = sorted_extents(ours.by_name("011_banana").unwrap().bbox.size());
     for k in 0..3 {
-        assert!((real[k] - procedural[k]).abs() < 0.003, "{real:?} vs {procedural:?}");
+        assert!(
+            (real[k] - procedural[k]).abs() < 0.003,
+            "{real:?} vs {procedural:?}"
+        );
     }
     // Distractors follow the loaded objects.
     assert_eq!(catalog.distractors[0].id, 3);
@@ -167,7 +186,10 @@ fn unknown_objects_and_masses_are_named() {
         masses: Default::default(),
     };
     let err = Catalog::from_dir(&missing).unwrap_err().to_string();
-    assert!(err.contains("objects.names[1]") && err.contains("999_nothing"), "{err}");
+    assert!(
+        err.contains("objects.names[1]") && err.contains("999_nothing"),
+        "{err}"
+    );
     let no_mass = DirCatalog {
         names: vec!["025_mug".into()],
         ..missing

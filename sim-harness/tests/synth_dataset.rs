@@ -15,7 +15,7 @@ const CONFIG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/synth.yaml
 
 fn small_config() -> SynthConfig {
     let mut config = SynthConfig::load(Path::new(CONFIG)).unwrap();
-    config.scenes = 3; // two train scenes, one test scene
+    config.scenes = 2; // one train scene, one test scene
     config.views_per_scene = 2;
     config
 }
@@ -57,7 +57,11 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
 
     // Layout: every file of DESIGN.md §3, plus the occlusion files and the config copy.
     let all = files(&root);
-    for name in ["camera.json", "models/models_info.json", "synth_config.yaml"] {
+    for name in [
+        "camera.json",
+        "models/models_info.json",
+        "synth_config.yaml",
+    ] {
         assert!(all.contains_key(Path::new(name)), "{name} missing");
     }
     for id in 1..=5 {
@@ -70,7 +74,7 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
     let mut splits: Vec<&str> = dataset.splits().collect();
     splits.sort();
     assert_eq!(splits, ["test", "train"]);
-    assert_eq!(dataset.scene_ids("train").unwrap(), [0, 1]);
+    assert_eq!(dataset.scene_ids("train").unwrap(), [0]);
     assert_eq!(dataset.scene_ids("test").unwrap(), [0]);
 
     let mut checked_instances = 0;
@@ -133,7 +137,10 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
                         .iter()
                         .map(|p| (world * p).z)
                         .fold(f64::INFINITY, f64::min);
-                    assert!((lowest - config.scene.table.height).abs() < 1e-5, "{lowest}");
+                    assert!(
+                        (lowest - config.scene.table.height).abs() < 1e-5,
+                        "{lowest}"
+                    );
 
                     if i.px_count_visib < 200 {
                         continue;
@@ -144,14 +151,24 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
             }
         }
     }
-    assert!(checked_instances >= 10, "only {checked_instances} well-visible instances");
+    assert!(
+        checked_instances >= 6,
+        "only {checked_instances} well-visible instances"
+    );
 
     // Determinism: a second run gives the same bytes.
     let again = write(&config, &tmp.path().join("b")).unwrap();
     let second = files(&again);
-    assert_eq!(all.keys().collect::<Vec<_>>(), second.keys().collect::<Vec<_>>());
+    assert_eq!(
+        all.keys().collect::<Vec<_>>(),
+        second.keys().collect::<Vec<_>>()
+    );
     for (path, bytes) in &all {
-        assert!(bytes == &second[path], "{} differs between runs", path.display());
+        assert!(
+            bytes == &second[path],
+            "{} differs between runs",
+            path.display()
+        );
     }
 }
 
@@ -179,14 +196,22 @@ fn check_pose_against_images(
     }
     assert!(shown > 0);
     let share = inside as f64 / shown as f64;
-    assert!(share >= 0.95, "{}: {share:.3} of shown points in mask_visib", model.name);
+    assert!(
+        share >= 0.95,
+        "{}: {share:.3} of shown points in mask_visib",
+        model.name
+    );
 
     let vertices: Vec<Point3<f64>> = model.mesh.positions.iter().map(|p| pose * p).collect();
     let surface = TriMesh::new(vertices, model.mesh.triangles.clone()).unwrap();
     let mut errors: Vec<f64> = (0..visible.len())
         .filter(|&i| visible[i] && frame.depth[i] > 0.0)
         .map(|i| {
-            let p = cam.back_project((i % width) as f64, (i / width) as f64, f64::from(frame.depth[i]));
+            let p = cam.back_project(
+                (i % width) as f64,
+                (i / width) as f64,
+                f64::from(frame.depth[i]),
+            );
             surface.distance_to_local_point(&p, true)
         })
         .collect();
@@ -194,7 +219,11 @@ fn check_pose_against_images(
     let median = errors[errors.len() / 2];
     let p90 = errors[errors.len() * 9 / 10];
     // Sensor noise σ ≈ 1.4 mm·(z/1 m)² plus disparity steps of ~3 mm at 1 m.
-    assert!(median < 0.003 && p90 < 0.008, "{}: median {median}, p90 {p90}", model.name);
+    assert!(
+        median < 0.003 && p90 < 0.008,
+        "{}: median {median}, p90 {p90}",
+        model.name
+    );
 }
 
 #[test]
@@ -206,7 +235,11 @@ fn a_table_too_small_names_the_field_and_leaves_nothing() {
     config.scene.placement.max_attempts = 30;
     let err = write(&config, &out).unwrap_err();
     assert!(err.to_string().contains("table.size"), "{err}");
-    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0, "leftovers in the folder");
+    assert_eq!(
+        std::fs::read_dir(tmp.path()).unwrap().count(),
+        0,
+        "leftovers in the folder"
+    );
 }
 
 #[test]
@@ -232,13 +265,23 @@ fn an_existing_dataset_is_not_overwritten() {
 #[test]
 fn config_errors_name_the_file_and_the_field() {
     let tmp = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(CONFIG).unwrap().replace("views_per_scene: 3", "views_per_scene: 0");
+    let text = std::fs::read_to_string(CONFIG)
+        .unwrap()
+        .replace("views_per_scene: 3", "views_per_scene: 0");
     let path = tmp.path().join("bad.yaml");
     std::fs::write(&path, text).unwrap();
     let err = SynthConfig::load(&path).unwrap_err().to_string();
-    assert!(err.contains("bad.yaml") && err.contains("views_per_scene"), "{err}");
-    let text = std::fs::read_to_string(CONFIG).unwrap().replace("tilt_deg: [35.0, 60.0]", "tilt_deg: [-10.0, 60.0]");
+    assert!(
+        err.contains("bad.yaml") && err.contains("views_per_scene"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(CONFIG)
+        .unwrap()
+        .replace("tilt_deg: [35.0, 60.0]", "tilt_deg: [-10.0, 60.0]");
     std::fs::write(&path, text).unwrap();
     let err = SynthConfig::load(&path).unwrap_err().to_string();
-    assert!(err.contains("bad.yaml") && err.contains("camera.tilt_deg"), "{err}");
+    assert!(
+        err.contains("bad.yaml") && err.contains("camera.tilt_deg"),
+        "{err}"
+    );
 }

@@ -30,8 +30,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let config_dir = args.config.parent().unwrap_or_else(|| ".".as_ref());
     let progress = ProgressBar::new(0).with_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} frames [{elapsed_precise} < {eta}] {per_sec}")
-            .context("progress bar template")?,
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames [{elapsed_precise} < {eta}] {per_sec}",
+        )
+        .context("progress bar template")?,
     );
     let report = synthesize(&config, config_dir, &args.out, &progress)?;
     progress.finish_and_clear();

@@ -92,12 +92,13 @@ class FrameRecord:
         return np.ascontiguousarray(rgb[:, :, :3])
 
     def load_depth(self) -> np.ndarray:
-        """Depth in metres (0 = invalid), float64."""
+        """Depth in metres (0 = invalid) as float32, computed as the Rust reader does:
+        f32(raw · (depth_scale · 1e-3)) in float64."""
         raw = read_image(self.depth_path(), "depth")
         if raw.ndim != 2:
             raise DataError(self.depth_path(), "depth", f"expected one channel, got {raw.shape}")
         self._check_size(raw, self.depth_path())
-        return raw.astype(np.float64) * (self.depth_scale / 1000.0)
+        return (raw.astype(np.float64) * (self.depth_scale * 1e-3)).astype(np.float32)
 
     def load_mask(self, gt_index: int, kind: str = "mask_visib") -> np.ndarray:
         path = self.mask_path(gt_index, kind)

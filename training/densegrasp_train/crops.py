@@ -72,8 +72,8 @@ def crop_image(rgb: np.ndarray, box: CropBox, size: int) -> np.ndarray:
     """Nearest-neighbour resampling of the box to size × size; black outside the image."""
     h, w = rgb.shape[:2]
     centres = np.arange(size) + 0.5
-    xs = np.floor(box.x0 + centres * box.sx / size).astype(np.int64)
-    ys = np.floor(box.y0 + centres * box.sy / size).astype(np.int64)
+    xs = np.floor(box.x0 + centres * (box.sx / size)).astype(np.int64)
+    ys = np.floor(box.y0 + centres * (box.sy / size)).astype(np.int64)
     inside = (ys[:, None] >= 0) & (ys[:, None] < h) & (xs[None] >= 0) & (xs[None] < w)
     out = rgb[ys.clip(0, h - 1)[:, None], xs.clip(0, w - 1)[None]]
     out[~inside] = 0
@@ -107,7 +107,9 @@ def choose_indices(us: np.ndarray, vs: np.ndarray, box: CropBox, size: int) -> n
 
 
 def back_project(us: np.ndarray, vs: np.ndarray, z: np.ndarray, camera: dict) -> np.ndarray:
-    """Camera-frame points [n, 3] of pixel centres (u, v) at metric depth z, float64."""
+    """Camera-frame points [n, 3] of pixel centres (u, v) at metric depth z, in float64
+    (z as stored, usually float32)."""
+    z = np.asarray(z, np.float64)
     x = (us - camera["cx"]) * z / camera["fx"]
     y = (vs - camera["cy"]) * z / camera["fy"]
     return np.stack([x, y, z], 1)

@@ -78,7 +78,7 @@ def write_golden(pipeline: Pipeline, dataset: BopDataset, split: str, out: Path)
     for frame in dataset.frames(split):
         rgb, depth = frame.load_rgb(), frame.load_depth()
         depth_mm = np.round(depth * 1000.0).astype(np.uint16)
-        depth = depth_mm.astype(np.float64) / 1000.0  # what the Rust side reads back
+        depth = (depth_mm.astype(np.float64) * 1e-3).astype(np.float32)  # as Rust reads it
         masks = {}
         for inst in frame.instances:  # one mask per object id (the first instance)
             masks.setdefault(inst.obj_id, (inst.obj_id, frame.load_mask(inst.gt_index)))

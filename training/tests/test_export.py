@@ -33,10 +33,8 @@ def contract_inputs(rgb, depth, mask, cam, m):
     crop = np.zeros((s_out, s_out, 3), np.uint8)
     for j in range(s_out):
         for i in range(s_out):
-            u, v = (
-                int(np.floor(x0 + (i + 0.5) * s / s_out)),
-                int(np.floor(y0 + (j + 0.5) * s / s_out)),
-            )
+            u = int(np.floor(x0 + (i + 0.5) * (s / s_out)))
+            v = int(np.floor(y0 + (j + 0.5) * (s / s_out)))
             if 0 <= u < rgb.shape[1] and 0 <= v < rgb.shape[0]:
                 crop[j, i] = rgb[v, u]
     vs, us = np.nonzero(mask & (depth > 0))
@@ -69,7 +67,10 @@ def test_export_parity_and_golden_replay(tiny_config, tmp_path):
     golden = json.loads((out / "golden" / "golden.json").read_text())
     g = out / "golden"
     rgb = np.asarray(Image.open(g / "rgb.png"))
-    depth = np.asarray(Image.open(g / "depth.png")).astype(np.float64) / 1000.0
+    depth_f32 = (np.asarray(Image.open(g / "depth.png")).astype(np.float64) * 1e-3).astype(
+        np.float32
+    )
+    depth = depth_f32.astype(np.float64)
     checked = 0
     for obj in golden["objects"]:
         if "choose" not in obj:

@@ -212,8 +212,8 @@ mod tests {
         assert_eq!(win.source_pixel(9, 9), (33, 23));
         // Source (20, 10): i = floor(15.5 · 10 / 30) = 5, j = floor(15.5/3) = 5.
         assert_eq!(win.choose(20, 10), 55);
-        // Far outside clamps to the border.
-        assert_eq!(win.choose(0, 0), 0);
+        // Left of the crop, i clamps to 0; j = floor(5.5 / 3) = 1. Right of it, i clamps to 9.
+        assert_eq!(win.choose(0, 0), 10);
         assert_eq!(win.choose(39, 19), 8 * 10 + 9);
         assert_eq!(CropWindow::from_mask(&[false; 4], 2, 1.2, 8), None);
     }

@@ -42,7 +42,11 @@ fn cuboid() -> Mesh {
         Ring::sampled(4, corner, |_, _| [220, 120, 30])
     };
     let face_centre = |z: f64| (Point3::new(0.0, 0.0, z), [220, 120, 30]);
-    loft(face_centre(-1.0), &[corners(-1.0), corners(1.0)], face_centre(1.0))
+    loft(
+        face_centre(-1.0),
+        &[corners(-1.0), corners(1.0)],
+        face_centre(1.0),
+    )
 }
 
 /// A closed cylinder with a dark top disc suggesting the opening.
@@ -69,9 +73,8 @@ fn ball() -> Mesh {
     let rings: Vec<Ring> = (1..RINGS)
         .map(|i| {
             let polar = std::f64::consts::PI * i as f64 / RINGS as f64;
-            let point = |t: f64| {
-                Point3::new(polar.sin() * t.cos(), polar.sin() * t.sin(), -polar.cos())
-            };
+            let point =
+                |t: f64| Point3::new(polar.sin() * t.cos(), polar.sin() * t.sin(), -polar.cos());
             Ring::sampled(48, point, |_, _| GREEN)
         })
         .collect();
@@ -99,6 +102,7 @@ fn box_flips() -> Symmetry {
 /// Two continuous axes generate every rotation of the ball.
 fn sphere() -> Symmetry {
     let mut s = about_z();
-    s.continuous.extend(Symmetry::about_axis(Vector3::x()).continuous);
+    s.continuous
+        .extend(Symmetry::about_axis(Vector3::x()).continuous);
     s
 }

@@ -26,7 +26,11 @@ impl Ring {
             .map(|k| std::f64::consts::TAU * k as f64 / n as f64)
             .collect();
         let points: Vec<Point3<f64>> = angles.iter().map(|&t| shape(t)).collect();
-        let colors = angles.iter().zip(&points).map(|(&t, p)| color(t, p)).collect();
+        let colors = angles
+            .iter()
+            .zip(&points)
+            .map(|(&t, p)| color(t, p))
+            .collect();
         Self { points, colors }
     }
 
@@ -43,14 +47,12 @@ impl Ring {
 ///
 /// The triangles face outward whichever way the rings wind: the orientation is chosen so that
 /// the enclosed volume is positive.
-pub fn loft(
-    start: (Point3<f64>, [u8; 3]),
-    rings: &[Ring],
-    end: (Point3<f64>, [u8; 3]),
-) -> Mesh {
+pub fn loft(start: (Point3<f64>, [u8; 3]), rings: &[Ring], end: (Point3<f64>, [u8; 3])) -> Mesh {
     let n = rings[0].points.len();
     assert!(
-        rings.iter().all(|r| r.points.len() == n && r.colors.len() == n),
+        rings
+            .iter()
+            .all(|r| r.points.len() == n && r.colors.len() == n),
         "loft rings must all have the same number of points"
     );
     let mut positions = vec![start.0];

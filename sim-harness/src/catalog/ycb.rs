@@ -95,7 +95,12 @@ fn tomato_soup_can() -> Mesh {
     can(
         34.0,
         102.0,
-        &[(6.0, SILVER), (50.0, WHITE), (96.0, RED), (f64::INFINITY, SILVER)],
+        &[
+            (6.0, SILVER),
+            (50.0, WHITE),
+            (96.0, RED),
+            (f64::INFINITY, SILVER),
+        ],
     )
 }
 
@@ -200,7 +205,9 @@ fn banana() -> Mesh {
         _ => YELLOW,
     };
     let seams = [0.04, 0.88, 0.95];
-    let mut ts: Vec<f64> = (0..RINGS).map(|i| (i as f64 + 0.5) / RINGS as f64).collect();
+    let mut ts: Vec<f64> = (0..RINGS)
+        .map(|i| (i as f64 + 0.5) / RINGS as f64)
+        .collect();
     ts.extend(seams);
     ts.sort_by(f64::total_cmp);
     let mut rings = Vec::new();
@@ -227,4 +234,3 @@ fn banana() -> Mesh {
 fn about_z() -> Symmetry {
     Symmetry::about_axis(Vector3::z())
 }
-

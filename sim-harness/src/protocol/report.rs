@@ -73,6 +73,8 @@ pub struct AttemptRecord {
     pub timings: StageTimings,
     /// Picture of the attempt, relative to the report's folder.
     pub image: Option<String>,
+    /// What the judge saw: why it failed, or how it succeeded.
+    pub detail: String,
 }
 
 /// Successes of one object with the Wilson 95 % interval of its success rate.
@@ -281,6 +283,7 @@ mod tests {
             pose_error_adds_m: Some(0.004),
             timings: StageTimings::default(),
             image: None,
+            detail: String::new(),
         }
     }
 

@@ -28,9 +28,8 @@ impl CameraChoice {
         let forward = pan * towards_target;
         let right = forward.cross(&Vector3::z()).normalize();
         let down = forward.cross(&right);
-        let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-            right, down, forward,
-        ]));
+        let rotation =
+            Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[right, down, forward]));
         Isometry3::from_parts(
             Translation3::from(position.coords),
             UnitQuaternion::from_rotation_matrix(&rotation),
@@ -114,7 +113,9 @@ mod tests {
         let centre = Point3::new(0.9, 0.0, 0.72);
         check_camera_sees_table(&config, &xtion(), centre).unwrap();
         config.pan_offset_deg = [-5.0, 90.0];
-        let err = check_camera_sees_table(&config, &xtion(), centre).unwrap_err().to_string();
+        let err = check_camera_sees_table(&config, &xtion(), centre)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("camera.pan_offset_deg"), "{err}");
     }
 }

@@ -159,7 +159,10 @@ impl SceneConfig {
         non_negative("lighting.diffuse", l.diffuse[0])?;
         non_negative("placement.edge_margin", self.placement.edge_margin)?;
         if self.placement.max_attempts == 0 {
-            return Err(SceneError::config("placement.max_attempts", "must be at least 1"));
+            return Err(SceneError::config(
+                "placement.max_attempts",
+                "must be at least 1",
+            ));
         }
         Ok(())
     }
@@ -169,7 +172,10 @@ fn positive(field: &str, v: f64) -> Result<(), SceneError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(SceneError::config(field, format!("must be finite and > 0, got {v}")))
+        Err(SceneError::config(
+            field,
+            format!("must be finite and > 0, got {v}"),
+        ))
     }
 }
 
@@ -177,7 +183,10 @@ fn non_negative(field: &str, v: f64) -> Result<(), SceneError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(SceneError::config(field, format!("must be finite and >= 0, got {v}")))
+        Err(SceneError::config(
+            field,
+            format!("must be finite and >= 0, got {v}"),
+        ))
     }
 }
 
@@ -185,6 +194,9 @@ fn interval(field: &str, [lo, hi]: Interval) -> Result<(), SceneError> {
     if lo.is_finite() && hi.is_finite() && lo <= hi {
         Ok(())
     } else {
-        Err(SceneError::config(field, format!("[{lo}, {hi}] is not an interval")))
+        Err(SceneError::config(
+            field,
+            format!("[{lo}, {hi}] is not an interval"),
+        ))
     }
 }

@@ -27,8 +27,7 @@ use crate::render::Light;
 
 pub use camera::{check_camera_sees_table, CameraChoice};
 pub use config::{
-    CameraConfig, FaceChoice, Interval, LightingConfig, PlacementConfig, SceneConfig,
-    TableConfig,
+    CameraConfig, FaceChoice, Interval, LightingConfig, PlacementConfig, SceneConfig, TableConfig,
 };
 pub use resting::{RestingFace, RigidBody};
 
@@ -136,7 +135,10 @@ impl SceneBuilder {
             ));
         }
         let bodies = |models: &[perception::ObjectModel]| {
-            models.iter().map(RigidBody::of).collect::<Result<Vec<_>, _>>()
+            models
+                .iter()
+                .map(RigidBody::of)
+                .collect::<Result<Vec<_>, _>>()
         };
         Ok(Self {
             objects: bodies(&catalog.objects)?,
@@ -173,13 +175,15 @@ impl SceneBuilder {
         let total = chosen.len();
         let mut placed: Vec<(Placement, &RigidBody)> = Vec::with_capacity(total);
         for (body, annotated) in chosen {
-            let pose = self.place(body, &placed, &mut rng).ok_or(SceneError::TableTooSmall {
-                size_x: c.table.size[0],
-                size_y: c.table.size[1],
-                objects: total,
-                obj_id: body.obj_id,
-                attempts: c.placement.max_attempts,
-            })?;
+            let pose = self
+                .place(body, &placed, &mut rng)
+                .ok_or(SceneError::TableTooSmall {
+                    size_x: c.table.size[0],
+                    size_y: c.table.size[1],
+                    objects: total,
+                    obj_id: body.obj_id,
+                    attempts: c.placement.max_attempts,
+                })?;
             let placement = Placement {
                 obj_id: body.obj_id,
                 world_from_object: pose,
@@ -247,8 +251,13 @@ impl SceneBuilder {
             );
             let pose = Isometry3::from_parts(Translation3::from(position), rotation);
             let collides = placed.iter().any(|(other, other_body)| {
-                intersection_test(&pose, &body.hull, &other.world_from_object, &other_body.hull)
-                    .unwrap_or(true)
+                intersection_test(
+                    &pose,
+                    &body.hull,
+                    &other.world_from_object,
+                    &other_body.hull,
+                )
+                .unwrap_or(true)
             });
             if !collides {
                 return Some(pose);
@@ -335,7 +344,9 @@ fn uniform(rng: &mut ChaCha8Rng, [lo, hi]: Interval) -> f64 {
 
 fn random_colour(rng: &mut ChaCha8Rng, [a, b]: [[u8; 3]; 2]) -> [u8; 3] {
     let t: f64 = rng.random();
-    std::array::from_fn(|k| (f64::from(a[k]) + t * (f64::from(b[k]) - f64::from(a[k]))).round() as u8)
+    std::array::from_fn(|k| {
+        (f64::from(a[k]) + t * (f64::from(b[k]) - f64::from(a[k]))).round() as u8
+    })
 }
 
 fn light_direction(lighting: &LightingConfig, rng: &mut ChaCha8Rng) -> Vector3<f64> {

@@ -94,9 +94,10 @@ fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFace> 
                 ids.iter().map(|&i| hull.points()[i as usize]).collect();
             let normal = face.normal.into_inner();
             // Face coordinates: two axes spanning the plane.
-            let u = normal.cross(&Vector3::x()).try_normalize(1e-6).unwrap_or_else(|| {
-                normal.cross(&Vector3::y()).normalize()
-            });
+            let u = normal
+                .cross(&Vector3::x())
+                .try_normalize(1e-6)
+                .unwrap_or_else(|| normal.cross(&Vector3::y()).normalize());
             let v = normal.cross(&u);
             let flat = |p: &Point3<f64>| Point2::new(p.coords.dot(&u), p.coords.dot(&v));
             let polygon = convex_hull_2d(&corners.iter().map(flat).collect::<Vec<_>>());
@@ -178,7 +179,15 @@ mod tests {
     #[test]
     fn planar_hull_drops_inner_and_collinear_points() {
         let p = |x: f64, y: f64| Point2::new(x, y);
-        let points = [p(0., 0.), p(2., 0.), p(1., 0.), p(2., 2.), p(1., 1.), p(0., 2.), p(0., 1.)];
+        let points = [
+            p(0., 0.),
+            p(2., 0.),
+            p(1., 0.),
+            p(2., 2.),
+            p(1., 1.),
+            p(0., 2.),
+            p(0., 1.),
+        ];
         let hull = convex_hull_2d(&points);
         assert_eq!(hull, vec![p(0., 0.), p(2., 0.), p(2., 2.), p(0., 2.)]);
         assert_eq!(polygon_area(&hull), 4.0);
@@ -212,8 +221,16 @@ mod tests {
     #[test]
     fn standing_can_is_stable_and_lying_can_too() {
         let b = body("005_tomato_soup_can");
-        let standing = b.stable_faces.iter().filter(|f| f.normal.z.abs() > 0.999).count();
-        let lying = b.stable_faces.iter().filter(|f| f.normal.z.abs() < 1e-6).count();
+        let standing = b
+            .stable_faces
+            .iter()
+            .filter(|f| f.normal.z.abs() > 0.999)
+            .count();
+        let lying = b
+            .stable_faces
+            .iter()
+            .filter(|f| f.normal.z.abs() < 1e-6)
+            .count();
         assert_eq!(standing, 2);
         assert!(lying >= 32, "{lying} side faces");
         // A tilted face of the bevelled rim is not stable: the centre projects outside it.
@@ -225,7 +242,12 @@ mod tests {
 
     #[test]
     fn centre_of_mass_of_an_offset_cube_is_its_centre() {
-        let mut mesh = Catalog::builtin().unwrap().by_name("distractor_box").unwrap().mesh.clone();
+        let mut mesh = Catalog::builtin()
+            .unwrap()
+            .by_name("distractor_box")
+            .unwrap()
+            .mesh
+            .clone();
         for p in &mut mesh.positions {
             p.x += 0.3;
         }

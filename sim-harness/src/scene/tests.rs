@@ -16,7 +16,12 @@ fn xtion() -> CameraIntrinsics {
 
 fn world_vertices(catalog: &Catalog, p: &Placement) -> Vec<Point3<f64>> {
     let model = catalog.by_id(p.obj_id).unwrap();
-    model.mesh.positions.iter().map(|v| p.world_from_object * v).collect()
+    model
+        .mesh
+        .positions
+        .iter()
+        .map(|v| p.world_from_object * v)
+        .collect()
 }
 
 #[test]
@@ -28,11 +33,18 @@ fn objects_rest_stably_on_the_table_without_touching_each_other() {
     for seed in 0..4 {
         let scene = builder.scene(seed).unwrap();
         assert_eq!(scene.objects.iter().filter(|p| p.annotated).count(), 5);
-        let clouds: Vec<Vec<Point3<f64>>> =
-            scene.objects.iter().map(|p| world_vertices(&catalog, p)).collect();
+        let clouds: Vec<Vec<Point3<f64>>> = scene
+            .objects
+            .iter()
+            .map(|p| world_vertices(&catalog, p))
+            .collect();
         for (p, cloud) in scene.objects.iter().zip(&clouds) {
             let lowest = cloud.iter().map(|v| v.z).fold(f64::INFINITY, f64::min);
-            assert!((lowest - table.height).abs() < 1e-9, "obj {} floats", p.obj_id);
+            assert!(
+                (lowest - table.height).abs() < 1e-9,
+                "obj {} floats",
+                p.obj_id
+            );
             for v in cloud {
                 assert!((v.x - table.centre_x).abs() <= table.size[0] / 2.0 + 1e-9);
                 assert!(v.y.abs() <= table.size[1] / 2.0 + 1e-9);
@@ -46,13 +58,22 @@ fn objects_rest_stably_on_the_table_without_touching_each_other() {
                 .map(|v| v.xy())
                 .collect();
             let polygon = resting::convex_hull_2d(&contact);
-            assert!(polygon.len() >= 3, "obj {} touches in {} points", p.obj_id, contact.len());
+            assert!(
+                polygon.len() >= 3,
+                "obj {} touches in {} points",
+                p.obj_id,
+                contact.len()
+            );
             let n = polygon.len();
             let inside = (0..n).all(|i| {
                 let (a, b) = (polygon[i], polygon[(i + 1) % n]);
                 (b - a).perp(&(com.xy() - a)) >= -1e-12
             });
-            assert!(inside, "obj {}: centre of mass outside its contact polygon", p.obj_id);
+            assert!(
+                inside,
+                "obj {}: centre of mass outside its contact polygon",
+                p.obj_id
+            );
         }
         for i in 0..clouds.len() {
             for j in i + 1..clouds.len() {
@@ -94,7 +115,10 @@ fn cans_also_lie_on_their_side() {
         }
     }
     assert_eq!(standing + lying, 30);
-    assert!(standing > 0 && lying > 0, "standing {standing}, lying {lying}");
+    assert!(
+        standing > 0 && lying > 0,
+        "standing {standing}, lying {lying}"
+    );
 }
 
 #[test]
@@ -105,7 +129,10 @@ fn a_table_too_small_is_refused_naming_the_field() {
     config.placement.max_attempts = 50;
     let builder = SceneBuilder::new(config, &catalog, xtion()).unwrap();
     let err = builder.scene(1).unwrap_err();
-    assert!(matches!(err, SceneError::TableTooSmall { attempts: 50, .. }), "{err}");
+    assert!(
+        matches!(err, SceneError::TableTooSmall { attempts: 50, .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("table.size"), "{err}");
 }
 
@@ -114,7 +141,9 @@ fn a_camera_below_the_table_top_is_refused() {
     let catalog = Catalog::builtin().unwrap();
     let mut config = SceneConfig::default();
     config.camera.tilt_deg = [-20.0, 10.0];
-    let err = SceneBuilder::new(config, &catalog, xtion()).unwrap_err().to_string();
+    let err = SceneBuilder::new(config, &catalog, xtion())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("camera.tilt_deg"), "{err}");
 }
 

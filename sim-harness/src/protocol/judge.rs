@@ -1,0 +1,388 @@
+//! The grasp-success judge: executes a plan against the TRUE world and says whether physics
+//! would let it succeed, with one failure reason when not.
+//!
+//! Checks in execution order, each against the true object poses: the open hand (palm and
+//! fingers) swept from pre-grasp to grasp and the arm along the planned joint path meet
+//! nothing; finger rays along the closing axis touch the true target surface before the hand
+//! closes fully; the real contacts hold the weight within the friction cones and the hand's
+//! force limit; they also hold it through a shake (translational accelerations along ±x, ±y,
+//! ±z and rotational ones about the same axes through the pad midpoint, like ACRONYM's);
+//! the lifted object and hand meet no other object and the arm nothing on the way up.
+
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, Vector3};
+use parry3d_f64::query::intersection_test;
+use parry3d_f64::shape::{ConvexPolyhedron, Shape};
+use perception::ObjectModel;
+use robot_model::{CollisionModel, Environment, JointConfig, Obstacle, RobotModel};
+use serde::{Deserialize, Serialize};
+
+use grasp::candidates::Candidate;
+use grasp::contacts::find_contacts;
+use grasp::force_closure::{min_grip_wrench, Contact, Friction};
+use grasp::model::PreparedModel;
+use grasp::{GraspPlan, HandModel, Table};
+
+use super::report::FailureReason;
+
+const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+/// The physics the judge assumes (YAML `judge`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JudgeConfig {
+    /// Coulomb friction between finger pads and objects.
+    pub friction_mu: f64,
+    /// Soft-finger torsional friction, metres (moment per newton of normal force).
+    pub torsional_friction: f64,
+    /// Largest squeezing force per finger, newtons.
+    pub max_grip_force: f64,
+    /// Shake: translational acceleration of the hand, m/s².
+    pub shake_linear_accel: f64,
+    /// Shake: rotational acceleration about the pad midpoint, rad/s².
+    pub shake_angular_accel: f64,
+    /// Largest step between two checked poses of a swept motion, metres.
+    pub sweep_step: f64,
+    /// Probe offsets and normal tolerance of the finger contact search (as the planner's).
+    pub edge_probe_offsets: Vec<f64>,
+    pub edge_normal_tolerance: f64,
+}
+
+impl Default for JudgeConfig {
+    fn default() -> Self {
+        Self {
+            friction_mu: 0.5,
+            torsional_friction: 0.005,
+            max_grip_force: robot_model::Gripper::MAX_GRIP_FORCE,
+            shake_linear_accel: 5.0,
+            shake_angular_accel: 10.0,
+            sweep_step: 0.005,
+            edge_probe_offsets: vec![0.002, 0.004],
+            edge_normal_tolerance: 0.35,
+        }
+    }
+}
+
+impl JudgeConfig {
+    pub fn validate(&self) -> Result<(), String> {
+        let checks = [
+            ("judge.friction_mu", self.friction_mu, false),
+            ("judge.torsional_friction", self.torsional_friction, false),
+            ("judge.max_grip_force", self.max_grip_force, true),
+            ("judge.shake_linear_accel", self.shake_linear_accel, false),
+            ("judge.shake_angular_accel", self.shake_angular_accel, false),
+            ("judge.sweep_step", self.sweep_step, true),
+            ("judge.edge_normal_tolerance", self.edge_normal_tolerance, true),
+        ];
+        for (field, v, strictly) in checks {
+            let ok = v.is_finite() && if strictly { v > 0.0 } else { v >= 0.0 };
+            if !ok {
+                return Err(format!("field `{field}`: must be finite and {} 0, got {v}", if strictly { ">" } else { "≥" }));
+            }
+        }
+        if self.edge_probe_offsets.is_empty()
+            || self.edge_probe_offsets[0] <= 0.0
+            || self.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0])
+        {
+            return Err("field `judge.edge_probe_offsets`: must be positive and increasing".into());
+        }
+        Ok(())
+    }
+}
+
+/// One true object: its model, the shapes the judge tests it with, and its world pose.
+pub struct TrueBody<'a> {
+    /// The model with its surface (finger rays, hand contacts) and centre of mass.
+    pub prepared: &'a PreparedModel,
+    /// The convex hull, for object–object tests of the lift.
+    pub hull: &'a ConvexPolyhedron,
+    /// model → world.
+    pub pose: Isometry3<f64>,
+}
+
+impl TrueBody<'_> {
+    fn model(&self) -> &ObjectModel {
+        &self.prepared.model
+    }
+}
+
+/// The world as it really is during one attempt.
+pub struct TrueWorld<'a> {
+    pub table: Table,
+    pub objects: Vec<TrueBody<'a>>,
+    /// The robot's odometry origin in the world (the plans' frame).
+    pub robot_base: Isometry3<f64>,
+}
+
+/// What happened when the plan was executed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// `None` on success.
+    pub failure: Option<(FailureReason, String)>,
+    /// The real finger contacts, when both fingers touched.
+    pub contacts: Option<[Contact; 2]>,
+    /// Largest normal force the hold and the shake needed, newtons.
+    pub required_force: Option<f64>,
+}
+
+pub struct Judge<'m> {
+    config: JudgeConfig,
+    hand: &'m HandModel<'m>,
+    collision: CollisionModel<'m>,
+}
+
+impl<'m> Judge<'m> {
+    pub fn new(config: JudgeConfig, robot: &'m RobotModel, hand: &'m HandModel<'m>) -> Self {
+        Self {
+            config,
+            hand,
+            collision: CollisionModel::hsrb(robot),
+        }
+    }
+
+    /// Executes `plan` on object `target` of `world` (index into `world.objects`).
+    pub fn judge(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Verdict {
+        let fail = |reason, detail: String, contacts, required_force| Verdict {
+            failure: Some((reason, detail)),
+            contacts,
+            required_force,
+        };
+        let base = world.robot_base;
+        let [pre, grasp, lift] = [plan.pre_grasp, plan.grasp, plan.lift].map(|p| base * p);
+        let open = self.hand.place(plan.opening, &pre);
+        if let Some(what) = self.sweep_hand(&open, &pre, &grasp, world, None) {
+            return fail(FailureReason::CollisionOnApproach, format!("hand meets {what}"), None, None);
+        }
+        let env = self.environment(world, target);
+        if let Some(what) = self.sweep_arm(&plan.bodies[0].joints, &plan.bodies[1].joints, &env) {
+            return fail(FailureReason::CollisionOnApproach, format!("arm meets {what}"), None, None);
+        }
+
+        let body = &world.objects[target];
+        let candidate = executed_candidate(self.hand, &grasp, plan.candidate);
+        let (min_opening, _) = self.hand.opening_range();
+        let pair = find_contacts(
+            body.prepared.trimesh(),
+            &body.pose,
+            &candidate,
+            plan.opening,
+            &self.config.edge_probe_offsets,
+            self.config.edge_normal_tolerance,
+        );
+        let pair = match pair {
+            Some(p) if p.width >= min_opening => p,
+            Some(p) => {
+                let detail = format!("fingers close to {:.1} mm, below the hand's minimum", 1e3 * p.width);
+                return fail(FailureReason::MissedContact, detail, None, None);
+            }
+            None => {
+                return fail(FailureReason::MissedContact, "a finger touches no surface of the target".into(), None, None)
+            }
+        };
+        let contacts = Some(pair.contacts);
+
+        let hold = self.required_force(&pair.contacts, body, &candidate.centre, &[Load::Still]);
+        let hold = match hold {
+            Ok(f) if f <= self.config.max_grip_force => f,
+            Ok(f) => return fail(FailureReason::Slipped, format!("holding the weight needs {f:.1} N per finger"), contacts, Some(f)),
+            Err(e) => return fail(FailureReason::Slipped, e, contacts, None),
+        };
+        let shake = self.required_force(&pair.contacts, body, &candidate.centre, &shake_loads(&self.config));
+        let required = match shake {
+            Ok(f) if f <= self.config.max_grip_force => f.max(hold),
+            Ok(f) => return fail(FailureReason::DroppedInShake, format!("the shake needs {f:.1} N per finger"), contacts, Some(f)),
+            Err(e) => return fail(FailureReason::DroppedInShake, e, contacts, Some(hold)),
+        };
+
+        let closed = self.hand.place(pair.width, &grasp);
+        if let Some(what) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
+            return fail(FailureReason::CollisionOnLift, format!("lifted object or hand meets {what}"), contacts, Some(required));
+        }
+        if let Some(what) = self.sweep_arm(&plan.bodies[1].joints, &plan.bodies[2].joints, &env) {
+            return fail(FailureReason::CollisionOnLift, format!("arm meets {what}"), contacts, Some(required));
+        }
+        Verdict {
+            failure: None,
+            contacts,
+            required_force: Some(required),
+        }
+    }
+
+    /// The hand parts (placed at `from`) moved rigidly to `to`, checked in steps against the
+    /// table and the true objects. With `carrying`, that object moves with the hand and the
+    /// table is not checked (the object leaves it).
+    fn sweep_hand(
+        &self,
+        parts: &[grasp::obstacles::Placed],
+        from: &Isometry3<f64>,
+        to: &Isometry3<f64>,
+        world: &TrueWorld,
+        carrying: Option<usize>,
+    ) -> Option<String> {
+        let shift = to.translation.vector - from.translation.vector;
+        let steps = (shift.norm() / self.config.sweep_step).ceil().max(1.0) as usize;
+        let (table_box, table_pose) = world.table.cuboid();
+        for k in 0..=steps {
+            let t = Translation3::from(shift * (k as f64 / steps as f64));
+            let moved = |pose: &Isometry3<f64>| t * pose;
+            for (shape, pose) in parts {
+                let pose = moved(pose);
+                if carrying.is_none() && touches(&pose, shape.as_ref(), &table_pose, &table_box) {
+                    return Some("the table".into());
+                }
+                for (i, o) in world.objects.iter().enumerate() {
+                    if Some(i) != carrying && touches(&pose, shape.as_ref(), &o.pose, o.prepared.shape.as_ref()) {
+                        return Some(o.model().name.clone());
+                    }
+                }
+            }
+            if let Some(c) = carrying {
+                let held = moved(&world.objects[c].pose);
+                for (i, o) in world.objects.iter().enumerate() {
+                    if i != c && touches(&held, world.objects[c].hull, &o.pose, o.hull) {
+                        return Some(o.model().name.clone());
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The arm and body along the straight joint-space path between two configurations,
+    /// sampled so that no joint moves more than the sweep step (radians or metres) per sample.
+    fn sweep_arm(&self, from: &JointConfig, to: &JointConfig, env: &Environment) -> Option<String> {
+        let largest = from
+            .values
+            .keys()
+            .chain(to.values.keys())
+            .map(|j| (to.get(j) - from.get(j)).abs())
+            .fold(0.0, f64::max);
+        let steps = (largest / self.config.sweep_step).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let s = k as f64 / steps as f64;
+            let mut q = from.clone();
+            for j in from.values.keys().chain(to.values.keys()) {
+                q.set(j, from.get(j) + s * (to.get(j) - from.get(j)));
+            }
+            match self.collision.check(&q, env) {
+                Ok(None) => {}
+                Ok(Some(report)) => {
+                    let what = report
+                        .contacts
+                        .first()
+                        .map(|c| format!("{:?} (link {})", c.other, c.link))
+                        .unwrap_or_default();
+                    return Some(what);
+                }
+                Err(e) => return Some(format!("an unchecked configuration: {e}")),
+            }
+        }
+        None
+    }
+
+    /// The true world in the robot's frame for the body check, without the target (the hand
+    /// around it is the hand check's job, as in the planner).
+    fn environment(&self, world: &TrueWorld, target: usize) -> Environment {
+        let to_robot = world.robot_base.inverse();
+        let (cuboid, table_pose) = world.table.cuboid();
+        Environment {
+            table: Some(robot_model::Table {
+                half_extents: cuboid.half_extents,
+                pose: to_robot * table_pose,
+            }),
+            objects: world
+                .objects
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != target)
+                .map(|(_, o)| Obstacle {
+                    name: o.model().name.clone(),
+                    shape: o.prepared.shape.clone(),
+                    pose: to_robot * o.pose,
+                })
+                .collect(),
+            points: Vec::new(),
+            point_radius: 0.0,
+        }
+    }
+
+    /// The largest per-finger normal force over `loads`, or why the contacts cannot hold one.
+    fn required_force(
+        &self,
+        contacts: &[Contact; 2],
+        body: &TrueBody,
+        pivot: &Point3<f64>,
+        loads: &[Load],
+    ) -> Result<f64, String> {
+        let m = body.model().mass;
+        let com = body.pose * body.prepared.centre_of_mass;
+        let inertia = box_inertia(body);
+        let friction = Friction {
+            mu: self.config.friction_mu,
+            torsional: self.config.torsional_friction,
+        };
+        let mut worst: f64 = 0.0;
+        for load in loads {
+            // The contacts supply m·(a − g) and I·α; the load they balance is its negative.
+            let (accel, alpha) = match *load {
+                Load::Still => (Vector3::zeros(), Vector3::zeros()),
+                Load::Linear(a) => (a, Vector3::zeros()),
+                Load::Angular(alpha) => (alpha.cross(&(com - pivot)), alpha),
+            };
+            let force = m * (GRAVITY - accel);
+            let moment = -(inertia * alpha);
+            let forces = min_grip_wrench(contacts, &com, &force, &moment, friction)
+                .map_err(|e| format!("{load:?}: {e}"))?;
+            worst = worst.max(forces.max_normal_force);
+        }
+        Ok(worst)
+    }
+}
+
+/// A load case of the hold and the shake.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Load {
+    Still,
+    /// Hand acceleration, world frame, m/s².
+    Linear(Vector3<f64>),
+    /// Angular acceleration about the pad midpoint, world frame, rad/s².
+    Angular(Vector3<f64>),
+}
+
+fn shake_loads(config: &JudgeConfig) -> Vec<Load> {
+    let axes = [Vector3::x(), Vector3::y(), Vector3::z()];
+    let signed = axes.iter().flat_map(|a| [*a, -a]).collect::<Vec<_>>();
+    signed
+        .iter()
+        .map(|a| Load::Linear(a * config.shake_linear_accel))
+        .chain(signed.iter().map(|a| Load::Angular(a * config.shake_angular_accel)))
+        .collect()
+}
+
+/// Inertia about the centre of mass (world frame), of a solid box of the model's extent.
+fn box_inertia(body: &TrueBody) -> Matrix3<f64> {
+    let s = body.model().bbox.size();
+    let m = body.model().mass / 12.0;
+    let local = Matrix3::from_diagonal(&Vector3::new(
+        m * (s.y * s.y + s.z * s.z),
+        m * (s.x * s.x + s.z * s.z),
+        m * (s.x * s.x + s.y * s.y),
+    ));
+    let r = body.pose.rotation.to_rotation_matrix();
+    r.matrix() * local * r.matrix().transpose()
+}
+
+/// The grasp the executed palm pose realises: the planner's grasp frame recovered from the palm.
+fn executed_candidate(hand: &HandModel, palm: &Isometry3<f64>, planned: Candidate) -> Candidate {
+    let frame = palm * hand.palm_in_grasp_frame(planned.extent).inverse();
+    Candidate {
+        closing: Unit::new_normalize(frame.rotation * Vector3::x()),
+        approach: Unit::new_normalize(frame.rotation * Vector3::z()),
+        centre: Point3::from(frame.translation.vector),
+        ..planned
+    }
+}
+
+fn touches(p1: &Isometry3<f64>, s1: &dyn Shape, p2: &Isometry3<f64>, s2: &dyn Shape) -> bool {
+    // An unsupported shape pair counts as touching: never judge a grasp free unchecked.
+    intersection_test(p1, s1, p2, s2).unwrap_or(true)
+}

@@ -1,0 +1,107 @@
+//! One attempt's picture: the head-camera image with the true (green) and estimated (red)
+//! model contours and the planned grasp (yellow approach, cyan finger pads).
+
+use std::path::Path;
+
+use image::{ImageFormat, Rgb, RgbImage};
+use nalgebra::{Isometry3, Point3};
+use perception::{CameraIntrinsics, PerceptionError};
+
+use crate::render::{Instance, RenderMesh, Renderer};
+
+pub const TRUE_COLOUR: [u8; 3] = [40, 220, 40];
+pub const ESTIMATE_COLOUR: [u8; 3] = [230, 40, 40];
+const APPROACH_COLOUR: [u8; 3] = [250, 220, 30];
+const PADS_COLOUR: [u8; 3] = [30, 220, 240];
+
+/// The planned grasp in the world: pad midpoints at pre-grasp and grasp, and both pads.
+pub struct GraspSketch {
+    pub pre_grasp_centre: Point3<f64>,
+    pub grasp_centre: Point3<f64>,
+    pub pads: [Point3<f64>; 2],
+}
+
+pub struct Picture {
+    image: RgbImage,
+    camera: CameraIntrinsics,
+    camera_from_world: Isometry3<f64>,
+}
+
+impl Picture {
+    pub fn new(
+        rgb: &[u8],
+        camera: CameraIntrinsics,
+        world_from_camera: &Isometry3<f64>,
+    ) -> Result<Self, PerceptionError> {
+        let image = RgbImage::from_raw(camera.width, camera.height, rgb.to_vec())
+            .ok_or_else(|| PerceptionError::invalid("picture.rgb", "size does not match the camera"))?;
+        Ok(Self {
+            image,
+            camera,
+            camera_from_world: world_from_camera.inverse(),
+        })
+    }
+
+    /// Draws the outline of `mesh` at `world_from_object`.
+    pub fn contour(
+        &mut self,
+        renderer: &Renderer,
+        mesh: &RenderMesh,
+        world_from_object: &Isometry3<f64>,
+        colour: [u8; 3],
+    ) -> Result<(), PerceptionError> {
+        let mask = renderer.silhouette(&Instance {
+            mesh,
+            model_to_camera: self.camera_from_world * world_from_object,
+            id: 1,
+        })?;
+        let (w, h) = (self.camera.width as usize, self.camera.height as usize);
+        for v in 0..h {
+            for u in 0..w {
+                let inside = |du: isize, dv: isize| {
+                    let (x, y) = (u as isize + du, v as isize + dv);
+                    x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h && mask[y as usize * w + x as usize]
+                };
+                let edge = inside(0, 0) && !(inside(1, 0) && inside(-1, 0) && inside(0, 1) && inside(0, -1));
+                if edge {
+                    self.image.put_pixel(u as u32, v as u32, Rgb(colour));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn grasp(&mut self, sketch: &GraspSketch) {
+        self.line(&sketch.pre_grasp_centre, &sketch.grasp_centre, APPROACH_COLOUR);
+        self.line(&sketch.pads[0], &sketch.pads[1], PADS_COLOUR);
+    }
+
+    /// A straight segment between two world points, both in front of the camera.
+    fn line(&mut self, a: &Point3<f64>, b: &Point3<f64>, colour: [u8; 3]) {
+        let (Some(pa), Some(pb)) = (
+            self.camera.project(&(self.camera_from_world * a)),
+            self.camera.project(&(self.camera_from_world * b)),
+        ) else {
+            return;
+        };
+        let steps = (pb - pa).norm().ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let p = pa + (pb - pa) * (k as f64 / steps as f64);
+            for (du, dv) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let (u, v) = (p.x.round() as i64 + du, p.y.round() as i64 + dv);
+                if u >= 0 && v >= 0 && u < i64::from(self.camera.width) && v < i64::from(self.camera.height) {
+                    self.image.put_pixel(u as u32, v as u32, Rgb(colour));
+                }
+            }
+        }
+    }
+
+    /// Writes the PNG through a temporary file.
+    pub fn save(&self, path: &Path) -> Result<(), PerceptionError> {
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        self.image
+            .write_to(&mut bytes, ImageFormat::Png)
+            .map_err(|e| PerceptionError::format(path, "png", e.to_string()))?;
+        perception::atomic::write_atomic(path, bytes.get_ref())
+    }
+}

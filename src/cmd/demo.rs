@@ -1,0 +1,92 @@
+//! `densegrasp demo`: one table configuration cleared with the full pipeline (rendered view →
+//! DenseFusion → plan → IK → execution → judge); an HTML page of the steps and a summary.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use sim_harness::protocol::{ProtocolConfig, ProtocolReport};
+
+use super::protocol::{run_and_write, summary, PoseArg};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Demo config (the protocol's format).
+    #[arg(long, default_value = "configs/demo.yaml")]
+    pub config: PathBuf,
+    /// Pose source; DenseFusion from the config's `models` folder unless given.
+    #[arg(long, value_enum)]
+    pub poses: Option<PoseArg>,
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output folder: index.html, images/, the report and the config used.
+    #[arg(long, default_value = "out/demo")]
+    pub out: PathBuf,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut config = ProtocolConfig::load(&args.config)?;
+    if let Some(p) = args.poses {
+        config.poses = p.into();
+    }
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
+    let report = run_and_write(&config, &args.out, "demo")?;
+    let page = args.out.join("index.html");
+    perception::atomic::write_atomic(&page, html(&report).as_bytes())
+        .with_context(|| format!("writing {}", page.display()))?;
+    print!("{}", summary(&report));
+    println!("steps: {}", page.display());
+    Ok(())
+}
+
+/// One section per attempt: the head camera's picture and what happened.
+fn html(report: &ProtocolReport) -> String {
+    let mut h = String::new();
+    let _ = writeln!(
+        h,
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>densegrasp demo</title>\
+         <style>body{{font-family:sans-serif;max-width:900px;margin:auto}}img{{max-width:100%}}\
+         .ok{{color:#080}}.fail{{color:#b00}}</style></head><body>"
+    );
+    let _ = writeln!(
+        h,
+        "<h1>Clearing one table — poses: {}, seed {}</h1><p>{}/{} objects grasped, lifted and \
+         shaken. Green: true contour; red: estimated; yellow: approach; cyan: finger pads.</p>",
+        report.pose_source, report.seed, report.successes, report.attempts
+    );
+    for r in &report.records {
+        let (class, result) = match r.failure {
+            None => ("ok", "success".to_string()),
+            Some(f) => ("fail", f.as_str().to_string()),
+        };
+        let adds = r
+            .pose_error_adds_m
+            .map(|e| format!("{:.1} mm", 1e3 * e))
+            .unwrap_or_else(|| "not found".into());
+        let t = &r.timings;
+        let _ = writeln!(
+            h,
+            "<h2>Step {}: {}</h2><p class=\"{class}\"><b>{result}</b> — {}</p><p>ADD-S of the \
+             estimate: {adds}. Render {:.2} s, perception {:.2} s, planning and IK {:.2} s, \
+             judge {:.2} s.</p>",
+            r.step + 1,
+            escape(&r.object),
+            escape(&r.detail),
+            t.render_s,
+            t.perception_s,
+            t.planning_s,
+            t.judge_s
+        );
+        if let Some(img) = &r.image {
+            let _ = writeln!(h, "<img src=\"{}\" alt=\"step {}\">", escape(img), r.step + 1);
+        }
+    }
+    h.push_str("</body></html>\n");
+    h
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}

@@ -1,0 +1,151 @@
+//! `densegrasp protocol`: the 60-grasp experiment in simulation; prints the report and
+//! writes it (JSON, Markdown, pictures, the config used) to the output folder.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
+use sim_harness::protocol::{load_estimator, run_protocol, Poses, PoseSourceKind, ProtocolConfig, ProtocolReport};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Protocol config (YAML).
+    #[arg(long, default_value = "configs/protocol.yaml")]
+    pub config: PathBuf,
+    /// Overrides the config's pose source.
+    #[arg(long, value_enum)]
+    pub poses: Option<PoseArg>,
+    /// Overrides the config's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Overrides the number of table configurations (12 in the paper).
+    #[arg(long)]
+    pub configurations: Option<usize>,
+    /// Meshes of the five objects instead of the built-in ones (`DIR/NAME/textured.obj`,
+    /// `DIR/NAME.obj` or `.ply`, metres), e.g. ../shared/assets/ycbv/models.
+    #[arg(long)]
+    pub objects: Option<PathBuf>,
+    /// DenseFusion model folder matching the objects (overrides the config's `models`).
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// Output folder: report.json, report.md, images/, protocol.used.yaml.
+    #[arg(long, default_value = "out/protocol")]
+    pub out: PathBuf,
+    /// Also write the JSON report here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum PoseArg {
+    Densefusion,
+    Oracle,
+    Noisy,
+}
+
+impl From<PoseArg> for PoseSourceKind {
+    fn from(p: PoseArg) -> Self {
+        match p {
+            PoseArg::Densefusion => Self::Densefusion,
+            PoseArg::Oracle => Self::Oracle,
+            PoseArg::Noisy => Self::Noisy,
+        }
+    }
+}
+
+/// The config with the command line's overrides applied.
+pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
+    let mut config = ProtocolConfig::load(&args.config)?;
+    if let Some(p) = args.poses {
+        config.poses = p.into();
+    }
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
+    if let Some(n) = args.configurations {
+        config.configurations = n;
+    }
+    if let Some(dir) = &args.objects {
+        config.objects = CatalogConfig::Dir(DirCatalog {
+            dir: dir.clone(),
+            unit: perception::mesh_io::LengthUnit::Metres,
+            names: YCB_MASSES.iter().map(|(n, _)| n.to_string()).collect(),
+            masses: Default::default(),
+        });
+    }
+    if let Some(models) = &args.models {
+        config.models = models.clone();
+    }
+    Ok(config)
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let config = effective_config(&args)?;
+    let report = run_and_write(&config, &args.out, "protocol")?;
+    print!("{}", summary(&report));
+    if let Some(json) = &args.json {
+        perception::atomic::write_atomic(json, report.to_json().as_bytes())
+            .with_context(|| format!("writing {}", json.display()))?;
+    }
+    println!("report: {}", args.out.join("report.md").display());
+    Ok(())
+}
+
+/// Runs the protocol and writes report.json, report.md and `<name>.used.yaml` into `out`.
+pub fn run_and_write(config: &ProtocolConfig, out: &Path, name: &str) -> anyhow::Result<ProtocolReport> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
+    let mut estimator = match config.poses {
+        PoseSourceKind::Densefusion => Some(load_estimator(&config.models)?),
+        _ => None,
+    };
+    let poses = match (&mut estimator, config.poses) {
+        (Some(e), _) => Poses::DenseFusion(e),
+        (None, PoseSourceKind::Noisy) => Poses::Noisy(config.noise),
+        (None, _) => Poses::Oracle,
+    };
+    write(&out.join(format!("{name}.used.yaml")), &config.to_yaml())?;
+    let progress = ProgressBar::new(0).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} attempts [{elapsed_precise} < {eta}]")
+            .context("progress bar template")?,
+    );
+    let report = run_protocol(config, &catalog, poses, Some(out), &progress)?;
+    progress.finish_and_clear();
+    write(&out.join("report.json"), &report.to_json())?;
+    write(&out.join("report.md"), &report.to_markdown())?;
+    Ok(report)
+}
+
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    perception::atomic::write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
+}
+
+/// Per-object successes, total, failure reasons and wall time, for the terminal.
+pub fn summary(report: &ProtocolReport) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "poses: {}, seed {}", report.pose_source, report.seed);
+    for (name, t) in &report.objects {
+        let _ = writeln!(
+            s,
+            "  {name:<22} {:>2}/{:<2}  Wilson 95 % [{:.0}, {:.0}] %",
+            t.successes,
+            t.attempts,
+            100.0 * t.wilson_low,
+            100.0 * t.wilson_high
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  total                  {}/{} = {:.0} % (paper: 44/60 = 73 %, banana 7/12)",
+        report.successes,
+        report.attempts,
+        100.0 * report.total.rate()
+    );
+    for (reason, n) in report.failures.iter().filter(|(_, n)| **n > 0) {
+        let _ = writeln!(s, "  failure {reason}: {n}");
+    }
+    let _ = writeln!(s, "  wall time {:.1} s", report.wall_s);
+    s
+}
