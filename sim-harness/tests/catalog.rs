@@ -118,7 +118,7 @@ fn assert_can_colours_are_rotation_invariant(model: &ObjectModel) {
         *bands.entry(key).or_default() += 1;
     }
     let mut per_ring: std::collections::BTreeMap<(i64, i64), usize> = Default::default();
-    for ((z, r, _), _) in &bands {
+    for (z, r, _) in bands.keys() {
         *per_ring.entry((*z, *r)).or_default() += 1;
     }
     // A seam ring holds two colours (below and above); never more, and no ring mixes

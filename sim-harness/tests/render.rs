@@ -385,7 +385,7 @@ fn texture_lookup_is_perspective_correct() {
     let texels = 8u32;
     let rgb = (0..texels * texels)
         .flat_map(|i| {
-            let on = (i % texels + i / texels) % 2 == 0;
+            let on = (i % texels + i / texels).is_multiple_of(2);
             if on {
                 [250, 250, 250]
             } else {
@@ -439,7 +439,7 @@ fn texture_lookup_is_perspective_correct() {
             {
                 continue;
             }
-            let on = (fs as u32 + ft as u32) % 2 == 0;
+            let on = (fs as u32 + ft as u32).is_multiple_of(2);
             let got = out.rgb[3 * (v * 640 + u)];
             assert_eq!(got, if on { 250 } else { 10 }, "pixel ({u}, {v})");
             checked += 1;
@@ -486,7 +486,7 @@ fn renders_are_identical_on_one_and_two_threads() {
             .install(|| render(&instances))
     };
     let one = with_threads(1);
-    assert!(one.instance.iter().any(|&i| i == 1) && one.instance.iter().any(|&i| i == 3));
+    assert!(one.instance.contains(&1) && one.instance.contains(&3));
     assert_eq!(one, with_threads(2));
 }
 
