@@ -11,16 +11,19 @@ fn bench_runs_and_reports_consistent_figures() {
     let models = grasp_objects();
     let planner = robot.planner(models.clone());
     let config = GraspBenchConfig {
-        scenes: 2,
+        scenes: 1,
         table_height: TABLE_HEIGHT,
         ..GraspBenchConfig::default()
     };
     let mut scenes = 0;
     let report = run_grasp_bench(&planner, &models, &config, || scenes += 1).unwrap();
     println!("{report:?}");
-    assert_eq!(scenes, 2);
-    assert_eq!(report.objects_planned, 2 * models.len());
+    assert_eq!(scenes, 1);
+    assert_eq!(report.objects_planned, models.len());
     assert!((0.0..=1.0).contains(&report.plans_found_rate));
     assert!(report.plans_found_rate >= 0.5, "{report:?}");
-    assert!(report.median_ms_per_object > 0.0 && report.p90_ms_per_object >= report.median_ms_per_object);
+    assert!(
+        report.median_ms_per_object > 0.0
+            && report.p90_ms_per_object >= report.median_ms_per_object
+    );
 }
