@@ -137,21 +137,24 @@ fn each_physical_check_gives_its_failure_reason() {
     assert_eq!(judge(&fx, &plan, weak, box_pose(), None), Some(FailureReason::Slipped));
     let shaken = MASS * (G + config.shake_linear_accel) / (2.0 * config.friction_mu);
     let between = JudgeConfig {
-        max_grip_force: 0.5 * (hold + shaken).min(1.02 * hold + 0.98 * shaken) * 0.0 + 0.5 * (hold + shaken),
+        max_grip_force: 0.5 * (hold + shaken),
         shake_angular_accel: 0.0,
         ..config.clone()
     };
     assert!(between.max_grip_force < shaken && between.max_grip_force > hold);
     assert_eq!(judge(&fx, &plan, between, box_pose(), None), Some(FailureReason::DroppedInShake));
 
-    // A box hanging just above the grasped one (not touching it) is in the way of the lift.
+    // A plate hanging 3 cm above the grasped box: in the way of the lift, or of the approach
+    // when the hand comes from above.
     let lid = box_model(2, [0.2, 0.2, 0.02], 0.1);
     let lid_prepared = PreparedModel::new(lid.clone()).unwrap();
     let lid_hull = ConvexPolyhedron::from_convex_hull(&lid.mesh.positions).unwrap();
     let above = Isometry3::translation(0.62, 0.0, TABLE_HEIGHT + 0.12 + 0.03);
     let verdict = judge(&fx, &plan, config, box_pose(), Some((&lid_prepared, &lid_hull, above)));
-    assert!(
-        matches!(verdict, Some(FailureReason::CollisionOnLift | FailureReason::CollisionOnApproach)),
-        "{verdict:?}"
-    );
+    let expected = if plan.candidate.approach.z < -0.7 {
+        FailureReason::CollisionOnApproach
+    } else {
+        FailureReason::CollisionOnLift
+    };
+    assert_eq!(verdict, Some(expected));
 }

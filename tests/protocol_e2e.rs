@@ -1,0 +1,72 @@
+//! End-to-end runs of the grasp protocol on the shipped config, with fewer configurations.
+
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use sim_harness::catalog::Catalog;
+use sim_harness::protocol::{
+    load_estimator, run_protocol, Poses, PoseSourceKind, ProtocolConfig, ProtocolReport,
+};
+
+fn config(configurations: usize, poses: PoseSourceKind) -> ProtocolConfig {
+    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/protocol.yaml"));
+    let mut config = ProtocolConfig::load(path).unwrap();
+    config.configurations = configurations;
+    config.poses = poses;
+    config.images = false;
+    config
+}
+
+fn run(config: &ProtocolConfig, poses: Poses) -> ProtocolReport {
+    let catalog = Catalog::builtin().unwrap();
+    run_protocol(config, &catalog, poses, None, &ProgressBar::hidden()).unwrap()
+}
+
+#[test]
+fn oracle_poses_clear_the_tables() {
+    let config = config(2, PoseSourceKind::Oracle);
+    let report = run(&config, Poses::Oracle);
+    assert_eq!(report.attempts, 10, "five objects per table");
+    assert!(report.objects.values().all(|t| t.attempts == 2));
+    // The true pose is the estimate: no ADD-S error, and the oracle target of ≥ 98 % leaves
+    // at most one failure in ten attempts on a bad draw.
+    assert!(report.records.iter().all(|r| r.pose_error_adds_m == Some(0.0)));
+    assert!(report.successes >= 9, "{}", report.to_markdown());
+}
+
+#[test]
+fn same_seed_gives_the_same_report_apart_from_timings() {
+    let config = config(1, PoseSourceKind::Noisy);
+    let strip = |report: &ProtocolReport| {
+        let mut json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+        json["wall_s"] = serde_json::Value::Null;
+        for r in json["records"].as_array_mut().unwrap() {
+            r["timings"] = serde_json::Value::Null;
+        }
+        json
+    };
+    let a = run(&config, Poses::Noisy(config.noise));
+    let b = run(&config, Poses::Noisy(config.noise));
+    assert_eq!(strip(&a), strip(&b));
+    // The noise is real: every estimate is off, by about the configured size.
+    let errors: Vec<f64> = a.records.iter().filter_map(|r| r.pose_error_adds_m).collect();
+    assert_eq!(errors.len(), 5);
+    assert!(errors.iter().all(|e| *e > 0.0 && *e < 0.05), "{errors:?}");
+}
+
+#[test]
+fn densefusion_without_a_model_is_a_clear_error() {
+    let missing = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/no-such-model");
+    let err = load_estimator(&missing).err().expect("no model there").to_string();
+    assert!(err.contains("no-such-model") && err.contains("--poses oracle"), "{err}");
+}
+
+#[test]
+#[ignore = "needs the trained models/default (run: cargo test --test protocol_e2e -- --ignored)"]
+fn densefusion_poses_grasp_most_objects() {
+    let config = config(2, PoseSourceKind::Densefusion);
+    let mut estimator = load_estimator(&Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models)).unwrap();
+    let report = run(&config, Poses::DenseFusion(&mut estimator));
+    assert_eq!(report.attempts, 10);
+    assert!(report.successes >= 7, "{}", report.to_markdown());
+}
