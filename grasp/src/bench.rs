@@ -44,10 +44,16 @@ pub struct GraspBenchReport {
     pub objects_planned: usize,
     pub median_ms_per_object: f64,
     pub p90_ms_per_object: f64,
+    /// Medians of the stage times per object: hand-only checks, then force closure and reach.
+    pub median_hand_check_ms: f64,
+    pub median_verification_ms: f64,
     /// Share of objects with at least one plan.
     pub plans_found_rate: f64,
-    /// Share of candidates that passed every check run on them.
+    /// Share of the candidates checked that passed every check run on them (candidates
+    /// the lazy search never needed to check count in neither part).
     pub candidate_pass_rate: f64,
+    /// Share of the candidates whose scene checks ran.
+    pub candidate_checked_rate: f64,
     pub candidates_per_object: f64,
     /// Rejections by kind, over all objects.
     pub rejections: BTreeMap<String, usize>,
@@ -202,7 +208,8 @@ pub fn run_grasp_bench(
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let table = bench_table(config.table_height);
     let mut times = Vec::new();
-    let (mut found, mut candidates, mut passed) = (0, 0, 0);
+    let (mut hand_times, mut verify_times) = (Vec::new(), Vec::new());
+    let (mut found, mut candidates, mut passed, mut unchecked) = (0, 0, 0, 0);
     let mut rejections = BTreeMap::new();
     for _ in 0..config.scenes {
         let poses = random_scene(models, config.table_height, &mut rng);
@@ -215,31 +222,41 @@ pub fn run_grasp_bench(
             let start = Instant::now();
             let report = planner.plan(p.obj_id, &poses, &scene)?;
             times.push(start.elapsed().as_secs_f64() * 1e3);
+            hand_times.push(report.timing.hand_checks * 1e3);
+            verify_times.push(report.timing.verification * 1e3);
             found += usize::from(!report.plans.is_empty());
             candidates += report.candidates();
             passed += report.plans.len() + report.not_examined;
+            unchecked += report.not_checked;
             for r in &report.rejected {
                 *rejections.entry(r.reason.kind().to_owned()).or_insert(0) += 1;
             }
         }
         progress();
     }
-    times.sort_by(f64::total_cmp);
-    let quantile = |q: f64| {
-        times
-            .get(((times.len() as f64 - 1.0) * q).round() as usize)
-            .copied()
-            .unwrap_or(0.0)
-    };
+    for t in [&mut times, &mut hand_times, &mut verify_times] {
+        t.sort_by(f64::total_cmp);
+    }
     let n = times.len().max(1) as f64;
     Ok(GraspBenchReport {
         objects_planned: times.len(),
-        median_ms_per_object: quantile(0.5),
-        p90_ms_per_object: quantile(0.9),
+        median_ms_per_object: quantile(&times, 0.5),
+        p90_ms_per_object: quantile(&times, 0.9),
+        median_hand_check_ms: quantile(&hand_times, 0.5),
+        median_verification_ms: quantile(&verify_times, 0.5),
         plans_found_rate: found as f64 / n,
-        candidate_pass_rate: passed as f64 / candidates.max(1) as f64,
+        candidate_pass_rate: passed as f64 / (candidates - unchecked).max(1) as f64,
+        candidate_checked_rate: (candidates - unchecked) as f64 / candidates.max(1) as f64,
         candidates_per_object: candidates as f64 / n,
         rejections,
         config: config.clone(),
     })
+}
+
+/// The `q` quantile of sorted values (nearest rank); 0 for none.
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    sorted
+        .get(((sorted.len() as f64 - 1.0) * q).round() as usize)
+        .copied()
+        .unwrap_or(0.0)
 }

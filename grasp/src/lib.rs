@@ -27,7 +27,9 @@ pub use config::PlannerConfig;
 pub use error::{GraspError, Result};
 pub use hand::HandModel;
 pub use obstacles::Obstacle;
-pub use plan::{BodyPose, GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
+pub use plan::{
+    BodyPose, GraspPlan, PlanReport, PlanTiming, RejectReason, Rejection, ScoreTerms, Stage,
+};
 pub use planner::GraspPlanner;
 pub use pose_source::{CameraFramePoses, OraclePoses, PoseSource, WorldObjectPose};
 pub use reach::{HsrReach, ReachEnvironment, ReachRequest};

@@ -43,6 +43,11 @@ impl Include {
         table: false,
         target: false,
     };
+    /// Everything a table-only check (`overlaps_table`) left out.
+    pub const ALL_BUT_TABLE: Self = Self {
+        table: false,
+        target: true,
+    };
 }
 
 pub struct SceneObstacles<'a> {
@@ -111,6 +116,24 @@ impl<'a> SceneObstacles<'a> {
                     query::intersection_test(part_pose, part.as_ref(), pose, shape).unwrap_or(true)
                 })
                 .then_some(what)
+        })
+    }
+
+    /// Whether any part overlaps the table: the cheapest scene query, asked first.
+    pub fn overlaps_table(&self, parts: &[Placed]) -> bool {
+        let (table, table_pose) = &self.table;
+        parts.iter().any(|(part, part_pose)| {
+            query::intersection_test(part_pose, part.as_ref(), table_pose, table).unwrap_or(true)
+        })
+    }
+
+    /// Smallest distance from the parts to the table, capped at `cap`: an upper bound of
+    /// `clearance` that costs a fraction of it.
+    pub fn table_clearance(&self, parts: &[Placed], cap: f64) -> f64 {
+        let (table, table_pose) = &self.table;
+        parts.iter().fold(cap, |best, (part, part_pose)| {
+            let d = query::distance(part_pose, part.as_ref(), table_pose, table).unwrap_or(0.0);
+            best.min(d)
         })
     }
 
@@ -237,5 +260,19 @@ mod tests {
         // Ball at height 0.1 above the table top, far from everything else.
         let d = scene.clearance(&probe(-0.6, 0.11), 1.0);
         assert!((d - 0.1).abs() < 1e-6, "{d}");
+        // The table-only queries see the table and nothing else, and bound the clearance.
+        assert!(scene.overlaps_table(&probe(0.6, 0.005)));
+        assert!(!scene.overlaps_table(&probe(0.0, 0.04)));
+        assert_eq!(
+            scene.overlap(&probe(0.6, 0.005), Include::ALL_BUT_TABLE),
+            None
+        );
+        // 2 cm above the other cube's top, 6 cm above the table.
+        let above_other = probe(0.3, 0.07);
+        let to_table = scene.table_clearance(&above_other, 1.0);
+        assert!((to_table - 0.06).abs() < 1e-6, "{to_table}");
+        let overall = scene.clearance(&above_other, 1.0);
+        assert!((overall - 0.02).abs() < 1e-6, "{overall}");
+        assert_eq!(scene.table_clearance(&above_other, 0.05), 0.05);
     }
 }

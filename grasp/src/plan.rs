@@ -109,11 +109,24 @@ pub struct PlanReport {
     pub rejected: Vec<Rejection>,
     /// Candidates that passed the hand checks but were not verified once enough plans were found.
     pub not_examined: usize,
+    /// Candidates whose scene checks never ran: enough plans were found among candidates
+    /// that bound them in score.
+    pub not_checked: usize,
+    pub timing: PlanTiming,
+}
+
+/// Wall time of the planner's stages for one object, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct PlanTiming {
+    /// Candidate generation and the hand-only checks (collisions, contacts, clearance).
+    pub hand_checks: f64,
+    /// Force closure and whole-body reach of the best candidates.
+    pub verification: f64,
 }
 
 impl PlanReport {
     pub fn candidates(&self) -> usize {
-        self.plans.len() + self.rejected.len() + self.not_examined
+        self.plans.len() + self.rejected.len() + self.not_examined + self.not_checked
     }
 
     /// The most frequent reason of rejection, as the answer to "why no plan?".

@@ -2,6 +2,7 @@
 //! checks, then force closure and whole-body reach for the best of them.
 
 use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::{Cuboid, SharedShape};
@@ -17,7 +18,7 @@ use crate::error::{GraspError, Result};
 use crate::force_closure::{min_grip_force, ClosureFailure, Friction};
 use crate::hand::HandModel;
 use crate::model::PreparedModel;
-use crate::obstacles::{Include, SceneObstacles};
+use crate::obstacles::{Include, Obstacle, Placed, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::pose_source::{PoseSource, WorldObjectPose};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
@@ -30,6 +31,22 @@ pub struct GraspPlanner<'m> {
     models: BTreeMap<u32, PreparedModel>,
     hand: HandModel<'m>,
     reach: HsrReach<'m>,
+}
+
+/// Scene checks run in batches of this many candidates per thread: enough to keep the
+/// threads busy, few enough that little is checked beyond what the ranking needs.
+const SCENE_CHECK_BATCH_PER_THREAD: usize = 4;
+
+/// A candidate that passed the checks against the table and the target alone.
+struct Screened {
+    candidate: Candidate,
+    palm_in_world: Isometry3<f64>,
+    opening: f64,
+    open_hand: Vec<Placed>,
+    pair: ContactPair,
+    /// The score with the table's clearance standing in for the whole scene's: no
+    /// candidate scores higher once checked.
+    score_bound: f64,
 }
 
 /// A candidate that passed the hand-only checks.
@@ -177,35 +194,7 @@ impl<'m> GraspPlanner<'m> {
                     }));
                 continue;
             }
-            let checked: Vec<std::result::Result<HandChecked, RejectReason>> = candidates
-                .par_iter()
-                .map(|c| self.check_hand(&ctx, c))
-                .collect();
-            let mut passed = Vec::new();
-            for (candidate, result) in candidates.into_iter().zip(checked) {
-                match result {
-                    Ok(h) => passed.push(h),
-                    Err(reason) => report.rejected.push(Rejection { candidate, reason }),
-                }
-            }
-            passed.sort_by(|a, b| b.prelim_score.total_cmp(&a.prelim_score));
-            let mut verified = 0;
-            for h in passed {
-                let enough = report.plans.len() >= self.config.checks.max_plans
-                    || verified >= self.config.checks.max_verified;
-                if enough {
-                    report.not_examined += 1;
-                    continue;
-                }
-                verified += 1;
-                match self.verify(&ctx, &h, scene, &reach_env) {
-                    Ok(plan) => report.plans.push(plan),
-                    Err(reason) => report.rejected.push(Rejection {
-                        candidate: h.candidate,
-                        reason,
-                    }),
-                }
-            }
+            self.plan_tier(&ctx, candidates, scene, &reach_env, &mut report);
             if !report.plans.is_empty() {
                 break;
             }
@@ -214,6 +203,88 @@ impl<'m> GraspPlanner<'m> {
             .plans
             .sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
         Ok(report)
+    }
+
+    /// One tier's candidates: the cheap target-and-table screen for all, then the scene
+    /// checks and verification lazily, best first. A candidate's screened score bounds its
+    /// final one (the table's clearance bounds the scene's), so the scene checks run only
+    /// until the best checked candidate beats every bound left: plans come out in the order
+    /// checking everything would give, without checking everything.
+    fn plan_tier(
+        &self,
+        ctx: &TargetContext,
+        candidates: Vec<Candidate>,
+        scene: &Scene,
+        reach_env: &ReachEnvironment,
+        report: &mut PlanReport,
+    ) {
+        let checks = &self.config.checks;
+        let hand_start = Instant::now();
+        let screened: Vec<_> = candidates.par_iter().map(|c| self.screen(ctx, c)).collect();
+        let mut pending = Vec::new();
+        for (candidate, result) in candidates.into_iter().zip(screened) {
+            match result {
+                Ok(s) => pending.push(s),
+                Err(reason) => report.rejected.push(Rejection { candidate, reason }),
+            }
+        }
+        // Stable: equal bounds keep the candidates' order.
+        pending.sort_by(|a, b| b.score_bound.total_cmp(&a.score_bound));
+        let mut hand_time = hand_start.elapsed();
+        let mut verify_time = Duration::ZERO;
+        let batch = SCENE_CHECK_BATCH_PER_THREAD * rayon::current_num_threads();
+        let mut checked: Vec<HandChecked> = Vec::new();
+        let mut next = 0;
+        let mut verified = 0;
+        while report.plans.len() < checks.max_plans && verified < checks.max_verified {
+            let bound_left = pending.get(next).map(|s| s.score_bound);
+            let best = (0..checked.len()).max_by(|&i, &j| {
+                let (a, b) = (&checked[i], &checked[j]);
+                // Ties go to the earlier candidate, as a stable sort would order them.
+                a.prelim_score
+                    .total_cmp(&b.prelim_score)
+                    .then(b.candidate.id.cmp(&a.candidate.id))
+            });
+            match best {
+                Some(i) if bound_left.is_none_or(|b| checked[i].prelim_score >= b) => {
+                    let h = checked.swap_remove(i);
+                    let verify_start = Instant::now();
+                    verified += 1;
+                    match self.verify(ctx, &h, scene, reach_env) {
+                        Ok(plan) => report.plans.push(plan),
+                        Err(reason) => report.rejected.push(Rejection {
+                            candidate: h.candidate,
+                            reason,
+                        }),
+                    }
+                    verify_time += verify_start.elapsed();
+                }
+                _ if next == pending.len() => break,
+                _ => {
+                    let hand_start = Instant::now();
+                    let end = (next + batch).min(pending.len());
+                    let results: Vec<_> = pending[next..end]
+                        .par_iter()
+                        .map(|s| self.check_scene(ctx, s))
+                        .collect();
+                    for (s, result) in pending[next..end].iter().zip(results) {
+                        match result {
+                            Ok(h) => checked.push(h),
+                            Err(reason) => report.rejected.push(Rejection {
+                                candidate: s.candidate,
+                                reason,
+                            }),
+                        }
+                    }
+                    next = end;
+                    hand_time += hand_start.elapsed();
+                }
+            }
+        }
+        report.not_examined += checked.len();
+        report.not_checked += pending.len() - next;
+        report.timing.hand_checks += hand_time.as_secs_f64();
+        report.timing.verification += verify_time.as_secs_f64();
     }
 
     fn model(&self, obj_id: u32) -> Result<&PreparedModel> {
@@ -272,19 +343,63 @@ impl<'m> GraspPlanner<'m> {
             .collect()
     }
 
-    /// Hand at the grasp, along the approach, contacts, along the lift; then the margins.
-    fn check_hand(
+    /// The checks that need only the table and the target: the open hand against the
+    /// table at the grasp, the contacts, the closed width; then the score bound.
+    fn screen(
         &self,
         ctx: &TargetContext,
         c: &Candidate,
-    ) -> std::result::Result<HandChecked, RejectReason> {
+    ) -> std::result::Result<Screened, RejectReason> {
         let cand = &self.config.candidates;
         let checks = &self.config.checks;
         let (min_opening, _) = self.hand.opening_range();
         let opening = c.extent + 2.0 * cand.opening_clearance;
         let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
         let open_hand = self.hand.place(opening, &palm);
-        if let Some(with) = ctx.obstacles.overlap(&open_hand, Include::EVERYTHING) {
+        if ctx.obstacles.overlaps_table(&open_hand) {
+            return Err(RejectReason::HandCollision {
+                stage: Stage::Grasp,
+                with: Obstacle::Table,
+            });
+        }
+        let pair = find_contacts(
+            ctx.model.trimesh(),
+            &ctx.pose,
+            c,
+            opening,
+            &checks.edge_probe_offsets,
+            checks.edge_normal_tolerance,
+        )
+        .ok_or(RejectReason::NoContact)?;
+        if pair.width < min_opening {
+            return Err(RejectReason::BelowMinOpening {
+                width: pair.width,
+                min_opening,
+            });
+        }
+        let to_table = ctx
+            .obstacles
+            .table_clearance(&open_hand, self.config.score.collision_margin_cap);
+        Ok(Screened {
+            candidate: *c,
+            palm_in_world: palm,
+            opening,
+            open_hand,
+            pair,
+            score_bound: self.score_terms(&pair, to_table, 1.0).total,
+        })
+    }
+
+    /// The rest of the scene: the open hand at the grasp, along the approach from the
+    /// pre-grasp, the closed hand with the object along the lift; then the clearance.
+    fn check_scene(
+        &self,
+        ctx: &TargetContext,
+        s: &Screened,
+    ) -> std::result::Result<HandChecked, RejectReason> {
+        let cand = &self.config.candidates;
+        let (c, palm, opening) = (&s.candidate, s.palm_in_world, s.opening);
+        if let Some(with) = ctx.obstacles.overlap(&s.open_hand, Include::ALL_BUT_TABLE) {
             return Err(RejectReason::HandCollision {
                 stage: Stage::Grasp,
                 with,
@@ -305,22 +420,7 @@ impl<'m> GraspPlanner<'m> {
             };
             return Err(RejectReason::HandCollision { stage, with });
         }
-        let pair = find_contacts(
-            ctx.model.trimesh(),
-            &ctx.pose,
-            c,
-            opening,
-            &checks.edge_probe_offsets,
-            checks.edge_normal_tolerance,
-        )
-        .ok_or(RejectReason::NoContact)?;
-        if pair.width < min_opening {
-            return Err(RejectReason::BelowMinOpening {
-                width: pair.width,
-                min_opening,
-            });
-        }
-        let mut carrying = self.hand.place(pair.width, &palm);
+        let mut carrying = self.hand.place(s.pair.width, &palm);
         let bbox = ctx.model.model.mesh.aabb();
         carrying.push((
             SharedShape::new(Cuboid::new(0.5 * bbox.size())),
@@ -335,15 +435,14 @@ impl<'m> GraspPlanner<'m> {
         }
         let clearance = ctx
             .obstacles
-            .clearance(&open_hand, self.config.score.collision_margin_cap);
-        let terms = self.score_terms(&pair, clearance, 1.0);
+            .clearance(&s.open_hand, self.config.score.collision_margin_cap);
         Ok(HandChecked {
             candidate: *c,
             palm_in_world: palm,
             opening,
-            pair,
+            pair: s.pair,
             clearance,
-            prelim_score: terms.total,
+            prelim_score: self.score_terms(&s.pair, clearance, 1.0).total,
         })
     }
 
