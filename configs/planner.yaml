@@ -25,8 +25,10 @@ checks:
   cloud_table_margin: 0.005
   edge_probe_offsets: [0.002, 0.004, 0.008, 0.012, 0.016]
   edge_normal_tolerance: 0.35
-  max_plans: 3
+  max_plans: 1
   max_verified: 24
+  # Scene checks run lazily, best score bound first, this many candidates at a time.
+  scene_check_batch: 8
 reach:
   arm_clearance: 0.0
   sweep_step: 0.01

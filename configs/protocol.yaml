@@ -28,11 +28,11 @@ objects: builtin
 
 # The robot while it looks at the table; the head camera's pose comes from FK.
 observe_joints:
-  arm_lift_joint: 0.0
+  arm_lift_joint: 0.2
   arm_flex_joint: 0.0
   wrist_flex_joint: -1.57
   head_pan_joint: 0.0
-  head_tilt_joint: -0.75
+  head_tilt_joint: -0.5
 
 scene:
   table:

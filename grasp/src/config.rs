@@ -71,6 +71,9 @@ pub struct CheckConfig {
     /// Candidates that pass the hand-only checks are verified by force closure and
     /// whole-body IK in score order, at most this many per object.
     pub max_verified: usize,
+    /// The scene checks run lazily, best score bound first, this many candidates at a time
+    /// (in parallel): more keeps more threads busy, fewer checks less than the ranking needs.
+    pub scene_check_batch: usize,
 }
 
 /// Whole-body IK and arm collision checks (robot-model).
@@ -134,8 +137,9 @@ impl Default for CheckConfig {
             cloud_table_margin: 0.005,
             edge_probe_offsets: vec![0.002, 0.004, 0.008, 0.012, 0.016],
             edge_normal_tolerance: 0.35,
-            max_plans: 3,
+            max_plans: 1,
             max_verified: 24,
+            scene_check_batch: 8,
         }
     }
 }
@@ -234,6 +238,7 @@ impl PlannerConfig {
         positive("checks.edge_normal_tolerance", k.edge_normal_tolerance)?;
         positive("checks.max_plans", k.max_plans as f64)?;
         positive("checks.max_verified", k.max_verified as f64)?;
+        positive("checks.scene_check_batch", k.scene_check_batch as f64)?;
         non_negative("reach.arm_clearance", self.reach.arm_clearance)?;
         positive("reach.sweep_step", self.reach.sweep_step)?;
         if let Some((joint, v)) = self

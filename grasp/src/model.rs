@@ -13,6 +13,10 @@ pub struct PreparedModel {
     pub model: ObjectModel,
     /// The model's surface (a `TriMesh`) in its own frame, for ray casts and collisions.
     pub shape: SharedShape,
+    /// The convex hull of the surface: what the robot's body is checked against. It holds
+    /// the object, so a body clear of it is clear of the object, and convex-against-convex
+    /// distances cost a fraction of mesh ones in every sample of a swept motion.
+    pub hull: SharedShape,
     /// The first continuous symmetry axis (model frame), if any.
     pub symmetry_axis: Option<Unit<Vector3<f64>>>,
     /// Centroid of the enclosed volume (model frame), where gravity acts.
@@ -46,12 +50,15 @@ impl PreparedModel {
         let trimesh: TriMesh =
             TriMesh::new(model.mesh.positions.clone(), model.mesh.triangles.clone())
                 .map_err(|e| degenerate(format!("collision mesh: {e}")))?;
+        let hull = SharedShape::convex_hull(&model.mesh.positions)
+            .ok_or_else(|| degenerate("its convex hull is flat".to_owned()))?;
         let symmetry_axis = model.symmetry.continuous.first().map(|s| s.axis);
         let centre_of_mass =
             volume_centroid(&model.mesh).unwrap_or_else(|| model.mesh.aabb().center());
         Ok(Self {
             model,
             shape: SharedShape::new(trimesh),
+            hull,
             symmetry_axis,
             centre_of_mass,
         })

@@ -53,7 +53,8 @@ impl Include {
 pub struct SceneObstacles<'a> {
     table: (Cuboid, Isometry3<f64>),
     target: (&'a TriMesh, Isometry3<f64>),
-    others: Vec<(u32, &'a TriMesh, Isometry3<f64>)>,
+    /// The other objects' shapes: their convex hulls serve, and cost less than meshes.
+    others: Vec<(u32, &'a dyn Shape, Isometry3<f64>)>,
     cloud: Option<Compound>,
 }
 
@@ -62,7 +63,7 @@ impl<'a> SceneObstacles<'a> {
     pub fn new(
         table: (Cuboid, Isometry3<f64>),
         target: (&'a TriMesh, Isometry3<f64>),
-        others: Vec<(u32, &'a TriMesh, Isometry3<f64>)>,
+        others: Vec<(u32, &'a dyn Shape, Isometry3<f64>)>,
         cloud: &[Point3<f64>],
         point_radius: f64,
     ) -> Self {
@@ -99,7 +100,7 @@ impl<'a> SceneObstacles<'a> {
         let others = self
             .others
             .iter()
-            .map(|(id, mesh, pose)| (Obstacle::Object(*id), *mesh as &dyn Shape, pose));
+            .map(|(id, shape, pose)| (Obstacle::Object(*id), *shape, pose));
         let cloud = self
             .cloud
             .as_ref()
@@ -215,7 +216,11 @@ mod tests {
         let scene = SceneObstacles::new(
             table,
             (&target, Isometry3::translation(0.0, 0.0, 0.02)),
-            vec![(9, &other, Isometry3::translation(0.3, 0.0, 0.02))],
+            vec![(
+                9,
+                &other as &dyn Shape,
+                Isometry3::translation(0.3, 0.0, 0.02),
+            )],
             &[Point3::new(-0.3, 0.0, 0.05)],
             0.005,
         );

@@ -33,10 +33,6 @@ pub struct GraspPlanner<'m> {
     reach: HsrReach<'m>,
 }
 
-/// Scene checks run in batches of this many candidates per thread: enough to keep the
-/// threads busy, few enough that little is checked beyond what the ranking needs.
-const SCENE_CHECK_BATCH_PER_THREAD: usize = 4;
-
 /// A candidate that passed the checks against the table and the target alone.
 struct Screened {
     candidate: Candidate,
@@ -145,7 +141,7 @@ impl<'m> GraspPlanner<'m> {
                 (model.trimesh(), target.pose),
                 others
                     .iter()
-                    .map(|(id, m, pose)| (*id, m.trimesh(), *pose))
+                    .map(|(id, m, pose)| (*id, m.hull.as_ref(), *pose))
                     .collect(),
                 &near_cloud,
                 self.config.checks.cloud_point_radius,
@@ -155,9 +151,9 @@ impl<'m> GraspPlanner<'m> {
             table,
             others: others
                 .iter()
-                .map(|(id, m, pose)| (*id, m.shape.clone(), *pose))
+                .map(|(id, m, pose)| (*id, m.hull.clone(), *pose))
                 .collect(),
-            target: (target_id, model.shape.clone(), target.pose),
+            target: (target_id, model.hull.clone(), target.pose),
             cloud: &cloud,
             point_radius: self.config.checks.cloud_point_radius,
         };
@@ -232,54 +228,71 @@ impl<'m> GraspPlanner<'m> {
         pending.sort_by(|a, b| b.score_bound.total_cmp(&a.score_bound));
         let mut hand_time = hand_start.elapsed();
         let mut verify_time = Duration::ZERO;
-        let batch = SCENE_CHECK_BATCH_PER_THREAD * rayon::current_num_threads();
         let mut checked: Vec<HandChecked> = Vec::new();
         let mut next = 0;
         let mut verified = 0;
         while report.plans.len() < checks.max_plans && verified < checks.max_verified {
             let bound_left = pending.get(next).map(|s| s.score_bound);
-            let best = (0..checked.len()).max_by(|&i, &j| {
-                let (a, b) = (&checked[i], &checked[j]);
-                // Ties go to the earlier candidate, as a stable sort would order them.
-                a.prelim_score
-                    .total_cmp(&b.prelim_score)
-                    .then(b.candidate.id.cmp(&a.candidate.id))
-            });
-            match best {
-                Some(i) if bound_left.is_none_or(|b| checked[i].prelim_score >= b) => {
-                    let h = checked.swap_remove(i);
-                    let verify_start = Instant::now();
-                    verified += 1;
-                    match self.verify(ctx, &h, scene, reach_env) {
+            // The best checked candidates that no unchecked one can outscore, one per
+            // thread: verified together, taken in score order.
+            let room = (checks.max_verified - verified).min(rayon::current_num_threads());
+            let mut ready = Vec::new();
+            while ready.len() < room {
+                let best = (0..checked.len()).max_by(|&i, &j| {
+                    let (a, b) = (&checked[i], &checked[j]);
+                    // Ties go to the earlier candidate, as a stable sort would order them.
+                    a.prelim_score
+                        .total_cmp(&b.prelim_score)
+                        .then(b.candidate.id.cmp(&a.candidate.id))
+                });
+                match best {
+                    Some(i) if bound_left.is_none_or(|b| checked[i].prelim_score >= b) => {
+                        ready.push(checked.remove(i));
+                    }
+                    _ => break,
+                }
+            }
+            if !ready.is_empty() {
+                let verify_start = Instant::now();
+                verified += ready.len();
+                let results: Vec<_> = ready
+                    .par_iter()
+                    .map(|h| self.verify(ctx, h, scene, reach_env))
+                    .collect();
+                for (h, result) in ready.iter().zip(results) {
+                    match result {
+                        // Plans beyond the limit were verified only to keep the threads busy.
+                        Ok(_) if report.plans.len() >= checks.max_plans => report.not_examined += 1,
                         Ok(plan) => report.plans.push(plan),
                         Err(reason) => report.rejected.push(Rejection {
                             candidate: h.candidate,
                             reason,
                         }),
                     }
-                    verify_time += verify_start.elapsed();
                 }
-                _ if next == pending.len() => break,
-                _ => {
-                    let hand_start = Instant::now();
-                    let end = (next + batch).min(pending.len());
-                    let results: Vec<_> = pending[next..end]
-                        .par_iter()
-                        .map(|s| self.check_scene(ctx, s))
-                        .collect();
-                    for (s, result) in pending[next..end].iter().zip(results) {
-                        match result {
-                            Ok(h) => checked.push(h),
-                            Err(reason) => report.rejected.push(Rejection {
-                                candidate: s.candidate,
-                                reason,
-                            }),
-                        }
-                    }
-                    next = end;
-                    hand_time += hand_start.elapsed();
+                verify_time += verify_start.elapsed();
+                continue;
+            }
+            if next == pending.len() {
+                break;
+            }
+            let hand_start = Instant::now();
+            let end = (next + checks.scene_check_batch).min(pending.len());
+            let results: Vec<_> = pending[next..end]
+                .par_iter()
+                .map(|s| self.check_scene(ctx, s))
+                .collect();
+            for (s, result) in pending[next..end].iter().zip(results) {
+                match result {
+                    Ok(h) => checked.push(h),
+                    Err(reason) => report.rejected.push(Rejection {
+                        candidate: s.candidate,
+                        reason,
+                    }),
                 }
             }
+            next = end;
+            hand_time += hand_start.elapsed();
         }
         report.not_examined += checked.len();
         report.not_checked += pending.len() - next;

@@ -19,7 +19,7 @@ const MOTOR_JOINT: &str = "hand_motor_joint";
 /// The world as the body sees it (world frame).
 pub struct ReachEnvironment<'a> {
     pub table: &'a Table,
-    /// The other objects with their collision shapes and poses.
+    /// The other objects with their collision shapes (convex hulls) and poses.
     pub others: Vec<(u32, SharedShape, Isometry3<f64>)>,
     pub target: (u32, SharedShape, Isometry3<f64>),
     /// Observed points of neither the table nor the target.

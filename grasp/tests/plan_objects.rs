@@ -235,3 +235,38 @@ fn bad_input_gives_typed_errors() {
         other => panic!("expected DegenerateModel, got {:?}", other.err()),
     }
 }
+
+#[test]
+fn lazy_scene_checks_find_the_plan_that_checking_everything_finds() {
+    // A batch larger than any tier checks every candidate before the first verification,
+    // as an exhaustive planner would; the lazy search must pick the same grasp.
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let mut rng = rng(5);
+    let lazy = robot.planner(models.clone());
+    let mut exhaustive_config = grasp::PlannerConfig::default();
+    exhaustive_config.checks.scene_check_batch = usize::MAX / 2;
+    let exhaustive = grasp::GraspPlanner::new(
+        exhaustive_config,
+        models.clone(),
+        &robot.robot,
+        &robot.gripper,
+    )
+    .unwrap();
+    let scene = scene(Vec::new());
+    for model in [&models[0], &models[1], &models[3]] {
+        let poses = [world_pose(model.id, random_stable_pose(model, &mut rng))];
+        let a = lazy.plan(model.id, &poses, &scene).unwrap();
+        let b = exhaustive.plan(model.id, &poses, &scene).unwrap();
+        assert_eq!(b.not_checked, 0);
+        assert!(
+            a.not_checked > 0,
+            "{}: the lazy search checked everything",
+            model.name
+        );
+        assert_eq!(a.candidates(), b.candidates());
+        let (pa, pb) = (&a.plans[0], &b.plans[0]);
+        assert_eq!(pa.candidate, pb.candidate, "{}", model.name);
+        assert!((pa.score.total - pb.score.total).abs() < 1e-12);
+    }
+}
