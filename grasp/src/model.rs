@@ -101,3 +101,52 @@ fn volume_centroid(mesh: &perception::Mesh) -> Option<Point3<f64>> {
     }
     (volume.abs() > 1e-12).then(|| Point3::from(moment / volume))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parry3d_f64::query::PointQuery;
+    use perception::Symmetry;
+
+    #[test]
+    fn hull_holds_a_concave_mesh() {
+        // An L-shaped prism: the hull must also cover the notch between the legs.
+        let outline = [
+            (0.0, 0.0),
+            (0.06, 0.0),
+            (0.06, 0.02),
+            (0.02, 0.02),
+            (0.02, 0.06),
+            (0.0, 0.06),
+        ];
+        let positions: Vec<Point3<f64>> = [0.0, 0.03]
+            .iter()
+            .flat_map(|&z| outline.map(|(x, y)| Point3::new(x, y, z)))
+            .collect();
+        let n = outline.len() as u32;
+        let mut triangles = Vec::new();
+        for k in 0..n {
+            let j = (k + 1) % n;
+            triangles.push([k, j, j + n]);
+            triangles.push([k, j + n, k + n]);
+        }
+        for cap in [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]] {
+            triangles.push([cap[0], cap[2], cap[1]]);
+            triangles.push([cap[0] + n, cap[1] + n, cap[2] + n]);
+        }
+        let mesh = perception::Mesh::uniform(positions.clone(), triangles, [0, 0, 0]);
+        let model = ObjectModel::from_mesh(1, "ell", mesh, Symmetry::none(), 0.1, 50, 1).unwrap();
+        let prepared = PreparedModel::new(model).unwrap();
+        let identity = nalgebra::Isometry3::identity();
+        for p in &positions {
+            assert!(prepared.hull.distance_to_point(&identity, p, true) < 1e-9);
+        }
+        let notch = Point3::new(0.04, 0.04, 0.015);
+        assert!(prepared.hull.contains_point(&identity, &notch));
+        // 2 cm from the nearest face of the mesh itself.
+        let to_mesh = prepared
+            .trimesh()
+            .distance_to_point(&identity, &notch, false);
+        assert!((to_mesh - 0.02).abs() < 1e-9, "{to_mesh}");
+    }
+}

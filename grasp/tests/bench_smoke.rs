@@ -22,6 +22,12 @@ fn bench_runs_and_reports_consistent_figures() {
     assert_eq!(report.objects_planned, models.len());
     assert!((0.0..=1.0).contains(&report.plans_found_rate));
     assert!(report.plans_found_rate >= 0.5, "{report:?}");
+    // The lazy search checks some candidates, not all, and some of those pass.
+    assert!(
+        report.candidate_checked_rate > 0.0 && report.candidate_checked_rate < 1.0,
+        "{report:?}"
+    );
+    assert!(report.candidate_pass_rate > 0.0 && report.candidate_pass_rate <= 1.0);
     assert!(
         report.median_ms_per_object > 0.0
             && report.p90_ms_per_object >= report.median_ms_per_object

@@ -22,6 +22,20 @@ pub struct CameraIntrinsics {
 }
 
 impl CameraIntrinsics {
+    /// The HSR head's Asus Xtion at 640 × 480 (the default of configs/synth.yaml): the
+    /// calibrated focal length, principal point at the image centre under the pixel-centre
+    /// convention above.
+    pub fn hsr_xtion() -> Self {
+        Self {
+            width: 640,
+            height: 480,
+            fx: 537.4,
+            fy: 537.4,
+            cx: 319.5,
+            cy: 239.5,
+        }
+    }
+
     /// Checks that the values describe a usable camera.
     pub fn validate(&self) -> Result<()> {
         let finite_positive = |name: &str, v: f64| {
@@ -118,14 +132,7 @@ mod tests {
     use super::*;
 
     fn xtion() -> CameraIntrinsics {
-        CameraIntrinsics {
-            width: 640,
-            height: 480,
-            fx: 537.4,
-            fy: 537.4,
-            cx: 319.5,
-            cy: 239.5,
-        }
+        CameraIntrinsics::hsr_xtion()
     }
 
     #[test]

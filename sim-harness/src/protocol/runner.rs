@@ -405,7 +405,10 @@ impl<'c> World<'c> {
                 FailureReason::IkFailed,
                 format!("none of {candidates} candidates reachable; most: {stage:?}: {reason}"),
             ),
-            Some(r) => (FailureReason::NoPlan, format!("no plan; most candidates: {}", r.kind())),
+            Some(r) => (
+                FailureReason::NoPlan,
+                format!("none of {candidates} candidates passed; most: {r:?}"),
+            ),
             None => (FailureReason::NoPlan, "no grasp candidates".to_string()),
         })
     }

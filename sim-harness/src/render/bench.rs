@@ -24,14 +24,7 @@ impl Default for RenderBenchConfig {
     fn default() -> Self {
         Self {
             // The Xtion of configs/synth.yaml.
-            camera: CameraIntrinsics {
-                width: 640,
-                height: 480,
-                fx: 537.4,
-                fy: 537.4,
-                cx: 319.5,
-                cy: 239.5,
-            },
+            camera: CameraIntrinsics::hsr_xtion(),
             frames: 50,
             seed: 1,
         }

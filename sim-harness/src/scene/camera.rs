@@ -74,14 +74,7 @@ mod tests {
     use super::*;
 
     fn xtion() -> CameraIntrinsics {
-        CameraIntrinsics {
-            width: 640,
-            height: 480,
-            fx: 537.4,
-            fy: 537.4,
-            cx: 319.5,
-            cy: 239.5,
-        }
+        CameraIntrinsics::hsr_xtion()
     }
 
     #[test]

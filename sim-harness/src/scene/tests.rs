@@ -4,14 +4,7 @@ use parry3d_f64::shape::ConvexPolyhedron;
 use super::*;
 
 fn xtion() -> CameraIntrinsics {
-    CameraIntrinsics {
-        width: 640,
-        height: 480,
-        fx: 537.4,
-        fy: 537.4,
-        cx: 319.5,
-        cy: 239.5,
-    }
+    CameraIntrinsics::hsr_xtion()
 }
 
 fn world_vertices(catalog: &Catalog, p: &Placement) -> Vec<Point3<f64>> {

@@ -43,14 +43,7 @@ mod tests {
     use crate::catalog::Catalog;
 
     fn cam() -> CameraIntrinsics {
-        CameraIntrinsics {
-            width: 640,
-            height: 480,
-            fx: 537.4,
-            fy: 537.4,
-            cx: 319.5,
-            cy: 239.5,
-        }
+        CameraIntrinsics::hsr_xtion()
     }
 
     #[test]
