@@ -107,7 +107,8 @@ pub struct PlanReport {
     /// Best first.
     pub plans: Vec<GraspPlan>,
     pub rejected: Vec<Rejection>,
-    /// Candidates that passed the hand checks but were not verified once enough plans were found.
+    /// Candidates that passed the hand checks but are not among the plans: not verified once
+    /// enough plans were found, or verified alongside the last plan, beyond the limit.
     pub not_examined: usize,
     /// Candidates whose scene checks never ran: enough plans were found among candidates
     /// that bound them in score.

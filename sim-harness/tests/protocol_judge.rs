@@ -71,7 +71,13 @@ impl Fixture {
         let mut config = PlannerConfig::default();
         config.candidates.long_axis_offsets = vec![0.0];
         config.candidates.depth_offsets = vec![0.0];
-        let planner = GraspPlanner::new(config, vec![self.target.clone()], &self.robot, &self.gripper).unwrap();
+        let planner = GraspPlanner::new(
+            config,
+            vec![self.target.clone()],
+            &self.robot,
+            &self.gripper,
+        )
+        .unwrap();
         let poses = [WorldObjectPose {
             obj_id: 1,
             pose: box_pose(),
@@ -105,14 +111,21 @@ fn judge(
         pose: truth,
     }];
     if let Some((prepared, hull, pose)) = other {
-        objects.push(TrueBody { prepared, hull, pose });
+        objects.push(TrueBody {
+            prepared,
+            hull,
+            pose,
+        });
     }
     let world = TrueWorld {
         table: table(),
         objects,
         robot_base: Isometry3::identity(),
     };
-    judge.judge(plan, &world, 0).failure.map(|(reason, _)| reason)
+    judge
+        .judge(plan, &world, 0)
+        .failure
+        .map(|(reason, _)| reason)
 }
 
 #[test]
@@ -120,12 +133,19 @@ fn each_physical_check_gives_its_failure_reason() {
     let fx = Fixture::new();
     let plan = fx.plan();
     let config = JudgeConfig::default();
-    assert_eq!(judge(&fx, &plan, config.clone(), box_pose(), None), None, "as planned: success");
+    assert_eq!(
+        judge(&fx, &plan, config.clone(), box_pose(), None),
+        None,
+        "as planned: success"
+    );
 
     // The box really stands 15 cm further along the closing axis: the fingers close on air.
     let closing = plan.candidate.closing.into_inner();
     let moved = Isometry3::translation(0.15 * closing.x, 0.15 * closing.y, 0.0) * box_pose();
-    assert_eq!(judge(&fx, &plan, config.clone(), moved, None), Some(FailureReason::MissedContact));
+    assert_eq!(
+        judge(&fx, &plan, config.clone(), moved, None),
+        Some(FailureReason::MissedContact)
+    );
 
     // Two antipodal side contacts through the centre of mass hold m·g with μ·(λ₁ + λ₂):
     // at least m·g / (2μ) per finger; a vertical shake of a needs m·(g + a) / (2μ).
@@ -134,7 +154,10 @@ fn each_physical_check_gives_its_failure_reason() {
         max_grip_force: 0.95 * hold,
         ..config.clone()
     };
-    assert_eq!(judge(&fx, &plan, weak, box_pose(), None), Some(FailureReason::Slipped));
+    assert_eq!(
+        judge(&fx, &plan, weak, box_pose(), None),
+        Some(FailureReason::Slipped)
+    );
     let shaken = MASS * (G + config.shake_linear_accel) / (2.0 * config.friction_mu);
     let between = JudgeConfig {
         max_grip_force: 0.5 * (hold + shaken),
@@ -142,15 +165,24 @@ fn each_physical_check_gives_its_failure_reason() {
         ..config.clone()
     };
     assert!(between.max_grip_force < shaken && between.max_grip_force > hold);
-    assert_eq!(judge(&fx, &plan, between, box_pose(), None), Some(FailureReason::DroppedInShake));
+    assert_eq!(
+        judge(&fx, &plan, between, box_pose(), None),
+        Some(FailureReason::DroppedInShake)
+    );
 
-    // A plate hanging 3 cm above the grasped box: in the way of the lift, or of the approach
+    // A plate hanging 8 cm above the grasped box (the lift is 10 cm): in the way of the lift, or of the approach
     // when the hand comes from above.
     let lid = box_model(2, [0.2, 0.2, 0.02], 0.1);
     let lid_prepared = PreparedModel::new(lid.clone()).unwrap();
     let lid_hull = ConvexPolyhedron::from_convex_hull(&lid.mesh.positions).unwrap();
-    let above = Isometry3::translation(0.62, 0.0, TABLE_HEIGHT + 0.12 + 0.03);
-    let verdict = judge(&fx, &plan, config, box_pose(), Some((&lid_prepared, &lid_hull, above)));
+    let above = Isometry3::translation(0.62, 0.0, TABLE_HEIGHT + 0.12 + 0.08);
+    let verdict = judge(
+        &fx,
+        &plan,
+        config,
+        box_pose(),
+        Some((&lid_prepared, &lid_hull, above)),
+    );
     let expected = if plan.candidate.approach.z < -0.7 {
         FailureReason::CollisionOnApproach
     } else {

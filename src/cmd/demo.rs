@@ -80,7 +80,12 @@ fn html(report: &ProtocolReport) -> String {
             t.judge_s
         );
         if let Some(img) = &r.image {
-            let _ = writeln!(h, "<img src=\"{}\" alt=\"step {}\">", escape(img), r.step + 1);
+            let _ = writeln!(
+                h,
+                "<img src=\"{}\" alt=\"step {}\">",
+                escape(img),
+                r.step + 1
+            );
         }
     }
     h.push_str("</body></html>\n");
@@ -88,5 +93,8 @@ fn html(report: &ProtocolReport) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
-use sim_harness::protocol::{load_estimator, run_protocol, Poses, PoseSourceKind, ProtocolConfig, ProtocolReport};
+use sim_harness::protocol::{
+    load_estimator, run_protocol, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport,
+};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -93,7 +95,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Runs the protocol and writes report.json, report.md and `<name>.used.yaml` into `out`.
-pub fn run_and_write(config: &ProtocolConfig, out: &Path, name: &str) -> anyhow::Result<ProtocolReport> {
+pub fn run_and_write(
+    config: &ProtocolConfig,
+    out: &Path,
+    name: &str,
+) -> anyhow::Result<ProtocolReport> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
     let mut estimator = match config.poses {
@@ -118,7 +124,8 @@ pub fn run_and_write(config: &ProtocolConfig, out: &Path, name: &str) -> anyhow:
 }
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    perception::atomic::write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
+    perception::atomic::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// Per-object successes, total, failure reasons and wall time, for the terminal.

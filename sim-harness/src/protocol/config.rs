@@ -104,11 +104,13 @@ impl ProtocolConfig {
             path: path.to_owned(),
             message: e.to_string(),
         })?;
-        config.validate().map_err(|(field, message)| ConfigError::Field {
-            path: path.to_owned(),
-            field,
-            message,
-        })?;
+        config
+            .validate()
+            .map_err(|(field, message)| ConfigError::Field {
+                path: path.to_owned(),
+                field,
+                message,
+            })?;
         Ok(config)
     }
 

@@ -71,12 +71,19 @@ impl JudgeConfig {
             ("judge.shake_linear_accel", self.shake_linear_accel, false),
             ("judge.shake_angular_accel", self.shake_angular_accel, false),
             ("judge.sweep_step", self.sweep_step, true),
-            ("judge.edge_normal_tolerance", self.edge_normal_tolerance, true),
+            (
+                "judge.edge_normal_tolerance",
+                self.edge_normal_tolerance,
+                true,
+            ),
         ];
         for (field, v, strictly) in checks {
             let ok = v.is_finite() && if strictly { v > 0.0 } else { v >= 0.0 };
             if !ok {
-                return Err(format!("field `{field}`: must be finite and {} 0, got {v}", if strictly { ">" } else { "≥" }));
+                return Err(format!(
+                    "field `{field}`: must be finite and {} 0, got {v}",
+                    if strictly { ">" } else { "≥" }
+                ));
             }
         }
         if self.edge_probe_offsets.is_empty()
@@ -150,11 +157,21 @@ impl<'m> Judge<'m> {
         let [pre, grasp, lift] = [plan.pre_grasp, plan.grasp, plan.lift].map(|p| base * p);
         let open = self.hand.place(plan.opening, &pre);
         if let Some(what) = self.sweep_hand(&open, &pre, &grasp, world, None) {
-            return fail(FailureReason::CollisionOnApproach, format!("hand meets {what}"), None, None);
+            return fail(
+                FailureReason::CollisionOnApproach,
+                format!("hand meets {what}"),
+                None,
+                None,
+            );
         }
         let env = self.environment(world, target);
         if let Some(what) = self.sweep_arm(&plan.bodies[0].joints, &plan.bodies[1].joints, &env) {
-            return fail(FailureReason::CollisionOnApproach, format!("arm meets {what}"), None, None);
+            return fail(
+                FailureReason::CollisionOnApproach,
+                format!("arm meets {what}"),
+                None,
+                None,
+            );
         }
 
         let body = &world.objects[target];
@@ -171,11 +188,19 @@ impl<'m> Judge<'m> {
         let pair = match pair {
             Some(p) if p.width >= min_opening => p,
             Some(p) => {
-                let detail = format!("fingers close to {:.1} mm, below the hand's minimum", 1e3 * p.width);
+                let detail = format!(
+                    "fingers close to {:.1} mm, below the hand's minimum",
+                    1e3 * p.width
+                );
                 return fail(FailureReason::MissedContact, detail, None, None);
             }
             None => {
-                return fail(FailureReason::MissedContact, "a finger touches no surface of the target".into(), None, None)
+                return fail(
+                    FailureReason::MissedContact,
+                    "a finger touches no surface of the target".into(),
+                    None,
+                    None,
+                )
             }
         };
         let contacts = Some(pair.contacts);
@@ -183,22 +208,51 @@ impl<'m> Judge<'m> {
         let hold = self.required_force(&pair.contacts, body, &candidate.centre, &[Load::Still]);
         let hold = match hold {
             Ok(f) if f <= self.config.max_grip_force => f,
-            Ok(f) => return fail(FailureReason::Slipped, format!("holding the weight needs {f:.1} N per finger"), contacts, Some(f)),
+            Ok(f) => {
+                return fail(
+                    FailureReason::Slipped,
+                    format!("holding the weight needs {f:.1} N per finger"),
+                    contacts,
+                    Some(f),
+                )
+            }
             Err(e) => return fail(FailureReason::Slipped, e, contacts, None),
         };
-        let shake = self.required_force(&pair.contacts, body, &candidate.centre, &shake_loads(&self.config));
+        let shake = self.required_force(
+            &pair.contacts,
+            body,
+            &candidate.centre,
+            &shake_loads(&self.config),
+        );
         let required = match shake {
             Ok(f) if f <= self.config.max_grip_force => f.max(hold),
-            Ok(f) => return fail(FailureReason::DroppedInShake, format!("the shake needs {f:.1} N per finger"), contacts, Some(f)),
+            Ok(f) => {
+                return fail(
+                    FailureReason::DroppedInShake,
+                    format!("the shake needs {f:.1} N per finger"),
+                    contacts,
+                    Some(f),
+                )
+            }
             Err(e) => return fail(FailureReason::DroppedInShake, e, contacts, Some(hold)),
         };
 
         let closed = self.hand.place(pair.width, &grasp);
         if let Some(what) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
-            return fail(FailureReason::CollisionOnLift, format!("lifted object or hand meets {what}"), contacts, Some(required));
+            return fail(
+                FailureReason::CollisionOnLift,
+                format!("lifted object or hand meets {what}"),
+                contacts,
+                Some(required),
+            );
         }
         if let Some(what) = self.sweep_arm(&plan.bodies[1].joints, &plan.bodies[2].joints, &env) {
-            return fail(FailureReason::CollisionOnLift, format!("arm meets {what}"), contacts, Some(required));
+            return fail(
+                FailureReason::CollisionOnLift,
+                format!("arm meets {what}"),
+                contacts,
+                Some(required),
+            );
         }
         Verdict {
             failure: None,
@@ -230,7 +284,9 @@ impl<'m> Judge<'m> {
                     return Some("the table".into());
                 }
                 for (i, o) in world.objects.iter().enumerate() {
-                    if Some(i) != carrying && touches(&pose, shape.as_ref(), &o.pose, o.prepared.shape.as_ref()) {
+                    if Some(i) != carrying
+                        && touches(&pose, shape.as_ref(), &o.pose, o.prepared.shape.as_ref())
+                    {
                         return Some(o.model().name.clone());
                     }
                 }
@@ -354,7 +410,11 @@ fn shake_loads(config: &JudgeConfig) -> Vec<Load> {
     signed
         .iter()
         .map(|a| Load::Linear(a * config.shake_linear_accel))
-        .chain(signed.iter().map(|a| Load::Angular(a * config.shake_angular_accel)))
+        .chain(
+            signed
+                .iter()
+                .map(|a| Load::Angular(a * config.shake_angular_accel)),
+        )
         .collect()
 }
 

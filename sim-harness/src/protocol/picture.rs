@@ -33,8 +33,10 @@ impl Picture {
         camera: CameraIntrinsics,
         world_from_camera: &Isometry3<f64>,
     ) -> Result<Self, PerceptionError> {
-        let image = RgbImage::from_raw(camera.width, camera.height, rgb.to_vec())
-            .ok_or_else(|| PerceptionError::invalid("picture.rgb", "size does not match the camera"))?;
+        let image =
+            RgbImage::from_raw(camera.width, camera.height, rgb.to_vec()).ok_or_else(|| {
+                PerceptionError::invalid("picture.rgb", "size does not match the camera")
+            })?;
         Ok(Self {
             image,
             camera,
@@ -60,9 +62,14 @@ impl Picture {
             for u in 0..w {
                 let inside = |du: isize, dv: isize| {
                     let (x, y) = (u as isize + du, v as isize + dv);
-                    x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h && mask[y as usize * w + x as usize]
+                    x >= 0
+                        && y >= 0
+                        && (x as usize) < w
+                        && (y as usize) < h
+                        && mask[y as usize * w + x as usize]
                 };
-                let edge = inside(0, 0) && !(inside(1, 0) && inside(-1, 0) && inside(0, 1) && inside(0, -1));
+                let edge = inside(0, 0)
+                    && !(inside(1, 0) && inside(-1, 0) && inside(0, 1) && inside(0, -1));
                 if edge {
                     self.image.put_pixel(u as u32, v as u32, Rgb(colour));
                 }
@@ -72,7 +79,11 @@ impl Picture {
     }
 
     pub fn grasp(&mut self, sketch: &GraspSketch) {
-        self.line(&sketch.pre_grasp_centre, &sketch.grasp_centre, APPROACH_COLOUR);
+        self.line(
+            &sketch.pre_grasp_centre,
+            &sketch.grasp_centre,
+            APPROACH_COLOUR,
+        );
         self.line(&sketch.pads[0], &sketch.pads[1], PADS_COLOUR);
     }
 
@@ -89,7 +100,11 @@ impl Picture {
             let p = pa + (pb - pa) * (k as f64 / steps as f64);
             for (du, dv) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
                 let (u, v) = (p.x.round() as i64 + du, p.y.round() as i64 + dv);
-                if u >= 0 && v >= 0 && u < i64::from(self.camera.width) && v < i64::from(self.camera.height) {
+                if u >= 0
+                    && v >= 0
+                    && u < i64::from(self.camera.width)
+                    && v < i64::from(self.camera.height)
+                {
                     self.image.put_pixel(u as u32, v as u32, Rgb(colour));
                 }
             }

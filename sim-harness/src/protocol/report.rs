@@ -265,9 +265,15 @@ mod tests {
     fn wilson_matches_reference_values() {
         // Reference values as statsmodels' proportion_confint(k, n, method="wilson") gives them.
         let (lo, hi) = wilson_interval(44, 60);
-        assert!((lo - 0.6099).abs() < 5e-4 && (hi - 0.8287).abs() < 5e-4, "{lo} {hi}");
+        assert!(
+            (lo - 0.6099).abs() < 5e-4 && (hi - 0.8287).abs() < 5e-4,
+            "{lo} {hi}"
+        );
         let (lo, hi) = wilson_interval(7, 12);
-        assert!((lo - 0.3195).abs() < 5e-4 && (hi - 0.8067).abs() < 5e-4, "{lo} {hi}");
+        assert!(
+            (lo - 0.3195).abs() < 5e-4 && (hi - 0.8067).abs() < 5e-4,
+            "{lo} {hi}"
+        );
         let (lo, hi) = wilson_interval(12, 12);
         assert!(hi == 1.0 && (lo - 0.7575).abs() < 5e-4, "{lo}");
         assert_eq!(wilson_interval(0, 0), (0.0, 1.0));

@@ -66,7 +66,10 @@ pub fn load_estimator(dir: &Path) -> Result<PoseEstimator, ProtocolError> {
             ),
         });
     }
-    Ok(PoseEstimator::load(dir, perception::runtime::RuntimeConfig::default())?)
+    Ok(PoseEstimator::load(
+        dir,
+        perception::runtime::RuntimeConfig::default(),
+    )?)
 }
 
 /// Everything a run reads, prepared once.
@@ -180,7 +183,11 @@ struct Attempt {
 }
 
 impl<'c> World<'c> {
-    fn new(config: &'c ProtocolConfig, catalog: &'c Catalog, robot: &RobotModel) -> Result<Self, ProtocolError> {
+    fn new(
+        config: &'c ProtocolConfig,
+        catalog: &'c Catalog,
+        robot: &RobotModel,
+    ) -> Result<Self, ProtocolError> {
         let mut scene_config = config.scene.clone();
         let n = catalog.objects.len();
         scene_config.objects_per_scene = [n, n];
@@ -204,7 +211,10 @@ impl<'c> World<'c> {
             meshes.insert(m.id, RenderMesh::new(&m.mesh, &m.name)?);
             prepared.insert(m.id, PreparedModel::new(m.clone())?);
             let hull = ConvexPolyhedron::from_convex_hull(&m.mesh.positions).ok_or_else(|| {
-                PerceptionError::invalid(format!("{}.positions", m.name), "no convex hull (flat mesh)")
+                PerceptionError::invalid(
+                    format!("{}.positions", m.name),
+                    "no convex hull (flat mesh)",
+                )
             })?;
             hulls.insert(m.id, hull);
             metrics.insert(m.id, ModelPoints::new(&m.name, m.points.clone())?);
@@ -237,10 +247,13 @@ impl<'c> World<'c> {
         images: Option<&Path>,
     ) -> Result<AttemptRecord, ProtocolError> {
         let target = &remaining[0];
-        let model = self.catalog.by_id(target.obj_id).ok_or_else(|| ProtocolError::Config {
-            field: "objects".into(),
-            message: format!("scene object {} is not in the catalog", target.obj_id),
-        })?;
+        let model = self
+            .catalog
+            .by_id(target.obj_id)
+            .ok_or_else(|| ProtocolError::Config {
+                field: "objects".into(),
+                message: format!("scene object {} is not in the catalog", target.obj_id),
+            })?;
         let mut timings = StageTimings::default();
 
         let clock = Instant::now();
@@ -250,12 +263,19 @@ impl<'c> World<'c> {
         let clock = Instant::now();
         let estimates = self.estimate(poses, &frame, remaining, attempt.seed)?;
         timings.perception_s = clock.elapsed().as_secs_f64();
-        let estimate = estimates.iter().find(|p| p.obj_id == target.obj_id).copied();
-        let pose_error = estimate.map(|e| self.metrics[&target.obj_id].adds(&e.pose, &target.world_from_object));
+        let estimate = estimates
+            .iter()
+            .find(|p| p.obj_id == target.obj_id)
+            .copied();
+        let pose_error =
+            estimate.map(|e| self.metrics[&target.obj_id].adds(&e.pose, &target.world_from_object));
 
         let clock = Instant::now();
         let planned = match estimate {
-            None => Err((FailureReason::ObjectNotFound, "the target was not detected".to_string())),
+            None => Err((
+                FailureReason::ObjectNotFound,
+                "the target was not detected".to_string(),
+            )),
             Some(_) => self.plan(planner, target.obj_id, &estimates, &frame),
         };
         timings.planning_s = clock.elapsed().as_secs_f64();
@@ -274,7 +294,11 @@ impl<'c> World<'c> {
             Ok(()) => (true, None, "lifted and held through the shake".to_string()),
             Err((reason, detail)) => {
                 let too_far = pose_error.is_some_and(|e| e > self.config.pose_error_limit);
-                let reason = if too_far { FailureReason::PoseTooFarOff } else { reason };
+                let reason = if too_far {
+                    FailureReason::PoseTooFarOff
+                } else {
+                    reason
+                };
                 (false, Some(reason), detail)
             }
         };
@@ -284,7 +308,13 @@ impl<'c> World<'c> {
                     "c{:02}_s{}_{}.png",
                     attempt.configuration, attempt.step, model.name
                 );
-                self.picture(&dir.join(&name), target, estimate.as_ref(), plan.as_ref(), &frame)?;
+                self.picture(
+                    &dir.join(&name),
+                    target,
+                    estimate.as_ref(),
+                    plan.as_ref(),
+                    &frame,
+                )?;
                 Some(format!("images/{name}"))
             }
             None => None,
@@ -329,7 +359,12 @@ impl<'c> World<'c> {
         let camera_from_world = self.world_from_camera.inverse();
         let instances: Vec<Instance> = remaining
             .iter()
-            .map(|p| (&self.meshes[&p.obj_id], camera_from_world * p.world_from_object))
+            .map(|p| {
+                (
+                    &self.meshes[&p.obj_id],
+                    camera_from_world * p.world_from_object,
+                )
+            })
             .chain(fixtures.iter().map(|m| (m, camera_from_world)))
             .zip(1u16..)
             .map(|((mesh, model_to_camera), id)| Instance {
@@ -339,9 +374,15 @@ impl<'c> World<'c> {
             })
             .collect();
         let light = scene.light_in(&self.world_from_camera);
-        let clean = self.renderer.render(&instances, &light, scene.background_colour)?;
+        let clean = self
+            .renderer
+            .render(&instances, &light, scene.background_colour)?;
         let measured = self.sensor.observe(&clean, seed)?;
-        Ok(RgbdFrame::new(self.config.camera, measured.rgb, measured.depth)?)
+        Ok(RgbdFrame::new(
+            self.config.camera,
+            measured.rgb,
+            measured.depth,
+        )?)
     }
 
     /// World poses of the objects the source reports.
@@ -358,7 +399,10 @@ impl<'c> World<'c> {
             score: 1.0,
         };
         Ok(match poses {
-            Poses::Oracle => remaining.iter().map(|p| truth(p, p.world_from_object)).collect(),
+            Poses::Oracle => remaining
+                .iter()
+                .map(|p| truth(p, p.world_from_object))
+                .collect(),
             Poses::Noisy(noise) => {
                 let mut rng = ChaCha8Rng::seed_from_u64(mix(seed, 0x0015E));
                 remaining
@@ -463,7 +507,8 @@ fn perturb(pose: &Isometry3<f64>, noise: &PoseNoise, rng: &mut ChaCha8Rng) -> Is
     let unit = Normal::new(0.0, 1.0).expect("unit normal is valid");
     let mut draw = || unit.sample(rng);
     let shift = Vector3::new(draw(), draw(), draw()) * noise.translation_sigma;
-    let axis = Unit::try_new(Vector3::new(draw(), draw(), draw()), 1e-9).unwrap_or(Vector3::z_axis());
+    let axis =
+        Unit::try_new(Vector3::new(draw(), draw(), draw()), 1e-9).unwrap_or(Vector3::z_axis());
     let angle = draw() * noise.rotation_sigma_deg.to_radians();
     let turn = UnitQuaternion::from_axis_angle(&axis, angle);
     Isometry3::from_parts(
