@@ -100,12 +100,12 @@ pub fn run_and_write(
     out: &Path,
     name: &str,
 ) -> anyhow::Result<ProtocolReport> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
     let mut estimator = match config.poses {
         PoseSourceKind::Densefusion => Some(load_estimator(&config.models)?),
         _ => None,
     };
+    let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let poses = match (&mut estimator, config.poses) {
         (Some(e), _) => Poses::DenseFusion(e),
         (None, PoseSourceKind::Noisy) => Poses::Noisy(config.noise),
