@@ -5,7 +5,11 @@ mod cmd;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "densegrasp", version, about = "DenseFusion-based robot grasping pipeline")]
+#[command(
+    name = "densegrasp",
+    version,
+    about = "DenseFusion-based robot grasping pipeline"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -270,3 +270,52 @@ fn lazy_scene_checks_find_the_plan_that_checking_everything_finds() {
         assert!((pa.score.total - pb.score.total).abs() < 1e-12);
     }
 }
+
+#[test]
+fn a_strongly_curved_banana_lying_flat_gets_a_plan_on_its_body() {
+    // Bent so far that the box centre lies in the empty space inside the arc: a grasp
+    // centred on the box would find no contact for one finger.
+    let robot = Robot::hsrb();
+    let banana = model(
+        12,
+        "curved_banana",
+        banana_mesh(0.24, 0.037, 0.085),
+        Symmetry::none(),
+        0.12,
+    );
+    let centre = banana.mesh.aabb().center();
+    let inside_arc = banana
+        .mesh
+        .positions
+        .iter()
+        .map(|p| (p - centre).norm())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        inside_arc > 0.008,
+        "box centre {inside_arc} m from the surface"
+    );
+    let planner = robot.planner(vec![banana.clone()]);
+    for yaw in [0.0, 1.0, 2.5] {
+        let pose = rest_on_table(&banana, UnitQuaternion::identity(), 0.65, 0.0, yaw);
+        let report = planner
+            .plan(12, &[world_pose(12, pose)], &scene(Vec::new()))
+            .unwrap();
+        let best = report.plans.first().unwrap_or_else(|| {
+            panic!(
+                "yaw {yaw}: no plan; main failure {:?}",
+                report.main_failure()
+            )
+        });
+        // The fingers close horizontally across the tube, not across the whole arc.
+        assert!(
+            best.candidate.closing.z.abs() < 0.1,
+            "{:?}",
+            best.candidate.closing
+        );
+        assert!(
+            best.closed_width < 0.05,
+            "closed width {}",
+            best.closed_width
+        );
+    }
+}

@@ -56,10 +56,7 @@ impl CameraIntrinsics {
                 format!("image size {}x{} is empty", self.width, self.height),
             ));
         }
-        for (name, v, limit) in [
-            ("cx", self.cx, self.width),
-            ("cy", self.cy, self.height),
-        ] {
+        for (name, v, limit) in [("cx", self.cx, self.width), ("cy", self.cy, self.height)] {
             if !v.is_finite() || v < 0.0 || v > f64::from(limit) {
                 return Err(PerceptionError::invalid(
                     format!("camera.{name}"),
@@ -83,9 +80,7 @@ impl CameraIntrinsics {
     }
 
     pub fn k_row_major(&self) -> [f64; 9] {
-        [
-            self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0,
-        ]
+        [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
     }
 
     pub fn matrix(&self) -> Matrix3<f64> {
@@ -94,7 +89,8 @@ impl CameraIntrinsics {
 
     /// Continuous image coordinates of a camera-frame point; `None` behind the camera.
     pub fn project(&self, p: &Point3<f64>) -> Option<Point2<f64>> {
-        (p.z > 0.0).then(|| Point2::new(self.fx * p.x / p.z + self.cx, self.fy * p.y / p.z + self.cy))
+        (p.z > 0.0)
+            .then(|| Point2::new(self.fx * p.x / p.z + self.cx, self.fy * p.y / p.z + self.cy))
     }
 
     /// The pixel a camera-frame point falls in, if inside the image.
@@ -160,6 +156,10 @@ mod tests {
         assert!(err.contains("camera.fx"), "{err}");
         let mut cam = xtion();
         cam.cx = 900.0;
-        assert!(cam.validate().unwrap_err().to_string().contains("camera.cx"));
+        assert!(cam
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("camera.cx"));
     }
 }

@@ -114,7 +114,9 @@ mod tests {
     fn nan_depth_is_rejected_with_its_pixel() {
         let mut depth = vec![1.0; 12];
         depth[6] = f32::NAN;
-        let err = RgbdFrame::new(cam(), vec![0; 36], depth).unwrap_err().to_string();
+        let err = RgbdFrame::new(cam(), vec![0; 36], depth)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("pixel (2, 1)"), "{err}");
     }
 }

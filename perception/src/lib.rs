@@ -5,13 +5,13 @@
 //! (x right, y down, z forward); a pose maps model coordinates into the camera frame (m2c).
 
 pub mod atomic;
+pub mod bop;
 pub mod camera;
 pub mod error;
-pub mod bop;
 pub mod frame;
 pub mod linemod;
-pub mod mesh_io;
 pub mod mesh;
+pub mod mesh_io;
 pub mod metrics;
 pub mod object;
 pub mod pose;

@@ -74,7 +74,11 @@ impl Mesh {
             ));
         }
         let n = self.positions.len() as u32;
-        if let Some(t) = self.triangles.iter().position(|t| t.iter().any(|&i| i >= n)) {
+        if let Some(t) = self
+            .triangles
+            .iter()
+            .position(|t| t.iter().any(|&i| i >= n))
+        {
             return Err(PerceptionError::invalid(
                 format!("{name}.triangles[{t}]"),
                 format!("index out of range (mesh has {n} vertices)"),
@@ -105,7 +109,11 @@ impl Mesh {
         let weld = self.position_welding();
         let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
         for t in &self.triangles {
-            let w = [weld[t[0] as usize], weld[t[1] as usize], weld[t[2] as usize]];
+            let w = [
+                weld[t[0] as usize],
+                weld[t[1] as usize],
+                weld[t[2] as usize],
+            ];
             if w[0] == w[1] || w[1] == w[2] || w[0] == w[2] {
                 continue;
             }
@@ -158,7 +166,10 @@ impl Mesh {
     /// Area-weighted unit normal of triangle `t` (zero for a degenerate triangle).
     pub fn face_normal(&self, t: usize) -> Vector3<f64> {
         let [a, b, c] = self.triangle(t);
-        (b - a).cross(&(c - a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros)
+        (b - a)
+            .cross(&(c - a))
+            .try_normalize(0.0)
+            .unwrap_or_else(Vector3::zeros)
     }
 
     pub fn surface_area(&self) -> f64 {
@@ -196,7 +207,9 @@ impl Mesh {
         (0..n)
             .map(|_| {
                 let r = rng.random::<f64>() * total;
-                let t = cumulative.partition_point(|&c| c < r).min(cumulative.len() - 1);
+                let t = cumulative
+                    .partition_point(|&c| c < r)
+                    .min(cumulative.len() - 1);
                 let [a, b, c] = self.triangle(t);
                 let (mut s, mut q) = (rng.random::<f64>(), rng.random::<f64>());
                 if s + q > 1.0 {
@@ -316,7 +329,10 @@ pub(crate) mod tests {
         let a = cube.sample_surface(500, 7);
         assert_eq!(a, cube.sample_surface(500, 7));
         for p in &a {
-            let on_face = p.coords.iter().any(|c| c.abs() < 1e-12 || (c - 1.0).abs() < 1e-12);
+            let on_face = p
+                .coords
+                .iter()
+                .any(|c| c.abs() < 1e-12 || (c - 1.0).abs() < 1e-12);
             assert!(on_face, "{p}");
         }
     }

@@ -140,8 +140,8 @@ mod tests {
 
     #[test]
     fn model_from_cube() {
-        let m = ObjectModel::from_mesh(1, "cube", unit_cube(), Symmetry::none(), 0.2, 100, 1)
-            .unwrap();
+        let m =
+            ObjectModel::from_mesh(1, "cube", unit_cube(), Symmetry::none(), 0.2, 100, 1).unwrap();
         assert_eq!(m.points.len(), 100);
         assert!((m.diameter - 3f64.sqrt()).abs() < 1e-12);
         assert_eq!(m.bbox.size(), Vector3::new(1.0, 1.0, 1.0));

@@ -64,7 +64,10 @@ pub fn quaternion_from_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
 pub fn isometry_from_rt(r: &[f64; 9], t: [f64; 3]) -> Isometry3<f64> {
     let m = nalgebra::Matrix3::from_row_slice(r);
     let rot = nalgebra::Rotation3::from_matrix(&m);
-    Isometry3::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::from_rotation_matrix(&rot))
+    Isometry3::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    )
 }
 
 /// Row-major rotation matrix of an isometry.

@@ -2,6 +2,6 @@
 pub mod catalog;
 pub mod protocol;
 pub mod render;
-pub mod sensor;
 pub mod scene;
+pub mod sensor;
 pub mod synth;
