@@ -60,7 +60,22 @@ pub fn approach_directions(closing: &Vector3<f64>, steps: usize) -> Vec<Unit<Vec
         .collect()
 }
 
-/// All candidates of one tier, numbered from `first_id`.
+/// Half-width of the slab of model points that gives a candidate its local cross-section,
+/// as a fraction of the model's length along the long axis.
+const SLAB_HALF_WIDTH: f64 = 0.1;
+
+/// Range of `values` (INFINITY, NEG_INFINITY when empty).
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    })
+}
+
+/// All candidates of one tier, numbered from `first_id`. Each centre sits in the local
+/// cross-section of the model at its offset along the long axis (the slab of model points
+/// around it), so a curved object is gripped where it is, not at its box centre in the
+/// empty space inside its arc; a slab holding no points (a box's sparse corners) falls
+/// back to the whole model's extents.
 pub fn tier_candidates(
     model: &PreparedModel,
     pose: &Isometry3<f64>,
@@ -70,25 +85,35 @@ pub fn tier_candidates(
     first_id: usize,
 ) -> Vec<Candidate> {
     let to_model = pose.rotation.inverse();
-    let span = |world_dir: &Vector3<f64>| model.extent_along(&(to_model * world_dir));
+    let points = &model.model.mesh.positions;
     let mut out = Vec::new();
     for closing in &tier.directions {
-        let (c_lo, c_hi) = span(closing);
         for approach in approach_directions(closing, config.approach_steps) {
             let long = closing.cross(&approach);
-            let (l_lo, l_hi) = span(&long);
-            let (a_lo, a_hi) = span(&approach);
+            // The axes (closing, long, approach) in the model frame.
+            let axes = [closing.into_inner(), long, approach.into_inner()].map(|d| to_model * d);
+            let projected: Vec<[f64; 3]> = points
+                .iter()
+                .map(|p| axes.map(|d| p.coords.dot(&d)))
+                .collect();
+            let span = |k: usize| range(projected.iter().map(|q| q[k]));
+            let (l_lo, l_hi) = span(1);
+            let half_slab = SLAB_HALF_WIDTH * (l_hi - l_lo);
             for &offset in &config.long_axis_offsets {
+                let along_l = 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo);
+                let slab = || {
+                    projected
+                        .iter()
+                        .filter(move |q| (q[1] - along_l).abs() <= half_slab)
+                };
+                let ((c_lo, c_hi), (a_lo, a_hi)) = match slab().next() {
+                    Some(_) => (range(slab().map(|q| q[0])), range(slab().map(|q| q[2]))),
+                    None => (span(0), span(2)),
+                };
                 for &depth in &config.depth_offsets {
-                    // Coordinates along (closing, long, approach) in the model frame, whose
-                    // axes are the world directions rotated back.
                     let along_c = 0.5 * (c_lo + c_hi);
-                    let along_l = 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo);
                     let along_a = 0.5 * (a_lo + a_hi) - depth;
-                    let centre_model = to_model
-                        * (closing.into_inner() * along_c
-                            + long * along_l
-                            + approach.into_inner() * along_a);
+                    let centre_model = axes[0] * along_c + axes[1] * along_l + axes[2] * along_a;
                     let centre = pose * Point3::from(centre_model);
                     let flips: &[f64] = if config.hand_flips {
                         &[1.0, -1.0]

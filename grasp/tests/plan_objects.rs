@@ -317,5 +317,19 @@ fn a_strongly_curved_banana_lying_flat_gets_a_plan_on_its_body() {
             "closed width {}",
             best.closed_width
         );
+        // The hand opens for the local cross-section (tube plus clearance), not for the
+        // whole arc, and its centre lies on the body: within the tube's radius of a vertex.
+        assert!(best.opening < 0.07, "opening {}", best.opening);
+        let on_body = pose.inverse_transform_point(&best.candidate.centre);
+        let to_surface = banana
+            .mesh
+            .positions
+            .iter()
+            .map(|p| (p - on_body).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            to_surface < 0.025,
+            "grasp centre {to_surface} m from the surface"
+        );
     }
 }
