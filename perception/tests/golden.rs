@@ -11,14 +11,11 @@ use perception::runtime::{PoseEstimator, RuntimeConfig};
 use perception::{CameraIntrinsics, RgbdFrame};
 use serde_json::Value;
 
-fn model_with_golden() -> Option<PathBuf> {
-    let candidates = std::env::var_os("DENSEGRASP_GOLDEN_MODEL")
+/// `$DENSEGRASP_GOLDEN_MODEL`, else the built-in model, which ships its golden file.
+fn model_with_golden() -> PathBuf {
+    std::env::var_os("DENSEGRASP_GOLDEN_MODEL")
         .map(PathBuf::from)
-        .into_iter()
-        .chain([Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/default")]);
-    candidates
-        .into_iter()
-        .find(|d| d.join("golden/golden.json").is_file())
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/default"))
 }
 
 fn pose(entry: &Value) -> Isometry3<f64> {
@@ -48,10 +45,12 @@ fn assert_close(ours: &Isometry3<f64>, theirs: &Isometry3<f64>, what: &str) {
 
 #[test]
 fn rust_pipeline_reproduces_the_golden_file() {
-    let Some(dir) = model_with_golden() else {
-        eprintln!("no model folder with golden/ (set DENSEGRASP_GOLDEN_MODEL or export models/default): nothing to compare");
-        return;
-    };
+    let dir = model_with_golden();
+    assert!(
+        dir.join("golden/golden.json").is_file(),
+        "{} has no golden/golden.json",
+        dir.display()
+    );
     let golden_dir = dir.join("golden");
     let golden: Value =
         serde_json::from_str(&std::fs::read_to_string(golden_dir.join("golden.json")).unwrap())
