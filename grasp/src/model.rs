@@ -53,8 +53,10 @@ impl PreparedModel {
         let hull = SharedShape::convex_hull(&model.mesh.positions)
             .ok_or_else(|| degenerate("its convex hull is flat".to_owned()))?;
         let symmetry_axis = model.symmetry.continuous.first().map(|s| s.axis);
-        let centre_of_mass =
-            volume_centroid(&model.mesh).unwrap_or_else(|| model.mesh.aabb().center());
+        let centre_of_mass = model
+            .mesh
+            .volume_centroid()
+            .unwrap_or_else(|| model.mesh.aabb().center());
         Ok(Self {
             model,
             shape: SharedShape::new(trimesh),
@@ -86,20 +88,6 @@ impl PreparedModel {
     pub fn box_centre(&self) -> Point3<f64> {
         self.model.mesh.aabb().center()
     }
-}
-
-/// Centroid of the volume a closed mesh encloses (signed tetrahedra from the origin);
-/// `None` when the mesh encloses no volume (open or flat).
-fn volume_centroid(mesh: &perception::Mesh) -> Option<Point3<f64>> {
-    let mut volume = 0.0;
-    let mut moment = Vector3::zeros();
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.triangle(t);
-        let v = a.coords.dot(&b.coords.cross(&c.coords)) / 6.0;
-        volume += v;
-        moment += (a.coords + b.coords + c.coords) * (v / 4.0);
-    }
-    (volume.abs() > 1e-12).then(|| Point3::from(moment / volume))
 }
 
 #[cfg(test)]

@@ -191,6 +191,20 @@ impl Mesh {
             .sum()
     }
 
+    /// Centroid of the enclosed solid (uniform density, signed tetrahedra from the origin);
+    /// `None` when the mesh encloses no volume (open or flat).
+    pub fn volume_centroid(&self) -> Option<Point3<f64>> {
+        let mut volume = 0.0;
+        let mut moment = Vector3::zeros();
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.triangle(t);
+            let v = a.coords.dot(&b.coords.cross(&c.coords)) / 6.0;
+            volume += v;
+            moment += (a.coords + b.coords + c.coords) * (v / 4.0);
+        }
+        (volume.abs() > 1e-12).then(|| Point3::from(moment / volume))
+    }
+
     /// `n` points drawn uniformly over the surface (area-weighted), deterministic in `seed`.
     pub fn sample_surface(&self, n: usize, seed: u64) -> Vec<Point3<f64>> {
         let mut cumulative = Vec::with_capacity(self.triangles.len());
@@ -311,6 +325,8 @@ pub(crate) mod tests {
         cube.validate("cube").unwrap();
         cube.check_watertight("cube").unwrap();
         assert!((cube.volume() - 1.0).abs() < 1e-12);
+        let centroid = cube.volume_centroid().unwrap();
+        assert!((centroid - Point3::new(0.5, 0.5, 0.5)).norm() < 1e-12);
         assert!((cube.surface_area() - 6.0).abs() < 1e-12);
         assert!((cube.diameter() - 3f64.sqrt()).abs() < 1e-12);
     }

@@ -43,11 +43,7 @@ pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
     }
     if let Some(path) = json {
         let value = serde_json::json!({ "report": report, "planner": planner_config });
-        let temporary = path.with_extension("json.tmp");
-        std::fs::write(&temporary, serde_json::to_string_pretty(&value)?)
-            .with_context(|| format!("writing {}", temporary.display()))?;
-        std::fs::rename(&temporary, path)
-            .with_context(|| format!("renaming to {}", path.display()))?;
+        super::write_json(path, &value)?;
     }
     Ok(())
 }

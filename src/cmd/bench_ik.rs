@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use robot_model::bench::{run_ik_bench, IkBenchConfig};
 
 pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
@@ -24,13 +23,7 @@ pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
         report.collision_checks_per_s, config.cloud_points
     );
     if let Some(path) = json {
-        // Write next to the target and rename, so a crash leaves no half-written file.
-        let text = serde_json::to_string_pretty(&report)?;
-        let temporary = path.with_extension("json.tmp");
-        std::fs::write(&temporary, text)
-            .with_context(|| format!("writing {}", temporary.display()))?;
-        std::fs::rename(&temporary, path)
-            .with_context(|| format!("renaming to {}", path.display()))?;
+        super::write_json(path, &report)?;
     }
     Ok(())
 }

@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use perception::atomic::write_atomic;
 use perception::{CameraIntrinsics, RgbdFrame};
 use serde_json::json;
 
@@ -139,6 +138,6 @@ fn write_json(path: &Path, args: &Args, ms: [f64; 4]) -> anyhow::Result<()> {
         "median_ms": {"segmentation": ms[0], "estimation": ms[1], "refinement": ms[2], "total": ms[3]},
         "config": args,
     });
-    write_atomic(path, serde_json::to_string_pretty(&report)?.as_bytes())?;
+    super::write_json(path, &report)?;
     Ok(())
 }

@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use sim_harness::render::bench::{run_render_bench, RenderBenchConfig};
 
 pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
@@ -21,13 +20,7 @@ pub fn run(json: Option<&Path>) -> anyhow::Result<()> {
         report.frames
     );
     if let Some(path) = json {
-        // Write next to the target and rename, so a crash leaves no half-written file.
-        let text = serde_json::to_string_pretty(&report)?;
-        let temporary = path.with_extension("json.tmp");
-        std::fs::write(&temporary, text)
-            .with_context(|| format!("writing {}", temporary.display()))?;
-        std::fs::rename(&temporary, path)
-            .with_context(|| format!("renaming to {}", path.display()))?;
+        super::write_json(path, &report)?;
     }
     Ok(())
 }

@@ -11,3 +11,14 @@ pub mod eval;
 pub mod protocol;
 pub mod serve;
 pub mod synth;
+
+use std::path::Path;
+
+use anyhow::Context;
+
+/// Writes `value` as pretty JSON through a temporary file, so a crash leaves no half-written file.
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
+    let text = serde_json::to_string_pretty(value)?;
+    perception::atomic::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("writing {}", path.display()))
+}

@@ -66,20 +66,10 @@ impl RigidBody {
 /// Centre of mass of the solid bounded by a closed mesh (uniform density); the vertex mean
 /// when the mesh encloses no volume (an open scan).
 pub fn centre_of_mass(mesh: &Mesh) -> Point3<f64> {
-    let mut volume = 0.0;
-    let mut moment = Vector3::zeros();
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.triangle(t);
-        let v = a.coords.dot(&b.coords.cross(&c.coords)) / 6.0;
-        volume += v;
-        moment += (a.coords + b.coords + c.coords) * (v / 4.0);
-    }
-    if volume > 1e-12 {
-        Point3::from(moment / volume)
-    } else {
+    mesh.volume_centroid().unwrap_or_else(|| {
         let sum: Vector3<f64> = mesh.positions.iter().map(|p| p.coords).sum();
         Point3::from(sum / mesh.positions.len().max(1) as f64)
-    }
+    })
 }
 
 /// The hull faces the object can stably rest on.
