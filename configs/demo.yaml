@@ -1,7 +1,8 @@
 # `densegrasp demo`: one table cleared with the full pipeline (the protocol's format).
 # Units: metres, radians, seconds, kg; degrees only where a field name says `_deg`.
 
-configurations: 1         # the demo clears one table
+locations: 1              # the demo clears one table
+orientations: 1
 seed: 7                   # every random choice derives from it (--seed overrides)
 poses: densefusion        # densefusion | oracle | noisy (--poses overrides)
 noise:                    # the `noisy` source: per-axis translation σ, rotation-angle σ

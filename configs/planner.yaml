@@ -7,6 +7,8 @@ candidates:
   roll_steps: 12
   # Grasp-centre offsets along the long axis, fractions of its half extent.
   long_axis_offsets: [0.0, -0.3, 0.3]
+  # Also grasp at the centre of mass along the long axis (heavy, long objects hold only there).
+  through_centre_of_mass: true
   # Grasp-centre shifts back towards the hand, metres.
   depth_offsets: [0.0, 0.015, 0.03]
   # Also try the hand turned half a turn about the approach.
@@ -19,7 +21,11 @@ checks:
   friction_mu: 0.5
   # Soft-finger torsional friction: moment per newton of normal force (m).
   torsional_friction: 0.005
-  grip_safety_factor: 1.5
+  grip_safety_factor: 1.2
+  # The lift-and-carry accelerations the grasp must hold through besides the weight
+  # (a shake along and about ±x, ±y, ±z; the protocol's judge shakes at 5 m/s², 10 rad/s²).
+  transport_linear_accel: 5.0
+  transport_angular_accel: 10.0
   cloud_point_radius: 0.003
   cloud_target_margin: 0.01
   cloud_table_margin: 0.005

@@ -1,7 +1,9 @@
 # `densegrasp protocol`: the paper's 60-grasp experiment in simulation (issue 7).
 # Units: metres, radians, seconds, kg; degrees only where a field name says `_deg`.
 
-configurations: 12        # table configurations, each cleared object by object (12 × 5 = 60)
+locations: 4              # random table locations of every object (the paper: 4)
+orientations: 3           # random orientations at each location (the paper: 3); each of the
+                          # 4 × 3 table configurations is cleared object by object (12 × 5 = 60)
 seed: 7                   # every random choice derives from it (--seed overrides)
 poses: densefusion        # densefusion | oracle | noisy (--poses overrides)
 noise:                    # the `noisy` source: per-axis translation σ, rotation-angle σ

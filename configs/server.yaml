@@ -22,5 +22,21 @@ goals:
 frames:
   camera: head_rgbd_sensor_rgb_frame
 world:
+  # sim: the simulated table of sim-harness (head camera, planner, execution and judge);
+  # topics: a real camera's topics in, estimated poses and the planned motion out.
   mode: sim
-  seed: 1
+  seed: 1                     # table configurations derive from it; the next when one is cleared
+  poses: oracle               # oracle (true poses) | noisy (protocol's `noise`) | densefusion
+  models: models/default      # DenseFusion model folder (poses: densefusion)
+  protocol: configs/protocol.yaml  # camera, objects, table, sensor, posture, planner, judge
+  pose_topic: /densegrasp/object_poses  # every estimated pose of each look (PoseStamped)
+  # topics mode instead (relative paths from the working directory):
+  # mode: topics
+  # rgb: /head_rgbd_sensor/rgb/image_rect_color
+  # depth: /head_rgbd_sensor/depth_registered/image_rect_raw
+  # camera_info: /head_rgbd_sensor/rgb/camera_info
+  # trajectory: /densegrasp/trajectory
+  # poses: /densegrasp/poses
+  # depth_unit_16uc1: 0.001
+  # models: models/default
+  # protocol: configs/protocol.yaml  # observe_joints = the posture the camera looks from

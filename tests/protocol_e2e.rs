@@ -9,13 +9,14 @@ use sim_harness::protocol::{
     ProtocolReport,
 };
 
-fn config(configurations: usize, poses: PoseSourceKind) -> ProtocolConfig {
+fn config(locations: usize, orientations: usize, poses: PoseSourceKind) -> ProtocolConfig {
     let path = Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/configs/protocol.yaml"
     ));
     let mut config = ProtocolConfig::load(path).unwrap();
-    config.configurations = configurations;
+    config.locations = locations;
+    config.orientations = orientations;
     config.poses = poses;
     config.images = false;
     config
@@ -28,7 +29,7 @@ fn run(config: &ProtocolConfig, poses: Poses) -> ProtocolReport {
 
 #[test]
 fn oracle_poses_clear_the_tables() {
-    let config = config(2, PoseSourceKind::Oracle);
+    let config = config(1, 2, PoseSourceKind::Oracle);
     let report = run(&config, Poses::Oracle);
     assert_eq!(report.attempts, 10, "five objects per table");
     assert!(report.objects.values().all(|t| t.attempts == 2));
@@ -50,7 +51,7 @@ fn oracle_poses_clear_the_tables() {
 
 #[test]
 fn same_seed_gives_the_same_report_apart_from_timings() {
-    let config = config(1, PoseSourceKind::Noisy);
+    let config = config(1, 1, PoseSourceKind::Noisy);
     let strip = |report: &ProtocolReport| {
         let mut json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
         json["wall_s"] = serde_json::Value::Null;
@@ -88,7 +89,7 @@ fn densefusion_without_a_model_is_a_clear_error() {
 #[test]
 #[ignore = "needs the trained models/default (run: cargo test --test protocol_e2e -- --ignored)"]
 fn densefusion_poses_grasp_most_objects() {
-    let config = config(2, PoseSourceKind::Densefusion);
+    let config = config(1, 2, PoseSourceKind::Densefusion);
     let mut estimator =
         load_estimator(&Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models)).unwrap();
     let report = run(&config, Poses::DenseFusion(&mut estimator));

@@ -7,8 +7,9 @@ use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use densegrasp::serve::client::PickOutcome;
-use densegrasp::serve::codes::ErrorCode;
+use densegrasp::serve::codes::{ErrorCode, Stage};
 use densegrasp::serve::config::BusyPolicy;
+use densegrasp::serve::msgs::PickGoal;
 use ros2_client::action::GoalStatusEnum;
 use serve_support::*;
 
@@ -42,20 +43,25 @@ fn the_serve_command_answers_goals_in_sim_mode() {
             .expect("densegrasp serve starts"),
     );
     let mut rig = client_rig(DOMAIN, &config(BusyPolicy::Reject));
-    let wait = Duration::from_secs(20);
+    // The server loads the table and planner before it offers the action; goals render and
+    // plan on a debug build.
+    let wait = Duration::from_secs(240);
+    let pick = PickGoal {
+        max_attempts: 1,
+        time_limit: 300.0,
+        ..goal("005_tomato_soup_can")
+    };
     let (known, unknown) = rig.run(async |c, _| {
         (
-            c.pick(goal("011_banana"), wait, |_| false).await,
+            c.pick(pick, wait, |_| false).await,
             c.pick(goal("banana"), wait, |_| false).await,
         )
     });
-    // Sim mode accepts catalog objects; until the table scene exists the goal ends ABORTED
-    // with ERROR_UNAVAILABLE saying what is missing.
+    // The shipped config: oracle poses on the first table of seed 1, where the can is picked.
     let (status, result, feedback) = finished(known.unwrap());
-    assert_eq!(status, GoalStatusEnum::Aborted);
-    assert_eq!(result.error_code, ErrorCode::Unavailable as u8);
-    assert!(result.message.contains("scene"), "{}", result.message);
-    assert_eq!(feedback.len(), 1, "stops at perceiving");
+    assert_eq!(status, GoalStatusEnum::Succeeded, "{}", result.message);
+    assert_eq!(result.error_code, ErrorCode::None as u8);
+    assert_eq!(feedback.len(), Stage::FULL_ATTEMPT.len());
     match unknown.unwrap() {
         PickOutcome::Rejected(r) => {
             assert_eq!(r.error_code, ErrorCode::UnknownObject as u8);

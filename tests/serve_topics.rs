@@ -1,14 +1,17 @@
 //! `topics` mode over loopback DDS: camera messages in (good, mis-sized, wrongly encoded,
-//! missing), estimated pose and planned trajectory out, the node serving throughout.
-//! The estimator and planner behind the camera stage are small stand-ins with analytic
-//! outputs (the DenseFusion runtime and grasp planner are other crates' work).
+//! missing), estimated pose and planned trajectory out, the node serving throughout. The
+//! message checks run with small stand-ins whose outputs follow from the frame alone; one
+//! test feeds a rendered frame of the simulated table through the real components
+//! (DenseFusion from models/default, the grasp planner with whole-body IK).
 
 mod serve_support;
 
 use std::time::Duration;
 
 use densegrasp::serve::codes::ErrorCode;
+use densegrasp::serve::components::topics_components;
 use densegrasp::serve::config::{BusyPolicy, TopicsConfig, WorldConfig};
+use densegrasp::serve::hsr::hsr;
 use densegrasp::serve::msgs::{
     CameraInfo, Header, Image, JointTrajectory, PickGoal, PoseStamped, RegionOfInterest,
 };
@@ -19,6 +22,9 @@ use perception::RgbdFrame;
 use ros2_client::action::GoalStatusEnum;
 use ros2_client::{MessageTypeName, Name, Node, Publisher, QosProfile, Subscription};
 use serve_support::*;
+use sim_harness::catalog::Catalog;
+use sim_harness::protocol::table::mix;
+use sim_harness::protocol::{Poses, SimTable};
 
 /// Puts the object at the back-projected principal-point pixel: a pose that follows from the
 /// frame alone, so the test knows it.
@@ -45,7 +51,7 @@ impl FrameEstimator for CentrePixel {
 struct LiftToDepth;
 
 impl MotionPlanner for LiftToDepth {
-    fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
+    fn plan(&mut self, _: &RgbdFrame, perception: &Perception) -> StageResult<GraspPlan> {
         let z = perception.object_pose.translation.z;
         Ok(GraspPlan {
             grasp_pose: perception.object_pose,
@@ -66,6 +72,8 @@ fn topics() -> TopicsConfig {
         trajectory: "/densegrasp/trajectory".into(),
         poses: "/densegrasp/poses".into(),
         depth_unit_16uc1: 0.001,
+        models: "models/default".into(),
+        protocol: "configs/protocol.yaml".into(),
     }
 }
 
@@ -141,7 +149,11 @@ struct Camera {
 
 impl Camera {
     fn send(&self, rgb: Image, depth: Image) {
-        self.info.publish(camera_info()).unwrap();
+        self.send_frame(camera_info(), rgb, depth);
+    }
+
+    fn send_frame(&self, info: CameraInfo, rgb: Image, depth: Image) {
+        self.info.publish(info).unwrap();
         self.rgb.publish(rgb).unwrap();
         self.depth.publish(depth).unwrap();
     }
@@ -270,4 +282,265 @@ fn camera_messages_are_checked_and_the_node_keeps_serving() {
         ),
         (2, 0)
     );
+}
+
+/// The can the oracle sim test picks on this table.
+const CAN: &str = "005_tomato_soup_can";
+
+/// A frame of the simulated table as the head camera's driver would publish it, and the
+/// can's true pose in the camera frame.
+fn rendered_frame() -> (Image, Image, CameraInfo, Isometry3<f64>) {
+    let protocol = protocol_config();
+    let hsr = hsr().unwrap();
+    let catalog = Catalog::from_config(&protocol.objects, root()).unwrap();
+    let can = catalog.objects.iter().find(|m| m.name == CAN).unwrap().id;
+    let mut table = SimTable::new(protocol, catalog, hsr.robot, hsr.gripper, hsr.hand).unwrap();
+    // Sim mode's first table of seed 1.
+    let location = mix(1, 0);
+    let scene = table
+        .builder()
+        .protocol_layout(location, mix(location, 1))
+        .unwrap();
+    table.lay(scene).unwrap();
+    let frame = table.observe(&mut Poses::Oracle, 13).unwrap().frame;
+    let can_pose =
+        table.world_from_camera().inverse() * table.placement(can).unwrap().world_from_object;
+    let k = frame.intrinsics;
+    let (w, h) = (k.width, k.height);
+    let rgb = Image {
+        header: header(),
+        height: h,
+        width: w,
+        encoding: "rgb8".into(),
+        is_bigendian: 0,
+        step: 3 * w,
+        data: frame.rgb.clone(),
+    };
+    let depth = Image {
+        header: header(),
+        height: h,
+        width: w,
+        encoding: "32FC1".into(),
+        is_bigendian: 0,
+        step: 4 * w,
+        data: frame.depth.iter().flat_map(|d| d.to_le_bytes()).collect(),
+    };
+    let info = CameraInfo {
+        height: h,
+        width: w,
+        k: [k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0],
+        p: [
+            k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ],
+        ..camera_info()
+    };
+    (rgb, depth, info, can_pose)
+}
+
+/// Knows where the can truly is (the simulation's answer): for the planner's side alone.
+struct TrueCan(Isometry3<f64>);
+
+impl FrameEstimator for TrueCan {
+    fn estimate(&mut self, _: &RgbdFrame, _: &Target) -> StageResult<Perception> {
+        Ok(Perception {
+            object_name: CAN.into(),
+            object_pose: self.0,
+            confidence: 1.0,
+        })
+    }
+}
+
+/// What came out of one plan-only goal on a streamed rendered frame.
+struct Planned {
+    status: GoalStatusEnum,
+    result: densegrasp::serve::msgs::PickResult,
+    pose: Option<PoseStamped>,
+    trajectory: Option<JointTrajectory>,
+}
+
+/// Topics mode with the real planner (and the real DenseFusion unless `truth` is set), fed
+/// the rendered frame at 10 Hz while one plan-only goal for `object` runs.
+fn plan_on_rendered_frame(domain: u16, object: &str, truth: bool) -> Planned {
+    let mut config = config(BusyPolicy::Reject);
+    let t = TopicsConfig {
+        rgb: "/sim/rgb".into(),
+        depth: "/sim/depth".into(),
+        camera_info: "/sim/info".into(),
+        ..topics()
+    };
+    config.world = WorldConfig::Topics(t.clone());
+    let camera_frame = config.frames.camera.clone();
+    let world = t.clone();
+    let (rgb, depth, info, can_pose) = rendered_frame();
+    let mut rig = rig_with(
+        domain,
+        config,
+        Box::new(move |node| {
+            let parts = topics_components(&world, root()).unwrap();
+            let estimator: Box<dyn FrameEstimator> = if truth {
+                Box::new(TrueCan(can_pose))
+            } else {
+                parts.estimator
+            };
+            Ok(Box::new(TopicsPipeline::new(
+                node,
+                &world,
+                &camera_frame,
+                parts.object_names,
+                estimator,
+                parts.planner,
+            )?))
+        }),
+    );
+    let node = &mut rig.node;
+    let camera = Camera {
+        rgb: node
+            .create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None)
+            .unwrap(),
+        depth: node
+            .create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None)
+            .unwrap(),
+        info: node
+            .create_publisher(
+                &topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"),
+                None,
+            )
+            .unwrap(),
+    };
+    let poses: Subscription<PoseStamped> = node
+        .create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None)
+        .unwrap();
+    let trajectories: Subscription<JointTrajectory> = node
+        .create_subscription(
+            &topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"),
+            None,
+        )
+        .unwrap();
+    let outcome = rig.run(async |c, node| {
+        futures::join!(
+            camera.rgb.wait_for_subscription(node),
+            camera.depth.wait_for_subscription(node),
+            camera.info.wait_for_subscription(node),
+            poses.wait_for_publisher(node),
+            trajectories.wait_for_publisher(node),
+        );
+        smol::Timer::after(Duration::from_millis(300)).await;
+        let goal = PickGoal {
+            plan_only: true,
+            max_attempts: 1,
+            time_limit: 120.0,
+            ..goal(object)
+        };
+        // As a camera driver does: frames at a steady rate (best effort drops some).
+        let stream = async {
+            loop {
+                camera.send_frame(info.clone(), rgb.clone(), depth.clone());
+                smol::Timer::after(Duration::from_millis(100)).await;
+            }
+        };
+        smol::future::or(c.pick(goal, Duration::from_secs(180), |_| false), stream).await
+    });
+    let (status, result, _) = finished(outcome.unwrap());
+    Planned {
+        status,
+        result,
+        pose: poses.take().unwrap().map(|(p, _)| p),
+        trajectory: trajectories.take().unwrap().map(|(t, _)| t),
+    }
+}
+
+fn seconds(p: &densegrasp::serve::msgs::JointTrajectoryPoint) -> f64 {
+    f64::from(p.time_from_start.sec) + 1e-9 * f64::from(p.time_from_start.nanosec)
+}
+
+#[test]
+fn the_planner_publishes_a_whole_body_trajectory_for_a_rendered_frame() {
+    let planned = plan_on_rendered_frame(77, CAN, true);
+    assert_eq!(
+        planned.status,
+        GoalStatusEnum::Succeeded,
+        "{}",
+        planned.result.message
+    );
+    let pose = planned.pose.expect("the pose was published");
+    assert_eq!(pose.pose, planned.result.object_pose.pose);
+    let trajectory = planned
+        .trajectory
+        .expect("the planned motion was published");
+    for joint in [
+        "arm_lift_joint",
+        "arm_flex_joint",
+        "wrist_flex_joint",
+        "base_x_joint",
+    ] {
+        assert!(
+            trajectory.joint_names.iter().any(|j| j == joint),
+            "{joint} missing from {:?}",
+            trajectory.joint_names
+        );
+    }
+    // Pre-grasp, grasp, lift, each at least a second after the one before.
+    assert_eq!(trajectory.points.len(), 3);
+    let mut previous = 0.0;
+    for p in &trajectory.points {
+        assert_eq!(p.positions.len(), trajectory.joint_names.len());
+        assert!(
+            seconds(p) >= previous + 1.0 - 1e-9,
+            "{:?}",
+            trajectory.points
+        );
+        previous = seconds(p);
+    }
+    // The lift raises the hand: the arm's lift joint does not go down from grasp to lift.
+    let lift = trajectory
+        .joint_names
+        .iter()
+        .position(|j| j == "arm_lift_joint")
+        .unwrap();
+    assert!(trajectory.points[2].positions[lift] >= trajectory.points[1].positions[lift] - 1e-6);
+    // The grasp is at the can.
+    let grasp = planned.result.grasp_pose.pose.to_isometry();
+    let reach = (grasp.translation.vector
+        - planned
+            .result
+            .object_pose
+            .pose
+            .to_isometry()
+            .translation
+            .vector)
+        .norm();
+    assert!(reach < 0.2, "{reach}");
+}
+
+#[test]
+fn densefusion_on_a_rendered_frame_gives_a_trajectory_or_a_clear_reason() {
+    let planned = plan_on_rendered_frame(76, "any", false);
+    let result = &planned.result;
+    let code = ErrorCode::from_u8(result.error_code).unwrap();
+    if planned.status == GoalStatusEnum::Succeeded {
+        let pose = planned.pose.expect("the estimated pose was published");
+        assert_eq!(pose.pose, result.object_pose.pose);
+        let trajectory = planned
+            .trajectory
+            .expect("the planned motion was published");
+        assert_eq!(trajectory.points.len(), 3);
+    } else {
+        // The compact model is weak: no object found, or none graspable where it put it.
+        assert_eq!(code, ErrorCode::AttemptsExhausted, "{}", result.message);
+        let attempt = &result.attempts[0];
+        let failure = ErrorCode::from_u8(attempt.failure_code).unwrap();
+        assert!(
+            [ErrorCode::ObjectNotFound, ErrorCode::NoGrasp].contains(&failure),
+            "{failure:?}: {}",
+            attempt.failure_reason
+        );
+        assert!(!attempt.failure_reason.is_empty());
+        assert_eq!(
+            planned.pose.is_some(),
+            failure == ErrorCode::NoGrasp,
+            "a pose is published exactly when one was found: {}",
+            attempt.failure_reason
+        );
+        assert!(planned.trajectory.is_none());
+    }
 }

@@ -64,6 +64,9 @@ pub fn approach_directions(closing: &Vector3<f64>, steps: usize) -> Vec<Unit<Vec
 /// as a fraction of the model's length along the long axis.
 const SLAB_HALF_WIDTH: f64 = 0.1;
 
+/// Grasp centres along the long axis closer than this are the same, metres.
+const COINCIDENT: f64 = 1e-3;
+
 /// Range of `values` (INFINITY, NEG_INFINITY when empty).
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -99,8 +102,18 @@ pub fn tier_candidates(
             let span = |k: usize| range(projected.iter().map(|q| q[k]));
             let (l_lo, l_hi) = span(1);
             let half_slab = SLAB_HALF_WIDTH * (l_hi - l_lo);
-            for &offset in &config.long_axis_offsets {
-                let along_l = 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo);
+            let mut along_long: Vec<f64> = config
+                .long_axis_offsets
+                .iter()
+                .map(|offset| 0.5 * (l_lo + l_hi) + offset * 0.5 * (l_hi - l_lo))
+                .collect();
+            let com = model.centre_of_mass.coords.dot(&axes[1]);
+            if config.through_centre_of_mass
+                && along_long.iter().all(|l| (l - com).abs() > COINCIDENT)
+            {
+                along_long.push(com);
+            }
+            for along_l in along_long {
                 let slab = || {
                     projected
                         .iter()

@@ -28,6 +28,9 @@ pub struct CandidateConfig {
     /// Grasp-centre offsets along the object's long axis (the direction across both the
     /// closing axis and the approach), as fractions of the half extent there.
     pub long_axis_offsets: Vec<f64>,
+    /// Also grasp where the centre of mass lies along the long axis: a heavy, long object
+    /// (the bleach bottle) held off its centre of mass twists out of the fingers.
+    pub through_centre_of_mass: bool,
     /// Grasp-centre shifts back towards the hand from the box centre, metres: shallower
     /// grasps keep the fingertips off the table for flat objects.
     pub depth_offsets: Vec<f64>,
@@ -52,8 +55,13 @@ pub struct CheckConfig {
     /// force, metres (about μ times the contact patch radius).
     pub torsional_friction: f64,
     /// Required normal force × this factor must stay within the hand's force limit
-    /// (covers the lift's acceleration and pose error).
+    /// (covers pose error and the friction coefficient's uncertainty).
     pub grip_safety_factor: f64,
+    /// The hand's accelerations while it lifts and carries the object, which the grasp must
+    /// hold through besides the weight (a shake along and about ±x, ±y, ±z): linear, m/s².
+    pub transport_linear_accel: f64,
+    /// … and angular about the pad midpoint, rad/s². Both zero: the weight only.
+    pub transport_angular_accel: f64,
     /// Radius of each observed point taken as an obstacle, metres.
     pub cloud_point_radius: f64,
     /// Observed points within this distance of the target's box belong to the target, metres.
@@ -117,6 +125,7 @@ impl Default for CandidateConfig {
             approach_steps: 7,
             roll_steps: 12,
             long_axis_offsets: vec![0.0, -0.3, 0.3],
+            through_centre_of_mass: true,
             depth_offsets: vec![0.0, 0.015, 0.03],
             hand_flips: true,
             standoff: 0.08,
@@ -131,7 +140,9 @@ impl Default for CheckConfig {
         Self {
             friction_mu: 0.5,
             torsional_friction: 0.005,
-            grip_safety_factor: 1.5,
+            grip_safety_factor: 1.2,
+            transport_linear_accel: 5.0,
+            transport_angular_accel: 10.0,
             cloud_point_radius: 0.003,
             cloud_target_margin: 0.01,
             cloud_table_margin: 0.005,
@@ -224,6 +235,8 @@ impl PlannerConfig {
         non_negative("checks.friction_mu", k.friction_mu)?;
         non_negative("checks.torsional_friction", k.torsional_friction)?;
         positive("checks.grip_safety_factor", k.grip_safety_factor)?;
+        non_negative("checks.transport_linear_accel", k.transport_linear_accel)?;
+        non_negative("checks.transport_angular_accel", k.transport_angular_accel)?;
         non_negative("checks.cloud_point_radius", k.cloud_point_radius)?;
         non_negative("checks.cloud_target_margin", k.cloud_target_margin)?;
         non_negative("checks.cloud_table_margin", k.cloud_table_margin)?;

@@ -14,6 +14,7 @@ pub mod contacts;
 pub mod error;
 pub mod force_closure;
 pub mod hand;
+pub mod loads;
 pub mod model;
 pub mod obstacles;
 pub mod plan;

@@ -132,16 +132,24 @@ impl PlanReport {
 
     /// The most frequent reason of rejection, as the answer to "why no plan?".
     pub fn main_failure(&self) -> Option<&RejectReason> {
-        let mut counts: Vec<(&'static str, usize, &RejectReason)> = Vec::new();
+        let (kind, _) = *self.rejection_counts().first()?;
+        self.rejected
+            .iter()
+            .map(|r| &r.reason)
+            .find(|r| r.kind() == kind)
+    }
+
+    /// How many candidates each kind of reason rejected, most frequent first.
+    pub fn rejection_counts(&self) -> Vec<(&'static str, usize)> {
+        let mut counts: Vec<(&'static str, usize)> = Vec::new();
         for r in &self.rejected {
-            match counts.iter_mut().find(|(k, _, _)| *k == r.reason.kind()) {
+            match counts.iter_mut().find(|(k, _)| *k == r.reason.kind()) {
                 Some(entry) => entry.1 += 1,
-                None => counts.push((r.reason.kind(), 1, &r.reason)),
+                None => counts.push((r.reason.kind(), 1)),
             }
         }
+        // Stable: equally frequent kinds keep the order they first appeared in.
+        counts.sort_by_key(|&(_, n)| std::cmp::Reverse(n));
         counts
-            .into_iter()
-            .max_by_key(|(_, n, _)| *n)
-            .map(|(_, _, r)| r)
     }
 }

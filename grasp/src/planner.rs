@@ -15,16 +15,15 @@ use crate::closing::closing_tiers;
 use crate::config::PlannerConfig;
 use crate::contacts::{find_contacts, ContactPair};
 use crate::error::{GraspError, Result};
-use crate::force_closure::{min_grip_force, ClosureFailure, Friction};
+use crate::force_closure::{ClosureFailure, Friction};
 use crate::hand::HandModel;
+use crate::loads::{required_grip_force, shake_loads, HeldBody, Load};
 use crate::model::PreparedModel;
 use crate::obstacles::{Include, Obstacle, Placed, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::pose_source::{PoseSource, WorldObjectPose};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::scene::{Scene, Table};
-
-const GRAVITY: f64 = 9.81;
 
 pub struct GraspPlanner<'m> {
     config: PlannerConfig,
@@ -468,20 +467,34 @@ impl<'m> GraspPlanner<'m> {
         env: &ReachEnvironment,
     ) -> std::result::Result<GraspPlan, RejectReason> {
         let checks = &self.config.checks;
-        let weight = Vector3::new(0.0, 0.0, -ctx.model.model.mass * GRAVITY);
+        let model = &ctx.model.model;
+        let held = HeldBody::solid_box(
+            model.mass,
+            &model.bbox.size(),
+            &ctx.pose,
+            ctx.pose * ctx.model.centre_of_mass,
+        );
         let friction = Friction {
             mu: checks.friction_mu,
             torsional: checks.torsional_friction,
         };
-        let centre_of_mass = ctx.pose * ctx.model.centre_of_mass;
-        let forces =
-            min_grip_force(&h.pair.contacts, &centre_of_mass, &weight, friction).map_err(|e| {
-                match e {
-                    ClosureFailure::Infeasible => RejectReason::NoForceClosure,
-                    ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
-                }
-            })?;
-        let required = forces.max_normal_force * checks.grip_safety_factor;
+        let mut loads = vec![Load::Still];
+        loads.extend(shake_loads(
+            checks.transport_linear_accel,
+            checks.transport_angular_accel,
+        ));
+        let force = required_grip_force(
+            &h.pair.contacts,
+            &held,
+            &h.candidate.centre,
+            &loads,
+            friction,
+        )
+        .map_err(|(_, e)| match e {
+            ClosureFailure::Infeasible => RejectReason::NoForceClosure,
+            ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
+        })?;
+        let required = force * checks.grip_safety_factor;
         let limit = self.hand.max_grip_force();
         if required > limit {
             return Err(RejectReason::ForceLimit { required, limit });
@@ -514,7 +527,7 @@ impl<'m> GraspPlanner<'m> {
             opening: h.opening,
             closed_width: h.pair.width,
             contacts: h.pair.contacts,
-            required_force: forces.max_normal_force,
+            required_force: force,
             score: self.score_terms(&h.pair, h.clearance, 1.0 - required / limit),
             bodies,
         })

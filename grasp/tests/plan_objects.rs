@@ -60,7 +60,8 @@ fn every_object_in_random_stable_poses_gets_a_plan_along_its_narrow_dimension() 
             assert!((up - Vector3::new(0.0, 0.0, 0.10)).norm() < 1e-9);
             let back = best.grasp.translation.vector - best.pre_grasp.translation.vector;
             assert!((back.normalize() - best.candidate.approach.into_inner()).norm() < 1e-9);
-            assert!(best.required_force > 0.0 && best.required_force * 1.5 <= 30.0);
+            let safety = grasp::PlannerConfig::default().checks.grip_safety_factor;
+            assert!(best.required_force > 0.0 && best.required_force * safety <= 30.0);
             assert!(best.closed_width <= best.opening);
         }
     }

@@ -1,19 +1,21 @@
 //! `densegrasp eval`: the paper's evaluation on a BOP dataset — Table 1 (ADD-S AUC and
 //! < 2 cm per object, per-pixel and iterative) and Table 3 (seconds per frame per stage).
+//! With `--score CSV` it scores given poses (a BOP results file) instead of running the model.
 
-use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Point3;
 use perception::atomic::write_atomic;
-use perception::bop::BopDataset;
-use perception::metrics::bop_results::{write_bop_results, BopResult};
+use perception::bop::{BopDataset, Scene as BopScene};
+use perception::metrics::bop_results::{parse_bop_results, write_bop_results, BopResult};
 use perception::metrics::chart::write_occlusion_chart;
 use perception::metrics::{
     invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator,
 };
-use perception::runtime::{Detection, PoseEstimator, StageTimings};
+use perception::runtime::{Detection, Manifest, StageTimings};
 use serde_json::json;
 
 use super::estimate::RuntimeArgs;
@@ -41,6 +43,12 @@ pub struct Args {
     /// Also write the iterative poses as a BOP results CSV.
     #[arg(long)]
     pub results: Option<PathBuf>,
+    /// Score the poses of this BOP results CSV instead of running the model (whose folder
+    /// still gives the objects and their model points): each instance takes the
+    /// highest-scoring unused estimate of its object in its image, as the trainer's
+    /// `eval --results` does; an instance without one is missed.
+    #[arg(long, conflicts_with_all = ["results", "masks"])]
+    pub score: Option<PathBuf>,
     /// Also draw accuracy per occlusion bin (per-pixel blue, iterative orange) as PNG.
     #[arg(long)]
     pub chart: Option<PathBuf>,
@@ -55,34 +63,21 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(csv) = &args.score {
+        return score_results(&args, csv);
+    }
     let dataset = BopDataset::open(&args.data)?;
     let mut estimator = args.runtime.load()?;
-    let objects = eval_objects(&estimator)?;
+    let objects = eval_objects(&estimator.model().manifest, &estimator.model().points)?;
     let mut per_pixel = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
     let mut iterative = PoseEvaluator::new(objects, args.occlusion_bin)?;
-    let scenes = dataset.scene_ids(&args.split)?.to_vec();
-    let mut images = Vec::new();
-    for &scene_id in &scenes {
-        let scene = dataset.scene(&args.split, scene_id)?;
-        images.extend(scene.image_ids().map(|im| (scene_id, im)));
-    }
-    if args.max_images > 0 {
-        images.truncate(args.max_images);
-    }
-    let bar = ProgressBar::new(images.len() as u64).with_style(
-        ProgressStyle::with_template("eval {bar:40} {pos}/{len} images, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let images = image_list(&dataset, &args)?;
+    let bar = progress_bar(images.len());
     let mut timing_sum = StageTimings::default();
     let mut results = Vec::new();
-    let mut current_scene = None;
+    let mut scenes = SceneCache::default();
     for &(scene_id, im_id) in &images {
-        if current_scene.as_ref().is_none_or(|(id, _)| *id != scene_id) {
-            current_scene = Some((scene_id, dataset.scene(&args.split, scene_id)?));
-        }
-        let Some((_, scene)) = &current_scene else {
-            continue;
-        };
+        let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
         let gt: Vec<_> = scene
             .gt
@@ -150,19 +145,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         total: timing_sum.total / n,
     };
     let (pp, it) = (per_pixel.evaluate(), iterative.evaluate());
-    print_tables(&args, images.len(), &pp, &it, &timing);
-    if let Some(path) = &args.json {
-        let report = json!({
+    print_accuracy(
+        &args,
+        &format!("{:?} masks", args.masks),
+        images.len(),
+        &[("pp", &pp), ("iter", &it)],
+    );
+    print_timing(&timing);
+    write_report(
+        &args,
+        json!({
             "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
             "per_pixel": pp, "iterative": it, "timing_s": timing,
-        });
-        write_atomic(path, serde_json::to_string_pretty(&report)?.as_bytes())?;
-        let config_path = PathBuf::from(format!("{}.config.json", path.display()));
-        write_atomic(
-            &config_path,
-            serde_json::to_string_pretty(&args)?.as_bytes(),
-        )?;
-    }
+        }),
+    )?;
     if let Some(path) = &args.results {
         write_bop_results(path, &results)?;
     }
@@ -179,14 +175,127 @@ fn add_timings(sum: &mut StageTimings, t: &StageTimings) {
     sum.total += t.total;
 }
 
+/// Scores the poses of a results CSV (`--score`) against the dataset's ground truth.
+fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
+    let dataset = BopDataset::open(&args.data)?;
+    let models = &args.runtime.models;
+    let manifest = Manifest::load(&models.join("manifest.yaml"))?;
+    let points = manifest.load_points(models)?;
+    let mut evaluator = PoseEvaluator::new(eval_objects(&manifest, &points)?, args.occlusion_bin)?;
+    let text =
+        std::fs::read_to_string(csv).with_context(|| format!("reading {}", csv.display()))?;
+    let mut estimates: HashMap<(u32, u32, u32), Vec<BopResult>> = HashMap::new();
+    for row in parse_bop_results(csv, &text)? {
+        estimates
+            .entry((row.scene_id, row.im_id, row.obj_id))
+            .or_default()
+            .push(row);
+    }
+    // Best first; the sort is stable, so equal scores keep the file's order.
+    for rows in estimates.values_mut() {
+        rows.sort_by(|a, b| b.score.total_cmp(&a.score));
+    }
+    let images = image_list(&dataset, args)?;
+    let bar = progress_bar(images.len());
+    let mut scenes = SceneCache::default();
+    for &(scene_id, im_id) in &images {
+        let scene = scenes.get(&dataset, &args.split, scene_id)?;
+        let frame = scene.load_frame(im_id)?;
+        let mut used: HashMap<u32, usize> = HashMap::new();
+        for g in scene.gt.get(&im_id).into_iter().flatten() {
+            let Some(object) = evaluator.object(g.obj_id) else {
+                continue;
+            };
+            let rank = used.entry(g.obj_id).or_default();
+            let estimate = estimates
+                .get(&(scene_id, im_id, g.obj_id))
+                .and_then(|rows| rows.get(*rank))
+                .map(|r| r.pose);
+            *rank += 1;
+            let occlusion = invisible_surface_percentage(
+                object.points.points(),
+                &g.pose,
+                &frame.intrinsics,
+                &frame.depth,
+            );
+            evaluator.process(g.obj_id, &g.pose, estimate.as_ref(), occlusion)?;
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let summary = evaluator.evaluate();
+    let source = format!("poses of {}", csv.display());
+    print_accuracy(args, &source, images.len(), &[("est", &summary)]);
+    write_report(
+        args,
+        json!({
+            "data": args.data, "split": args.split, "images": images.len(),
+            "results": csv, "estimates": summary,
+        }),
+    )
+}
+
+/// The images of the split, in scene order, cut to `--max-images`.
+fn image_list(dataset: &BopDataset, args: &Args) -> anyhow::Result<Vec<(u32, u32)>> {
+    let mut images = Vec::new();
+    for &scene_id in dataset.scene_ids(&args.split)? {
+        let scene = dataset.scene(&args.split, scene_id)?;
+        images.extend(scene.image_ids().map(|im| (scene_id, im)));
+    }
+    if args.max_images > 0 {
+        images.truncate(args.max_images);
+    }
+    Ok(images)
+}
+
+fn progress_bar(images: usize) -> ProgressBar {
+    ProgressBar::new(images as u64).with_style(
+        ProgressStyle::with_template("eval {bar:40} {pos}/{len} images, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    )
+}
+
+/// The scene of the current image, loaded once per run of images of the same scene.
+#[derive(Default)]
+struct SceneCache {
+    current: Option<(u32, BopScene)>,
+}
+
+impl SceneCache {
+    fn get(
+        &mut self,
+        dataset: &BopDataset,
+        split: &str,
+        scene_id: u32,
+    ) -> anyhow::Result<&BopScene> {
+        let scene = match self.current.take() {
+            Some((id, scene)) if id == scene_id => scene,
+            _ => dataset.scene(split, scene_id)?,
+        };
+        Ok(&self.current.insert((scene_id, scene)).1)
+    }
+}
+
+/// The JSON report (`--json`) and the arguments used beside it (FILE.config.json).
+fn write_report(args: &Args, report: serde_json::Value) -> anyhow::Result<()> {
+    let Some(path) = &args.json else {
+        return Ok(());
+    };
+    write_atomic(path, serde_json::to_string_pretty(&report)?.as_bytes())?;
+    let config_path = PathBuf::from(format!("{}.config.json", path.display()));
+    write_atomic(&config_path, serde_json::to_string_pretty(args)?.as_bytes())?;
+    Ok(())
+}
+
 /// The manifest's objects with their model points, as the evaluator needs them.
-fn eval_objects(estimator: &PoseEstimator) -> anyhow::Result<Vec<EvalObject>> {
-    let model = estimator.model();
-    model
-        .manifest
+fn eval_objects(
+    manifest: &Manifest,
+    points: &[Vec<Point3<f64>>],
+) -> anyhow::Result<Vec<EvalObject>> {
+    manifest
         .objects
         .iter()
-        .zip(&model.points)
+        .zip(points)
         .map(|(o, points)| {
             Ok(EvalObject {
                 obj_id: o.id,
@@ -200,47 +309,66 @@ fn eval_objects(estimator: &PoseEstimator) -> anyhow::Result<Vec<EvalObject>> {
         .collect()
 }
 
-fn print_tables(
+/// Table 1: ADD-S AUC and share below 2 cm per object, one column pair per pose source.
+fn print_accuracy(
     args: &Args,
+    source: &str,
     images: usize,
-    pp: &EvaluationSummary,
-    it: &EvaluationSummary,
-    t: &StageTimings,
+    columns: &[(&str, &EvaluationSummary)],
 ) {
+    let Some((_, first)) = columns.first() else {
+        return;
+    };
     println!(
-        "Table 1: ADD-S on {} / {} ({:?} masks), {} images, {} instances",
+        "Table 1: ADD-S on {} / {} ({source}), {images} images, {} instances",
         args.data.display(),
         args.split,
-        args.masks,
-        images,
-        pp.all.count
+        first.all.count
     );
-    println!(
-        "{:<28} {:>6} | {:>9} {:>7} | {:>9} {:>7}",
-        "object", "count", "pp AUC", "pp <2cm", "iter AUC", "it <2cm"
-    );
-    let mut rows: BTreeMap<
-        &str,
-        (
-            &perception::metrics::MetricSummary,
-            &perception::metrics::MetricSummary,
-        ),
-    > = BTreeMap::new();
-    for (name, p) in &pp.objects {
-        if let Some(i) = it.objects.get(name) {
-            rows.insert(name, (p, i));
-        }
-    }
-    for (name, (p, i)) in rows.into_iter().chain([("ALL", (&pp.all, &it.all))]) {
-        println!(
-            "{:<28} {:>6} | {:>9.1} {:>7.1} | {:>9.1} {:>7.1}",
-            name, p.count, p.adds_auc, p.adds_lt_2cm, i.adds_auc, i.adds_lt_2cm
+    let mut header = format!("{:<28} {:>6}", "object", "count");
+    for (label, _) in columns {
+        header += &format!(
+            " | {:>9} {:>7}",
+            format!("{label} AUC"),
+            format!("{label} <2cm")
         );
     }
-    println!(
-        "ADD(-S) AUC: per-pixel {:.1}, iterative {:.1}; ADD(-S) < 0.1 d: {:.1} / {:.1}",
-        pp.all.add_s_auc, it.all.add_s_auc, pp.all.add_s_lt_0_1d, it.all.add_s_lt_0_1d
-    );
+    println!("{header}");
+    let names = first.objects.keys().map(String::as_str).chain(["ALL"]);
+    for name in names {
+        let of = |s: &'_ EvaluationSummary| -> Option<perception::metrics::MetricSummary> {
+            if name == "ALL" {
+                Some(s.all.clone())
+            } else {
+                s.objects.get(name).cloned()
+            }
+        };
+        let Some(count) = of(first).map(|m| m.count) else {
+            continue;
+        };
+        let mut line = format!("{name:<28} {count:>6}");
+        for (_, summary) in columns {
+            match of(summary) {
+                Some(m) => line += &format!(" | {:>9.1} {:>7.1}", m.adds_auc, m.adds_lt_2cm),
+                None => line += &format!(" | {:>9} {:>7}", "-", "-"),
+            }
+        }
+        println!("{line}");
+    }
+    let add_s: Vec<String> = columns
+        .iter()
+        .map(|(label, s)| {
+            format!(
+                "{label} {:.1} / {:.1}",
+                s.all.add_s_auc, s.all.add_s_lt_0_1d
+            )
+        })
+        .collect();
+    println!("ADD(-S) AUC / share below 0.1 d: {}", add_s.join("; "));
+}
+
+/// Table 3: seconds per frame per stage.
+fn print_timing(t: &StageTimings) {
     println!();
     println!("Table 3: seconds per frame");
     println!(

@@ -21,9 +21,12 @@ pub struct Args {
     /// Overrides the config's seed.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Overrides the number of table configurations (12 in the paper).
+    /// Overrides the number of random locations per object (4 in the paper).
     #[arg(long)]
-    pub configurations: Option<usize>,
+    pub locations: Option<usize>,
+    /// Overrides the number of random orientations per location (3 in the paper).
+    #[arg(long)]
+    pub orientations: Option<usize>,
     /// Meshes of the five objects instead of the built-in ones (`DIR/NAME/textured.obj`,
     /// `DIR/NAME.obj` or `.ply`, metres), e.g. ../shared/assets/ycbv/models.
     #[arg(long)]
@@ -65,8 +68,11 @@ pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
     if let Some(seed) = args.seed {
         config.seed = seed;
     }
-    if let Some(n) = args.configurations {
-        config.configurations = n;
+    if let Some(n) = args.locations {
+        config.locations = n;
+    }
+    if let Some(n) = args.orientations {
+        config.orientations = n;
     }
     if let Some(dir) = &args.objects {
         config.objects = CatalogConfig::Dir(DirCatalog {

@@ -1,11 +1,13 @@
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use densegrasp::serve::components::topics_components;
 use densegrasp::serve::config::{ServerConfig, WorldConfig};
 use densegrasp::serve::node::{run_node, MakePipeline};
 use densegrasp::serve::pipeline::PickPipeline;
 use densegrasp::serve::server::ServeError;
-use densegrasp::serve::sim::{grasp_object_names, SimPipeline};
-use densegrasp::serve::topics::{TopicsPipeline, Unavailable};
+use densegrasp::serve::sim::{SimPipeline, WorldError};
+use densegrasp::serve::topics::TopicsPipeline;
+use sim_harness::protocol::ProtocolConfig;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -28,20 +30,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let world = config.world.clone();
     let camera_frame = config.frames.camera.clone();
     let make_pipeline: MakePipeline = Box::new(move |node| {
-        let catalog_error = |e: perception::PerceptionError| ServeError::Create {
-            what: "the object catalog".into(),
+        let failed = |e: WorldError| ServeError::Create {
+            what: "the world source".into(),
             message: e.to_string(),
         };
+        // Relative paths in the config are taken from the working directory, as everywhere.
+        let base = Path::new(".");
         let pipeline: Box<dyn PickPipeline> = match &world {
-            WorldConfig::Sim { seed } => Box::new(SimPipeline::new(*seed).map_err(catalog_error)?),
-            WorldConfig::Topics(topics) => Box::new(TopicsPipeline::new(
-                node,
-                topics,
-                &camera_frame,
-                grasp_object_names().map_err(catalog_error)?,
-                Box::new(Unavailable("the DenseFusion runtime is not built yet")),
-                Box::new(Unavailable("the grasp planner is not built yet")),
-            )?),
+            WorldConfig::Sim(sim) => {
+                let protocol = ProtocolConfig::load(&base.join(&sim.protocol))
+                    .map_err(|e| failed(WorldError::new(format!("world.protocol: {e}"))))?;
+                Box::new(
+                    SimPipeline::new(sim, protocol, base)
+                        .map_err(failed)?
+                        .publish_poses(node, sim, &camera_frame)?,
+                )
+            }
+            WorldConfig::Topics(topics) => {
+                let parts = topics_components(topics, base).map_err(failed)?;
+                Box::new(TopicsPipeline::new(
+                    node,
+                    topics,
+                    &camera_frame,
+                    parts.object_names,
+                    parts.estimator,
+                    parts.planner,
+                )?)
+            }
         };
         Ok(pipeline)
     });

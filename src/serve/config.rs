@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use ros2_client::ServiceMapping;
 use serde::{Deserialize, Serialize};
+use sim_harness::protocol::PoseSourceKind;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -122,10 +123,28 @@ pub struct FrameConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WorldConfig {
-    /// The simulated table of sim-harness, with oracle poses.
-    Sim { seed: u64 },
+    /// The simulated table of sim-harness.
+    Sim(SimConfig),
     /// A real camera's topics in, planned motion and poses out.
     Topics(TopicsConfig),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    /// Table configurations are drawn from it: the first, then the next once the table is empty.
+    pub seed: u64,
+    /// Where the poses the planner sees come from: `oracle` (the true poses), `noisy` (the
+    /// true poses with the protocol config's `noise`) or `densefusion` (the model in `models`
+    /// on the head camera's frame).
+    pub poses: PoseSourceKind,
+    /// DenseFusion model folder (`poses: densefusion`).
+    pub models: PathBuf,
+    /// The simulated world: camera, objects, table, sensor, robot posture, planner and judge
+    /// (the protocol's config file).
+    pub protocol: PathBuf,
+    /// `geometry_msgs/PoseStamped` out: every estimated object pose of each look.
+    pub pose_topic: String,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -143,6 +162,11 @@ pub struct TopicsConfig {
     pub poses: String,
     /// Metres per unit of 16UC1 depth (0.001 for the usual millimetres).
     pub depth_unit_16uc1: f64,
+    /// DenseFusion model folder.
+    pub models: PathBuf,
+    /// The robot's posture while the camera publishes (`observe_joints`: the camera's pose by
+    /// forward kinematics), the table, the objects and the planner: a protocol-format config.
+    pub protocol: PathBuf,
 }
 
 impl ServerConfig {

@@ -20,36 +20,15 @@ use super::pipeline::{
 };
 use super::server::ServeError;
 
-/// Estimates the target's pose in a camera frame (the DenseFusion runtime, once it exists).
+/// Estimates the target's pose in the camera frame (DenseFusion: [`super::components`]).
 pub trait FrameEstimator: Send {
     fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> StageResult<Perception>;
 }
 
-/// Plans a grasp and its motion for a perceived object (the grasp planner with the HSR's IK).
+/// Plans a grasp and its motion for an object perceived in `frame` (the grasp planner with
+/// the HSR's IK: [`super::components`]).
 pub trait MotionPlanner: Send {
-    fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan>;
-}
-
-/// Stands in for a component the workspace does not provide yet: every call fails with
-/// ERROR_UNAVAILABLE naming it, so goals end with a clear reason.
-pub struct Unavailable(pub &'static str);
-
-impl FrameEstimator for Unavailable {
-    fn estimate(&mut self, _: &RgbdFrame, _: &Target) -> StageResult<Perception> {
-        Err(StageError::new(
-            ErrorCode::Unavailable,
-            format!("no pose estimator: {}", self.0),
-        ))
-    }
-}
-
-impl MotionPlanner for Unavailable {
-    fn plan(&mut self, _: &Perception) -> StageResult<GraspPlan> {
-        Err(StageError::new(
-            ErrorCode::Unavailable,
-            format!("no grasp planner: {}", self.0),
-        ))
-    }
+    fn plan(&mut self, frame: &RgbdFrame, perception: &Perception) -> StageResult<GraspPlan>;
 }
 
 /// How long perceive waits for a complete set of camera messages.
@@ -61,6 +40,8 @@ pub struct TopicsPipeline {
     depth: Subscription<Image>,
     info: Subscription<CameraInfo>,
     latest: (Option<Image>, Option<Image>, Option<CameraInfo>),
+    /// The frame the last perceive used; plan reads its cloud.
+    frame: Option<RgbdFrame>,
     poses: Publisher<PoseStamped>,
     trajectory: Publisher<JointTrajectory>,
     estimator: Box<dyn FrameEstimator>,
@@ -76,11 +57,11 @@ fn sensor_qos() -> QosProfile {
     QosProfile::subscription_default().history(ros2_client::qos::History::KeepLast { depth: 2 })
 }
 
-fn output_qos() -> QosProfile {
+pub(super) fn output_qos() -> QosProfile {
     QosProfile::publisher_default().history(ros2_client::qos::History::KeepLast { depth: 10 })
 }
 
-fn topic(
+pub(super) fn topic(
     node: &mut Node,
     name: &str,
     package: &str,
@@ -148,6 +129,7 @@ impl TopicsPipeline {
             depth,
             info,
             latest: (None, None, None),
+            frame: None,
             poses,
             trajectory,
             estimator,
@@ -244,8 +226,10 @@ impl PickPipeline for TopicsPipeline {
     }
 
     fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+        self.frame = None;
         let frame = self.take_frame()?;
         let seen = self.estimator.estimate(&frame, target)?;
+        self.frame = Some(frame);
         published(
             &self.config.poses,
             self.poses.publish(self.stamped(&seen.object_pose)),
@@ -254,7 +238,11 @@ impl PickPipeline for TopicsPipeline {
     }
 
     fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
-        let plan = self.planner.plan(perception)?;
+        let frame = self
+            .frame
+            .as_ref()
+            .ok_or_else(|| StageError::new(ErrorCode::Internal, "planning before perceiving"))?;
+        let plan = self.planner.plan(frame, perception)?;
         let motion = plan.motion.as_ref().ok_or_else(|| {
             StageError::new(ErrorCode::Internal, "the planner returned no joint motion")
         })?;

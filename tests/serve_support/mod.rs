@@ -1,5 +1,6 @@
 //! Shared by the serve_* tests: a scripted pipeline (known poses, set stage times and
-//! failures), the shipped config, and a rig of server thread + client node on one DDS domain.
+//! failures), sim mode as shipped, the shipped config, and a rig of server thread + client
+//! node on one DDS domain.
 // Each test binary uses a different subset of these helpers.
 #![allow(dead_code)]
 
@@ -9,17 +10,21 @@ use std::time::Duration;
 
 use densegrasp::serve::client::{PickClient, PickOutcome};
 use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::{BusyPolicy, ServerConfig};
+use densegrasp::serve::config::{BusyPolicy, ServerConfig, WorldConfig};
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
 use densegrasp::serve::node::{new_node, spin, MakePipeline, NodeThread};
 use densegrasp::serve::pipeline::{
     GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
 };
+use densegrasp::serve::sim::SimPipeline;
 use nalgebra::{Isometry3, Vector3};
 use ros2_client::action::GoalStatusEnum;
 use ros2_client::Node;
+use sim_harness::protocol::{PoseSourceKind, ProtocolConfig};
 
 pub const WAIT: Duration = Duration::from_secs(10);
+/// For the server to come up: sim and topics mode load models and build the planner first.
+pub const SERVER_WAIT: Duration = Duration::from_secs(60);
 
 /// Known pose of the scripted object and the grasp's offset from it.
 pub fn object_pose() -> Isometry3<f64> {
@@ -102,6 +107,33 @@ pub fn config(policy: BusyPolicy) -> ServerConfig {
     config
 }
 
+/// The repository root: relative paths in the configs start there.
+pub fn root() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The shipped simulated world (`configs/protocol.yaml`).
+pub fn protocol_config() -> ProtocolConfig {
+    ProtocolConfig::load(&root().join("configs/protocol.yaml")).unwrap()
+}
+
+/// Sim mode as the shipped server config sets it up, with `poses` as the pose source and
+/// the estimated poses published on the config's `pose_topic`.
+pub fn sim_pipeline(poses: PoseSourceKind, protocol: ProtocolConfig) -> MakePipeline {
+    let config = config(BusyPolicy::Reject);
+    let WorldConfig::Sim(mut sim) = config.world else {
+        panic!("the shipped server config is in sim mode");
+    };
+    sim.poses = poses;
+    let camera_frame = config.frames.camera;
+    Box::new(move |node| {
+        let pipeline = SimPipeline::new(&sim, protocol, root())
+            .unwrap()
+            .publish_poses(node, &sim, &camera_frame)?;
+        Ok(Box::new(pipeline))
+    })
+}
+
 /// Server on its own thread and a client node, both on `domain`.
 pub struct Rig {
     _server: Option<NodeThread>,
@@ -146,7 +178,7 @@ impl Rig {
         let node = &self.node;
         smol::block_on(smol::future::or(
             async {
-                client.wait_for_server(node, WAIT).await.unwrap();
+                client.wait_for_server(node, SERVER_WAIT).await.unwrap();
                 work(client, node).await
             },
             async {

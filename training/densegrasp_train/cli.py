@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import sys
 from pathlib import Path
 
@@ -180,6 +181,18 @@ def cmd_import(args) -> None:
     print(args.out)
 
 
+def strict_json(value):
+    """JSON has no infinities or NaN (a median over missed instances is +inf): they become null,
+    so any JSON reader takes the file."""
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict_json(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(message)s")
     logging.getLogger("densegrasp_train").setLevel(logging.INFO)
@@ -189,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
             cmd_train(args)
         elif args.command == "eval":
             result = cmd_eval(args)
-            text = json.dumps(result, indent=1)
+            text = json.dumps(strict_json(result), indent=1, allow_nan=False)
             if args.output:
                 args.output.write_text(text)
             print(text)

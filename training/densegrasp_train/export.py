@@ -173,7 +173,9 @@ def export_model(
     object_entries = []
     for obj in objects:
         rel = f"points/obj_{obj.obj_id:06d}.xyz"
-        np.savetxt(tmp / rel, obj.points, fmt="%.6f")
+        # Nine significant digits round-trip float32: the runtime and the trainer then
+        # evaluate on the same points.
+        np.savetxt(tmp / rel, obj.points, fmt="%.9g")
         object_entries.append(
             {
                 "id": obj.obj_id,

@@ -2,9 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::Point3;
 use serde::Deserialize;
 
 use crate::error::{PerceptionError, Result};
+use crate::ycbv::read_xyz;
 
 pub const FORMAT_VERSION: u32 = 1;
 
@@ -114,6 +116,14 @@ impl Manifest {
             return bad("image_normalisation.std", "must be finite and > 0".into());
         }
         Ok(())
+    }
+
+    /// The model points of every object (manifest order), metres; `dir` is the model folder.
+    pub fn load_points(&self, dir: &Path) -> Result<Vec<Vec<Point3<f64>>>> {
+        self.objects
+            .iter()
+            .map(|o| read_xyz(&dir.join(&o.points)))
+            .collect()
     }
 
     /// Class index (0-based, as the networks take it) of an object id.

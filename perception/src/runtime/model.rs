@@ -12,7 +12,6 @@ use serde::Deserialize;
 use crate::error::{PerceptionError, Result};
 use crate::runtime::library::environment;
 use crate::runtime::manifest::Manifest;
-use crate::ycbv::read_xyz;
 
 /// Runtime settings (the `runtime` section of the perception config).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -214,11 +213,7 @@ impl DenseFusionModel {
                 spec("translation", Float32, vec![Batch, Fixed(3)]),
             ],
         )?;
-        let points = manifest
-            .objects
-            .iter()
-            .map(|o| read_xyz(&dir.join(&o.points)))
-            .collect::<Result<Vec<_>>>()?;
+        let points = manifest.load_points(dir)?;
         Ok(Self {
             dir: dir.to_path_buf(),
             manifest,

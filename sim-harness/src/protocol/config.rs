@@ -47,8 +47,11 @@ pub struct PoseNoise {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProtocolConfig {
-    /// Table configurations; each is cleared object by object (12 in the paper).
-    pub configurations: usize,
+    /// Random table locations of every object (4 in the paper).
+    pub locations: usize,
+    /// Random orientations of every object at each location (3 in the paper). Each of the
+    /// `locations × orientations` table configurations is cleared object by object.
+    pub orientations: usize,
     /// Every random choice derives from it.
     pub seed: u64,
     pub poses: PoseSourceKind,
@@ -114,6 +117,11 @@ impl ProtocolConfig {
         Ok(config)
     }
 
+    /// Table configurations: every location in every orientation.
+    pub fn configurations(&self) -> usize {
+        self.locations * self.orientations
+    }
+
     pub fn to_yaml(&self) -> String {
         serde_saphyr::to_string(self).unwrap_or_default()
     }
@@ -121,8 +129,13 @@ impl ProtocolConfig {
     /// Checks the fields the runner relies on: `Err((field, message))`.
     pub fn validate(&self) -> Result<(), (String, String)> {
         let field = |f: &str, m: String| Err((f.to_string(), m));
-        if self.configurations == 0 {
-            return field("configurations", "must be at least 1".into());
+        for (name, n) in [
+            ("locations", self.locations),
+            ("orientations", self.orientations),
+        ] {
+            if n == 0 {
+                return field(name, "must be at least 1".into());
+            }
         }
         if self.cloud_stride == 0 {
             return field("cloud_stride", "must be at least 1".into());

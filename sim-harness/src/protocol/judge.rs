@@ -9,7 +9,7 @@
 //! ±z and rotational ones about the same axes through the pad midpoint, like ACRONYM's);
 //! the lifted object and hand meet no other object and the arm nothing on the way up.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::{ConvexPolyhedron, Shape};
 use perception::ObjectModel;
@@ -18,13 +18,12 @@ use serde::{Deserialize, Serialize};
 
 use grasp::candidates::Candidate;
 use grasp::contacts::find_contacts;
-use grasp::force_closure::{min_grip_wrench, Contact, Friction};
+use grasp::force_closure::{Contact, Friction};
+use grasp::loads::{required_grip_force, shake_loads, HeldBody, Load};
 use grasp::model::PreparedModel;
 use grasp::{GraspPlan, HandModel, Table};
 
 use super::report::FailureReason;
-
-const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
 /// The physics the judge assumes (YAML `judge`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -222,7 +221,10 @@ impl<'m> Judge<'m> {
             &pair.contacts,
             body,
             &candidate.centre,
-            &shake_loads(&self.config),
+            &shake_loads(
+                self.config.shake_linear_accel,
+                self.config.shake_angular_accel,
+            ),
         );
         let required = match shake {
             Ok(f) if f <= self.config.max_grip_force => f.max(hold),
@@ -369,66 +371,20 @@ impl<'m> Judge<'m> {
         pivot: &Point3<f64>,
         loads: &[Load],
     ) -> Result<f64, String> {
-        let m = body.model().mass;
-        let com = body.pose * body.prepared.centre_of_mass;
-        let inertia = box_inertia(body);
+        let model = body.model();
+        let held = HeldBody::solid_box(
+            model.mass,
+            &model.bbox.size(),
+            &body.pose,
+            body.pose * body.prepared.centre_of_mass,
+        );
         let friction = Friction {
             mu: self.config.friction_mu,
             torsional: self.config.torsional_friction,
         };
-        let mut worst: f64 = 0.0;
-        for load in loads {
-            // The contacts supply m·(a − g) and I·α; the load they balance is its negative.
-            let (accel, alpha) = match *load {
-                Load::Still => (Vector3::zeros(), Vector3::zeros()),
-                Load::Linear(a) => (a, Vector3::zeros()),
-                Load::Angular(alpha) => (alpha.cross(&(com - pivot)), alpha),
-            };
-            let force = m * (GRAVITY - accel);
-            let moment = -(inertia * alpha);
-            let forces = min_grip_wrench(contacts, &com, &force, &moment, friction)
-                .map_err(|e| format!("{load:?}: {e}"))?;
-            worst = worst.max(forces.max_normal_force);
-        }
-        Ok(worst)
+        required_grip_force(contacts, &held, pivot, loads, friction)
+            .map_err(|(load, e)| format!("{load:?}: {e}"))
     }
-}
-
-/// A load case of the hold and the shake.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Load {
-    Still,
-    /// Hand acceleration, world frame, m/s².
-    Linear(Vector3<f64>),
-    /// Angular acceleration about the pad midpoint, world frame, rad/s².
-    Angular(Vector3<f64>),
-}
-
-fn shake_loads(config: &JudgeConfig) -> Vec<Load> {
-    let axes = [Vector3::x(), Vector3::y(), Vector3::z()];
-    let signed = axes.iter().flat_map(|a| [*a, -a]).collect::<Vec<_>>();
-    signed
-        .iter()
-        .map(|a| Load::Linear(a * config.shake_linear_accel))
-        .chain(
-            signed
-                .iter()
-                .map(|a| Load::Angular(a * config.shake_angular_accel)),
-        )
-        .collect()
-}
-
-/// Inertia about the centre of mass (world frame), of a solid box of the model's extent.
-fn box_inertia(body: &TrueBody) -> Matrix3<f64> {
-    let s = body.model().bbox.size();
-    let m = body.model().mass / 12.0;
-    let local = Matrix3::from_diagonal(&Vector3::new(
-        m * (s.y * s.y + s.z * s.z),
-        m * (s.x * s.x + s.z * s.z),
-        m * (s.x * s.x + s.y * s.y),
-    ));
-    let r = body.pose.rotation.to_rotation_matrix();
-    r.matrix() * local * r.matrix().transpose()
 }
 
 /// The grasp the executed palm pose realises: the planner's grasp frame recovered from the palm.

@@ -13,6 +13,7 @@
 
 mod camera;
 mod config;
+mod layout;
 pub mod resting;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -191,14 +192,20 @@ impl SceneBuilder {
             };
             placed.push((placement, body));
         }
-        Ok(Scene {
-            objects: placed.into_iter().map(|(p, _)| p).collect(),
-            fixtures: self.fixtures(&mut rng),
-            light_direction: light_direction(&c.lighting, &mut rng),
-            ambient: uniform(&mut rng, c.lighting.ambient),
-            diffuse: uniform(&mut rng, c.lighting.diffuse),
-            background_colour: random_colour(&mut rng, [[40, 40, 40], [200, 200, 200]]),
-        })
+        Ok(self.finish(placed.into_iter().map(|(p, _)| p).collect(), &mut rng))
+    }
+
+    /// The scene around placed objects: fixtures and light drawn from `rng`.
+    fn finish(&self, objects: Vec<Placement>, rng: &mut ChaCha8Rng) -> Scene {
+        let lighting = &self.config.lighting;
+        Scene {
+            objects,
+            fixtures: self.fixtures(rng),
+            light_direction: light_direction(lighting, rng),
+            ambient: uniform(rng, lighting.ambient),
+            diffuse: uniform(rng, lighting.diffuse),
+            background_colour: random_colour(rng, [[40, 40, 40], [200, 200, 200]]),
+        }
     }
 
     /// A random camera pose for a view of a scene, deterministic in `seed`.

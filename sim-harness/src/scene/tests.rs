@@ -17,67 +17,116 @@ fn world_vertices(catalog: &Catalog, p: &Placement) -> Vec<Point3<f64>> {
         .collect()
 }
 
+/// Every object rests stably on a stable face inside the table and touches no other object.
+fn assert_valid_scene(catalog: &Catalog, table: &TableConfig, scene: &Scene, label: &str) {
+    let clouds: Vec<Vec<Point3<f64>>> = scene
+        .objects
+        .iter()
+        .map(|p| world_vertices(catalog, p))
+        .collect();
+    for (p, cloud) in scene.objects.iter().zip(&clouds) {
+        let lowest = cloud.iter().map(|v| v.z).fold(f64::INFINITY, f64::min);
+        assert!(
+            (lowest - table.height).abs() < 1e-9,
+            "{label}: obj {} floats",
+            p.obj_id
+        );
+        for v in cloud {
+            assert!((v.x - table.centre_x).abs() <= table.size[0] / 2.0 + 1e-9);
+            assert!(v.y.abs() <= table.size[1] / 2.0 + 1e-9);
+        }
+        // Stable: the centre of mass is above the contact polygon.
+        let model = catalog.by_id(p.obj_id).unwrap();
+        let com = p.world_from_object * resting::centre_of_mass(&model.mesh);
+        let contact: Vec<Point2<f64>> = cloud
+            .iter()
+            .filter(|v| v.z < table.height + 1e-7)
+            .map(|v| v.xy())
+            .collect();
+        let polygon = resting::convex_hull_2d(&contact);
+        assert!(
+            polygon.len() >= 3,
+            "{label}: obj {} touches in {} points",
+            p.obj_id,
+            contact.len()
+        );
+        let n = polygon.len();
+        let inside = (0..n).all(|i| {
+            let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+            (b - a).perp(&(com.xy() - a)) >= -1e-12
+        });
+        assert!(
+            inside,
+            "{label}: obj {}: centre of mass outside its contact polygon",
+            p.obj_id
+        );
+    }
+    for i in 0..clouds.len() {
+        for j in i + 1..clouds.len() {
+            let a = ConvexPolyhedron::from_convex_hull(&clouds[i]).unwrap();
+            let b = ConvexPolyhedron::from_convex_hull(&clouds[j]).unwrap();
+            let id = Isometry3::identity();
+            let d = parry3d_f64::query::distance(&id, &a, &id, &b).unwrap();
+            assert!(d > 0.0, "{label}: objects {i} and {j} intersect");
+        }
+    }
+}
+
 #[test]
 fn objects_rest_stably_on_the_table_without_touching_each_other() {
     let catalog = Catalog::builtin().unwrap();
     let config = SceneConfig::default();
     let builder = SceneBuilder::new(config.clone(), &catalog, xtion()).unwrap();
-    let table = &config.table;
     for seed in 0..4 {
         let scene = builder.scene(seed).unwrap();
         assert_eq!(scene.objects.iter().filter(|p| p.annotated).count(), 5);
-        let clouds: Vec<Vec<Point3<f64>>> = scene
-            .objects
-            .iter()
-            .map(|p| world_vertices(&catalog, p))
+        assert_valid_scene(&catalog, &config.table, &scene, &format!("seed {seed}"));
+    }
+}
+
+#[test]
+fn protocol_layouts_keep_locations_across_orientations() {
+    let catalog = Catalog::builtin().unwrap();
+    let config = SceneConfig::default();
+    let builder = SceneBuilder::new(config.clone(), &catalog, xtion()).unwrap();
+    for location in 0..4 {
+        let layouts: Vec<Scene> = (0..3)
+            .map(|o| builder.protocol_layout(location, 100 + o).unwrap())
             .collect();
-        for (p, cloud) in scene.objects.iter().zip(&clouds) {
-            let lowest = cloud.iter().map(|v| v.z).fold(f64::INFINITY, f64::min);
-            assert!(
-                (lowest - table.height).abs() < 1e-9,
-                "obj {} floats",
-                p.obj_id
-            );
-            for v in cloud {
-                assert!((v.x - table.centre_x).abs() <= table.size[0] / 2.0 + 1e-9);
-                assert!(v.y.abs() <= table.size[1] / 2.0 + 1e-9);
-            }
-            // Stable: the centre of mass is above the contact polygon.
-            let model = catalog.by_id(p.obj_id).unwrap();
-            let com = p.world_from_object * resting::centre_of_mass(&model.mesh);
-            let contact: Vec<Point2<f64>> = cloud
-                .iter()
-                .filter(|v| v.z < table.height + 1e-7)
-                .map(|v| v.xy())
-                .collect();
-            let polygon = resting::convex_hull_2d(&contact);
-            assert!(
-                polygon.len() >= 3,
-                "obj {} touches in {} points",
-                p.obj_id,
-                contact.len()
-            );
-            let n = polygon.len();
-            let inside = (0..n).all(|i| {
-                let (a, b) = (polygon[i], polygon[(i + 1) % n]);
-                (b - a).perp(&(com.xy() - a)) >= -1e-12
-            });
-            assert!(
-                inside,
-                "obj {}: centre of mass outside its contact polygon",
-                p.obj_id
-            );
+        for (o, scene) in layouts.iter().enumerate() {
+            let annotated = scene.objects.iter().filter(|p| p.annotated).count();
+            assert_eq!(annotated, catalog.objects.len(), "every grasp object, once");
+            let label = format!("location {location}, orientation {o}");
+            assert_valid_scene(&catalog, &config.table, scene, &label);
         }
-        for i in 0..clouds.len() {
-            for j in i + 1..clouds.len() {
-                let a = ConvexPolyhedron::from_convex_hull(&clouds[i]).unwrap();
-                let b = ConvexPolyhedron::from_convex_hull(&clouds[j]).unwrap();
-                let id = Isometry3::identity();
-                let d = parry3d_f64::query::distance(&id, &a, &id, &b).unwrap();
-                assert!(d > 0.0, "seed {seed}: objects {i} and {j} intersect");
-            }
+        let (first, second) = (&layouts[0], &layouts[1]);
+        assert_eq!(first.fixtures, second.fixtures);
+        assert_eq!(first.light_direction, second.light_direction);
+        for (a, b) in first.objects.iter().zip(&second.objects) {
+            assert_eq!(a.obj_id, b.obj_id);
+            let (ta, tb) = (
+                a.world_from_object.translation,
+                b.world_from_object.translation,
+            );
+            assert_eq!((ta.x, ta.y), (tb.x, tb.y), "obj {} moved", a.obj_id);
+            assert!(
+                a.world_from_object
+                    .rotation
+                    .angle_to(&b.world_from_object.rotation)
+                    > 1e-6
+            );
         }
     }
+    let again = builder.protocol_layout(2, 101).unwrap();
+    assert_eq!(
+        again.objects,
+        builder.protocol_layout(2, 101).unwrap().objects
+    );
+    let moved = builder.protocol_layout(3, 101).unwrap();
+    assert_ne!(
+        again.objects[0].world_from_object.translation,
+        moved.objects[0].world_from_object.translation
+    );
 }
 
 #[test]
@@ -164,4 +213,18 @@ fn light_is_expressed_in_the_camera_frame() {
     let back = camera.rotation * light.direction;
     assert!((back - scene.light_direction).norm() < 1e-12);
     assert!(scene.light_direction.z > 0.0, "the light comes from above");
+}
+
+#[test]
+fn protocol_layouts_fit_the_five_objects_for_every_seed_tried() {
+    let catalog = Catalog::builtin().unwrap();
+    let config = SceneConfig {
+        distractors_per_scene: [0, 0],
+        ..SceneConfig::default()
+    };
+    let builder = SceneBuilder::new(config, &catalog, xtion()).unwrap();
+    let failed: Vec<u64> = (0..100)
+        .filter(|&s| builder.protocol_layout(s, s + 1).is_err())
+        .collect();
+    assert!(failed.is_empty(), "no layout for location seeds {failed:?}");
 }

@@ -1,0 +1,174 @@
+//! The real components behind `topics` mode: DenseFusion poses from the camera's frame and the
+//! grasp planner (HSR whole-body IK) turning one into a joint motion.
+//!
+//! The robot's posture while its camera publishes, the table, the objects, the planner's
+//! settings and the cloud stride come from a protocol-format config (`world.protocol`): the
+//! node has no TF listener, so the camera's pose is the forward kinematics of that posture.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use grasp::{GraspPlanner, Table, WorldObjectPose};
+use nalgebra::Isometry3;
+use perception::runtime::PoseEstimator;
+use perception::RgbdFrame;
+use robot_model::JointConfig;
+use sim_harness::catalog::Catalog;
+use sim_harness::protocol::table::{best_plan, observe_posture, table_top, world_cloud};
+use sim_harness::protocol::{load_estimator, ProtocolConfig};
+
+use super::codes::ErrorCode;
+use super::config::TopicsConfig;
+use super::hsr::{hsr, joint_motion};
+use super::pipeline::{GraspPlan, Perception, StageError, StageResult, Target};
+use super::sim::{grasp_object_names, WorldError};
+use super::topics::{FrameEstimator, MotionPlanner};
+
+/// DenseFusion on the camera's frames.
+pub struct DenseFusion {
+    estimator: PoseEstimator,
+}
+
+impl FrameEstimator for DenseFusion {
+    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> StageResult<Perception> {
+        let estimate = self
+            .estimator
+            .estimate(frame)
+            .map_err(|e| StageError::new(ErrorCode::BadCameraData, e.to_string()))?;
+        let wanted = |name: &str| match target {
+            Target::Named(want) => want == name,
+            Target::Any => true,
+        };
+        let mut why = Vec::new();
+        let mut best: Option<(String, perception::ObjectPose)> = None;
+        for d in estimate.detections.into_iter().filter(|d| wanted(&d.name)) {
+            match d.result {
+                Ok(found) if best.as_ref().is_none_or(|b| found.pose.score > b.1.score) => {
+                    best = Some((d.name, found.pose));
+                }
+                Ok(_) => {}
+                Err(reason) => why.push(format!("{}: {reason}", d.name)),
+            }
+        }
+        let (object_name, pose) = best.ok_or_else(|| {
+            StageError::new(
+                ErrorCode::ObjectNotFound,
+                format!(
+                    "DenseFusion found no {} in the frame{}",
+                    match target {
+                        Target::Named(name) => name.as_str(),
+                        Target::Any => "object",
+                    },
+                    if why.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", why.join("; "))
+                    }
+                ),
+            )
+        })?;
+        Ok(Perception {
+            object_name,
+            object_pose: pose.pose,
+            confidence: pose.score.clamp(0.0, 1.0),
+        })
+    }
+}
+
+/// The grasp planner for a robot standing at its base origin, looking from a fixed posture.
+pub struct HsrPlanner {
+    planner: GraspPlanner<'static>,
+    ids: BTreeMap<String, u32>,
+    posture: JointConfig,
+    world_from_camera: Isometry3<f64>,
+    table: Table,
+    cloud_stride: usize,
+}
+
+impl MotionPlanner for HsrPlanner {
+    fn plan(&mut self, frame: &RgbdFrame, perception: &Perception) -> StageResult<GraspPlan> {
+        let obj_id = *self.ids.get(&perception.object_name).ok_or_else(|| {
+            StageError::new(
+                ErrorCode::UnknownObject,
+                format!(
+                    "`{}` is not among the planner's objects",
+                    perception.object_name
+                ),
+            )
+        })?;
+        let estimates = [WorldObjectPose {
+            obj_id,
+            pose: self.world_from_camera * perception.object_pose,
+            score: perception.confidence,
+        }];
+        let scene = grasp::Scene {
+            table: Some(self.table),
+            // The other objects are in the cloud: the planner keeps clear of them.
+            cloud: world_cloud(frame, &self.world_from_camera, self.cloud_stride),
+            robot_base: Isometry3::identity(),
+        };
+        let plan =
+            best_plan(&self.planner, obj_id, &estimates, &scene).map_err(|(reason, detail)| {
+                StageError::new(ErrorCode::NoGrasp, format!("{}: {detail}", reason.as_str()))
+            })?;
+        Ok(GraspPlan {
+            grasp_pose: self.world_from_camera.inverse() * plan.grasp,
+            score: plan.score.total,
+            motion: Some(joint_motion(&self.posture, &plan)),
+        })
+    }
+}
+
+/// What topics mode runs on.
+pub struct TopicsComponents {
+    pub estimator: Box<dyn FrameEstimator>,
+    pub planner: Box<dyn MotionPlanner>,
+    /// The objects goals may name.
+    pub object_names: Vec<String>,
+}
+
+/// Topics mode's estimator, planner and object names; relative paths are taken from `base`.
+pub fn topics_components(
+    topics: &TopicsConfig,
+    base: &Path,
+) -> Result<TopicsComponents, WorldError> {
+    let error = |what: &str, e: &dyn std::fmt::Display| {
+        WorldError::new(format!("topics mode: {what}: {e}"))
+    };
+    let protocol = ProtocolConfig::load(&base.join(&topics.protocol))
+        .map_err(|e| error("world.protocol", &e))?;
+    let catalog = Catalog::from_config(&protocol.objects, base)
+        .map_err(|e| error("the object catalog", &e))?;
+    let estimator =
+        load_estimator(&base.join(&topics.models)).map_err(|e| error("world.models", &e))?;
+    let hsr = hsr().map_err(|e| error("the HSR hand model", &e))?;
+    let planner = GraspPlanner::new(
+        protocol.planner.clone(),
+        catalog.objects.clone(),
+        hsr.robot,
+        hsr.gripper,
+    )
+    .map_err(|e| error("the grasp planner", &e))?;
+    let posture = observe_posture(&protocol);
+    let world_from_camera = hsr
+        .robot
+        .camera_pose(&posture)
+        .map_err(|e| error("observe_joints", &e))?;
+    let planner = HsrPlanner {
+        planner,
+        ids: catalog
+            .objects
+            .iter()
+            .map(|m| (m.name.clone(), m.id))
+            .collect(),
+        posture,
+        world_from_camera,
+        table: table_top(&protocol),
+        cloud_stride: protocol.cloud_stride,
+    };
+    Ok(TopicsComponents {
+        estimator: Box::new(DenseFusion { estimator }),
+        planner: Box::new(planner),
+        object_names: grasp_object_names(&catalog),
+    })
+}

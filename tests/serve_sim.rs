@@ -1,0 +1,243 @@
+//! `sim` mode over loopback DDS with the real components: the simulated table of
+//! sim-harness rendered by the head camera, the grasp planner with whole-body IK, and the
+//! grasp-success judge against the true poses. Few goals, debug builds: each attempt renders
+//! a 640 × 480 frame and plans.
+
+mod serve_support;
+
+use std::time::Duration;
+
+use densegrasp::serve::codes::{ErrorCode, Stage};
+use densegrasp::serve::config::{BusyPolicy, WorldConfig};
+use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult, PoseStamped};
+use nalgebra::Isometry3;
+use robot_model::{JointConfig, RobotModel};
+use ros2_client::action::GoalStatusEnum;
+use ros2_client::{MessageTypeName, Name, QosProfile, Subscription};
+use serve_support::*;
+use sim_harness::protocol::{PoseNoise, PoseSourceKind, ProtocolConfig};
+
+/// Goals here render and plan on a debug build: seconds, not milliseconds.
+const SIM_WAIT: Duration = Duration::from_secs(240);
+
+fn sim_goal(name: &str, attempts: u32) -> PickGoal {
+    PickGoal {
+        max_attempts: attempts,
+        time_limit: 300.0,
+        ..goal(name)
+    }
+}
+
+/// The head camera's pose in the world while the robot observes, by the robot model's FK of
+/// the config's posture (independent of the table code).
+fn world_from_camera(protocol: &ProtocolConfig) -> Isometry3<f64> {
+    let mut q = JointConfig::new();
+    for (joint, value) in &protocol.observe_joints {
+        q.set(joint, *value);
+    }
+    RobotModel::hsrb().camera_pose(&q).unwrap()
+}
+
+/// The result's object pose lies on the configured table, and the grasp is at the object.
+fn assert_on_the_table(result: &PickResult, protocol: &ProtocolConfig) {
+    let camera = world_from_camera(protocol);
+    let object = camera * result.object_pose.pose.to_isometry();
+    let p = object.translation.vector;
+    let t = &protocol.scene.table;
+    assert!(
+        (p.x - t.centre_x).abs() < t.size[0] / 2.0 && p.y.abs() < t.size[1] / 2.0,
+        "object at {p:?} is off the table"
+    );
+    assert!(
+        p.z > t.height && p.z < t.height + 0.3,
+        "object at {p:?} is not on the table top at {}",
+        t.height
+    );
+    let grasp = camera * result.grasp_pose.pose.to_isometry();
+    let reach = (grasp.translation.vector - p).norm();
+    assert!(reach < 0.2, "the hand is {reach} m from the object");
+}
+
+/// The judge's reason names in failure messages, with the code and stage each is reported at.
+const JUDGED: [(&str, ErrorCode, Stage); 5] = [
+    (
+        "collision_on_approach",
+        ErrorCode::ExecutionFailed,
+        Stage::Approaching,
+    ),
+    ("missed_contact", ErrorCode::GraspFailed, Stage::Closing),
+    ("slipped", ErrorCode::GraspFailed, Stage::Lifting),
+    (
+        "collision_on_lift",
+        ErrorCode::ExecutionFailed,
+        Stage::Lifting,
+    ),
+    ("dropped_in_shake", ErrorCode::GraspFailed, Stage::Verifying),
+];
+
+/// The last stage reported for attempt `number`.
+fn last_stage(feedback: &[PickFeedback], number: u32) -> Option<Stage> {
+    stages(feedback)
+        .into_iter()
+        .rev()
+        .find(|(n, _)| *n == number)
+        .map(|(_, s)| s)
+}
+
+#[test]
+fn oracle_poses_pick_an_object_which_then_leaves_the_table() {
+    let protocol = protocol_config();
+    let mut rig = rig_with(
+        73,
+        config(BusyPolicy::Reject),
+        sim_pipeline(PoseSourceKind::Oracle, protocol.clone()),
+    );
+    let object = "005_tomato_soup_can";
+    let (first, again) = rig.run(async |c, _| {
+        (
+            c.pick(sim_goal(object, 1), SIM_WAIT, |_| false).await,
+            c.pick(sim_goal(object, 1), SIM_WAIT, |_| false).await,
+        )
+    });
+    let (status, result, feedback) = finished(first.unwrap());
+    assert_eq!(status, GoalStatusEnum::Succeeded, "{}", result.message);
+    assert!(result.success);
+    assert_eq!(result.error_code, ErrorCode::None as u8);
+    assert_eq!(result.object_name, object);
+    let expected: Vec<(u32, Stage)> = Stage::FULL_ATTEMPT.map(|s| (1, s)).to_vec();
+    assert_eq!(stages(&feedback), expected);
+    assert!(result.attempts[0].grasp_score > 0.0);
+    assert_eq!(
+        feedback.last().unwrap().best_score,
+        result.attempts[0].grasp_score
+    );
+    assert_on_the_table(&result, &protocol);
+    assert!(result.timings.perceive > 0.0 && result.timings.plan > 0.0);
+    // Picked objects are gone: the same request now finds nothing.
+    let (status, result, _) = finished(again.unwrap());
+    assert_eq!(status, GoalStatusEnum::Aborted);
+    assert_eq!(result.error_code, ErrorCode::AttemptsExhausted as u8);
+    assert_eq!(
+        result.attempts[0].failure_code,
+        ErrorCode::ObjectNotFound as u8
+    );
+    assert!(
+        result.attempts[0]
+            .failure_reason
+            .contains("not on the table"),
+        "{}",
+        result.attempts[0].failure_reason
+    );
+}
+
+#[test]
+fn a_grasp_the_judge_fails_is_reported_with_its_code_where_it_happened() {
+    // Positions off by centimetres (orientations true): plans made on them miss the true
+    // object or run into it.
+    let mut protocol = protocol_config();
+    protocol.noise = PoseNoise {
+        translation_sigma: 0.03,
+        rotation_sigma_deg: 0.0,
+    };
+    let mut rig = rig_with(
+        74,
+        config(BusyPolicy::Reject),
+        sim_pipeline(PoseSourceKind::Noisy, protocol),
+    );
+    let outcome = rig.run(async |c, _| {
+        c.pick(sim_goal("005_tomato_soup_can", 6), SIM_WAIT, |_| false)
+            .await
+    });
+    let (status, result, feedback) = finished(outcome.unwrap());
+    let mut judged = 0;
+    for attempt in result.attempts.iter().filter(|a| !a.success) {
+        let reason = &attempt.failure_reason;
+        let stage = last_stage(&feedback, attempt.number);
+        match JUDGED.iter().find(|(name, _, _)| reason.starts_with(name)) {
+            Some((_, code, at)) => {
+                judged += 1;
+                assert_eq!(attempt.failure_code, *code as u8, "{reason}");
+                assert_eq!(stage, Some(*at), "{reason}");
+                assert!(reason.contains("pose error ADD-S"), "{reason}");
+            }
+            // The noise can also leave no plan: reported at planning.
+            None => {
+                assert_eq!(attempt.failure_code, ErrorCode::NoGrasp as u8, "{reason}");
+                assert_eq!(stage, Some(Stage::Planning), "{reason}");
+            }
+        }
+    }
+    assert!(judged >= 1, "no attempt failed in the judge: {result:?}");
+    match status {
+        GoalStatusEnum::Succeeded => assert!(result.attempts.last().unwrap().success),
+        GoalStatusEnum::Aborted => {
+            assert_eq!(result.error_code, ErrorCode::AttemptsExhausted as u8)
+        }
+        other => panic!("unexpected status {other:?}: {}", result.message),
+    }
+}
+
+#[test]
+fn densefusion_poses_end_to_end() {
+    let config = config(BusyPolicy::Reject);
+    let WorldConfig::Sim(sim) = &config.world else {
+        panic!("the shipped server config is in sim mode");
+    };
+    let pose_topic = sim.pose_topic.clone();
+    let mut rig = rig_with(
+        75,
+        config.clone(),
+        sim_pipeline(PoseSourceKind::Densefusion, protocol_config()),
+    );
+    let node = &mut rig.node;
+    let t = node
+        .create_topic(
+            &Name::parse(&pose_topic).unwrap(),
+            MessageTypeName::new("geometry_msgs", "PoseStamped"),
+            &QosProfile::publisher_default(),
+        )
+        .unwrap();
+    let poses: Subscription<PoseStamped> = node.create_subscription(&t, None).unwrap();
+    let outcome = rig.run(async |c, node| {
+        poses.wait_for_publisher(node).await;
+        smol::Timer::after(Duration::from_millis(300)).await;
+        c.pick(sim_goal("005_tomato_soup_can", 1), SIM_WAIT, |_| false)
+            .await
+    });
+    let (status, result, feedback) = finished(outcome.unwrap());
+    // The compact model is weak: the pick may fail, but only for a perception or grasp
+    // reason, with the attempt's reason given.
+    let code = ErrorCode::from_u8(result.error_code).unwrap();
+    let allowed = [
+        ErrorCode::None,
+        ErrorCode::AttemptsExhausted,
+        ErrorCode::ObjectNotFound,
+        ErrorCode::NoGrasp,
+        ErrorCode::ExecutionFailed,
+        ErrorCode::GraspFailed,
+    ];
+    assert!(allowed.contains(&code), "{code:?}: {}", result.message);
+    assert_eq!(status == GoalStatusEnum::Succeeded, code == ErrorCode::None);
+    assert_eq!(result.attempts.len(), 1);
+    let attempt = &result.attempts[0];
+    assert!(attempt.success || !attempt.failure_reason.is_empty());
+    assert_eq!(stages(&feedback)[0], (1, Stage::Perceiving));
+    let mut published = Vec::new();
+    while let Ok(Some((pose, _))) = poses.take() {
+        published.push(pose);
+    }
+    if attempt.failure_code != ErrorCode::ObjectNotFound as u8 {
+        // DenseFusion found the object: its pose came back, in front of the camera, and was
+        // published with the others it found.
+        assert!(!result.object_name.is_empty());
+        let z = result.object_pose.pose.position.z;
+        assert!(z > 0.3 && z < 2.0, "{z}");
+        assert!(
+            published.iter().any(|p| p.pose == result.object_pose.pose),
+            "{published:?}"
+        );
+    }
+    assert!(published
+        .iter()
+        .all(|p| p.header.frame_id == config.frames.camera));
+}
