@@ -520,3 +520,89 @@ fn bad_input_names_the_field() {
     let err = Renderer::new(xtion(), 0.0).unwrap_err().to_string();
     assert!(err.contains("render.near"), "{err}");
 }
+
+/// FNV-1a over a frame's colour, depth bits and ids, and a set of silhouettes.
+fn digest(out: &RenderOutput, silhouettes: &[Vec<bool>]) -> u64 {
+    let bytes = out
+        .rgb
+        .iter()
+        .copied()
+        .chain(out.depth.iter().flat_map(|d| d.to_bits().to_le_bytes()))
+        .chain(out.instance.iter().flat_map(|i| i.to_le_bytes()))
+        .chain(silhouettes.iter().flatten().map(|&b| u8::from(b)));
+    bytes.fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// Pins the exact output of a scene using every path of the renderer (flat, vertex-coloured
+/// and textured triangles, near-plane and guard-band clipping, occlusion, shared edges) to the
+/// renderer before its speed-up (the analytic tests above bound the geometry; this catches
+/// any change in rounding, tie-breaking or shading). Update the digest only for an intended
+/// change of the output, and say why.
+#[test]
+fn output_is_pinned_to_the_reference_renderer() {
+    let sphere = RenderMesh::new(&scaled(icosphere(3), 0.09), "sphere").unwrap();
+    let block = RenderMesh::new(
+        &cuboid(Vector3::new(0.05, 0.04, 0.08), [30, 90, 200]),
+        "box",
+    )
+    .unwrap();
+    let mut checker = square(0.25);
+    checker.colors = None;
+    checker.uvs = Some(vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]);
+    checker.texture = Some(Arc::new(Texture {
+        width: 4,
+        height: 4,
+        rgb: (0..48).map(|i| (i * 37 % 251) as u8).collect(),
+    }));
+    let checker = RenderMesh::new(&checker, "checker").unwrap();
+    let floor = RenderMesh::new(&square(4.0), "floor").unwrap();
+    let instances = [
+        // Reaches behind the camera: clipped against the near plane and the guard band.
+        Instance {
+            mesh: &floor,
+            model_to_camera: Isometry3::from_parts(
+                Translation3::new(0.0, 0.25, 1.0),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+            ),
+            id: 1,
+        },
+        Instance {
+            mesh: &checker,
+            model_to_camera: Isometry3::from_parts(
+                Translation3::new(0.05, -0.05, 1.3),
+                UnitQuaternion::from_euler_angles(std::f64::consts::PI - 0.5, 0.3, 0.2),
+            ),
+            id: 2,
+        },
+        Instance {
+            mesh: &sphere,
+            model_to_camera: at(-0.08, 0.04, 0.85),
+            id: 3,
+        },
+        Instance {
+            mesh: &block,
+            model_to_camera: Isometry3::from_parts(
+                Translation3::new(0.02, 0.06, 0.95),
+                UnitQuaternion::from_euler_angles(0.3, 0.5, 0.2),
+            ),
+            id: 4,
+        },
+    ];
+    let light = Light {
+        direction: Vector3::new(0.4, -1.0, -0.6),
+        ambient: 0.3,
+        diffuse: 0.7,
+    };
+    let out = renderer().render(&instances, &light, [7, 8, 9]).unwrap();
+    let silhouettes: Vec<Vec<bool>> = instances
+        .iter()
+        .map(|i| renderer().silhouette(i).unwrap())
+        .collect();
+    for id in 1..=4 {
+        assert!(out.instance.contains(&id), "instance {id} is visible");
+    }
+    assert!(out.instance.contains(&0), "some background is visible");
+    assert_eq!(digest(&out, &silhouettes), 0xb8ab_6097_792c_b70c, "digest");
+}

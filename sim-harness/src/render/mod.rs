@@ -164,30 +164,15 @@ impl Renderer {
         bands
             .into_par_iter()
             .for_each(|(band, (((rgb, depth), ids), bin))| {
-                let first_row = band * BAND_ROWS;
-                let rows = first_row..first_row + depth.len() / width;
-                // 1/z of the nearest surface so far (0: none) and its shading triangle.
-                let mut nearest = vec![0.0f32; depth.len()];
-                let mut owner = vec![u32::MAX; depth.len()];
-                raster::rasterize_band(&geometry.raster, bin, rows, width, |i, tri, inv_z| {
-                    if inv_z > nearest[i] {
-                        nearest[i] = inv_z;
-                        owner[i] = tri.shade;
-                    }
-                });
-                for (i, &o) in owner.iter().enumerate() {
-                    let px = &mut rgb[3 * i..3 * i + 3];
-                    if o == u32::MAX {
-                        px.copy_from_slice(&background);
-                        continue;
-                    }
-                    let tri = &geometry.shade[o as usize];
-                    let (u, v) = ((i % width) as f64, (first_row + i / width) as f64);
-                    let z = shade::depth(tri, u, v);
-                    depth[i] = z as f32;
-                    ids[i] = tri.id;
-                    px.copy_from_slice(&shade::colour(tri, u, v, z, &light));
-                }
+                let mut band = Band {
+                    first_row: band * BAND_ROWS,
+                    width,
+                    rgb,
+                    depth,
+                    ids,
+                };
+                let owner = band.rasterize(&geometry.raster, bin);
+                band.shade(&owner, &geometry.shade, &light, background);
             });
         Ok(out)
     }
@@ -210,11 +195,79 @@ impl Renderer {
             .enumerate()
             .for_each(|(band, (mask, bin))| {
                 let rows = band * BAND_ROWS..band * BAND_ROWS + mask.len() / width;
-                raster::rasterize_band(&geometry.raster, bin, rows, width, |i, _, _| {
-                    mask[i] = true;
+                raster::rasterize_band(&geometry.raster, bin, rows, width, |span, _| {
+                    mask[span.offset..span.offset + span.len()].fill(true);
                 });
             });
         Ok(mask)
+    }
+}
+
+/// The rows of the output one parallel task renders.
+struct Band<'o> {
+    first_row: usize,
+    width: usize,
+    rgb: &'o mut [u8],
+    depth: &'o mut [f32],
+    ids: &'o mut [u16],
+}
+
+impl Band<'_> {
+    /// Depth-tests every covered pixel; returns, per pixel, the index of the nearest
+    /// [`setup::ShadeTri`] (`u32::MAX`: none) and leaves its 1/z in `depth` (0: none).
+    fn rasterize(&mut self, tris: &[setup::RasterTri], bin: &[u32]) -> Vec<u32> {
+        let rows = self.first_row..self.first_row + self.depth.len() / self.width;
+        let mut owner = vec![u32::MAX; self.depth.len()];
+        let nearest = &mut *self.depth;
+        raster::rasterize_band(tris, bin, rows, self.width, |span, tri| {
+            let run = span.offset..span.offset + span.len();
+            raster::depth_test(tri, &span, &mut nearest[run.clone()], &mut owner[run]);
+        });
+        owner
+    }
+
+    /// Shades each pixel once, from its nearest triangle, row by row (deferred shading).
+    fn shade(
+        self,
+        owner: &[u32],
+        tris: &[setup::ShadeTri],
+        light: &shade::ShadingLight,
+        background: [u8; 3],
+    ) {
+        let w = self.width;
+        let rows = self
+            .rgb
+            .chunks_exact_mut(3 * w)
+            .zip(self.depth.chunks_exact_mut(w))
+            .zip(self.ids.chunks_exact_mut(w))
+            .zip(owner.chunks_exact(w));
+        for (row, (((rgb, depth), ids), owner)) in rows.enumerate() {
+            let v = (self.first_row + row) as f64;
+            // Runs of pixels owned by one triangle (or by none) are shaded together.
+            let mut x = 0;
+            while x < w {
+                let o = owner[x];
+                let end = owner[x..].iter().position(|&p| p != o).map_or(w, |n| x + n);
+                let rgb = &mut rgb[3 * x..3 * end];
+                match tris.get(o as usize) {
+                    // Uncovered: depth and id keep their 0.
+                    None => rgb
+                        .chunks_exact_mut(3)
+                        .for_each(|px| px.copy_from_slice(&background)),
+                    Some(tri) => {
+                        let run = shade::Run {
+                            x0: x,
+                            v,
+                            rgb,
+                            depth: &mut depth[x..end],
+                            ids: &mut ids[x..end],
+                        };
+                        run.shade(tri, light);
+                    }
+                }
+                x = end;
+            }
+        }
     }
 }
 
@@ -287,8 +340,9 @@ mod tests {
         for (band, bin) in bins.iter().enumerate() {
             let rows = band * BAND_ROWS..((band + 1) * BAND_ROWS).min(48);
             let offset = band * BAND_ROWS * 64;
-            raster::rasterize_band(&geometry.raster, bin, rows, 64, |i, _, _| {
-                visits[offset + i] += 1
+            raster::rasterize_band(&geometry.raster, bin, rows, 64, |span, _| {
+                let run = offset + span.offset..offset + span.offset + span.len();
+                visits[run].iter_mut().for_each(|n| *n += 1);
             });
         }
         assert!(visits.iter().all(|&n| n <= 1), "a pixel was covered twice");

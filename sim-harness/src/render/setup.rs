@@ -18,7 +18,7 @@ const SUBPIXEL_I: i64 = 256;
 /// fixed-point values (|coordinate| < 2^22, edge products < 2^45: no i64 overflow).
 const GUARD_BAND_PX: f64 = 4096.0;
 /// Triangles per parallel setup task.
-const CHUNK: usize = 2048;
+const CHUNK: usize = 512;
 
 /// Edge function `E(px, py) = a·px + b·py + c` in fixed point at integer pixel centres; the
 /// top-left fill rule is folded into `c`, so a pixel is covered iff all three are ≥ 0.
@@ -263,8 +263,8 @@ impl Frame<'_> {
         count: usize,
     ) -> Geometry<'m> {
         let mut out = Geometry {
-            shade: Vec::new(),
-            raster: Vec::new(),
+            shade: Vec::with_capacity(count),
+            raster: Vec::with_capacity(count),
         };
         let mut pieces: Vec<RasterTri> = Vec::with_capacity(8);
         for t in first..first + count {
@@ -318,31 +318,48 @@ pub(crate) fn build<'m>(
         shade: Vec::new(),
         raster: Vec::new(),
     };
-    for inst in instances {
-        let vertices: Vec<CameraVertex> = inst
-            .mesh
-            .positions
-            .par_iter()
-            .map(|p| {
+    let vertices: Vec<Vec<CameraVertex>> = instances
+        .par_iter()
+        .map(|inst| {
+            let to_vertex = |p: &Point3<f64>| {
                 let p = inst.model_to_camera * p;
                 let screen = frame.clip.contains(&p).then(|| to_screen(cam, &p));
                 CameraVertex { p, screen }
-            })
-            .collect();
-        let n = inst.mesh.triangles.len();
-        let chunks: Vec<Geometry<'m>> = (0..n.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| frame.setup_chunk(inst, &vertices, c * CHUNK, CHUNK.min(n - c * CHUNK)))
-            .collect();
-        for chunk in chunks {
-            let offset = all.shade.len() as u32;
-            all.shade.extend(chunk.shade);
-            all.raster
-                .extend(chunk.raster.into_iter().map(|r| RasterTri {
-                    shade: r.shade + offset,
-                    ..r
-                }));
-        }
+            };
+            inst.mesh.positions.par_iter().map(to_vertex).collect()
+        })
+        .collect();
+    // One task list over all instances, so that a scene of a few large meshes still splits
+    // evenly across threads; collecting in order keeps the output independent of the split.
+    let tasks: Vec<(usize, usize)> = instances
+        .iter()
+        .enumerate()
+        .flat_map(|(k, inst)| {
+            (0..inst.mesh.triangles.len())
+                .step_by(CHUNK)
+                .map(move |t| (k, t))
+        })
+        .collect();
+    let chunks: Vec<Geometry<'m>> = tasks
+        .into_par_iter()
+        .map(|(k, first)| {
+            let count = CHUNK.min(instances[k].mesh.triangles.len() - first);
+            frame.setup_chunk(&instances[k], &vertices[k], first, count)
+        })
+        .collect();
+    // Sized once: growing these frame-sized buffers step by step costs copies and page faults.
+    all.shade
+        .reserve_exact(chunks.iter().map(|c| c.shade.len()).sum());
+    all.raster
+        .reserve_exact(chunks.iter().map(|c| c.raster.len()).sum());
+    for chunk in chunks {
+        let offset = all.shade.len() as u32;
+        all.shade.extend(chunk.shade);
+        all.raster
+            .extend(chunk.raster.into_iter().map(|r| RasterTri {
+                shade: r.shade + offset,
+                ..r
+            }));
     }
     all
 }

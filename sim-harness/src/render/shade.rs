@@ -32,10 +32,52 @@ impl ShadingLight {
     }
 }
 
-/// Camera-frame depth of the triangle at pixel centre (u, v).
+/// Camera-frame depth of the triangle at pixel centre (u, v). (The clamp is spelled out, as
+/// `f64::clamp` does it, so that loops over a row vectorise.)
 pub(crate) fn depth(tri: &ShadeTri, u: f64, v: f64) -> f64 {
     let [a, b, c] = tri.inv_z;
-    (1.0 / (a * u + b * v + c)).clamp(tri.z_range[0], tri.z_range[1])
+    let z = 1.0 / (a * u + b * v + c);
+    let [near, far] = tri.z_range;
+    let z = if z < near { near } else { z };
+    if z > far {
+        far
+    } else {
+        z
+    }
+}
+
+/// Consecutive pixels of one row that one triangle owns: columns `x0..x0 + depth.len()` of
+/// row `v`, with their colour (3 bytes each), depth and id.
+pub(crate) struct Run<'o> {
+    pub x0: usize,
+    pub v: f64,
+    pub rgb: &'o mut [u8],
+    pub depth: &'o mut [f32],
+    pub ids: &'o mut [u16],
+}
+
+impl Run<'_> {
+    /// Depth, id and colour of every pixel of the run.
+    pub fn shade(self, tri: &ShadeTri, light: &ShadingLight) {
+        self.ids.fill(tri.id);
+        // Image columns are small integers: converting through i32 is exact (and vectorises).
+        let u = |k: usize| f64::from((self.x0 + k) as i32);
+        if let TriAlbedo::Flat(rgb) = tri.albedo {
+            for (k, z) in self.depth.iter_mut().enumerate() {
+                *z = depth(tri, u(k), self.v) as f32;
+            }
+            self.rgb
+                .chunks_exact_mut(3)
+                .for_each(|px| px.copy_from_slice(&rgb));
+        } else {
+            let pixels = self.depth.iter_mut().zip(self.rgb.chunks_exact_mut(3));
+            for (k, (z, px)) in pixels.enumerate() {
+                let d = depth(tri, u(k), self.v);
+                *z = d as f32;
+                px.copy_from_slice(&colour(tri, u(k), self.v, d, light));
+            }
+        }
+    }
 }
 
 /// Colour of the triangle at pixel centre (u, v), whose depth is `z`.
