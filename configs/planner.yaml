@@ -26,6 +26,8 @@ checks:
   # (a shake along and about ±x, ±y, ±z; the protocol's judge shakes at 5 m/s², 10 rad/s²).
   transport_linear_accel: 5.0
   transport_angular_accel: 10.0
+  # Estimates within 3 cm of resting on the table are moved onto it (the support prior).
+  settle_on_table_within: 0.03
   cloud_point_radius: 0.003
   cloud_target_margin: 0.01
   cloud_table_margin: 0.005

@@ -62,6 +62,10 @@ pub struct CheckConfig {
     pub transport_linear_accel: f64,
     /// … and angular about the pad midpoint, rad/s². Both zero: the weight only.
     pub transport_angular_accel: f64,
+    /// Estimated poses within this distance of resting on the table are moved along its
+    /// normal onto it (the support prior; a depth error otherwise sinks the object into the
+    /// top and every grasp seems to hit the table), metres; 0 turns it off.
+    pub settle_on_table_within: f64,
     /// Radius of each observed point taken as an obstacle, metres.
     pub cloud_point_radius: f64,
     /// Observed points within this distance of the target's box belong to the target, metres.
@@ -143,6 +147,7 @@ impl Default for CheckConfig {
             grip_safety_factor: 1.2,
             transport_linear_accel: 5.0,
             transport_angular_accel: 10.0,
+            settle_on_table_within: 0.03,
             cloud_point_radius: 0.003,
             cloud_target_margin: 0.01,
             cloud_table_margin: 0.005,
@@ -237,6 +242,7 @@ impl PlannerConfig {
         positive("checks.grip_safety_factor", k.grip_safety_factor)?;
         non_negative("checks.transport_linear_accel", k.transport_linear_accel)?;
         non_negative("checks.transport_angular_accel", k.transport_angular_accel)?;
+        non_negative("checks.settle_on_table_within", k.settle_on_table_within)?;
         non_negative("checks.cloud_point_radius", k.cloud_point_radius)?;
         non_negative("checks.cloud_target_margin", k.cloud_target_margin)?;
         non_negative("checks.cloud_table_margin", k.cloud_table_margin)?;

@@ -22,6 +22,7 @@ pub mod planner;
 pub mod pose_source;
 pub mod reach;
 pub mod scene;
+pub mod support;
 
 pub use candidates::Candidate;
 pub use config::PlannerConfig;

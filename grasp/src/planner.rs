@@ -24,6 +24,7 @@ use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, St
 use crate::pose_source::{PoseSource, WorldObjectPose};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::scene::{Scene, Table};
+use crate::support::settle_on_table;
 
 pub struct GraspPlanner<'m> {
     config: PlannerConfig,
@@ -111,10 +112,18 @@ impl<'m> GraspPlanner<'m> {
     ) -> Result<PlanReport> {
         scene.validate()?;
         let table = scene.require_table()?;
+        let mut settled = Vec::with_capacity(poses.len());
         for p in poses {
             p.validate()?;
-            self.model(p.obj_id)?;
+            let pose = settle_on_table(
+                self.model(p.obj_id)?,
+                &p.pose,
+                table,
+                self.config.checks.settle_on_table_within,
+            );
+            settled.push(WorldObjectPose { pose, ..*p });
         }
+        let poses = &settled;
         let model = self.model(target_id)?;
         let target = poses
             .iter()
