@@ -48,13 +48,13 @@ refiner:
   file: refiner.onnx
 refine_iterations: 2
 provenance:
-  data: data/synth
+  data: data/synth1000
   config:
     preset: compact
     seed: 1
     threads: 2
     data:
-      root: data/synth
+      root: data/synth1000
       train_split: train
       test_split: test
       cache_dir: null
@@ -149,14 +149,14 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: c12d3dcfa1fd93b49efee654a892ca393f2d356a+dirty
-  export_commit: 7d04ebce1b6f4b3bce6fd9f0679eb8ab4164bed3+dirty
-  steps: 528
-  wall_time_s: 1268.5
+  commit: 475edef5e559bed70c600be7b07aa11b1aa44229
+  export_commit: 475edef5e559bed70c600be7b07aa11b1aa44229+dirty
+  steps: 3604
+  wall_time_s: 5880.5
   parity_max_abs:
     estimator: 4.76837158203125e-06
-    segmentation: 1.0728836059570312e-06
-    refiner: 5.960464477539063e-08
+    segmentation: 6.973743438720703e-06
+    refiner: 8.940696716308594e-08
 metrics:
   gt:
     masks: gt
@@ -165,150 +165,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 76.03354400231763
-        adds_below_2cm: 51.515151515151516
-        addx_auc: 42.80935990977598
-        add_auc: 23.374096653031316
-        addx_below_0.1d: 7.828282828282829
-        rotation_error_median_deg: 134.3655269529179
+        adds_auc: 80.75342235201155
+        adds_below_2cm: 67.42424242424242
+        addx_auc: 51.38561223091529
+        add_auc: 31.665813926789067
+        addx_below_0.1d: 26.262626262626267
+        rotation_error_median_deg: 127.60765425769219
       obj_000001:
         instances: 78
-        adds_auc: 81.85657759267143
-        adds_below_2cm: 84.61538461538461
-        addx_auc: 81.85657759267143
-        add_auc: 25.41636225418438
-        addx_below_0.1d: 14.102564102564102
-        rotation_error_median_deg: 157.8706849403515
+        adds_auc: 87.03633804568896
+        adds_below_2cm: 93.58974358974359
+        addx_auc: 87.03633804568896
+        add_auc: 30.632802622149878
+        addx_below_0.1d: 74.35897435897436
+        rotation_error_median_deg: 156.11640502653253
       obj_000002:
         instances: 85
-        adds_auc: 76.75468972259347
-        adds_below_2cm: 47.05882352941176
-        addx_auc: 22.503229677224535
-        add_auc: 22.503229677224535
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 110.75983419289557
+        adds_auc: 78.63393724207042
+        adds_below_2cm: 61.1764705882353
+        addx_auc: 35.445724741771365
+        add_auc: 35.445724741771365
+        addx_below_0.1d: 1.1764705882352942
+        rotation_error_median_deg: 93.36124890999776
       obj_000003:
         instances: 78
-        adds_auc: 85.04362838364578
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 85.04362838364578
-        add_auc: 44.2496745674953
-        addx_below_0.1d: 23.076923076923077
-        rotation_error_median_deg: 136.28353677874648
+        adds_auc: 88.26201391423174
+        adds_below_2cm: 93.58974358974359
+        addx_auc: 88.26201391423174
+        add_auc: 45.84248320884669
+        addx_below_0.1d: 55.12820512820513
+        rotation_error_median_deg: 157.87596927653064
       obj_000004:
         instances: 73
-        adds_auc: 76.3441203137321
-        adds_below_2cm: 24.65753424657534
-        addx_auc: 25.94044856515189
-        add_auc: 25.94044856515189
-        addx_below_0.1d: 2.73972602739726
-        rotation_error_median_deg: 149.67869681510484
+        adds_auc: 80.00238138879736
+        adds_below_2cm: 50.68493150684932
+        addx_auc: 29.77866765066925
+        add_auc: 29.77866765066925
+        addx_below_0.1d: 0.0
+        rotation_error_median_deg: 148.4235516445659
       obj_000005:
         instances: 82
-        adds_auc: 62.675793989276585
-        adds_below_2cm: 7.317073170731707
-        addx_auc: 4.596552271927666
-        add_auc: 4.596552271927666
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 130.3875370663296
+        adds_auc: 72.23046337679952
+        adds_below_2cm: 39.02439024390244
+        addx_auc: 21.247238889495634
+        add_auc: 21.247238889495634
+        addx_below_0.1d: 2.4390243902439024
+        rotation_error_median_deg: 91.28194005556756
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 75.88009796337984
-        adds_below_2cm: 50.505050505050505
-        addx_auc: 42.03675646731679
-        add_auc: 23.829906808498723
-        addx_below_0.1d: 3.535353535353535
-        rotation_error_median_deg: 124.95874380221758
+        adds_auc: 83.28221088558068
+        adds_below_2cm: 77.77777777777779
+        addx_auc: 54.76508672300508
+        add_auc: 36.56614928526485
+        addx_below_0.1d: 29.545454545454547
+        rotation_error_median_deg: 122.65503419800076
       obj_000001:
         instances: 78
-        adds_auc: 81.50932930361893
-        adds_below_2cm: 89.74358974358975
-        addx_auc: 81.50932930361893
-        add_auc: 29.545143322200435
-        addx_below_0.1d: 8.974358974358974
-        rotation_error_median_deg: 128.53924744741713
+        adds_auc: 88.28265395253798
+        adds_below_2cm: 94.87179487179486
+        addx_auc: 88.28265395253798
+        add_auc: 39.07115541275611
+        addx_below_0.1d: 78.2051282051282
+        rotation_error_median_deg: 140.40858880836524
       obj_000002:
         instances: 85
-        adds_auc: 76.60129681483855
-        adds_below_2cm: 41.17647058823529
-        addx_auc: 18.86513918693871
-        add_auc: 18.86513918693871
+        adds_auc: 80.17634623545567
+        adds_below_2cm: 65.88235294117646
+        addx_auc: 34.01819711867566
+        add_auc: 34.01819711867566
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 125.90122161443307
+        rotation_error_median_deg: 108.49807038378964
       obj_000003:
         instances: 78
-        adds_auc: 84.76041489401968
+        adds_auc: 88.97582708152085
         adds_below_2cm: 94.87179487179486
-        addx_auc: 84.76041489401968
-        add_auc: 45.70400762920428
-        addx_below_0.1d: 8.974358974358974
-        rotation_error_median_deg: 124.44306451367113
+        addx_auc: 88.97582708152085
+        add_auc: 47.078857560612754
+        addx_below_0.1d: 62.82051282051282
+        rotation_error_median_deg: 148.31716272183604
       obj_000004:
         instances: 73
-        adds_auc: 75.87095431015881
-        adds_below_2cm: 26.027397260273972
-        addx_auc: 24.69777622435892
-        add_auc: 24.69777622435892
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 149.95383572727894
+        adds_auc: 82.2660737259972
+        adds_below_2cm: 64.38356164383562
+        addx_auc: 35.13678271008398
+        add_auc: 35.13678271008398
+        addx_below_0.1d: 5.47945205479452
+        rotation_error_median_deg: 90.48933617797681
       obj_000005:
         instances: 82
-        adds_auc: 63.03464879350747
-        adds_below_2cm: 2.4390243902439024
-        addx_auc: 6.242315703205441
-        add_auc: 6.242315703205441
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 116.06092660180029
+        adds_auc: 78.86768090959592
+        adds_below_2cm: 69.51219512195121
+        addx_auc: 32.337788815868656
+        add_auc: 32.337788815868656
+        addx_below_0.1d: 3.6585365853658534
+        rotation_error_median_deg: 95.25351498491065
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 75.13413581245571
-        adds_below_2cm: 46.464646464646464
-        addx_auc: 41.82825336980531
-        add_auc: 24.727479746238366
-        addx_below_0.1d: 3.535353535353535
-        rotation_error_median_deg: 121.98727141463708
+        adds_auc: 84.32518477895921
+        adds_below_2cm: 81.31313131313132
+        addx_auc: 57.18017778101312
+        add_auc: 37.253453206119865
+        addx_below_0.1d: 31.818181818181817
+        rotation_error_median_deg: 130.35514219780725
       obj_000001:
         instances: 78
-        adds_auc: 79.18400201293166
-        adds_below_2cm: 62.82051282051282
-        addx_auc: 79.18400201293166
-        add_auc: 32.6817706981168
-        addx_below_0.1d: 7.6923076923076925
-        rotation_error_median_deg: 127.31328927557384
+        adds_auc: 88.63955308188324
+        adds_below_2cm: 94.87179487179486
+        addx_auc: 88.63955308188324
+        add_auc: 31.26038707416745
+        addx_below_0.1d: 78.2051282051282
+        rotation_error_median_deg: 162.44410706378645
       obj_000002:
         instances: 85
-        adds_auc: 77.02664946317209
-        adds_below_2cm: 49.411764705882355
-        addx_auc: 22.687022406751662
-        add_auc: 22.687022406751662
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 109.07449851310274
+        adds_auc: 82.958836654749
+        adds_below_2cm: 80.0
+        addx_auc: 42.312156601385155
+        add_auc: 42.312156601385155
+        addx_below_0.1d: 10.588235294117647
+        rotation_error_median_deg: 79.293386598072
       obj_000003:
         instances: 78
-        adds_auc: 84.56198430658337
+        adds_auc: 89.05623317461308
         adds_below_2cm: 94.87179487179486
-        addx_auc: 84.56198430658337
-        add_auc: 45.65795045744945
-        addx_below_0.1d: 10.256410256410255
-        rotation_error_median_deg: 121.97031065190993
+        addx_auc: 89.05623317461308
+        add_auc: 46.67867610069169
+        addx_below_0.1d: 62.82051282051282
+        rotation_error_median_deg: 159.7087941824099
       obj_000004:
         instances: 73
-        adds_auc: 74.6324989944851
-        adds_below_2cm: 20.54794520547945
-        addx_auc: 22.742022797523774
-        add_auc: 22.742022797523774
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 148.84520440072745
+        adds_auc: 81.48028177581104
+        adds_below_2cm: 54.794520547945204
+        addx_auc: 35.986986199304575
+        add_auc: 35.986986199304575
+        addx_below_0.1d: 4.10958904109589
+        rotation_error_median_deg: 141.1744868938324
       obj_000005:
         instances: 82
-        adds_auc: 62.57194593312448
-        adds_below_2cm: 4.878048780487805
-        addx_auc: 5.4939259978693915
-        add_auc: 5.4939259978693915
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 119.03074065999316
+        adds_auc: 81.15086280724512
+        adds_below_2cm: 80.48780487804879
+        addx_auc: 34.00653701984179
+        add_auc: 34.00653701984179
+        addx_below_0.1d: 4.878048780487805
+        rotation_error_median_deg: 99.6596098811079
   net:
     masks: net
     split: test
@@ -316,147 +316,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 26.29358801640719
-        adds_below_2cm: 2.0202020202020203
-        addx_auc: 3.4050862914961226
-        add_auc: 3.4050862914961226
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 126.53647583929838
+        adds_auc: 66.70387655997962
+        adds_below_2cm: 49.74747474747475
+        addx_auc: 39.03961520009666
+        add_auc: 23.875292919391583
+        addx_below_0.1d: 15.909090909090908
+        rotation_error_median_deg: 125.82427106560134
       obj_000001:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 62.06850267359012
+        adds_below_2cm: 61.53846153846154
+        addx_auc: 62.06850267359012
+        add_auc: 20.94281203000295
+        addx_below_0.1d: 44.871794871794876
+        rotation_error_median_deg: 152.1255530657822
       obj_000002:
         instances: 85
-        adds_auc: 52.80629575190551
-        adds_below_2cm: 5.88235294117647
-        addx_auc: 9.199806449694735
-        add_auc: 9.199806449694735
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 108.4092461721472
+        adds_auc: 66.0640025124305
+        adds_below_2cm: 37.64705882352941
+        addx_auc: 27.894773278212874
+        add_auc: 27.894773278212874
+        addx_below_0.1d: 2.3529411764705883
+        rotation_error_median_deg: 98.5665958124699
       obj_000003:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 71.51841849326804
+        adds_below_2cm: 66.66666666666666
+        addx_auc: 71.51841849326804
+        add_auc: 36.293933523326494
+        addx_below_0.1d: 29.48717948717949
+        rotation_error_median_deg: 144.47063465403653
       obj_000004:
         instances: 73
-        adds_auc: 39.23974086045377
-        adds_below_2cm: 4.10958904109589
-        addx_auc: 8.545415102369073
-        add_auc: 8.545415102369073
+        adds_auc: 73.12977085311574
+        adds_below_2cm: 46.57534246575342
+        addx_auc: 22.634880070292994
+        add_auc: 22.634880070292994
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 149.50472022924563
+        rotation_error_median_deg: 148.18139007433922
       obj_000005:
         instances: 82
-        adds_auc: 39.058226594163884
-        adds_below_2cm: 0.0
-        addx_auc: 1.670352548163423
-        add_auc: 1.670352548163423
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 128.71814816479156
+        adds_auc: 63.97506213908473
+        adds_below_2cm: 37.80487804878049
+        addx_auc: 16.35439299448287
+        add_auc: 16.35439299448287
+        addx_below_0.1d: 3.6585365853658534
+        rotation_error_median_deg: 114.37091542210328
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 26.21265141906763
-        adds_below_2cm: 1.5151515151515151
-        addx_auc: 3.4438881994656847
-        add_auc: 3.4438881994656847
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 127.114577523977
+        adds_auc: 68.53491024125071
+        adds_below_2cm: 55.80808080808081
+        addx_auc: 41.472196258138304
+        add_auc: 27.78464524307106
+        addx_below_0.1d: 16.161616161616163
+        rotation_error_median_deg: 123.92800239648905
       obj_000001:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 63.62411950779499
+        adds_below_2cm: 65.38461538461539
+        addx_auc: 63.62411950779499
+        add_auc: 28.26043207248341
+        addx_below_0.1d: 48.717948717948715
+        rotation_error_median_deg: 139.70735881651814
       obj_000002:
         instances: 85
-        adds_auc: 52.76599870809682
-        adds_below_2cm: 3.5294117647058822
-        addx_auc: 9.384972318606364
-        add_auc: 9.384972318606364
+        adds_auc: 67.28574034097251
+        adds_below_2cm: 43.529411764705884
+        addx_auc: 21.122211183582625
+        add_auc: 21.122211183582625
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 124.93897572419188
+        rotation_error_median_deg: 116.12504927534873
       obj_000003:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 71.6002969317174
+        adds_below_2cm: 65.38461538461539
+        addx_auc: 71.6002969317174
+        add_auc: 38.01762597075317
+        addx_below_0.1d: 26.923076923076923
+        rotation_error_median_deg: 124.60808272813874
       obj_000004:
         instances: 73
-        adds_auc: 38.57763807468813
-        adds_below_2cm: 4.10958904109589
-        addx_auc: 8.195621694164865
-        add_auc: 8.195621694164865
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 148.77593100677018
+        adds_auc: 74.32550715910574
+        adds_below_2cm: 52.054794520547944
+        addx_auc: 32.090070936078966
+        add_auc: 32.090070936078966
+        addx_below_0.1d: 4.10958904109589
+        rotation_error_median_deg: 99.52333879912193
       obj_000005:
         instances: 82
-        adds_auc: 39.254869181555634
-        adds_below_2cm: 0.0
-        addx_auc: 2.0170472195782536
-        add_auc: 2.0170472195782536
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 116.94016455008868
+        adds_auc: 69.50739626789174
+        adds_below_2cm: 53.65853658536586
+        addx_auc: 25.3146280679931
+        add_auc: 25.3146280679931
+        addx_below_0.1d: 2.4390243902439024
+        rotation_error_median_deg: 121.03361460218525
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 25.935351978731962
-        adds_below_2cm: 1.7676767676767675
-        addx_auc: 3.453870061472931
-        add_auc: 3.453870061472931
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 121.08488507232946
+        adds_auc: 69.72563859920535
+        adds_below_2cm: 60.1010101010101
+        addx_auc: 43.10624987366372
+        add_auc: 27.587369602829305
+        addx_below_0.1d: 18.181818181818183
+        rotation_error_median_deg: 125.58036045887025
       obj_000001:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 65.4819320944059
+        adds_below_2cm: 65.38461538461539
+        addx_auc: 65.4819320944059
+        add_auc: 21.92897533451988
+        addx_below_0.1d: 50.0
+        rotation_error_median_deg: 156.11198740405615
       obj_000002:
         instances: 85
-        adds_auc: 52.72993601307646
-        adds_below_2cm: 5.88235294117647
-        addx_auc: 9.337375569092895
-        add_auc: 9.337375569092895
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 108.32668840621321
+        adds_auc: 68.9655638261077
+        adds_below_2cm: 52.94117647058824
+        addx_auc: 32.523905275130055
+        add_auc: 32.523905275130055
+        addx_below_0.1d: 7.0588235294117645
+        rotation_error_median_deg: 86.09009581261734
       obj_000003:
         instances: 78
-        adds_auc: 0.0
-        adds_below_2cm: 0.0
-        addx_auc: 0.0
-        add_auc: 0.0
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: .inf
+        adds_auc: 71.8139186327559
+        adds_below_2cm: 67.94871794871796
+        addx_auc: 71.8139186327559
+        add_auc: 36.68063858192641
+        addx_below_0.1d: 28.205128205128204
+        rotation_error_median_deg: 143.91840773412508
       obj_000004:
         instances: 73
-        adds_auc: 37.43837961662189
-        adds_below_2cm: 2.73972602739726
-        addx_auc: 7.6523751820586625
-        add_auc: 7.6523751820586625
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 147.10400127631354
+        adds_auc: 73.95040902170021
+        adds_below_2cm: 53.42465753424658
+        addx_auc: 26.630988549215353
+        add_auc: 26.630988549215353
+        addx_below_0.1d: 2.73972602739726
+        rotation_error_median_deg: 139.88219517715424
       obj_000005:
         instances: 82
-        adds_auc: 39.06153637405346
-        adds_below_2cm: 0.0
-        addx_auc: 2.500538253203134
-        add_auc: 2.500538253203134
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 116.85691526363233
+        adds_auc: 72.26475896080017
+        adds_below_2cm: 60.97560975609756
+        addx_auc: 24.64238787393777
+        add_auc: 24.64238787393777
+        addx_below_0.1d: 3.6585365853658534
+        rotation_error_median_deg: 112.81880479759852
