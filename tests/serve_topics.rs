@@ -159,6 +159,63 @@ impl Camera {
     }
 }
 
+/// The test's ends of the node's topics: camera publishers, pose and trajectory readers.
+struct Wires {
+    camera: Camera,
+    poses: Subscription<PoseStamped>,
+    trajectories: Subscription<JointTrajectory>,
+}
+
+impl Wires {
+    fn new(node: &mut Node, t: &TopicsConfig) -> Wires {
+        let camera = Camera {
+            rgb: node
+                .create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None)
+                .unwrap(),
+            depth: node
+                .create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None)
+                .unwrap(),
+            info: node
+                .create_publisher(
+                    &topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"),
+                    None,
+                )
+                .unwrap(),
+        };
+        let poses = node
+            .create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None)
+            .unwrap();
+        let trajectories = node
+            .create_subscription(
+                &topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"),
+                None,
+            )
+            .unwrap();
+        Wires {
+            camera,
+            poses,
+            trajectories,
+        }
+    }
+}
+
+/// Waits until the node has matched every topic, then a little for discovery to settle.
+async fn connected(
+    node: &Node,
+    camera: &Camera,
+    poses: &Subscription<PoseStamped>,
+    trajectories: &Subscription<JointTrajectory>,
+) {
+    futures::join!(
+        camera.rgb.wait_for_subscription(node),
+        camera.depth.wait_for_subscription(node),
+        camera.info.wait_for_subscription(node),
+        poses.wait_for_publisher(node),
+        trajectories.wait_for_publisher(node),
+    );
+    smol::Timer::after(Duration::from_millis(300)).await;
+}
+
 #[test]
 fn camera_messages_are_checked_and_the_node_keeps_serving() {
     let mut config = config(BusyPolicy::Reject);
@@ -180,44 +237,18 @@ fn camera_messages_are_checked_and_the_node_keeps_serving() {
             )?))
         }),
     );
-    let node = &mut rig.node;
-    let camera = Camera {
-        rgb: node
-            .create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None)
-            .unwrap(),
-        depth: node
-            .create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None)
-            .unwrap(),
-        info: node
-            .create_publisher(
-                &topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"),
-                None,
-            )
-            .unwrap(),
-    };
-    let poses: Subscription<PoseStamped> = node
-        .create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None)
-        .unwrap();
-    let trajectories: Subscription<JointTrajectory> = node
-        .create_subscription(
-            &topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"),
-            None,
-        )
-        .unwrap();
+    let Wires {
+        camera,
+        poses,
+        trajectories,
+    } = Wires::new(&mut rig.node, &t);
     let plan = |name: &str| PickGoal {
         plan_only: true,
         time_limit: 5.0,
         ..goal(name)
     };
     let outcomes = rig.run(async |c, node| {
-        futures::join!(
-            camera.rgb.wait_for_subscription(node),
-            camera.depth.wait_for_subscription(node),
-            camera.info.wait_for_subscription(node),
-            poses.wait_for_publisher(node),
-            trajectories.wait_for_publisher(node),
-        );
-        smol::Timer::after(Duration::from_millis(300)).await;
+        connected(node, &camera, &poses, &trajectories).await;
         let mut outcomes = Vec::new();
         // Nothing sent yet.
         outcomes.push(c.pick(plan("011_banana"), WAIT, |_| false).await);
@@ -392,39 +423,13 @@ fn plan_on_rendered_frame(domain: u16, object: &str, truth: bool) -> Planned {
             )?))
         }),
     );
-    let node = &mut rig.node;
-    let camera = Camera {
-        rgb: node
-            .create_publisher(&topic(node, &t.rgb, "sensor_msgs", "Image"), None)
-            .unwrap(),
-        depth: node
-            .create_publisher(&topic(node, &t.depth, "sensor_msgs", "Image"), None)
-            .unwrap(),
-        info: node
-            .create_publisher(
-                &topic(node, &t.camera_info, "sensor_msgs", "CameraInfo"),
-                None,
-            )
-            .unwrap(),
-    };
-    let poses: Subscription<PoseStamped> = node
-        .create_subscription(&topic(node, &t.poses, "geometry_msgs", "PoseStamped"), None)
-        .unwrap();
-    let trajectories: Subscription<JointTrajectory> = node
-        .create_subscription(
-            &topic(node, &t.trajectory, "trajectory_msgs", "JointTrajectory"),
-            None,
-        )
-        .unwrap();
+    let Wires {
+        camera,
+        poses,
+        trajectories,
+    } = Wires::new(&mut rig.node, &t);
     let outcome = rig.run(async |c, node| {
-        futures::join!(
-            camera.rgb.wait_for_subscription(node),
-            camera.depth.wait_for_subscription(node),
-            camera.info.wait_for_subscription(node),
-            poses.wait_for_publisher(node),
-            trajectories.wait_for_publisher(node),
-        );
-        smol::Timer::after(Duration::from_millis(300)).await;
+        connected(node, &camera, &poses, &trajectories).await;
         let goal = PickGoal {
             plan_only: true,
             max_attempts: 1,

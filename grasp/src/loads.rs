@@ -6,6 +6,7 @@
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 use crate::force_closure::{min_grip_wrench, ClosureFailure, Contact, Friction};
+use crate::model::PreparedModel;
 
 pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
@@ -29,6 +30,16 @@ pub struct HeldBody {
 }
 
 impl HeldBody {
+    /// A prepared model at `pose`: its mass and centre of mass, the box inertia of its extent.
+    pub fn of(model: &PreparedModel, pose: &Isometry3<f64>) -> Self {
+        Self::solid_box(
+            model.model.mass,
+            &model.model.bbox.size(),
+            pose,
+            pose * model.centre_of_mass,
+        )
+    }
+
     /// A solid box of the model's bounding-box `size` (object frame) at `pose`, its mass
     /// concentrated as the box's: a fair inertia for the compact objects grasped here.
     pub fn solid_box(

@@ -476,13 +476,7 @@ impl<'m> GraspPlanner<'m> {
         env: &ReachEnvironment,
     ) -> std::result::Result<GraspPlan, RejectReason> {
         let checks = &self.config.checks;
-        let model = &ctx.model.model;
-        let held = HeldBody::solid_box(
-            model.mass,
-            &model.bbox.size(),
-            &ctx.pose,
-            ctx.pose * ctx.model.centre_of_mass,
-        );
+        let held = HeldBody::of(ctx.model, &ctx.pose);
         let friction = Friction {
             mu: checks.friction_mu,
             torsional: checks.torsional_friction,

@@ -38,28 +38,7 @@ mod tests {
     use perception::{Mesh, ObjectModel, Symmetry};
 
     fn cube() -> PreparedModel {
-        let h = 0.02;
-        let positions: Vec<Point3<f64>> = (0..8)
-            .map(|i| {
-                let s = |bit: usize| if i & bit == 0 { -h } else { h };
-                Point3::new(s(1), s(2), s(4))
-            })
-            .collect();
-        let triangles = vec![
-            [0, 2, 3],
-            [0, 3, 1],
-            [4, 5, 7],
-            [4, 7, 6],
-            [0, 1, 5],
-            [0, 5, 4],
-            [2, 6, 7],
-            [2, 7, 3],
-            [0, 4, 6],
-            [0, 6, 2],
-            [1, 3, 7],
-            [1, 7, 5],
-        ];
-        let mesh = Mesh::uniform(positions, triangles, [200, 0, 0]);
+        let mesh = Mesh::cuboid(Point3::origin(), Vector3::repeat(0.04), [200, 0, 0]);
         let model = ObjectModel::from_mesh(1, "cube", mesh, Symmetry::none(), 0.1, 200, 1).unwrap();
         PreparedModel::new(model).unwrap()
     }

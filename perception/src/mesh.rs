@@ -55,6 +55,33 @@ impl Mesh {
         }
     }
 
+    /// An axis-aligned closed box of `size` around `centre`, outward-facing triangles.
+    pub fn cuboid(centre: Point3<f64>, size: Vector3<f64>, rgb: [u8; 3]) -> Self {
+        let h = size / 2.0;
+        // Vertex i has x from bit 0, y from bit 1, z from bit 2.
+        let positions: Vec<Point3<f64>> = (0..8)
+            .map(|i| {
+                let s = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+                centre + Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z)
+            })
+            .collect();
+        let triangles = vec![
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
+        ];
+        Self::uniform(positions, triangles, rgb)
+    }
+
     /// Checks indices, finiteness and attribute lengths; `name` prefixes the field in errors.
     pub fn validate(&self, name: &str) -> Result<()> {
         if self.triangles.is_empty() {
@@ -291,32 +318,11 @@ pub(crate) mod tests {
 
     /// The unit cube [0, 1]³ with outward-facing triangles.
     pub fn unit_cube() -> Mesh {
-        let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
-        let positions = vec![
-            p(0., 0., 0.),
-            p(1., 0., 0.),
-            p(1., 1., 0.),
-            p(0., 1., 0.),
-            p(0., 0., 1.),
-            p(1., 0., 1.),
-            p(1., 1., 1.),
-            p(0., 1., 1.),
-        ];
-        let triangles = vec![
-            [0, 2, 1],
-            [0, 3, 2],
-            [4, 5, 6],
-            [4, 6, 7],
-            [0, 1, 5],
-            [0, 5, 4],
-            [1, 2, 6],
-            [1, 6, 5],
-            [2, 3, 7],
-            [2, 7, 6],
-            [3, 0, 4],
-            [3, 4, 7],
-        ];
-        Mesh::uniform(positions, triangles, [200, 10, 10])
+        Mesh::cuboid(
+            Point3::new(0.5, 0.5, 0.5),
+            Vector3::repeat(1.0),
+            [200, 10, 10],
+        )
     }
 
     #[test]

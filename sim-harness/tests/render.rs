@@ -41,29 +41,9 @@ fn square(h: f64) -> Mesh {
     )
 }
 
-/// An axis-aligned box with half-extents `h`, outward counter-clockwise triangles.
+/// An axis-aligned box with half-extents `h` around the origin.
 fn cuboid(h: Vector3<f64>, rgb: [u8; 3]) -> Mesh {
-    let positions = (0..8)
-        .map(|i| {
-            let s = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
-            Point3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z)
-        })
-        .collect();
-    let triangles = vec![
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ];
-    Mesh::uniform(positions, triangles, rgb)
+    Mesh::cuboid(Point3::origin(), 2.0 * h, rgb)
 }
 
 /// A unit-radius icosphere subdivided `levels` times.

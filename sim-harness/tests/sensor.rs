@@ -176,28 +176,11 @@ fn grazing_surfaces_and_range_limits_lose_their_depth() {
 #[test]
 fn depth_edges_lose_their_depth_and_flat_surfaces_keep_it() {
     // A box 30 cm in front of a wall: its outline is a discontinuity.
-    let h = 0.1;
-    let positions = (0..8)
-        .map(|i| {
-            let s = |bit: usize| if i & bit != 0 { h } else { -h };
-            Point3::new(s(1), s(2), s(4))
-        })
-        .collect();
-    let triangles = vec![
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ];
-    let cube = RenderMesh::new(&Mesh::uniform(positions, triangles, [200, 0, 0]), "cube").unwrap();
+    let cube = RenderMesh::new(
+        &Mesh::cuboid(Point3::origin(), Vector3::repeat(0.2), [200, 0, 0]),
+        "cube",
+    )
+    .unwrap();
     let p = |x: f64, y: f64| Point3::new(x, y, 0.0);
     let wall_mesh = Mesh::uniform(
         vec![p(-5.0, -5.0), p(-5.0, 5.0), p(5.0, 5.0), p(5.0, -5.0)],

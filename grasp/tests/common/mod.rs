@@ -14,29 +14,7 @@ pub const TABLE_HEIGHT: f64 = 0.40;
 
 /// An axis-aligned box centred on the origin, outward-facing triangles.
 pub fn box_mesh(size: [f64; 3]) -> Mesh {
-    let h = Vector3::from(size) * 0.5;
-    let positions: Vec<Point3<f64>> = (0..8)
-        .map(|i| {
-            Point3::new(
-                if i & 1 == 0 { -h.x } else { h.x },
-                if i & 2 == 0 { -h.y } else { h.y },
-                if i & 4 == 0 { -h.z } else { h.z },
-            )
-        })
-        .collect();
-    let quads = [
-        [0, 2, 3, 1], // -z
-        [4, 5, 7, 6], // +z
-        [0, 1, 5, 4], // -y
-        [2, 6, 7, 3], // +y
-        [0, 4, 6, 2], // -x
-        [1, 3, 7, 5], // +x
-    ];
-    let triangles = quads
-        .iter()
-        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-        .collect();
-    Mesh::uniform(positions, triangles, [200, 200, 200])
+    Mesh::cuboid(Point3::origin(), Vector3::from(size), [200, 200, 200])
 }
 
 /// A closed tube around a centreline, `rings` × `around` vertices plus two cap centres.

@@ -371,13 +371,7 @@ impl<'m> Judge<'m> {
         pivot: &Point3<f64>,
         loads: &[Load],
     ) -> Result<f64, String> {
-        let model = body.model();
-        let held = HeldBody::solid_box(
-            model.mass,
-            &model.bbox.size(),
-            &body.pose,
-            body.pose * body.prepared.centre_of_mass,
-        );
+        let held = HeldBody::of(body.prepared, &body.pose);
         let friction = Friction {
             mu: self.config.friction_mu,
             torsional: self.config.torsional_friction,

@@ -17,10 +17,37 @@ use super::{table_centre, uniform, Placement, RigidBody, Scene, SceneBuilder, Sc
 /// Whole layouts redrawn before a table counts as too small for the objects.
 const LAYOUT_RESTARTS: usize = 20;
 
-/// Where one object stands: the table position of its bounding sphere's centre.
-struct Location<'b> {
+/// An object to place, with its bounding sphere: the centre of its bounding box (object
+/// frame) and the largest distance of the hull from it. No rotation about the centre takes the
+/// object out of the vertical cylinder of this radius around it.
+#[derive(Clone, Copy)]
+struct Piece<'b> {
     body: &'b RigidBody,
     annotated: bool,
+    centre: Point3<f64>,
+    radius: f64,
+}
+
+impl<'b> Piece<'b> {
+    fn new(body: &'b RigidBody, annotated: bool) -> Self {
+        let points = body.hull.points();
+        let centre = perception::Aabb::from_points(points).center();
+        let radius = points
+            .iter()
+            .map(|p| (p - centre).norm())
+            .fold(0.0, f64::max);
+        Piece {
+            body,
+            annotated,
+            centre,
+            radius,
+        }
+    }
+}
+
+/// Where one object stands: the table position of its bounding sphere's centre.
+struct Location<'b> {
+    piece: Piece<'b>,
     xy: Point2<f64>,
 }
 
@@ -40,26 +67,27 @@ impl SceneBuilder {
         let objects = locations
             .iter()
             .map(|location| {
-                let face = self.pick_face(location.body, &mut orientation_rng);
+                let piece = &location.piece;
+                let face = self.pick_face(piece.body, &mut orientation_rng);
                 let yaw = UnitQuaternion::from_axis_angle(
                     &Vector3::z_axis(),
                     orientation_rng.random_range(0.0..std::f64::consts::TAU),
                 );
                 let rotation = yaw * face.face_down();
                 // The sphere's centre over the location; the face on the table.
-                let centre = rotation * bounding_sphere(location.body).0;
+                let centre = rotation * piece.centre;
                 let position = Vector3::new(
                     location.xy.x - centre.x,
                     location.xy.y - centre.y,
                     self.config.table.height + face.support,
                 );
                 Placement {
-                    obj_id: location.body.obj_id,
+                    obj_id: piece.body.obj_id,
                     world_from_object: Isometry3::from_parts(
                         Translation3::from(position),
                         rotation,
                     ),
-                    annotated: location.annotated,
+                    annotated: piece.annotated,
                 }
             })
             .collect();
@@ -70,18 +98,16 @@ impl SceneBuilder {
         let c = &self.config;
         let n_distractors =
             rng.random_range(c.distractors_per_scene[0]..=c.distractors_per_scene[1]);
-        let mut bodies: Vec<(&RigidBody, bool)> = self.objects.iter().map(|b| (b, true)).collect();
+        let mut pieces: Vec<Piece> = self.objects.iter().map(|b| Piece::new(b, true)).collect();
         for _ in 0..n_distractors {
-            bodies.push((
-                &self.distractors[rng.random_range(0..self.distractors.len())],
-                false,
-            ));
+            let body = &self.distractors[rng.random_range(0..self.distractors.len())];
+            pieces.push(Piece::new(body, false));
         }
         // The largest first: a big object finds no room between small ones scattered at random.
-        bodies.sort_by(|a, b| bounding_sphere(b.0).1.total_cmp(&bounding_sphere(a.0).1));
+        pieces.sort_by(|a, b| b.radius.total_cmp(&a.radius));
         let mut stuck = None;
         for _ in 0..LAYOUT_RESTARTS {
-            match self.try_locations(&bodies, rng) {
+            match self.try_locations(&pieces, rng) {
                 Ok(locations) => return Ok(locations),
                 Err(obj_id) => stuck = Some(obj_id),
             }
@@ -89,7 +115,7 @@ impl SceneBuilder {
         Err(SceneError::TableTooSmall {
             size_x: c.table.size[0],
             size_y: c.table.size[1],
-            objects: bodies.len(),
+            objects: pieces.len(),
             obj_id: stuck.unwrap_or_default(),
             attempts: c.placement.max_attempts * LAYOUT_RESTARTS,
         })
@@ -98,21 +124,21 @@ impl SceneBuilder {
     /// One sequential draw of all locations; `Err(obj_id)` names the object that found no room.
     fn try_locations<'b>(
         &self,
-        bodies: &[(&'b RigidBody, bool)],
+        pieces: &[Piece<'b>],
         rng: &mut ChaCha8Rng,
     ) -> Result<Vec<Location<'b>>, u32> {
         let table = &self.config.table;
         let centre = table_centre(table);
         let margin = self.config.placement.edge_margin;
-        let mut placed: Vec<Location<'b>> = Vec::with_capacity(bodies.len());
-        for &(body, annotated) in bodies {
-            let radius = bounding_sphere(body).1;
+        let mut placed: Vec<Location<'b>> = Vec::with_capacity(pieces.len());
+        for &piece in pieces {
+            let radius = piece.radius;
             let half = [
                 table.size[0] / 2.0 - margin - radius,
                 table.size[1] / 2.0 - margin - radius,
             ];
             if half[0] < 0.0 || half[1] < 0.0 {
-                return Err(body.obj_id);
+                return Err(piece.body.obj_id);
             }
             let free = (0..self.config.placement.max_attempts).find_map(|_| {
                 let xy = Point2::new(
@@ -121,29 +147,12 @@ impl SceneBuilder {
                 );
                 let clear = placed
                     .iter()
-                    .all(|other| (other.xy - xy).norm() >= radius + bounding_sphere(other.body).1);
+                    .all(|other| (other.xy - xy).norm() >= radius + other.piece.radius);
                 clear.then_some(xy)
             });
-            let xy = free.ok_or(body.obj_id)?;
-            placed.push(Location {
-                body,
-                annotated,
-                xy,
-            });
+            let xy = free.ok_or(piece.body.obj_id)?;
+            placed.push(Location { piece, xy });
         }
         Ok(placed)
     }
-}
-
-/// A sphere around the object's hull: the centre of its bounding box (object frame) and the
-/// largest distance of the hull from it. No rotation about the centre takes the object out of
-/// the vertical cylinder of this radius around it.
-fn bounding_sphere(body: &RigidBody) -> (Point3<f64>, f64) {
-    let points = body.hull.points();
-    let centre = perception::Aabb::from_points(points).center();
-    let radius = points
-        .iter()
-        .map(|p| (p - centre).norm())
-        .fold(0.0, f64::max);
-    (centre, radius)
 }

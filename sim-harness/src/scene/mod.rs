@@ -298,7 +298,7 @@ impl SceneBuilder {
         let thickness = 0.04;
         let mut fixtures = vec![Fixture {
             name: "table",
-            mesh: cuboid(
+            mesh: Mesh::cuboid(
                 Point3::new(centre.x, 0.0, table.height - thickness / 2.0),
                 Vector3::new(table.size[0], table.size[1], thickness),
                 random_colour(rng, table.colour),
@@ -308,7 +308,7 @@ impl SceneBuilder {
             let floor_colour = random_colour(rng, [[60, 50, 40], [180, 170, 160]]);
             fixtures.push(Fixture {
                 name: "floor",
-                mesh: cuboid(
+                mesh: Mesh::cuboid(
                     Point3::new(centre.x, 0.0, -0.05),
                     Vector3::new(8.0, 8.0, 0.1),
                     floor_colour,
@@ -318,7 +318,7 @@ impl SceneBuilder {
             let wall_colour = random_colour(rng, [[90, 90, 90], [240, 240, 230]]);
             fixtures.push(Fixture {
                 name: "wall",
-                mesh: cuboid(
+                mesh: Mesh::cuboid(
                     Point3::new(wall_distance + 0.05, 0.0, 1.5),
                     Vector3::new(0.1, 8.0, 3.0),
                     wall_colour,
@@ -364,33 +364,6 @@ fn light_direction(lighting: &LightingConfig, rng: &mut ChaCha8Rng) -> Vector3<f
         elevation.cos() * azimuth.sin(),
         elevation.sin(),
     )
-}
-
-/// An axis-aligned closed box, faces outward.
-fn cuboid(centre: Point3<f64>, size: Vector3<f64>, colour: [u8; 3]) -> Mesh {
-    let h = size / 2.0;
-    let positions: Vec<Point3<f64>> = (0..8)
-        .map(|i| {
-            let s = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
-            centre + Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z)
-        })
-        .collect();
-    // Vertex i has x from bit 0, y from bit 1, z from bit 2.
-    let triangles = vec![
-        [0, 2, 3],
-        [0, 3, 1],
-        [4, 5, 7],
-        [4, 7, 6],
-        [0, 1, 5],
-        [0, 5, 4],
-        [2, 6, 7],
-        [2, 7, 3],
-        [0, 4, 6],
-        [0, 6, 2],
-        [1, 3, 7],
-        [1, 7, 5],
-    ];
-    Mesh::uniform(positions, triangles, colour)
 }
 
 /// The five-object table scene of the paper's experiment with the default config and one
