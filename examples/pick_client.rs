@@ -67,7 +67,7 @@ fn main() -> anyhow::Result<()> {
     }
     let domain = config.domain_id()?;
     let mut node = new_node("/", "pick_client", domain)?;
-    let client = PickClient::new(
+    let mut client = PickClient::new(
         &mut node,
         &config.node.action,
         config.ros.service_mapping.into(),

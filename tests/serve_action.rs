@@ -149,11 +149,11 @@ fn busy_server_rejects_under_reject_policy() {
         config(BusyPolicy::Reject),
         Scripted::boxed(Duration::from_millis(50), 0),
     );
-    let (first, second) = rig.run(async |c, _| {
-        let first = c.pick(goal("011_banana"), WAIT, |_| false);
+    let (first, second) = rig.run_pair(async |a, b| {
+        let first = a.pick(goal("011_banana"), WAIT, |_| false);
         let second = async {
             smol::Timer::after(Duration::from_millis(120)).await;
-            c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await
+            b.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await
         };
         futures::join!(first, second)
     });
@@ -174,15 +174,15 @@ fn busy_server_queues_under_queue_policy() {
         config(BusyPolicy::Queue),
         Scripted::boxed(Duration::from_millis(40), 0),
     );
-    let ((first, first_done), (second, second_sent, second_done)) = rig.run(async |c, _| {
+    let ((first, first_done), (second, second_sent, second_done)) = rig.run_pair(async |a, b| {
         let first = async {
-            let outcome = c.pick(goal("011_banana"), WAIT, |_| false).await;
+            let outcome = a.pick(goal("011_banana"), WAIT, |_| false).await;
             (outcome, Instant::now())
         };
         let second = async {
             smol::Timer::after(Duration::from_millis(100)).await;
             let sent = Instant::now();
-            let outcome = c.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await;
+            let outcome = b.pick(goal("021_bleach_cleanser"), WAIT, |_| false).await;
             (outcome, sent, Instant::now())
         };
         futures::join!(first, second)

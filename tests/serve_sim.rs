@@ -10,6 +10,7 @@ use std::time::Duration;
 use densegrasp::serve::codes::{ErrorCode, Stage};
 use densegrasp::serve::config::{BusyPolicy, WorldConfig};
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult, PoseStamped};
+use densegrasp::serve::node::until_matched;
 use nalgebra::Isometry3;
 use robot_model::{JointConfig, RobotModel};
 use ros2_client::action::GoalStatusEnum;
@@ -199,7 +200,7 @@ fn densefusion_poses_end_to_end() {
         .unwrap();
     let poses: Subscription<PoseStamped> = node.create_subscription(&t, None).unwrap();
     let outcome = rig.run(async |c, node| {
-        poses.wait_for_publisher(node).await;
+        until_matched(|| poses.wait_for_publisher(node)).await;
         smol::Timer::after(Duration::from_millis(300)).await;
         c.pick(sim_goal("005_tomato_soup_can", 1), SIM_WAIT, |_| false)
             .await

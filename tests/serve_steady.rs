@@ -29,7 +29,7 @@ fn a_hundred_goals_leave_threads_and_memory_flat_and_each_gets_one_result() {
         Scripted::boxed(std::time::Duration::ZERO, 0),
     );
     let (before, after) = rig.run(async |c, _| {
-        let run = async |n: usize| {
+        let mut run = async |n: usize| {
             for i in 0..n {
                 let name = OBJECTS[i % 2];
                 let (status, result, feedback) =

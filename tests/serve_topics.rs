@@ -15,6 +15,7 @@ use densegrasp::serve::hsr::hsr;
 use densegrasp::serve::msgs::{
     CameraInfo, Header, Image, JointTrajectory, PickGoal, PoseStamped, RegionOfInterest,
 };
+use densegrasp::serve::node::until_matched;
 use densegrasp::serve::pipeline::{GraspPlan, JointMotion, Perception, StageResult, Target};
 use densegrasp::serve::topics::{FrameEstimator, MotionPlanner, TopicsPipeline};
 use nalgebra::{Isometry3, Translation3};
@@ -206,13 +207,16 @@ async fn connected(
     poses: &Subscription<PoseStamped>,
     trajectories: &Subscription<JointTrajectory>,
 ) {
-    futures::join!(
-        camera.rgb.wait_for_subscription(node),
-        camera.depth.wait_for_subscription(node),
-        camera.info.wait_for_subscription(node),
-        poses.wait_for_publisher(node),
-        trajectories.wait_for_publisher(node),
-    );
+    until_matched(|| async {
+        futures::join!(
+            camera.rgb.wait_for_subscription(node),
+            camera.depth.wait_for_subscription(node),
+            camera.info.wait_for_subscription(node),
+            poses.wait_for_publisher(node),
+            trajectories.wait_for_publisher(node),
+        );
+    })
+    .await;
     smol::Timer::after(Duration::from_millis(300)).await;
 }
 

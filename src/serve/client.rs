@@ -8,6 +8,7 @@ use ros2_client::action::{ActionClient, GoalId, GoalStatusEnum};
 use ros2_client::{MessageTypeName, Name, Node, ServiceMapping, Subscription};
 
 use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
+use super::node::until_matched;
 use super::server::{client_qos, pick_action_type, rejections_qos, rejections_topic, ServeError};
 
 #[derive(Debug, thiserror::Error)]
@@ -51,6 +52,10 @@ pub enum PickOutcome {
     },
 }
 
+/// Follows one goal at a time: ros2-client reads service replies and feedback of one action
+/// client from one stream and drops those of other goals, so two goals in flight on one client
+/// would lose each other's results. `pick` takes `&mut self` to rule that out; run concurrent
+/// goals from separate clients.
 pub struct PickClient {
     action: ActionClient<PickGoal, PickResult, PickFeedback>,
     rejections: Subscription<GoalRejection>,
@@ -88,13 +93,16 @@ impl PickClient {
     /// before it has matched our reader is lost.
     pub async fn wait_for_server(&self, node: &Node, wait: Duration) -> Result<(), ClientError> {
         within(wait, "action server", async {
-            futures::join!(
-                self.action.goal_client().wait_for_service(node),
-                self.action.cancel_client().wait_for_service(node),
-                self.action.result_client().wait_for_service(node),
-                self.action.feedback_subscription().wait_for_publisher(node),
-                self.rejections.wait_for_publisher(node),
-            );
+            until_matched(|| async {
+                futures::join!(
+                    self.action.goal_client().wait_for_service(node),
+                    self.action.cancel_client().wait_for_service(node),
+                    self.action.result_client().wait_for_service(node),
+                    self.action.feedback_subscription().wait_for_publisher(node),
+                    self.rejections.wait_for_publisher(node),
+                );
+            })
+            .await;
             Ok(())
         })
         .await?;
@@ -105,7 +113,7 @@ impl PickClient {
     /// Sends a goal and follows it to its end. `cancel_when` is asked at every feedback; the
     /// first time it says yes, a cancel request for the goal is sent.
     pub async fn pick(
-        &self,
+        &mut self,
         goal: PickGoal,
         wait: Duration,
         mut cancel_when: impl FnMut(&PickFeedback) -> bool,

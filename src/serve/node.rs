@@ -1,5 +1,8 @@
 //! The node itself: a DDS participant on the configured domain and a ROS 2 node on it.
 
+use std::future::Future;
+use std::time::Duration;
+
 use ros2_client::{Context, ContextOptions, Node, NodeName, NodeOptions};
 
 use super::config::ServerConfig;
@@ -44,6 +47,29 @@ pub fn spin(node: &mut Node) -> Result<impl std::future::Future<Output = ()>, Se
             tracing::warn!("node spinner stopped: {e:?}");
         }
     })
+}
+
+/// How often `until_matched` creates its match waits afresh.
+const MATCH_RECHECK: Duration = Duration::from_millis(250);
+
+/// Resolves once the match waits that `waits` creates do. ros2-client's waits (`wait_for_service`,
+/// `wait_for_publisher`, …) look at the node's match table when created and afterwards only when
+/// a remote entity is declared, so a match recorded after the last declaration would never wake
+/// them; they are created afresh every `MATCH_RECHECK`.
+pub async fn until_matched<F: Future<Output = ()>>(mut waits: impl FnMut() -> F) {
+    loop {
+        let matched = async {
+            waits().await;
+            true
+        };
+        let recheck = async {
+            smol::Timer::after(MATCH_RECHECK).await;
+            false
+        };
+        if smol::future::or(matched, recheck).await {
+            return;
+        }
+    }
 }
 
 /// Builds the world source once the node exists (topics mode needs it for its subscriptions).

@@ -4,6 +4,7 @@
 // Each test binary uses a different subset of these helpers.
 #![allow(dead_code)]
 
+use std::future::Future;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
@@ -139,6 +140,7 @@ pub struct Rig {
     _server: Option<NodeThread>,
     pub node: Node,
     pub client: PickClient,
+    config: ServerConfig,
 }
 
 pub fn rig(domain: u16, config: ServerConfig, pipeline: Box<dyn PickPipeline>) -> Rig {
@@ -157,36 +159,55 @@ pub fn rig_with(domain: u16, config: ServerConfig, make_pipeline: MakePipeline) 
 /// A client for a server elsewhere (another process).
 pub fn client_rig(domain: u16, config: &ServerConfig) -> Rig {
     let mut node = new_node("/test", "pick_client", domain).unwrap();
-    let client = PickClient::new(
-        &mut node,
-        &config.node.action,
-        config.ros.service_mapping.into(),
-    )
-    .unwrap();
+    let client = new_client(&mut node, config);
     Rig {
         _server: None,
         node,
         client,
+        config: config.clone(),
     }
+}
+
+fn new_client(node: &mut Node, config: &ServerConfig) -> PickClient {
+    PickClient::new(node, &config.node.action, config.ros.service_mapping.into()).unwrap()
 }
 
 impl Rig {
     /// Runs `work` with the client node's spinner beside it.
-    pub fn run<T>(&mut self, work: impl AsyncFnOnce(&PickClient, &Node) -> T) -> T {
+    pub fn run<T>(&mut self, work: impl AsyncFnOnce(&mut PickClient, &Node) -> T) -> T {
         let spinner = spin(&mut self.node).unwrap();
-        let client = &self.client;
-        let node = &self.node;
-        smol::block_on(smol::future::or(
-            async {
-                client.wait_for_server(node, SERVER_WAIT).await.unwrap();
-                work(client, node).await
-            },
-            async {
-                spinner.await;
-                unreachable!("the spinner ends only when the node stops")
-            },
-        ))
+        let (client, node) = (&mut self.client, &self.node);
+        beside_spinner(spinner, async {
+            client.wait_for_server(node, SERVER_WAIT).await.unwrap();
+            work(client, node).await
+        })
     }
+
+    /// Runs `work` with a second client on the same node: two goals in flight at once need
+    /// two clients (a client follows one goal at a time).
+    pub fn run_pair<T>(
+        &mut self,
+        work: impl AsyncFnOnce(&mut PickClient, &mut PickClient) -> T,
+    ) -> T {
+        let mut second = new_client(&mut self.node, &self.config);
+        let spinner = spin(&mut self.node).unwrap();
+        let (first, node) = (&mut self.client, &self.node);
+        beside_spinner(spinner, async {
+            let (a, b) = futures::join!(
+                first.wait_for_server(node, SERVER_WAIT),
+                second.wait_for_server(node, SERVER_WAIT)
+            );
+            a.and(b).unwrap();
+            work(first, &mut second).await
+        })
+    }
+}
+
+fn beside_spinner<T>(spinner: impl Future<Output = ()>, work: impl Future<Output = T>) -> T {
+    smol::block_on(smol::future::or(work, async {
+        spinner.await;
+        unreachable!("the spinner ends only when the node stops")
+    }))
 }
 
 pub fn goal(name: &str) -> PickGoal {
