@@ -36,6 +36,11 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--run-dir", type=Path, required=True, help="checkpoints, config, curves")
     t.add_argument("--stage", choices=["pose", "segmentation"], default="pose")
     t.add_argument("--resume", type=Path, help="checkpoint to continue from (its config wins)")
+    t.add_argument(
+        "--init-from",
+        type=Path,
+        help="start a fresh run from this checkpoint's weights (fine-tuning, a new schedule)",
+    )
     t.add_argument("--time-budget", type=float, help="seconds; stop cleanly and save")
     t.add_argument("--max-steps", type=int, help="stop after this many steps in total")
     t.add_argument(
@@ -99,6 +104,7 @@ def cmd_train(args) -> None:
         args.time_budget,
         args.max_steps,
         args.start_refiner,
+        args.init_from,
     )
     print(path)
 

@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import dataclasses
+import types
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -124,8 +126,42 @@ class Config:
         return dataclasses.asdict(self)
 
 
+def _checked(name: str, value: Any, hint: Any) -> Any:
+    """`value` as the field's type `hint` wants it. YAML 1.1 reads `3e-4` as a string, so
+    numbers written that way become floats; any other mismatch is an error naming the field."""
+    union = typing.get_origin(hint) in (typing.Union, types.UnionType)
+    allowed = typing.get_args(hint) if union else (hint,)
+    if value is None:
+        if type(None) in allowed:
+            return None
+        raise ConfigError(name, "must be given (null is not allowed)")
+    kind = next(a for a in allowed if a is not type(None))
+    origin = typing.get_origin(kind) or kind
+    if origin is float and not isinstance(value, bool):
+        if isinstance(value, (int, float)):
+            return float(value)
+        if isinstance(value, str):
+            try:
+                return float(value)
+            except ValueError:
+                pass
+    elif origin is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    elif origin in (bool, str, dict) and isinstance(value, origin):
+        return value
+    elif origin is list and isinstance(value, list):
+        (item,) = typing.get_args(kind) or (Any,)
+        if item is Any:
+            return value
+        return [_checked(f"{name}[{i}]", v, item) for i, v in enumerate(value)]
+    elif origin not in (float, int, bool, str, dict, list):
+        return value
+    raise ConfigError(name, f"{value!r} is not of type {kind.__name__}")
+
+
 def _merge(target: Any, values: dict[str, Any], prefix: str) -> None:
     known = {f.name: f for f in dataclasses.fields(target)}
+    hints = typing.get_type_hints(type(target))
     for key, value in values.items():
         name = f"{prefix}{key}"
         if key not in known:
@@ -136,7 +172,7 @@ def _merge(target: Any, values: dict[str, Any], prefix: str) -> None:
                 raise ConfigError(name, "expected a mapping")
             _merge(current, value, f"{name}.")
         else:
-            setattr(target, key, value)
+            setattr(target, key, _checked(name, value, hints[key]))
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:

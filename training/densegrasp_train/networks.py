@@ -102,7 +102,8 @@ class PSPUpsample(nn.Module):
 
 
 class ColourEmbedding(nn.Module):
-    """RGB crop [B, 3, S, S] → per-pixel embedding [B, E, S, S] (S divisible by 8)."""
+    """RGB crop [B, 3, S, S] (S divisible by 8) and chosen pixels [B, N] (flat indices) →
+    the per-pixel embedding at those pixels, [B, E, N]."""
 
     def __init__(self, cfg: EmbeddingConfig):
         super().__init__()
@@ -116,12 +117,36 @@ class ColourEmbedding(nn.Module):
         self.final = nn.Sequential(nn.Conv2d(cfg.up[2], cfg.dim, 1))
         self.log_softmax = cfg.log_softmax
 
-    def forward(self, x):
+    def forward(self, x, choose):
         p = self.drop_1(self.psp(self.feats(x)))
         p = self.drop_2(self.up_1(p))
         p = self.drop_2(self.up_2(p))
-        p = self.final(self.up_3(p))
+        # Only N of the S² pixels are used: the last 3×3 convolution is evaluated at those
+        # pixels and the per-pixel layers after it run on them alone (same values, a tenth of
+        # the work at N = 500, S = 80).
+        upsample, conv, prelu = self.up_3.conv
+        p = prelu(conv_at(conv, upsample(p), choose))
+        final = self.final[0]
+        p = torch.matmul(final.weight.flatten(1), p) + final.bias[:, None]
         return F.log_softmax(p, dim=1) if self.log_softmax else p
+
+
+def conv_at(conv: nn.Conv2d, x: torch.Tensor, choose: torch.Tensor) -> torch.Tensor:
+    """`conv` (k×k, stride 1, padding k // 2) of x [B, C, H, W] at the flat pixel indices
+    choose [B, N] only → [B, out, N]: each pixel's k² neighbours gathered, one matrix product."""
+    b, c, _, w = x.shape
+    k = conv.kernel_size[0]
+    r = k // 2
+    padded = F.pad(x, (r, r, r, r)).reshape(b, c, -1)
+    row = w + 2 * r
+    centre = (choose // w + r) * row + choose % w + r
+    taps = torch.tensor(
+        [dy * row + dx for dy in range(-r, r + 1) for dx in range(-r, r + 1)],
+        device=choose.device,
+    )
+    index = (taps[None, :, None] + centre[:, None, :]).reshape(b, 1, -1)
+    patches = torch.gather(padded, 2, index.expand(b, c, -1)).reshape(b, c * k * k, -1)
+    return torch.matmul(conv.weight.flatten(1), patches) + conv.bias[:, None]
 
 
 # ---------------------------------------------------------------- fusion and heads
@@ -219,10 +244,8 @@ class PoseEstimator(nn.Module):
         return fused
 
     def forward(self, rgb_crop, points, choose, obj_index):
-        out_img = self.cnn(rgb_crop)
-        b, e = out_img.shape[:2]
-        n = points.shape[1]
-        emb = torch.gather(out_img.reshape(b, e, -1), 2, choose.view(b, 1, n).expand(b, e, n))
+        b, n = points.shape[:2]
+        emb = self.cnn(rgb_crop, choose)
         feat = self.features(points.transpose(1, 2), emb)
         rotation = normalise_quaternion(select_class(run_head(self.head_r, feat), obj_index, 4))
         offset = select_class(run_head(self.head_t, feat), obj_index, 3)

@@ -24,6 +24,7 @@ from .geometry import compose, inverse_transform_points, quaternion_to_matrix
 from .losses import estimator_loss, pose_distance, segmentation_loss
 from .metrics import auc, share_below
 from .networks import DenseFusion, Segmentation
+from .errors import ConfigError
 from .runlog import atomic_torch_save, git_commit, write_curves, write_yaml
 
 log = logging.getLogger("densegrasp_train")
@@ -323,6 +324,20 @@ class SegmentationStage:
 
 
 # ---------------------------------------------------------------- the loop
+def load_weights(stage, path: Path) -> None:
+    """The network weights of checkpoint `path` into `stage`; its objects must be the same."""
+    state = torch.load(path, weights_only=False)
+    if state.get("stage_name") not in (None, stage.name):
+        raise ConfigError("init_from", f"{path} is a {state['stage_name']} checkpoint")
+    theirs = state["stage"]["objects"]
+    ours = [o.obj_id for o in stage.objects]
+    if theirs != ours:
+        raise ConfigError("init_from", f"{path} has objects {theirs}, the dataset {ours}")
+    try:
+        stage.model.load_state_dict(state["stage"]["model"])
+    except RuntimeError as e:
+        raise ConfigError("init_from", f"{path} does not fit this model: {e}") from None
+
 def checkpoint_path(run_dir: Path, stage: str, which: str = "last") -> Path:
     return run_dir / f"{stage}_{which}.pt"
 
@@ -335,10 +350,15 @@ def train(
     time_budget: float | None = None,
     max_steps: int | None = None,
     start_refiner: bool = False,
+    init_from: Path | None = None,
 ) -> Path:
     """Runs (or resumes) one stage until its epochs, the time budget or max_steps run out;
     always leaves a complete checkpoint. Returns the checkpoint path. `start_refiner` starts
-    the refiner stage now instead of waiting for the held-out threshold (short runs)."""
+    the refiner stage now instead of waiting for the held-out threshold (short runs).
+    `init_from` starts a fresh run (schedule, optimiser, position) from another checkpoint's
+    weights: fine-tuning, or more training under a new schedule."""
+    if resume and init_from:
+        raise ConfigError("init_from", "give either a checkpoint to resume or one to start from")
     started = time.monotonic()
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
@@ -355,6 +375,8 @@ def train(
         stage.load_state_dict(state["stage"])
         position, history = state["position"], state["history"]
         torch.set_rng_state(state["torch_rng"])
+    if init_from is not None:
+        load_weights(stage, init_from)
     if start_refiner and isinstance(stage, PoseStage):
         stage.start_refiner()
     if rank == 0:
@@ -366,6 +388,7 @@ def train(
                 "commit": git_commit(),
                 "argv": sys.argv,
                 "resumed_from": str(resume) if resume else None,
+                "initialised_from": str(init_from) if init_from else None,
             },
         )
     log.info(

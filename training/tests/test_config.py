@@ -23,6 +23,25 @@ def test_bad_values_are_named():
         load_config("huge")
 
 
+def test_values_are_checked_against_the_field_types(tmp_path):
+    # YAML 1.1 reads 3e-4 as a string: in a file and in --set it still means the number.
+    user = tmp_path / "user.yaml"
+    user.write_text("train:\n  lr: 3e-4\n  batch_size: 4\n")
+    cfg = load_config("compact", user, ["train.w=1.5e-2", "train.refine_lr=null"])
+    assert cfg.train.lr == 3e-4 and cfg.train.w == 0.015 and cfg.train.refine_lr is None
+    assert isinstance(cfg.train.lr, float) and cfg.train.batch_size == 4
+    for override, field in [
+        ("train.lr=fast", "train.lr"),
+        ("train.batch_size=2.5", "train.batch_size"),
+        ("train.batch_size=true", "train.batch_size"),
+        ("train.channels_last=1", "train.channels_last"),
+        ("model.heads=[256, wide]", r"model.heads\[1\]"),
+        ("train.lr=null", "train.lr"),
+    ]:
+        with pytest.raises(ConfigError, match=field):
+            load_config("compact", overrides=[override])
+
+
 def test_cli_reports_bad_data_without_a_traceback(tmp_path, capsys):
     code = main(["train", "--data", str(tmp_path / "nowhere"), "--run-dir", str(tmp_path / "r")])
     assert code == 2

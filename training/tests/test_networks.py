@@ -2,7 +2,15 @@ import pytest
 import torch
 
 from densegrasp_train.config import VARIANTS, load_config
-from densegrasp_train.networks import DenseFusion, PoseEstimator, Segmentation, adaptive_pool_matrix
+import torch.nn.functional as F
+
+from densegrasp_train.networks import (
+    ColourEmbedding,
+    DenseFusion,
+    PoseEstimator,
+    Segmentation,
+    adaptive_pool_matrix,
+)
 
 
 def inputs(cfg, batch: int, num_objects: int):
@@ -70,3 +78,19 @@ def test_pool_matrix_is_adaptive_average_pooling():
         ph, pw = adaptive_pool_matrix(10, size, x), adaptive_pool_matrix(7, size, x)
         ref = torch.nn.functional.adaptive_avg_pool2d(x, size)
         assert torch.allclose(ph @ x @ pw.T, ref, atol=1e-6)
+
+
+def test_the_embedding_at_chosen_pixels_equals_the_whole_map_gathered(tiny_config):
+    """The last layers evaluated at the chosen pixels only give the values of the whole map
+    (computed here with torch's own convolution) at those pixels — borders included."""
+    cfg = tiny_config().model.embedding
+    cnn = ColourEmbedding(cfg).eval()
+    g = torch.Generator().manual_seed(3)
+    x = torch.randn(2, 3, 32, 32, generator=g)
+    corners = torch.tensor([0, 31, 32 * 31, 32 * 32 - 1])
+    choose = torch.cat([corners, torch.randint(0, 32 * 32, (60,), generator=g)]).repeat(2, 1)
+    with torch.no_grad():
+        p = cnn.up_2(cnn.up_1(cnn.psp(cnn.feats(x))))
+        whole = F.log_softmax(cnn.final(cnn.up_3(p)), dim=1).reshape(2, cfg.dim, -1)
+        expected = torch.gather(whole, 2, choose[:, None, :].expand(-1, cfg.dim, -1))
+        assert torch.allclose(cnn(x, choose), expected, atol=1e-5)

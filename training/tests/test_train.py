@@ -3,8 +3,10 @@
 import csv
 import shutil
 
+import pytest
 import torch
 
+from densegrasp_train.errors import ConfigError
 from densegrasp_train.train import train
 
 
@@ -67,3 +69,34 @@ def test_segmentation_stage(tiny_config, tmp_path):
     rows = read_curves(tmp_path / "run" / "segmentation_curves.csv")
     assert len(rows) == 2 and 0.0 <= float(rows[-1]["test_mean_iou"]) <= 100.0
     assert torch.load(path, weights_only=False)["stage_name"] == "segmentation"
+
+
+def test_init_from_takes_the_weights_and_starts_a_fresh_schedule(tiny_config, tmp_path):
+    """One step from another run's weights differs from its checkpoint by exactly one step's
+    update: equal to resuming it under a fresh schedule, not to training from scratch."""
+    cfg = tiny_config("train.refine_threshold=10.0", "train.epochs=2")
+    source = torch.load(train(cfg, tmp_path / "a", max_steps=6), weights_only=False)
+    assert source["stage"]["schedule"]["refining"]
+    fresh = tiny_config("train.lr=1e-6")
+    started = train(fresh, tmp_path / "b", max_steps=1, init_from=tmp_path / "a" / "pose_last.pt")
+    state = torch.load(started, weights_only=False)
+    assert state["position"]["step"] == 1
+    assert not state["stage"]["schedule"]["refining"]
+    assert state["stage"]["schedule"]["lr"] == 1e-6
+    for key, value in state["stage"]["model"].items():
+        theirs = source["stage"]["model"][key]
+        if key.startswith("refiner."):
+            assert torch.equal(value, theirs), key  # the estimator stage leaves it alone
+        else:
+            assert torch.allclose(value, theirs, atol=1e-5), key  # one step at lr 1e-6
+
+
+def test_init_from_refuses_a_checkpoint_of_other_objects(tiny_config, tmp_path):
+    source = train(tiny_config(), tmp_path / "a", max_steps=1)
+    state = torch.load(source, weights_only=False)
+    state["stage"]["objects"] = [o + 100 for o in state["stage"]["objects"]]
+    torch.save(state, tmp_path / "other.pt")
+    with pytest.raises(ConfigError, match="objects"):
+        train(tiny_config(), tmp_path / "b", max_steps=1, init_from=tmp_path / "other.pt")
+    with pytest.raises(ConfigError, match="either"):
+        train(tiny_config(), tmp_path / "c", resume=source, init_from=source)
