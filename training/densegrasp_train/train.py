@@ -20,11 +20,11 @@ from .bop import open_dataset
 from .cache import build_cache, load_cache
 from .config import Config, config_from_dict
 from .dataset import PoseDataset, SegmentationDataset
+from .errors import ConfigError
 from .geometry import compose, inverse_transform_points, quaternion_to_matrix
 from .losses import estimator_loss, pose_distance, segmentation_loss
 from .metrics import auc, share_below
 from .networks import DenseFusion, Segmentation
-from .errors import ConfigError
 from .runlog import atomic_torch_save, git_commit, write_curves, write_yaml
 
 log = logging.getLogger("densegrasp_train")
@@ -337,6 +337,7 @@ def load_weights(stage, path: Path) -> None:
         stage.model.load_state_dict(state["stage"]["model"])
     except RuntimeError as e:
         raise ConfigError("init_from", f"{path} does not fit this model: {e}") from None
+
 
 def checkpoint_path(run_dir: Path, stage: str, which: str = "last") -> Path:
     return run_dir / f"{stage}_{which}.pt"

@@ -1,9 +1,8 @@
 import pytest
 import torch
-
-from densegrasp_train.config import VARIANTS, load_config
 import torch.nn.functional as F
 
+from densegrasp_train.config import VARIANTS, load_config
 from densegrasp_train.networks import (
     ColourEmbedding,
     DenseFusion,
