@@ -1,6 +1,6 @@
 //! The paper's rule: close the fingers along the object's narrowest graspable extent.
 //!
-//! The oriented bounding box is the model's box in the estimated pose. Its axes, narrowest
+//! The oriented bounding box is the model's (see `obb`) in the estimated pose. Its axes, narrowest
 //! first, are the closing-axis tiers; for an object symmetric about an axis, every
 //! direction across that axis is equally narrow and forms the first tier, the axis itself
 //! the last. The planner tries a tier only when all narrower tiers failed.
@@ -58,8 +58,8 @@ pub fn closing_tiers(
             ]
         }
         None => {
-            let mut tiers: Vec<ClosingTier> = [Vector3::x(), Vector3::y(), Vector3::z()]
-                .into_iter()
+            let mut tiers: Vec<ClosingTier> = (0..3)
+                .map(|k| model.box_axes.matrix().column(k).into_owned())
                 .map(|d| ClosingTier {
                     extent: width(&d),
                     directions: vec![to_world(d)],

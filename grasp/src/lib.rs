@@ -16,6 +16,7 @@ pub mod force_closure;
 pub mod hand;
 pub mod loads;
 pub mod model;
+pub mod obb;
 pub mod obstacles;
 pub mod plan;
 pub mod planner;

@@ -1,6 +1,6 @@
 //! An object model made ready for planning: validated, with its collision mesh built once.
 
-use nalgebra::{Point3, Unit, Vector3};
+use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use parry3d_f64::shape::{SharedShape, TriMesh};
 use perception::ObjectModel;
 
@@ -21,6 +21,8 @@ pub struct PreparedModel {
     pub symmetry_axis: Option<Unit<Vector3<f64>>>,
     /// Centroid of the enclosed volume (model frame), where gravity acts.
     pub centre_of_mass: Point3<f64>,
+    /// Axes (columns, model frame) of the model's oriented bounding box.
+    pub box_axes: Rotation3<f64>,
 }
 
 impl PreparedModel {
@@ -53,6 +55,9 @@ impl PreparedModel {
         let hull = SharedShape::convex_hull(&model.mesh.positions)
             .ok_or_else(|| degenerate("its convex hull is flat".to_owned()))?;
         let symmetry_axis = model.symmetry.continuous.first().map(|s| s.axis);
+        let box_axes = hull
+            .as_convex_polyhedron()
+            .map_or(Rotation3::identity(), |h| crate::obb::box_axes(h.points()));
         let centre_of_mass = model
             .mesh
             .volume_centroid()
@@ -63,6 +68,7 @@ impl PreparedModel {
             hull,
             symmetry_axis,
             centre_of_mass,
+            box_axes,
         })
     }
 
