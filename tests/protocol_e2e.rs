@@ -3,7 +3,8 @@
 use std::path::Path;
 
 use indicatif::ProgressBar;
-use sim_harness::catalog::Catalog;
+use perception::mesh_io::LengthUnit;
+use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
 use sim_harness::protocol::{
     load_estimator, run_protocol, FailureReason, PoseSourceKind, Poses, ProtocolConfig,
     ProtocolReport,
@@ -23,8 +24,11 @@ fn config(locations: usize, orientations: usize, poses: PoseSourceKind) -> Proto
 }
 
 fn run(config: &ProtocolConfig, poses: Poses) -> ProtocolReport {
-    let catalog = Catalog::builtin().unwrap();
-    run_protocol(config, &catalog, poses, None, &ProgressBar::hidden()).unwrap()
+    run_on(config, &Catalog::builtin().unwrap(), poses)
+}
+
+fn run_on(config: &ProtocolConfig, catalog: &Catalog, poses: Poses) -> ProtocolReport {
+    run_protocol(config, catalog, poses, None, &ProgressBar::hidden()).unwrap()
 }
 
 #[test]
@@ -43,10 +47,33 @@ fn oracle_poses_clear_the_tables() {
     for r in report.records.iter().filter(|r| !r.success) {
         assert!(planning.contains(&r.failure.unwrap()), "{r:?}");
     }
-    // Measured on this config: the planner finds no grasp for a banana lying flat (its
-    // narrowest extent is vertical) nor a bleach bottle on its side; the rest succeed
-    // (6/10 on these two tables).
-    assert!(report.successes >= 6, "{}", report.to_markdown());
+    // Measured: 60/60 on the full protocol (seed 7), 10/10 on these two tables.
+    assert!(report.successes >= 9, "{}", report.to_markdown());
+}
+
+#[test]
+fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
+    // The YCB scans sit at arbitrary angles in their mesh frames: the narrow dimension comes
+    // from their oriented box, not the frame's axes (the mustard bottle lying on its side had
+    // no plan in any configuration when it came from the frame's axes).
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/assets/ycbv/models"
+    ));
+    let mut config = config(1, 1, PoseSourceKind::Oracle);
+    config.objects = CatalogConfig::Dir(DirCatalog {
+        dir: dir.to_path_buf(),
+        unit: LengthUnit::Metres,
+        names: YCB_MASSES.iter().map(|(n, _)| n.to_string()).collect(),
+        masses: Default::default(),
+    });
+    let catalog = Catalog::from_config(&config.objects, Path::new(".")).unwrap();
+    let report = run_on(&config, &catalog, Poses::Oracle);
+    assert_eq!(report.attempts, 5);
+    let mustard = &report.objects["006_mustard_bottle"];
+    assert_eq!(mustard.successes, 1, "{}", report.to_markdown());
+    // Measured: 52/60 on the full protocol (the banana lying flat: 4/12), 4/5 here.
+    assert!(report.successes >= 4, "{}", report.to_markdown());
 }
 
 #[test]
