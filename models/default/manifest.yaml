@@ -131,8 +131,8 @@ provenance:
         input_width: 320
     train:
       batch_size: 8
-      lr: 0.0003
-      w: 0.015
+      lr: 0.0001
+      w: 0.0045
       decay_threshold: 0.016
       decay_factor: 0.3
       refine_threshold: 0.013
@@ -149,10 +149,10 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: 475edef5e559bed70c600be7b07aa11b1aa44229
-  export_commit: 475edef5e559bed70c600be7b07aa11b1aa44229+dirty
-  steps: 3604
-  wall_time_s: 5880.5
+  commit: 350112bf1d2a6db121da29f5fb0a439cc5de8299
+  export_commit: 350112bf1d2a6db121da29f5fb0a439cc5de8299
+  steps: 4947
+  wall_time_s: 5700.2
   parity_max_abs:
     estimator: 4.76837158203125e-06
     segmentation: 6.973743438720703e-06
@@ -165,150 +165,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 80.75342235201155
-        adds_below_2cm: 67.42424242424242
-        addx_auc: 51.38561223091529
-        add_auc: 31.665813926789067
-        addx_below_0.1d: 26.262626262626267
-        rotation_error_median_deg: 127.60765425769219
+        adds_auc: 86.38808428005558
+        adds_below_2cm: 84.34343434343434
+        addx_auc: 62.92108174502076
+        add_auc: 42.69088516308217
+        addx_below_0.1d: 46.21212121212121
+        rotation_error_median_deg: 100.6941212877772
       obj_000001:
         instances: 78
-        adds_auc: 87.03633804568896
-        adds_below_2cm: 93.58974358974359
-        addx_auc: 87.03633804568896
-        add_auc: 30.632802622149878
-        addx_below_0.1d: 74.35897435897436
-        rotation_error_median_deg: 156.11640502653253
+        adds_auc: 90.31047340080681
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 90.31047340080681
+        add_auc: 31.44543035265302
+        addx_below_0.1d: 91.02564102564102
+        rotation_error_median_deg: 172.0334936388567
       obj_000002:
         instances: 85
-        adds_auc: 78.63393724207042
-        adds_below_2cm: 61.1764705882353
-        addx_auc: 35.445724741771365
-        add_auc: 35.445724741771365
-        addx_below_0.1d: 1.1764705882352942
-        rotation_error_median_deg: 93.36124890999776
+        adds_auc: 84.45419656572733
+        adds_below_2cm: 81.17647058823529
+        addx_auc: 57.56179999082973
+        add_auc: 57.56179999082973
+        addx_below_0.1d: 17.647058823529413
+        rotation_error_median_deg: 34.546619788159575
       obj_000003:
         instances: 78
-        adds_auc: 88.26201391423174
-        adds_below_2cm: 93.58974358974359
-        addx_auc: 88.26201391423174
-        add_auc: 45.84248320884669
-        addx_below_0.1d: 55.12820512820513
-        rotation_error_median_deg: 157.87596927653064
+        adds_auc: 91.04664076170741
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 91.04664076170741
+        add_auc: 48.755566305519565
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 166.64600232496565
       obj_000004:
         instances: 73
-        adds_auc: 80.00238138879736
-        adds_below_2cm: 50.68493150684932
-        addx_auc: 29.77866765066925
-        add_auc: 29.77866765066925
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 148.4235516445659
+        adds_auc: 90.03051188906997
+        adds_below_2cm: 87.67123287671232
+        addx_auc: 43.91467441761433
+        add_auc: 43.91467441761433
+        addx_below_0.1d: 32.87671232876712
+        rotation_error_median_deg: 63.93271286017743
       obj_000005:
         instances: 82
-        adds_auc: 72.23046337679952
-        adds_below_2cm: 39.02439024390244
-        addx_auc: 21.247238889495634
-        add_auc: 21.247238889495634
-        addx_below_0.1d: 2.4390243902439024
-        rotation_error_median_deg: 91.28194005556756
+        adds_auc: 78.55600671381276
+        adds_below_2cm: 62.19512195121951
+        addx_auc: 35.411659070508236
+        add_auc: 35.411659070508236
+        addx_below_0.1d: 3.6585365853658534
+        rotation_error_median_deg: 77.12623520802356
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 83.28221088558068
-        adds_below_2cm: 77.77777777777779
-        addx_auc: 54.76508672300508
-        add_auc: 36.56614928526485
-        addx_below_0.1d: 29.545454545454547
-        rotation_error_median_deg: 122.65503419800076
+        adds_auc: 88.5339699752624
+        adds_below_2cm: 90.65656565656566
+        addx_auc: 65.06249865454909
+        add_auc: 46.88864063144288
+        addx_below_0.1d: 49.24242424242424
+        rotation_error_median_deg: 99.81178747590872
       obj_000001:
         instances: 78
-        adds_auc: 88.28265395253798
+        adds_auc: 91.34275142852627
         adds_below_2cm: 94.87179487179486
-        addx_auc: 88.28265395253798
-        add_auc: 39.07115541275611
-        addx_below_0.1d: 78.2051282051282
-        rotation_error_median_deg: 140.40858880836524
+        addx_auc: 91.34275142852627
+        add_auc: 42.92105376808566
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 146.1648135022679
       obj_000002:
         instances: 85
-        adds_auc: 80.17634623545567
-        adds_below_2cm: 65.88235294117646
-        addx_auc: 34.01819711867566
-        add_auc: 34.01819711867566
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 108.49807038378964
+        adds_auc: 86.32894491421067
+        adds_below_2cm: 85.88235294117646
+        addx_auc: 61.334332055372556
+        add_auc: 61.334332055372556
+        addx_below_0.1d: 23.52941176470588
+        rotation_error_median_deg: 34.91453219740065
       obj_000003:
         instances: 78
-        adds_auc: 88.97582708152085
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 88.97582708152085
-        add_auc: 47.078857560612754
-        addx_below_0.1d: 62.82051282051282
-        rotation_error_median_deg: 148.31716272183604
+        adds_auc: 91.93141715066054
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 91.93141715066054
+        add_auc: 49.55423914728251
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 146.54285242887786
       obj_000004:
         instances: 73
-        adds_auc: 82.2660737259972
-        adds_below_2cm: 64.38356164383562
-        addx_auc: 35.13678271008398
-        add_auc: 35.13678271008398
-        addx_below_0.1d: 5.47945205479452
-        rotation_error_median_deg: 90.48933617797681
+        adds_auc: 92.04015657766892
+        adds_below_2cm: 90.41095890410958
+        addx_auc: 42.094927408822485
+        add_auc: 42.094927408822485
+        addx_below_0.1d: 35.61643835616438
+        rotation_error_median_deg: 163.5282419938096
       obj_000005:
         instances: 82
-        adds_auc: 78.86768090959592
-        adds_below_2cm: 69.51219512195121
-        addx_auc: 32.337788815868656
-        add_auc: 32.337788815868656
-        addx_below_0.1d: 3.6585365853658534
-        rotation_error_median_deg: 95.25351498491065
+        adds_auc: 83.11364503831936
+        adds_below_2cm: 86.58536585365853
+        addx_auc: 41.63647645568563
+        add_auc: 41.63647645568563
+        addx_below_0.1d: 7.317073170731707
+        rotation_error_median_deg: 73.7379930780435
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 84.32518477895921
-        adds_below_2cm: 81.31313131313132
-        addx_auc: 57.18017778101312
-        add_auc: 37.253453206119865
-        addx_below_0.1d: 31.818181818181817
-        rotation_error_median_deg: 130.35514219780725
+        adds_auc: 88.6478751996382
+        adds_below_2cm: 92.17171717171718
+        addx_auc: 65.57704472597558
+        add_auc: 45.117830690620394
+        addx_below_0.1d: 50.252525252525245
+        rotation_error_median_deg: 107.84708053011121
       obj_000001:
         instances: 78
-        adds_auc: 88.63955308188324
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 88.63955308188324
-        add_auc: 31.26038707416745
-        addx_below_0.1d: 78.2051282051282
-        rotation_error_median_deg: 162.44410706378645
+        adds_auc: 91.21967030414369
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 91.21967030414369
+        add_auc: 31.77121897531266
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 172.16149520101226
       obj_000002:
         instances: 85
-        adds_auc: 82.958836654749
-        adds_below_2cm: 80.0
-        addx_auc: 42.312156601385155
-        add_auc: 42.312156601385155
-        addx_below_0.1d: 10.588235294117647
-        rotation_error_median_deg: 79.293386598072
+        adds_auc: 85.7198713737751
+        adds_below_2cm: 88.23529411764706
+        addx_auc: 58.987048120872096
+        add_auc: 58.987048120872096
+        addx_below_0.1d: 17.647058823529413
+        rotation_error_median_deg: 42.605129809415786
       obj_000003:
         instances: 78
-        adds_auc: 89.05623317461308
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 89.05623317461308
-        add_auc: 46.67867610069169
-        addx_below_0.1d: 62.82051282051282
-        rotation_error_median_deg: 159.7087941824099
+        adds_auc: 92.15405286375812
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 92.15405286375812
+        add_auc: 49.28799184149209
+        addx_below_0.1d: 91.02564102564102
+        rotation_error_median_deg: 168.3414226710198
       obj_000004:
         instances: 73
-        adds_auc: 81.48028177581104
-        adds_below_2cm: 54.794520547945204
-        addx_auc: 35.986986199304575
-        add_auc: 35.986986199304575
-        addx_below_0.1d: 4.10958904109589
-        rotation_error_median_deg: 141.1744868938324
+        adds_auc: 92.65721360543175
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 47.13563318340545
+        add_auc: 47.13563318340545
+        addx_below_0.1d: 42.465753424657535
+        rotation_error_median_deg: 64.69646171706461
       obj_000005:
         instances: 82
-        adds_auc: 81.15086280724512
-        adds_below_2cm: 80.48780487804879
-        addx_auc: 34.00653701984179
-        add_auc: 34.00653701984179
-        addx_below_0.1d: 4.878048780487805
-        rotation_error_median_deg: 99.6596098811079
+        adds_auc: 83.60071895403196
+        adds_below_2cm: 89.02439024390245
+        addx_auc: 41.85671228269099
+        add_auc: 41.85671228269099
+        addx_below_0.1d: 10.975609756097562
+        rotation_error_median_deg: 82.73118421038029
   net:
     masks: net
     split: test
@@ -316,147 +316,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 66.70387655997962
-        adds_below_2cm: 49.74747474747475
-        addx_auc: 39.03961520009666
-        add_auc: 23.875292919391583
-        addx_below_0.1d: 15.909090909090908
-        rotation_error_median_deg: 125.82427106560134
+        adds_auc: 71.71255780926906
+        adds_below_2cm: 65.15151515151516
+        addx_auc: 47.22912353220855
+        add_auc: 30.738413159995147
+        addx_below_0.1d: 27.525252525252526
+        rotation_error_median_deg: 116.89624739330877
       obj_000001:
         instances: 78
-        adds_auc: 62.06850267359012
-        adds_below_2cm: 61.53846153846154
-        addx_auc: 62.06850267359012
-        add_auc: 20.94281203000295
-        addx_below_0.1d: 44.871794871794876
-        rotation_error_median_deg: 152.1255530657822
+        adds_auc: 77.50182269532581
+        adds_below_2cm: 73.07692307692307
+        addx_auc: 77.50182269532581
+        add_auc: 24.765210880013193
+        addx_below_0.1d: 58.97435897435898
+        rotation_error_median_deg: 166.25394676473306
       obj_000002:
         instances: 85
-        adds_auc: 66.0640025124305
-        adds_below_2cm: 37.64705882352941
-        addx_auc: 27.894773278212874
-        add_auc: 27.894773278212874
-        addx_below_0.1d: 2.3529411764705883
-        rotation_error_median_deg: 98.5665958124699
+        adds_auc: 68.87803616353636
+        adds_below_2cm: 55.294117647058826
+        addx_auc: 38.59995881068208
+        add_auc: 38.59995881068208
+        addx_below_0.1d: 11.76470588235294
+        rotation_error_median_deg: 55.51207129293249
       obj_000003:
         instances: 78
-        adds_auc: 71.51841849326804
-        adds_below_2cm: 66.66666666666666
-        addx_auc: 71.51841849326804
-        add_auc: 36.293933523326494
-        addx_below_0.1d: 29.48717948717949
-        rotation_error_median_deg: 144.47063465403653
+        adds_auc: 64.80971536479629
+        adds_below_2cm: 65.38461538461539
+        addx_auc: 64.80971536479629
+        add_auc: 34.25370923060612
+        addx_below_0.1d: 47.43589743589743
+        rotation_error_median_deg: 157.8589316790199
       obj_000004:
         instances: 73
-        adds_auc: 73.12977085311574
-        adds_below_2cm: 46.57534246575342
-        addx_auc: 22.634880070292994
-        add_auc: 22.634880070292994
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 148.18139007433922
+        adds_auc: 81.35435297369145
+        adds_below_2cm: 79.45205479452055
+        addx_auc: 32.60126968583998
+        add_auc: 32.60126968583998
+        addx_below_0.1d: 17.80821917808219
+        rotation_error_median_deg: 123.35156774916015
       obj_000005:
         instances: 82
-        adds_auc: 63.97506213908473
-        adds_below_2cm: 37.80487804878049
-        addx_auc: 16.35439299448287
-        add_auc: 16.35439299448287
+        adds_auc: 69.77114147233755
+        adds_below_2cm: 54.87804878048781
+        addx_auc: 27.642157685036334
+        add_auc: 27.642157685036334
         addx_below_0.1d: 3.6585365853658534
-        rotation_error_median_deg: 114.37091542210328
+        rotation_error_median_deg: 94.03363333919582
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 68.53491024125071
-        adds_below_2cm: 55.80808080808081
-        addx_auc: 41.472196258138304
-        add_auc: 27.78464524307106
-        addx_below_0.1d: 16.161616161616163
-        rotation_error_median_deg: 123.92800239648905
+        adds_auc: 73.87098793854688
+        adds_below_2cm: 70.45454545454545
+        addx_auc: 50.79423928701621
+        add_auc: 36.581403483958006
+        addx_below_0.1d: 34.090909090909086
+        rotation_error_median_deg: 102.93495034835257
       obj_000001:
         instances: 78
-        adds_auc: 63.62411950779499
-        adds_below_2cm: 65.38461538461539
-        addx_auc: 63.62411950779499
-        add_auc: 28.26043207248341
-        addx_below_0.1d: 48.717948717948715
-        rotation_error_median_deg: 139.70735881651814
+        adds_auc: 79.33328439014193
+        adds_below_2cm: 76.92307692307693
+        addx_auc: 79.33328439014193
+        add_auc: 36.00487034741401
+        addx_below_0.1d: 65.38461538461539
+        rotation_error_median_deg: 138.63516702788525
       obj_000002:
         instances: 85
-        adds_auc: 67.28574034097251
-        adds_below_2cm: 43.529411764705884
-        addx_auc: 21.122211183582625
-        add_auc: 21.122211183582625
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 116.12504927534873
+        adds_auc: 71.80134634667237
+        adds_below_2cm: 61.1764705882353
+        addx_auc: 41.938473108457025
+        add_auc: 41.938473108457025
+        addx_below_0.1d: 14.117647058823529
+        rotation_error_median_deg: 56.02471341535755
       obj_000003:
         instances: 78
-        adds_auc: 71.6002969317174
-        adds_below_2cm: 65.38461538461539
-        addx_auc: 71.6002969317174
-        add_auc: 38.01762597075317
-        addx_below_0.1d: 26.923076923076923
-        rotation_error_median_deg: 124.60808272813874
+        adds_auc: 65.46028716371805
+        adds_below_2cm: 67.94871794871796
+        addx_auc: 65.46028716371805
+        add_auc: 37.60808055028927
+        addx_below_0.1d: 53.84615384615385
+        rotation_error_median_deg: 125.76254174293558
       obj_000004:
         instances: 73
-        adds_auc: 74.32550715910574
-        adds_below_2cm: 52.054794520547944
-        addx_auc: 32.090070936078966
-        add_auc: 32.090070936078966
-        addx_below_0.1d: 4.10958904109589
-        rotation_error_median_deg: 99.52333879912193
+        adds_auc: 83.92044058553145
+        adds_below_2cm: 82.1917808219178
+        addx_auc: 40.44518536184803
+        add_auc: 40.44518536184803
+        addx_below_0.1d: 34.24657534246575
+        rotation_error_median_deg: 122.25137937215757
       obj_000005:
         instances: 82
-        adds_auc: 69.50739626789174
-        adds_below_2cm: 53.65853658536586
-        addx_auc: 25.3146280679931
-        add_auc: 25.3146280679931
-        addx_below_0.1d: 2.4390243902439024
-        rotation_error_median_deg: 121.03361460218525
+        adds_auc: 73.15704049752469
+        adds_below_2cm: 65.85365853658537
+        addx_auc: 31.684876095501856
+        add_auc: 31.684876095501856
+        addx_below_0.1d: 6.097560975609756
+        rotation_error_median_deg: 90.00375614078601
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 69.72563859920535
-        adds_below_2cm: 60.1010101010101
-        addx_auc: 43.10624987366372
-        add_auc: 27.587369602829305
-        addx_below_0.1d: 18.181818181818183
-        rotation_error_median_deg: 125.58036045887025
+        adds_auc: 74.31516756314142
+        adds_below_2cm: 70.45454545454545
+        addx_auc: 49.72297035356538
+        add_auc: 32.900483403701415
+        addx_below_0.1d: 32.323232323232325
+        rotation_error_median_deg: 122.89021351164405
       obj_000001:
         instances: 78
-        adds_auc: 65.4819320944059
-        adds_below_2cm: 65.38461538461539
-        addx_auc: 65.4819320944059
-        add_auc: 21.92897533451988
-        addx_below_0.1d: 50.0
-        rotation_error_median_deg: 156.11198740405615
+        adds_auc: 79.67516331743607
+        adds_below_2cm: 76.92307692307693
+        addx_auc: 79.67516331743607
+        add_auc: 26.275182364893702
+        addx_below_0.1d: 64.1025641025641
+        rotation_error_median_deg: 166.12225104714904
       obj_000002:
         instances: 85
-        adds_auc: 68.9655638261077
-        adds_below_2cm: 52.94117647058824
-        addx_auc: 32.523905275130055
-        add_auc: 32.523905275130055
-        addx_below_0.1d: 7.0588235294117645
-        rotation_error_median_deg: 86.09009581261734
+        adds_auc: 71.91360593517857
+        adds_below_2cm: 62.35294117647059
+        addx_auc: 40.716671567061255
+        add_auc: 40.716671567061255
+        addx_below_0.1d: 12.941176470588237
+        rotation_error_median_deg: 64.67741086855334
       obj_000003:
         instances: 78
-        adds_auc: 71.8139186327559
-        adds_below_2cm: 67.94871794871796
-        addx_auc: 71.8139186327559
-        add_auc: 36.68063858192641
-        addx_below_0.1d: 28.205128205128204
-        rotation_error_median_deg: 143.91840773412508
+        adds_auc: 65.98363782995834
+        adds_below_2cm: 64.1025641025641
+        addx_auc: 65.98363782995834
+        add_auc: 34.33280730712098
+        addx_below_0.1d: 52.56410256410257
+        rotation_error_median_deg: 156.22166278867945
       obj_000004:
         instances: 73
-        adds_auc: 73.95040902170021
-        adds_below_2cm: 53.42465753424658
-        addx_auc: 26.630988549215353
-        add_auc: 26.630988549215353
-        addx_below_0.1d: 2.73972602739726
-        rotation_error_median_deg: 139.88219517715424
+        adds_auc: 84.39245017686939
+        adds_below_2cm: 82.1917808219178
+        addx_auc: 35.02927641120127
+        add_auc: 35.02927641120127
+        addx_below_0.1d: 27.397260273972602
+        rotation_error_median_deg: 142.44256944065376
       obj_000005:
         instances: 82
-        adds_auc: 72.26475896080017
-        adds_below_2cm: 60.97560975609756
-        addx_auc: 24.64238787393777
-        add_auc: 24.64238787393777
-        addx_below_0.1d: 3.6585365853658534
-        rotation_error_median_deg: 112.81880479759852
+        adds_auc: 74.1516651001764
+        adds_below_2cm: 68.29268292682927
+        addx_auc: 32.17385307203178
+        add_auc: 32.17385307203178
+        addx_below_0.1d: 7.317073170731707
+        rotation_error_median_deg: 97.3358384777254
