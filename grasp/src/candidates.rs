@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::closing::{any_perpendicular, ClosingTier};
 use crate::config::CandidateConfig;
-use crate::model::PreparedModel;
+use crate::model::{range, PreparedModel};
 
 /// One grasp to check: where the pads' midpoint goes and how the hand is turned.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,13 +66,6 @@ const SLAB_HALF_WIDTH: f64 = 0.1;
 
 /// Grasp centres along the long axis closer than this are the same, metres.
 const COINCIDENT: f64 = 1e-3;
-
-/// Range of `values` (INFINITY, NEG_INFINITY when empty).
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    })
-}
 
 /// All candidates of one tier, numbered from `first_id`. Each centre sits in the local
 /// cross-section of the model at its offset along the long axis (the slab of model points

@@ -80,20 +80,25 @@ impl PreparedModel {
 
     /// Width of the model along a model-frame unit direction: (min, max) of the projections.
     pub fn extent_along(&self, dir: &Vector3<f64>) -> (f64, f64) {
-        self.model
-            .mesh
-            .positions
-            .iter()
-            .map(|p| p.coords.dot(dir))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(v), hi.max(v))
-            })
+        projection_range(&self.model.mesh.positions, dir)
     }
 
     /// Centre of the model's bounding box (model frame).
     pub fn box_centre(&self) -> Point3<f64> {
         self.model.mesh.aabb().center()
     }
+}
+
+/// Range of `values` (INFINITY, NEG_INFINITY when empty).
+pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    })
+}
+
+/// (min, max) of the projections of `points` on `dir`.
+pub(crate) fn projection_range(points: &[Point3<f64>], dir: &Vector3<f64>) -> (f64, f64) {
+    range(points.iter().map(|p| p.coords.dot(dir)))
 }
 
 #[cfg(test)]

@@ -3,7 +3,9 @@
 //! mesh (YCB, a user's object) sits in its frame at whatever angle the scanner left it, so the
 //! box is searched for: the smallest-volume box, by rotations about its own axes.
 
-use nalgebra::{Point3, Rotation3, Vector3};
+use nalgebra::{Point3, Rotation3, Unit, Vector3};
+
+use crate::model::projection_range;
 
 /// Search grid over a rotation about one axis (a box repeats every 90°), then refinement.
 const COARSE_STEP_DEG: f64 = 2.0;
@@ -18,16 +20,15 @@ const KEEP_OWN_FRAME: f64 = 1e-3;
 fn box_volume(points: &[Point3<f64>], axes: &Rotation3<f64>) -> f64 {
     (0..3)
         .map(|k| {
-            let d = axes.matrix().column(k).into_owned();
-            let (lo, hi) = points
-                .iter()
-                .map(|p| p.coords.dot(&d))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                });
+            let (lo, hi) = projection_range(points, &axes.matrix().column(k).into_owned());
             hi - lo
         })
         .product()
+}
+
+/// `axes` turned by `deg` degrees about its own axis `k`.
+fn turned(axes: &Rotation3<f64>, k: usize, deg: f64) -> Rotation3<f64> {
+    axes * Rotation3::from_axis_angle(&Unit::new_unchecked(Vector3::ith(k, 1.0)), deg.to_radians())
 }
 
 /// The best rotation of `axes` about its own axis `k` within ±45° (`step`-spaced around
@@ -40,12 +41,10 @@ fn best_turn(
     step: f64,
     count: i32,
 ) -> (f64, f64) {
-    let axis = nalgebra::Unit::new_unchecked(Vector3::ith(k, 1.0));
     (-count..=count)
         .map(|i| {
             let deg = centre_deg + f64::from(i) * step;
-            let turned = axes * Rotation3::from_axis_angle(&axis, deg.to_radians());
-            (box_volume(points, &turned), deg)
+            (box_volume(points, &turned(axes, k, deg)), deg)
         })
         .fold(
             (f64::INFINITY, 0.0),
@@ -84,8 +83,7 @@ fn descend(points: &[Point3<f64>], start: Rotation3<f64>) -> (Rotation3<f64>, f6
             let fine = (COARSE_STEP_DEG / FINE_STEP_DEG) as i32;
             let (v, deg) = best_turn(points, &axes, k, deg, FINE_STEP_DEG, fine);
             if v < volume {
-                let axis = nalgebra::Unit::new_unchecked(Vector3::ith(k, 1.0));
-                axes *= Rotation3::from_axis_angle(&axis, deg.to_radians());
+                axes = turned(&axes, k, deg);
                 volume = v;
             }
         }

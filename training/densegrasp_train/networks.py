@@ -126,8 +126,7 @@ class ColourEmbedding(nn.Module):
         # the work at N = 500, S = 80).
         upsample, conv, prelu = self.up_3.conv
         p = prelu(conv_at(conv, upsample(p), choose))
-        final = self.final[0]
-        p = torch.matmul(final.weight.flatten(1), p) + final.bias[:, None]
+        p = pointwise(self.final[0], p)
         return F.log_softmax(p, dim=1) if self.log_softmax else p
 
 
@@ -146,7 +145,13 @@ def conv_at(conv: nn.Conv2d, x: torch.Tensor, choose: torch.Tensor) -> torch.Ten
     )
     index = (taps[None, :, None] + centre[:, None, :]).reshape(b, 1, -1)
     patches = torch.gather(padded, 2, index.expand(b, c, -1)).reshape(b, c * k * k, -1)
-    return torch.matmul(conv.weight.flatten(1), patches) + conv.bias[:, None]
+    return pointwise(conv, patches)
+
+
+def pointwise(layer: nn.Conv1d | nn.Conv2d, x: torch.Tensor) -> torch.Tensor:
+    """A convolution's weights [out, in, …] applied to columns x [B, in·…, L] as one matrix
+    product: a 1×1 convolution per point, or a k×k one on gathered patches."""
+    return torch.matmul(layer.weight.flatten(1), x) + layer.bias[:, None]
 
 
 # ---------------------------------------------------------------- fusion and heads
@@ -158,7 +163,7 @@ class PointConv(nn.Conv1d):
         super().__init__(in_channels, out_channels, 1)
 
     def forward(self, x):
-        return torch.matmul(self.weight.squeeze(-1), x) + self.bias[:, None]
+        return pointwise(self, x)
 
 
 class DenseFusionFeat(nn.Module):
