@@ -12,6 +12,12 @@ models: models/default    # DenseFusion model folder (--models overrides)
 pose_error_limit: 0.02    # a failed attempt with ADD-S above this counts as pose_too_far_off
 images: true              # one picture per attempt in OUT/images
 cloud_stride: 4           # every 4th depth pixel per row and column feeds the planner's cloud
+# DenseFusion's poses verified against the head camera's depth before planning (perception's
+# depth fit: point-to-plane ICP from the pose and from its 23 axis turns, scored by how well
+# the model explains the points and how little of it stands in observed free space). Without
+# this section the planner gets the networks' poses as they are.
+depth_fit:
+  reject_above: 0.007     # metres; a worse fit is "not found" (a mask on another object)
 
 # The HSR head's Asus Xtion (as configs/synth.yaml).
 camera:

@@ -103,7 +103,7 @@ fn same_seed_gives_the_same_report_apart_from_timings() {
 #[test]
 fn densefusion_without_a_model_is_a_clear_error() {
     let missing = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/no-such-model");
-    let err = load_estimator(&missing)
+    let err = load_estimator(&missing, None)
         .err()
         .expect("no model there")
         .to_string();
@@ -120,8 +120,11 @@ fn densefusion_without_a_model_is_a_clear_error() {
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);
-    let mut estimator =
-        load_estimator(&Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models)).unwrap();
+    let mut estimator = load_estimator(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models),
+        config.depth_fit.clone(),
+    )
+    .unwrap();
     let report = run(&config, Poses::DenseFusion(&mut estimator));
     assert_eq!(report.attempts, 20);
     let not_found = report.failures[FailureReason::ObjectNotFound.as_str()];

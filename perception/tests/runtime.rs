@@ -6,7 +6,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
-use perception::runtime::{PoseEstimator, RuntimeConfig};
+use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
 use perception::{CameraIntrinsics, RgbdFrame};
 
 const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -256,4 +256,52 @@ fn models_that_break_the_contract_are_refused_at_load() {
         .unwrap()
         .to_string();
     assert!(err.contains("manifest.yaml"), "{err}");
+}
+
+#[test]
+fn the_depth_fit_keeps_the_network_stages_and_scores_every_pose() {
+    let plain = estimator().estimate(&frame()).unwrap();
+    let config = RuntimeConfig {
+        depth_fit: Some(DepthFitConfig::default()),
+        ..RuntimeConfig::default()
+    };
+    let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
+    let fitted = est.estimate(&frame()).unwrap();
+    assert!(fitted.timings.depth_fit > 0.0);
+    for (a, b) in plain.detections.iter().zip(&fitted.detections) {
+        let (a, b) = (a.result.as_ref().unwrap(), b.result.as_ref().unwrap());
+        assert_eq!(a.depth_fit_score, None);
+        assert!(b.depth_fit_score.is_some_and(|s| s.is_finite() && s >= 0.0));
+        assert_eq!(a.network_pose(), b.network_pose());
+        assert_eq!(a.pose.pose, a.network_pose());
+    }
+}
+
+#[test]
+fn a_fit_worse_than_the_limit_is_not_found_and_bad_settings_are_refused() {
+    let config = |fit: DepthFitConfig| RuntimeConfig {
+        depth_fit: Some(fit),
+        ..RuntimeConfig::default()
+    };
+    let strict = DepthFitConfig {
+        reject_above: Some(1e-9),
+        ..DepthFitConfig::default()
+    };
+    let mut est = PoseEstimator::load(&model_dir("ok"), config(strict)).unwrap();
+    for det in est.estimate(&frame()).unwrap().detections {
+        let reason = det.result.unwrap_err();
+        assert!(reason.contains("depth does not confirm"), "{reason}");
+    }
+    let bad = DepthFitConfig {
+        max_correspondence: -0.01,
+        ..DepthFitConfig::default()
+    };
+    let err = PoseEstimator::load(&model_dir("ok"), config(bad))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("runtime.depth_fit.max_correspondence"),
+        "{err}"
+    );
 }

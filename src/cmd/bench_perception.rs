@@ -111,12 +111,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 segmentation,
                 estimate.timings.estimation,
                 estimate.timings.refinement,
+                estimate.timings.depth_fit,
                 total,
             ]);
         }
     }
     let col = |k: usize| median(rows.iter().map(|r| r[k] * 1000.0).collect());
-    let (seg, est, refine, total) = (col(0), col(1), col(2), col(3));
+    let (seg, est, refine, fit, total) = (col(0), col(1), col(2), col(3), col(4));
     println!(
         "perception, 640x480 frame, 5 objects, {} threads, {} refinement iterations, median of {} frames ({}):",
         args.runtime.threads,
@@ -124,18 +125,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.frames,
         args.runtime.models.display()
     );
-    println!("  segmentation {seg:.1} ms, pose estimation {est:.1} ms, refinement {refine:.1} ms, total {total:.1} ms per frame");
+    let fit = if args.runtime.depth_fit {
+        format!(", depth fit {fit:.1} ms")
+    } else {
+        String::new()
+    };
+    println!("  segmentation {seg:.1} ms, pose estimation {est:.1} ms, refinement {refine:.1} ms{fit}, total {total:.1} ms per frame");
     if let Some(path) = &args.json {
-        write_json(path, &args, [seg, est, refine, total])?;
+        write_json(path, &args, [seg, est, refine, col(3), total])?;
     }
     Ok(())
 }
 
-fn write_json(path: &Path, args: &Args, ms: [f64; 4]) -> anyhow::Result<()> {
+fn write_json(path: &Path, args: &Args, ms: [f64; 5]) -> anyhow::Result<()> {
     let report = json!({
         "frame": {"width": WIDTH, "height": HEIGHT, "objects": 5},
         "threads": args.runtime.threads, "frames": args.frames, "models": args.runtime.models,
-        "median_ms": {"segmentation": ms[0], "estimation": ms[1], "refinement": ms[2], "total": ms[3]},
+        "median_ms": {"segmentation": ms[0], "estimation": ms[1], "refinement": ms[2],
+                      "depth_fit": ms[3], "total": ms[4]},
         "config": args,
     });
     super::write_json(path, &report)?;

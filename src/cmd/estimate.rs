@@ -10,7 +10,7 @@ use perception::atomic::write_atomic;
 use perception::bop::CameraInfo;
 use perception::pose::quaternion_wxyz;
 use perception::raster;
-use perception::runtime::{Detection, PoseEstimator, RuntimeConfig};
+use perception::runtime::{DepthFitConfig, Detection, PoseEstimator, RuntimeConfig};
 use perception::RgbdFrame;
 use serde_json::json;
 
@@ -32,6 +32,10 @@ pub struct RuntimeArgs {
     /// Segments smaller than this many pixels are "not found".
     #[arg(long, default_value_t = 50)]
     pub min_mask_pixels: usize,
+    /// Verify and refine the networks' poses against the observed depth (ICP from the pose
+    /// and its 23 axis turns, scored by fit and free space; DepthFitConfig's defaults).
+    #[arg(long)]
+    pub depth_fit: bool,
 }
 
 impl RuntimeArgs {
@@ -41,6 +45,7 @@ impl RuntimeArgs {
             threads: self.threads,
             min_mask_pixels: self.min_mask_pixels,
             refine_iterations: self.refine_iterations,
+            depth_fit: self.depth_fit.then(DepthFitConfig::default),
         }
     }
 

@@ -1,5 +1,6 @@
 //! `densegrasp eval`: the paper's evaluation on a BOP dataset — Table 1 (ADD-S AUC and
-//! < 2 cm per object, per-pixel and iterative) and Table 3 (seconds per frame per stage).
+//! < 2 cm per object, per-pixel and iterative, and after the depth fit with `--depth-fit`)
+//! and Table 3 (seconds per frame per stage).
 //! With `--score CSV` it scores given poses (a BOP results file) instead of running the model.
 
 use std::collections::HashMap;
@@ -49,7 +50,8 @@ pub struct Args {
     /// `eval --results` does; an instance without one is missed.
     #[arg(long, conflicts_with_all = ["results", "masks"])]
     pub score: Option<PathBuf>,
-    /// Also draw accuracy per occlusion bin (per-pixel blue, iterative orange) as PNG.
+    /// Also draw accuracy per occlusion bin (per-pixel blue, iterative orange, depth fit
+    /// green) as PNG.
     #[arg(long)]
     pub chart: Option<PathBuf>,
     /// Width of the occlusion bins, percent of invisible surface.
@@ -70,7 +72,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut estimator = args.runtime.load()?;
     let objects = eval_objects(&estimator.model().manifest, &estimator.model().points)?;
     let mut per_pixel = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
-    let mut iterative = PoseEvaluator::new(objects, args.occlusion_bin)?;
+    let mut iterative = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
+    let mut fitted = PoseEvaluator::new(objects, args.occlusion_bin)?;
     let images = image_list(&dataset, &args)?;
     let bar = progress_bar(images.len());
     let mut timing_sum = StageTimings::default();
@@ -122,7 +125,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let occlusion =
                 invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
             per_pixel.process(g.obj_id, &g.pose, found.map(|f| &f.per_pixel), occlusion)?;
-            iterative.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
+            let network = found.map(|f| f.network_pose());
+            iterative.process(g.obj_id, &g.pose, network.as_ref(), occlusion)?;
+            fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
             if let Some(f) = found {
                 results.push(BopResult {
                     scene_id,
@@ -142,28 +147,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         segmentation: timing_sum.segmentation / n,
         estimation: timing_sum.estimation / n,
         refinement: timing_sum.refinement / n,
+        depth_fit: timing_sum.depth_fit / n,
         total: timing_sum.total / n,
     };
     let (pp, it) = (per_pixel.evaluate(), iterative.evaluate());
+    let fit = args.runtime.depth_fit.then(|| fitted.evaluate());
+    let mut columns = vec![("pp", &pp), ("iter", &it)];
+    columns.extend(fit.as_ref().map(|f| ("fit", f)));
     print_accuracy(
         &args,
         &format!("{:?} masks", args.masks),
         images.len(),
-        &[("pp", &pp), ("iter", &it)],
+        &columns,
     );
     print_timing(&timing);
-    write_report(
-        &args,
-        json!({
-            "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
-            "per_pixel": pp, "iterative": it, "timing_s": timing,
-        }),
-    )?;
+    let mut report = json!({
+        "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
+        "per_pixel": pp, "iterative": it, "timing_s": timing,
+    });
+    if let Some(f) = &fit {
+        report["depth_fit"] = json!(f);
+    }
+    write_report(&args, report)?;
     if let Some(path) = &args.results {
         write_bop_results(path, &results)?;
     }
     if let Some(path) = &args.chart {
-        write_occlusion_chart(path, &[&pp.occlusion_bins, &it.occlusion_bins])?;
+        let mut series = vec![&pp.occlusion_bins[..], &it.occlusion_bins[..]];
+        series.extend(fit.as_ref().map(|f| &f.occlusion_bins[..]));
+        write_occlusion_chart(path, &series)?;
     }
     Ok(())
 }
@@ -172,6 +184,7 @@ fn add_timings(sum: &mut StageTimings, t: &StageTimings) {
     sum.segmentation += t.segmentation;
     sum.estimation += t.estimation;
     sum.refinement += t.refinement;
+    sum.depth_fit += t.depth_fit;
     sum.total += t.total;
 }
 
@@ -372,11 +385,11 @@ fn print_timing(t: &StageTimings) {
     println!();
     println!("Table 3: seconds per frame");
     println!(
-        "{:>13} {:>16} {:>11} {:>9}",
-        "segmentation", "pose estimation", "refinement", "total"
+        "{:>13} {:>16} {:>11} {:>10} {:>9}",
+        "segmentation", "pose estimation", "refinement", "depth fit", "total"
     );
     println!(
-        "{:>13.4} {:>16.4} {:>11.4} {:>9.4}",
-        t.segmentation, t.estimation, t.refinement, t.total
+        "{:>13.4} {:>16.4} {:>11.4} {:>10.4} {:>9.4}",
+        t.segmentation, t.estimation, t.refinement, t.depth_fit, t.total
     );
 }

@@ -107,7 +107,9 @@ pub fn run_and_write(
     name: &str,
 ) -> anyhow::Result<ProtocolReport> {
     let mut estimator = match config.poses {
-        PoseSourceKind::Densefusion => Some(load_estimator(&config.models)?),
+        PoseSourceKind::Densefusion => {
+            Some(load_estimator(&config.models, config.depth_fit.clone())?)
+        }
         _ => None,
     };
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;

@@ -103,7 +103,8 @@ impl SimPipeline {
             PoseSourceKind::Oracle => PoseSource::Oracle,
             PoseSourceKind::Noisy => PoseSource::Noisy(protocol.noise),
             PoseSourceKind::Densefusion => PoseSource::DenseFusion(Box::new(
-                load_estimator(&base.join(&sim.models)).map_err(|e| error("world.models", &e))?,
+                load_estimator(&base.join(&sim.models), protocol.depth_fit.clone())
+                    .map_err(|e| error("world.models", &e))?,
             )),
         };
         let hsr = hsr().map_err(|e| error("the HSR hand model", &e))?;

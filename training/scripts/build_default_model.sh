@@ -3,6 +3,7 @@
 # BOP dataset (unless present), then runs train_default.sh with the time left split
 # 55 % estimator, 17 % refiner, the rest segmentation.
 # Usage: build_default_model.sh DEADLINE(e.g. 23:55) [SCENES] [DATA] [RUN_DIR]
+# (MODEL_CONFIG is passed on to train_default.sh)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 deadline=$(date -d "$1" +%s)

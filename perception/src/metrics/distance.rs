@@ -40,6 +40,24 @@ impl ModelPoints {
         &self.points
     }
 
+    /// The index of the model point nearest `p` (object frame) and the squared distance.
+    pub fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
+        let found = self.tree.nearest_one::<SquaredEuclidean>(&[p.x, p.y, p.z]);
+        (found.item as usize, found.distance)
+    }
+
+    /// The indices of the `n` model points nearest `p` (object frame), nearest first.
+    pub fn nearest_n(&self, p: &Point3<f64>, n: usize) -> Vec<usize> {
+        let Some(n) = std::num::NonZeroUsize::new(n) else {
+            return Vec::new();
+        };
+        self.tree
+            .nearest_n::<SquaredEuclidean>(&[p.x, p.y, p.z], n)
+            .into_iter()
+            .map(|found| found.item as usize)
+            .collect()
+    }
+
     /// ADD: mean distance between corresponding model points under the two poses.
     pub fn add(&self, estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> f64 {
         let sum: f64 = self
@@ -57,13 +75,7 @@ impl ModelPoints {
         let sum: f64 = self
             .points
             .iter()
-            .map(|p| {
-                let q = relative * p;
-                self.tree
-                    .nearest_one::<SquaredEuclidean>(&[q.x, q.y, q.z])
-                    .distance
-                    .sqrt()
-            })
+            .map(|p| self.nearest(&(relative * p)).1.sqrt())
             .sum();
         sum / self.points.len() as f64
     }

@@ -11,6 +11,7 @@ use ort::value::{Outlet, Tensor, TensorElementType, ValueType};
 use serde::Deserialize;
 
 use crate::error::{PerceptionError, Result};
+use crate::runtime::depth_fit::DepthFitConfig;
 use crate::runtime::library::environment;
 use crate::runtime::manifest::Manifest;
 
@@ -26,6 +27,8 @@ pub struct RuntimeConfig {
     pub min_mask_pixels: usize,
     /// Overrides the manifest's `refine_iterations`.
     pub refine_iterations: Option<usize>,
+    /// Verifies and refines the networks' poses against the observed depth (off: `None`).
+    pub depth_fit: Option<DepthFitConfig>,
 }
 
 impl Default for RuntimeConfig {
@@ -35,6 +38,7 @@ impl Default for RuntimeConfig {
             threads: 2,
             min_mask_pixels: 50,
             refine_iterations: None,
+            depth_fit: None,
         }
     }
 }

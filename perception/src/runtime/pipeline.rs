@@ -1,6 +1,6 @@
 //! The DenseFusion pipeline on one RGB-D frame: segmentation → per-class masks → crops and
 //! points → one batched estimator call → the most confident per-pixel pose → K refiner
-//! iterations, each batched over the frame's objects.
+//! iterations, each batched over the frame's objects → optionally a fit to the observed depth.
 
 use std::path::Path;
 use std::time::Instant;
@@ -9,7 +9,9 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{PerceptionError, Result};
 use crate::frame::RgbdFrame;
+use crate::metrics::ModelPoints;
 use crate::pose::{quaternion_from_wxyz, ObjectPose};
+use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
 use crate::runtime::preprocess::{
@@ -22,20 +24,32 @@ pub struct StageTimings {
     pub segmentation: f64,
     pub estimation: f64,
     pub refinement: f64,
+    /// The depth fit (0 when it is off).
+    pub depth_fit: f64,
     pub total: f64,
 }
 
 /// A found object: the refined pose and what led to it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoundPose {
-    /// After the refinement iterations; `score` is the per-pixel confidence.
+    /// After the refinement iterations and the depth fit when it is on; `score` is the
+    /// per-pixel confidence.
     pub pose: ObjectPose,
     /// The most confident per-pixel pose (before refinement).
     pub per_pixel: Isometry3<f64>,
     /// The pose after each refinement iteration.
     pub iterations: Vec<Isometry3<f64>>,
+    /// The depth fit's score of `pose` (metres, lower is better), when the fit is on.
+    pub depth_fit_score: Option<f64>,
     /// The estimator's inputs (crop, points, choose) for parity checks.
     pub input: ObjectInput,
+}
+
+impl FoundPose {
+    /// The networks' pose: after the last refinement iteration, before any depth fit.
+    pub fn network_pose(&self) -> Isometry3<f64> {
+        self.iterations.last().copied().unwrap_or(self.per_pixel)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -58,13 +72,33 @@ pub struct FrameEstimate {
 pub struct PoseEstimator {
     model: DenseFusionModel,
     config: RuntimeConfig,
+    /// Per manifest object, for the depth fit (empty when it is off).
+    fit_models: Vec<FitModel>,
 }
 
 impl PoseEstimator {
     pub fn load(model_dir: &Path, config: RuntimeConfig) -> Result<Self> {
+        let model = DenseFusionModel::load(model_dir, &config)?;
+        let fit_models = match &config.depth_fit {
+            None => Vec::new(),
+            Some(fit) => {
+                fit.validate().map_err(|(field, message)| {
+                    PerceptionError::invalid(format!("runtime.depth_fit.{field}"), message)
+                })?;
+                let points = model.manifest.load_points(&model.dir)?;
+                model
+                    .manifest
+                    .objects
+                    .iter()
+                    .zip(points)
+                    .map(|(o, p)| ModelPoints::new(&o.name, p).map(FitModel::new))
+                    .collect::<Result<_>>()?
+            }
+        };
         Ok(Self {
-            model: DenseFusionModel::load(model_dir, &config)?,
+            model,
             config,
+            fit_models,
         })
     }
 
@@ -310,17 +344,53 @@ impl PoseEstimator {
         }
         timings.refinement = t1.elapsed().as_secs_f64();
 
+        let t2 = Instant::now();
+        let fits: Vec<Option<DepthFit>> = match &self.config.depth_fit {
+            None => vec![None; b],
+            Some(fit) => batch
+                .iter()
+                .zip(&current)
+                .map(|((_, class, input), c)| {
+                    let observed: Vec<Point3<f64>> = input
+                        .points
+                        .iter()
+                        .map(|p| Point3::new(p[0], p[1], p[2]).cast::<f64>())
+                        .collect();
+                    c.map(|(pose, _)| {
+                        fit_to_depth(&self.fit_models[*class], &observed, frame, &pose, fit)
+                    })
+                })
+                .collect(),
+        };
+        timings.depth_fit = t2.elapsed().as_secs_f64();
+
+        let reject_above = self.config.depth_fit.as_ref().and_then(|f| f.reject_above);
         for (k, (det_index, _, input)) in batch.into_iter().enumerate() {
             let det = &mut detections[det_index];
+            let fit = fits[k];
             det.result = match (per_pixel[k], current[k]) {
-                (Some((first, score)), Some((last, _))) => ObjectPose::new(det.obj_id, last, score)
-                    .map(|pose| FoundPose {
-                        pose,
-                        per_pixel: first,
-                        iterations: std::mem::take(&mut iterations[k]),
-                        input,
-                    })
-                    .map_err(|e| format!("network output is not a pose: {e}")),
+                (_, _)
+                    if fit
+                        .zip(reject_above)
+                        .is_some_and(|(f, limit)| f.score > limit) =>
+                {
+                    Err(format!(
+                        "the depth does not confirm the pose: fit score {:.4} m above {:.4} m",
+                        fit.map_or(0.0, |f| f.score),
+                        reject_above.unwrap_or(0.0)
+                    ))
+                }
+                (Some((first, score)), Some((last, _))) => {
+                    ObjectPose::new(det.obj_id, fit.map_or(last, |f| f.pose), score)
+                        .map(|pose| FoundPose {
+                            pose,
+                            per_pixel: first,
+                            iterations: std::mem::take(&mut iterations[k]),
+                            depth_fit_score: fit.map(|f| f.score),
+                            input,
+                        })
+                        .map_err(|e| format!("network output is not a pose: {e}"))
+                }
                 _ => Err("network output is not a pose (NaN or zero quaternion)".to_string()),
             };
         }

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use grasp::PlannerConfig;
+use perception::runtime::DepthFitConfig;
 use perception::CameraIntrinsics;
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +78,10 @@ pub struct ProtocolConfig {
     pub judge: JudgeConfig,
     #[serde(default)]
     pub planner: PlannerConfig,
+    /// DenseFusion's poses verified and refined against the observed depth before planning
+    /// (perception's depth fit); absent: the networks' poses go to the planner.
+    #[serde(default)]
+    pub depth_fit: Option<DepthFitConfig>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -163,6 +168,9 @@ impl ProtocolConfig {
         }
         if let Err(e) = self.planner.validate() {
             return field("planner", e.to_string());
+        }
+        if let Some(Err((f, m))) = self.depth_fit.as_ref().map(DepthFitConfig::validate) {
+            return field(&format!("depth_fit.{f}"), m);
         }
         self.judge.validate().map_err(|m| ("judge".to_string(), m))
     }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use grasp::HandModel;
 use indicatif::ProgressBar;
-use perception::runtime::PoseEstimator;
+use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
 use perception::PerceptionError;
 use robot_model::{Gripper, RobotModel};
 
@@ -43,8 +43,12 @@ pub enum Poses<'a> {
     DenseFusion(&'a mut PoseEstimator),
 }
 
-/// Loads the DenseFusion model folder, with a clear error when it is missing.
-pub fn load_estimator(dir: &Path) -> Result<PoseEstimator, ProtocolError> {
+/// Loads the DenseFusion model folder, with a clear error when it is missing; `depth_fit`
+/// turns on the fit of its poses to the observed depth.
+pub fn load_estimator(
+    dir: &Path,
+    depth_fit: Option<DepthFitConfig>,
+) -> Result<PoseEstimator, ProtocolError> {
     if !dir.join("manifest.yaml").is_file() {
         return Err(ProtocolError::Config {
             field: "models".into(),
@@ -57,7 +61,10 @@ pub fn load_estimator(dir: &Path) -> Result<PoseEstimator, ProtocolError> {
     }
     Ok(PoseEstimator::load(
         dir,
-        perception::runtime::RuntimeConfig::default(),
+        RuntimeConfig {
+            depth_fit,
+            ..RuntimeConfig::default()
+        },
     )?)
 }
 

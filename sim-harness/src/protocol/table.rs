@@ -324,7 +324,7 @@ impl<'m> SimTable<'m> {
                 .map(|found| WorldObjectPose {
                     obj_id: found.pose.obj_id,
                     pose: self.world_from_camera * found.pose.pose,
-                    score: found.pose.score,
+                    score: found.depth_fit_score.unwrap_or(found.pose.score),
                 })
                 .collect(),
         })

@@ -1,0 +1,522 @@
+//! Geometric verification of a network pose against the observed depth. The network's
+//! rotation can be far off while its translation is close; ICP of the observed points onto the
+//! model, started from the pose and from its turns by the 24 rotations that map the model's
+//! axes onto themselves, finds the poses the points allow: a coarse pass from every start on a
+//! subsample with a wide correspondence radius, then the best few on all points. The winner explains the observed
+//! points best without putting model surface where the camera saw free space (a surface in
+//! front of the measured depth): the visible side alone cannot tell a pose from its mirror
+//! image, what the camera saw through can.
+
+use nalgebra::{
+    Isometry3, Matrix3, Matrix6, Point3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
+};
+
+use crate::frame::RgbdFrame;
+use crate::metrics::ModelPoints;
+
+/// Settings of the depth fit (`RuntimeConfig::depth_fit`; absent: the network's pose stands).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DepthFitConfig {
+    /// Coarse ICP iterations from each start, on `coarse_points` observed points, pairing
+    /// points up to `coarse_correspondence` metres apart.
+    pub coarse_iterations: usize,
+    pub coarse_points: usize,
+    pub coarse_correspondence: f64,
+    /// The best-scoring coarse fits refined on all points.
+    pub refined_starts: usize,
+    /// Fine ICP iterations.
+    pub iterations: usize,
+    /// Observed points farther than this from the posed model take no part in a fine ICP
+    /// step, metres.
+    pub max_correspondence: f64,
+    /// Distances above this count as this in the fit score, metres.
+    pub score_truncation: f64,
+    /// A model point nearer the camera than the measured depth at its pixel by more than this
+    /// lies in free space, metres.
+    pub free_space_margin: f64,
+    /// Score: mean truncated distance plus this times the share of model points in free
+    /// space, metres.
+    pub free_space_weight: f64,
+    /// Start from the pose's 23 axis turns too (else from the pose only).
+    pub axis_turns: bool,
+    /// Starts from this many more turns, drawn uniformly from `seed` (the same every call).
+    pub random_turns: usize,
+    pub seed: u64,
+    /// An object whose best score is above this is "not found": the depth does not confirm
+    /// it (a mask on another object, or on the background), metres; absent: every fit stands.
+    pub reject_above: Option<f64>,
+}
+
+impl Default for DepthFitConfig {
+    fn default() -> Self {
+        Self {
+            coarse_iterations: 20,
+            coarse_points: 100,
+            coarse_correspondence: 0.1,
+            refined_starts: 3,
+            iterations: 20,
+            max_correspondence: 0.02,
+            score_truncation: 0.01,
+            free_space_margin: 0.01,
+            free_space_weight: 0.05,
+            axis_turns: true,
+            random_turns: 0,
+            seed: 1,
+            reject_above: None,
+        }
+    }
+}
+
+impl DepthFitConfig {
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        for (field, n) in [
+            ("coarse_points", self.coarse_points),
+            ("refined_starts", self.refined_starts),
+        ] {
+            if n == 0 {
+                return Err((field.into(), "must be at least 1".into()));
+            }
+        }
+        let positive = [
+            ("coarse_correspondence", self.coarse_correspondence),
+            ("max_correspondence", self.max_correspondence),
+            ("score_truncation", self.score_truncation),
+            ("free_space_margin", self.free_space_margin),
+            ("reject_above", self.reject_above.unwrap_or(1.0)),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((field.into(), format!("{value} must be a positive distance")));
+            }
+        }
+        if !(self.free_space_weight.is_finite() && self.free_space_weight >= 0.0) {
+            return Err((
+                "free_space_weight".into(),
+                format!("{} must be finite and not negative", self.free_space_weight),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The fitted pose and its score (lower is better), metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthFit {
+    pub pose: Isometry3<f64>,
+    pub score: f64,
+}
+
+/// An object's model points with a surface normal at each (from its nearest neighbours).
+#[derive(Clone, Debug)]
+pub struct FitModel {
+    points: ModelPoints,
+    normals: Vec<Vector3<f64>>,
+}
+
+impl FitModel {
+    /// Normals from the covariance of each point's 12 nearest model points: the direction of
+    /// least spread.
+    pub fn new(points: ModelPoints) -> Self {
+        const NEIGHBOURS: usize = 12;
+        let normals = points
+            .points()
+            .iter()
+            .map(|p| {
+                let near: Vec<Point3<f64>> = points
+                    .nearest_n(p, NEIGHBOURS)
+                    .into_iter()
+                    .map(|i| points.points()[i])
+                    .collect();
+                let mean = centroid(&near);
+                let covariance: Matrix3<f64> = near
+                    .iter()
+                    .map(|q| (q - mean) * (q - mean).transpose())
+                    .sum();
+                let eigen = covariance.symmetric_eigen();
+                let weakest = eigen.eigenvalues.imin();
+                eigen.eigenvectors.column(weakest).normalize()
+            })
+            .collect();
+        Self { points, normals }
+    }
+}
+
+/// The best pose of `model` for the `observed` camera-frame points of one object, started from
+/// the network's `pose` (camera from object).
+pub fn fit_to_depth(
+    model: &FitModel,
+    observed: &[Point3<f64>],
+    frame: &RgbdFrame,
+    pose: &Isometry3<f64>,
+    config: &DepthFitConfig,
+) -> DepthFit {
+    let centre = centroid(model.points.points());
+    let mut turns = if config.axis_turns {
+        axis_turns()
+    } else {
+        vec![Rotation3::identity()]
+    };
+    turns.extend(random_turns(config.random_turns, config.seed));
+    let step = observed.len().div_ceil(config.coarse_points).max(1);
+    let coarse: Vec<Point3<f64>> = observed.iter().step_by(step).copied().collect();
+    let mut candidates: Vec<DepthFit> = turns
+        .iter()
+        .map(|turn| {
+            // Turned about the model's centroid, so the start keeps the network's position.
+            let about_centre = Translation3::from(centre.coords)
+                * UnitQuaternion::from_rotation_matrix(turn)
+                * Translation3::from(-centre.coords);
+            let start = pose * about_centre;
+            let pose = icp(
+                model,
+                &coarse,
+                &start,
+                config.coarse_iterations,
+                config.coarse_correspondence,
+            );
+            DepthFit {
+                pose,
+                score: score(model, &coarse, frame, &pose, config),
+            }
+        })
+        .collect();
+    candidates.sort_by(|a, b| a.score.total_cmp(&b.score));
+    candidates
+        .iter()
+        .take(config.refined_starts.max(1))
+        .map(|c| {
+            let pose = icp(
+                model,
+                observed,
+                &c.pose,
+                config.iterations,
+                config.max_correspondence,
+            );
+            DepthFit {
+                pose,
+                score: score(model, observed, frame, &pose, config),
+            }
+        })
+        .min_by(|a, b| a.score.total_cmp(&b.score))
+        .expect("at least the identity start")
+}
+
+/// `n` rotations uniform over SO(3) (Shoemake's unit quaternions), the same for one seed.
+fn random_turns(n: usize, seed: u64) -> Vec<Rotation3<f64>> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+            let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+            let tau = std::f64::consts::TAU;
+            let q = nalgebra::Quaternion::new(
+                b * (tau * u3).cos(),
+                a * (tau * u2).sin(),
+                a * (tau * u2).cos(),
+                b * (tau * u3).sin(),
+            );
+            UnitQuaternion::from_quaternion(q).to_rotation_matrix()
+        })
+        .collect()
+}
+
+/// The 24 proper rotations among the signed axis permutations; the identity first.
+fn axis_turns() -> Vec<Rotation3<f64>> {
+    const PERMUTATIONS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    let mut turns = Vec::with_capacity(24);
+    for perm in PERMUTATIONS {
+        for signs in 0..8u32 {
+            let mut m = Matrix3::zeros();
+            for (row, &col) in perm.iter().enumerate() {
+                m[(row, col)] = if signs & (1 << row) == 0 { 1.0 } else { -1.0 };
+            }
+            if m.determinant() > 0.0 {
+                turns.push(Rotation3::from_matrix_unchecked(m));
+            }
+        }
+    }
+    turns
+}
+
+/// Point-to-plane ICP in the model frame: each step pairs every observed point within
+/// `max_distance` of the posed model with its nearest model point and takes the Gauss–Newton
+/// step of the small motion that moves the points onto the tangent planes there.
+fn icp(
+    model: &FitModel,
+    observed: &[Point3<f64>],
+    start: &Isometry3<f64>,
+    iterations: usize,
+    max_distance: f64,
+) -> Isometry3<f64> {
+    let mut pose = *start;
+    let limit = max_distance * max_distance;
+    for _ in 0..iterations {
+        let inverse = pose.inverse();
+        let mut normal_matrix = Matrix6::<f64>::zeros();
+        let mut rhs = Vector6::<f64>::zeros();
+        let mut pairs = 0;
+        for p in observed {
+            let q = inverse * p;
+            let (index, squared) = model.points.nearest(&q);
+            if squared > limit {
+                continue;
+            }
+            let n = model.normals[index];
+            let residual = (q - model.points.points()[index]).dot(&n);
+            let row = Vector6::from_iterator(q.coords.cross(&n).iter().chain(n.iter()).copied());
+            normal_matrix += row * row.transpose();
+            rhs -= row * residual;
+            pairs += 1;
+        }
+        if pairs < 6 {
+            break;
+        }
+        // Damped: a turn the surface does not constrain (about a can's axis) stays put.
+        let damping = 1e-6 * normal_matrix.trace().max(f64::MIN_POSITIVE);
+        normal_matrix += Matrix6::identity() * damping;
+        let Some(step) = normal_matrix.cholesky().map(|c| c.solve(&rhs)) else {
+            break;
+        };
+        let motion = Isometry3::from_parts(
+            Translation3::new(step[3], step[4], step[5]),
+            UnitQuaternion::from_scaled_axis(Vector3::new(step[0], step[1], step[2])),
+        );
+        // The motion moves the observed points in the model frame: T⁻¹ ← M·T⁻¹.
+        pose *= motion.inverse();
+        if step.norm() < 1e-7 {
+            break;
+        }
+    }
+    pose
+}
+
+/// Mean truncated distance of the observed points to the posed model plus the weighted share
+/// of model points in observed free space.
+fn score(
+    model: &FitModel,
+    observed: &[Point3<f64>],
+    frame: &RgbdFrame,
+    pose: &Isometry3<f64>,
+    config: &DepthFitConfig,
+) -> f64 {
+    let inverse = pose.inverse();
+    let fit = observed
+        .iter()
+        .map(|p| {
+            let squared = model.points.nearest(&(inverse * p)).1;
+            squared.sqrt().min(config.score_truncation)
+        })
+        .sum::<f64>()
+        / observed.len().max(1) as f64;
+    let width = frame.width() as usize;
+    let in_free_space = model
+        .points
+        .points()
+        .iter()
+        .filter(|m| {
+            let c = pose * *m;
+            frame.intrinsics.pixel_of(&c).is_some_and(|(u, v)| {
+                let depth = f64::from(frame.depth[v as usize * width + u as usize]);
+                depth > 0.0 && c.z < depth - config.free_space_margin
+            })
+        })
+        .count();
+    fit + config.free_space_weight * in_free_space as f64 / model.points.points().len() as f64
+}
+
+fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
+    let sum: Vector3<f64> = points.iter().map(|p| p.coords).sum();
+    Point3::from(sum / points.len().max(1) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::CameraIntrinsics;
+
+    /// The surface of an L-shaped block (no symmetry but the identity) 12 × 4 × 2 cm: 3,000
+    /// points drawn uniformly on the faces of its two arms, those inside the other arm
+    /// dropped (a regular grid would let ICP lock one spacing off).
+    fn l_block() -> FitModel {
+        use rand::{Rng, SeedableRng};
+        let arms = [
+            (Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.12, 0.012, 0.02)),
+            (Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.012, 0.04, 0.02)),
+        ];
+        let inside = |p: &Vector3<f64>, (lo, hi): &(Vector3<f64>, Vector3<f64>)| {
+            (0..3).all(|i| p[i] > lo[i] + 1e-9 && p[i] < hi[i] - 1e-9)
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut points = Vec::new();
+        while points.len() < 3000 {
+            let (k, axis) = (rng.random_range(0..2), rng.random_range(0..3));
+            let (lo, hi) = arms[k];
+            let mut p: Vector3<f64> = Vector3::from_fn(|i, _| rng.random_range(lo[i]..hi[i]));
+            p[axis] = if rng.random() { lo[axis] } else { hi[axis] };
+            // Faces by area: keep a draw on face `axis` in proportion to its area.
+            let area = (0..3)
+                .filter(|&i| i != axis)
+                .map(|i| hi[i] - lo[i])
+                .product::<f64>();
+            if rng.random::<f64>() * 0.12 * 0.04 > area || inside(&p, &arms[1 - k]) {
+                continue;
+            }
+            points.push(Point3::from(p - Vector3::new(0.05, 0.02, 0.01)));
+        }
+        FitModel::new(ModelPoints::new("l_block", points).unwrap())
+    }
+
+    /// A depth image of the model's points at `pose` (nearest point per pixel) and the
+    /// visible points, as a camera would see them.
+    fn view(model: &FitModel, pose: &Isometry3<f64>) -> (RgbdFrame, Vec<Point3<f64>>) {
+        let intrinsics = CameraIntrinsics::hsr_xtion();
+        let (w, h) = (intrinsics.width as usize, intrinsics.height as usize);
+        let mut depth = vec![0.0f32; w * h];
+        let mut nearest: Vec<Option<Point3<f64>>> = vec![None; w * h];
+        for m in model.points.points() {
+            let c = pose * m;
+            // Splat 5 × 5 pixels so the sparse model reads as a closed surface.
+            let Some(uv) = intrinsics.project(&c) else {
+                continue;
+            };
+            for du in -2..=2 {
+                for dv in -2..=2 {
+                    let (u, v) = (uv.x.round() as i64 + du, uv.y.round() as i64 + dv);
+                    if u < 0 || v < 0 || u >= w as i64 || v >= h as i64 {
+                        continue;
+                    }
+                    let i = v as usize * w + u as usize;
+                    if depth[i] == 0.0 || (c.z as f32) < depth[i] {
+                        depth[i] = c.z as f32;
+                        nearest[i] = Some(c);
+                    }
+                }
+            }
+        }
+        let mut seen: Vec<Point3<f64>> = nearest.into_iter().flatten().collect();
+        seen.dedup();
+        let frame = RgbdFrame::new(intrinsics, vec![128; w * h * 3], depth).unwrap();
+        (frame, seen)
+    }
+
+    fn truth() -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::new(0.02, -0.01, 0.6),
+            UnitQuaternion::from_euler_angles(0.4, -0.3, 0.8),
+        )
+    }
+
+    fn angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+        a.rotation.angle_to(&b.rotation)
+    }
+
+    #[test]
+    fn the_24_axis_turns_are_distinct_proper_rotations() {
+        let turns = axis_turns();
+        assert_eq!(turns.len(), 24);
+        assert_eq!(turns[0], Rotation3::identity());
+        for (i, a) in turns.iter().enumerate() {
+            assert!((a.matrix().determinant() - 1.0).abs() < 1e-12);
+            for b in &turns[i + 1..] {
+                assert!(a.angle_to(b) > 1.0, "two turns coincide");
+            }
+        }
+    }
+
+    #[test]
+    fn random_turns_are_rotations_fixed_by_the_seed() {
+        let turns = random_turns(16, 9);
+        assert_eq!(turns, random_turns(16, 9));
+        assert_ne!(turns, random_turns(16, 10));
+        for t in &turns {
+            assert!((t.matrix().determinant() - 1.0).abs() < 1e-9);
+            assert!((t.matrix() * t.matrix().transpose() - Matrix3::identity()).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn normals_of_a_sphere_point_along_its_radii() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let points: Vec<Point3<f64>> = (0..2000)
+            .map(|_| {
+                let v = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                Point3::from(v.normalize() * 0.05)
+            })
+            .collect();
+        let model = FitModel::new(ModelPoints::new("sphere", points).unwrap());
+        for (p, n) in model.points.points().iter().zip(&model.normals) {
+            let cos = n.dot(&p.coords.normalize()).abs();
+            assert!(cos > 10f64.to_radians().cos(), "{cos} at {p}");
+        }
+    }
+
+    #[test]
+    fn icp_converges_from_a_small_offset() {
+        let model = l_block();
+        let truth = truth();
+        let observed: Vec<_> = model.points.points().iter().map(|p| truth * p).collect();
+        let offset = Isometry3::from_parts(
+            Translation3::new(0.005, -0.004, 0.003),
+            UnitQuaternion::from_euler_angles(0.08, -0.05, 0.1),
+        );
+        let found = icp(&model, &observed, &(truth * offset), 30, 0.05);
+        assert!(angle(&found, &truth) < 1e-3, "{}", angle(&found, &truth));
+        assert!((found.translation.vector - truth.translation.vector).norm() < 1e-4);
+    }
+
+    #[test]
+    fn a_pose_off_by_a_half_turn_and_a_shift_is_brought_back() {
+        let model = l_block();
+        let truth = truth();
+        let (frame, seen) = view(&model, &truth);
+        // The network's pose: turned 170° about the model's z axis and 1 cm off.
+        let off = Isometry3::from_parts(
+            Translation3::new(0.01, 0.0, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 170f64.to_radians()),
+        );
+        let estimate = truth * off;
+        let fit = fit_to_depth(&model, &seen, &frame, &estimate, &DepthFitConfig::default());
+        assert!(
+            angle(&fit.pose, &truth) < 2f64.to_radians(),
+            "{}",
+            angle(&fit.pose, &truth)
+        );
+        let offset = (fit.pose.translation.vector - truth.translation.vector).norm();
+        assert!(
+            offset < 0.002,
+            "{offset} m, {} rad",
+            angle(&fit.pose, &truth)
+        );
+        // Without the turns ICP stays near the wrong start.
+        let alone = DepthFitConfig {
+            axis_turns: false,
+            ..DepthFitConfig::default()
+        };
+        let stuck = fit_to_depth(&model, &seen, &frame, &estimate, &alone);
+        assert!(angle(&stuck.pose, &truth) > 1.0);
+        assert!(stuck.score > fit.score);
+    }
+
+    #[test]
+    fn a_pose_in_front_of_the_measured_surface_scores_worse() {
+        let model = l_block();
+        let truth = truth();
+        let (frame, seen) = view(&model, &truth);
+        let config = DepthFitConfig::default();
+        let at_truth = score(&model, &seen, &frame, &truth, &config);
+        assert!(at_truth < 0.002, "{at_truth}");
+        // Pushed 3 cm toward the camera: the surface stands in front of what was measured.
+        let nearer = Translation3::new(0.0, 0.0, -0.03) * truth;
+        assert!(score(&model, &seen, &frame, &nearer, &config) > at_truth + 0.01);
+    }
+}
