@@ -23,7 +23,8 @@ pub struct DepthFitConfig {
     pub coarse_iterations: usize,
     pub coarse_points: usize,
     pub coarse_correspondence: f64,
-    /// The best-scoring coarse fits refined on all points.
+    /// The network's start and the best-scoring coarse fits of the others, refined on all
+    /// points (this many in all).
     pub refined_starts: usize,
     /// Fine ICP iterations.
     pub iterations: usize,
@@ -40,6 +41,9 @@ pub struct DepthFitConfig {
     pub free_space_weight: f64,
     /// Start from the pose's 23 axis turns too (else from the pose only).
     pub axis_turns: bool,
+    /// A turned start wins only if it scores better than the network's own start by more
+    /// than this, metres.
+    pub turn_margin: f64,
     /// Starts from this many more turns, drawn uniformly from `seed` (the same every call).
     pub random_turns: usize,
     pub seed: u64,
@@ -51,16 +55,17 @@ pub struct DepthFitConfig {
 impl Default for DepthFitConfig {
     fn default() -> Self {
         Self {
-            coarse_iterations: 20,
-            coarse_points: 100,
+            coarse_iterations: 15,
+            coarse_points: 60,
             coarse_correspondence: 0.1,
             refined_starts: 3,
-            iterations: 20,
+            iterations: 15,
             max_correspondence: 0.02,
             score_truncation: 0.01,
             free_space_margin: 0.01,
             free_space_weight: 0.05,
             axis_turns: true,
+            turn_margin: 0.0005,
             random_turns: 0,
             seed: 1,
             reject_above: None,
@@ -83,6 +88,7 @@ impl DepthFitConfig {
             ("max_correspondence", self.max_correspondence),
             ("score_truncation", self.score_truncation),
             ("free_space_margin", self.free_space_margin),
+            ("turn_margin", self.turn_margin.max(f64::MIN_POSITIVE)),
             ("reject_above", self.reject_above.unwrap_or(1.0)),
         ];
         for (field, value) in positive {
@@ -177,29 +183,37 @@ pub fn fit_to_depth(
             );
             DepthFit {
                 pose,
-                score: score(model, &coarse, frame, &pose, config),
+                score: score(model, &coarse, frame, &pose, config, step),
             }
         })
         .collect();
-    candidates.sort_by(|a, b| a.score.total_cmp(&b.score));
-    candidates
+    let refine = |c: &DepthFit| {
+        let pose = icp(
+            model,
+            observed,
+            &c.pose,
+            config.iterations,
+            config.max_correspondence,
+        );
+        DepthFit {
+            pose,
+            score: score(model, observed, frame, &pose, config, 1),
+        }
+    };
+    // The network's own start (the first) is always refined: where the geometry cannot tell
+    // a turn from it (a box's half turn), the colour that chose it decides.
+    let own = refine(&candidates[0]);
+    let mut others = candidates.split_off(1);
+    others.sort_by(|a, b| a.score.total_cmp(&b.score));
+    let best = others
         .iter()
-        .take(config.refined_starts.max(1))
-        .map(|c| {
-            let pose = icp(
-                model,
-                observed,
-                &c.pose,
-                config.iterations,
-                config.max_correspondence,
-            );
-            DepthFit {
-                pose,
-                score: score(model, observed, frame, &pose, config),
-            }
-        })
-        .min_by(|a, b| a.score.total_cmp(&b.score))
-        .expect("at least the identity start")
+        .take(config.refined_starts.saturating_sub(1))
+        .map(refine)
+        .min_by(|a, b| a.score.total_cmp(&b.score));
+    match best {
+        Some(turned) if turned.score + config.turn_margin < own.score => turned,
+        _ => own,
+    }
 }
 
 /// `n` rotations uniform over SO(3) (Shoemake's unit quaternions), the same for one seed.
@@ -300,13 +314,14 @@ fn icp(
 }
 
 /// Mean truncated distance of the observed points to the posed model plus the weighted share
-/// of model points in observed free space.
+/// of model points in observed free space (every `model_stride`-th model point checked).
 fn score(
     model: &FitModel,
     observed: &[Point3<f64>],
     frame: &RgbdFrame,
     pose: &Isometry3<f64>,
     config: &DepthFitConfig,
+    model_stride: usize,
 ) -> f64 {
     let inverse = pose.inverse();
     let fit = observed
@@ -318,19 +333,23 @@ fn score(
         .sum::<f64>()
         / observed.len().max(1) as f64;
     let width = frame.width() as usize;
-    let in_free_space = model
+    let checked: Vec<&Point3<f64>> = model
         .points
         .points()
         .iter()
+        .step_by(model_stride.max(1))
+        .collect();
+    let in_free_space = checked
+        .iter()
         .filter(|m| {
-            let c = pose * *m;
+            let c = pose * **m;
             frame.intrinsics.pixel_of(&c).is_some_and(|(u, v)| {
                 let depth = f64::from(frame.depth[v as usize * width + u as usize]);
                 depth > 0.0 && c.z < depth - config.free_space_margin
             })
         })
         .count();
-    fit + config.free_space_weight * in_free_space as f64 / model.points.points().len() as f64
+    fit + config.free_space_weight * in_free_space as f64 / checked.len().max(1) as f64
 }
 
 fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
@@ -513,10 +532,10 @@ mod tests {
         let truth = truth();
         let (frame, seen) = view(&model, &truth);
         let config = DepthFitConfig::default();
-        let at_truth = score(&model, &seen, &frame, &truth, &config);
+        let at_truth = score(&model, &seen, &frame, &truth, &config, 1);
         assert!(at_truth < 0.002, "{at_truth}");
         // Pushed 3 cm toward the camera: the surface stands in front of what was measured.
         let nearer = Translation3::new(0.0, 0.0, -0.03) * truth;
-        assert!(score(&model, &seen, &frame, &nearer, &config) > at_truth + 0.01);
+        assert!(score(&model, &seen, &frame, &nearer, &config, 1) > at_truth + 0.01);
     }
 }

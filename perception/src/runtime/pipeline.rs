@@ -6,6 +6,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
 
 use crate::error::{PerceptionError, Result};
 use crate::frame::RgbdFrame;
@@ -347,8 +348,9 @@ impl PoseEstimator {
         let t2 = Instant::now();
         let fits: Vec<Option<DepthFit>> = match &self.config.depth_fit {
             None => vec![None; b],
+            // Objects are independent: one per core.
             Some(fit) => batch
-                .iter()
+                .par_iter()
                 .zip(&current)
                 .map(|((_, class, input), c)| {
                     let observed: Vec<Point3<f64>> = input
