@@ -163,6 +163,7 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
                 "rotation_wxyz": quaternion_wxyz(&found.per_pixel.rotation),
                 "translation": found.per_pixel.translation.vector.as_slice(),
             },
+            "depth_fit_score": found.depth_fit_score,
         }),
         Err(reason) => {
             json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason })
