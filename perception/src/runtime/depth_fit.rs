@@ -44,6 +44,9 @@ pub struct DepthFitConfig {
     /// A turned start wins only if it scores better than the network's own start by more
     /// than this, metres.
     pub turn_margin: f64,
+    /// The network's own start scoring this or better is kept without trying the turns,
+    /// metres (0: always search).
+    pub accept_below: f64,
     /// Starts from this many more turns, drawn uniformly from `seed` (the same every call).
     pub random_turns: usize,
     pub seed: u64,
@@ -66,6 +69,7 @@ impl Default for DepthFitConfig {
             free_space_weight: 0.05,
             axis_turns: true,
             turn_margin: 0.0005,
+            accept_below: 0.0025,
             random_turns: 0,
             seed: 1,
             reject_above: None,
@@ -89,6 +93,7 @@ impl DepthFitConfig {
             ("score_truncation", self.score_truncation),
             ("free_space_margin", self.free_space_margin),
             ("turn_margin", self.turn_margin.max(f64::MIN_POSITIVE)),
+            ("accept_below", self.accept_below.max(f64::MIN_POSITIVE)),
             ("reject_above", self.reject_above.unwrap_or(1.0)),
         ];
         for (field, value) in positive {
@@ -166,27 +171,24 @@ pub fn fit_to_depth(
     turns.extend(random_turns(config.random_turns, config.seed));
     let step = observed.len().div_ceil(config.coarse_points).max(1);
     let coarse: Vec<Point3<f64>> = observed.iter().step_by(step).copied().collect();
-    let mut candidates: Vec<DepthFit> = turns
-        .iter()
-        .map(|turn| {
-            // Turned about the model's centroid, so the start keeps the network's position.
-            let about_centre = Translation3::from(centre.coords)
-                * UnitQuaternion::from_rotation_matrix(turn)
-                * Translation3::from(-centre.coords);
-            let start = pose * about_centre;
-            let pose = icp(
-                model,
-                &coarse,
-                &start,
-                config.coarse_iterations,
-                config.coarse_correspondence,
-            );
-            DepthFit {
-                pose,
-                score: score(model, &coarse, frame, &pose, config, step),
-            }
-        })
-        .collect();
+    let coarse_fit = |turn: &Rotation3<f64>| {
+        // Turned about the model's centroid, so the start keeps the network's position.
+        let about_centre = Translation3::from(centre.coords)
+            * UnitQuaternion::from_rotation_matrix(turn)
+            * Translation3::from(-centre.coords);
+        let start = pose * about_centre;
+        let pose = icp(
+            model,
+            &coarse,
+            &start,
+            config.coarse_iterations,
+            config.coarse_correspondence,
+        );
+        DepthFit {
+            pose,
+            score: score(model, &coarse, frame, &pose, config, step),
+        }
+    };
     let refine = |c: &DepthFit| {
         let pose = icp(
             model,
@@ -200,10 +202,14 @@ pub fn fit_to_depth(
             score: score(model, observed, frame, &pose, config, 1),
         }
     };
-    // The network's own start (the first) is always refined: where the geometry cannot tell
-    // a turn from it (a box's half turn), the colour that chose it decides.
-    let own = refine(&candidates[0]);
-    let mut others = candidates.split_off(1);
+    // The network's own start (the identity turn) is always refined: where the geometry
+    // cannot tell a turn from it (a box's half turn), the colour that chose it decides; a fit
+    // that good already needs no search.
+    let own = refine(&coarse_fit(&Rotation3::identity()));
+    if own.score <= config.accept_below {
+        return own;
+    }
+    let mut others: Vec<DepthFit> = turns.iter().skip(1).map(coarse_fit).collect();
     others.sort_by(|a, b| a.score.total_cmp(&b.score));
     let best = others
         .iter()
