@@ -89,18 +89,18 @@ provenance:
       variant: iterative
       embedding:
         widths:
+        - 16
         - 32
         - 64
         - 128
-        - 256
         blocks:
         - 2
         - 2
         - 2
         - 2
-        psp_out: 512
+        psp_out: 128
         up:
-        - 128
+        - 32
         - 32
         - 32
         dim: 32
@@ -113,20 +113,20 @@ provenance:
       - 32
       - 64
       fusion:
-      - 256
-      - 512
-      heads:
-      - 256
       - 128
+      - 256
+      heads:
+      - 128
+      - 64
       refiner_heads:
       - 256
       - 128
       segmentation:
         widths:
+        - 8
         - 16
         - 32
         - 64
-        - 128
         input_height: 240
         input_width: 320
     train:
@@ -149,14 +149,14 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: 350112bf1d2a6db121da29f5fb0a439cc5de8299
-  export_commit: 350112bf1d2a6db121da29f5fb0a439cc5de8299
-  steps: 4947
-  wall_time_s: 5700.2
+  commit: fbe70ba0adece9dea33e3e4634ae1cf79c5cf3a2+dirty
+  export_commit: 581ee23893f9433f452603cd4b503196b09dcfde
+  steps: 7042
+  wall_time_s: 2200.6
   parity_max_abs:
-    estimator: 4.76837158203125e-06
-    segmentation: 6.973743438720703e-06
-    refiner: 8.940696716308594e-08
+    estimator: 2.86102294921875e-06
+    segmentation: 1.52587890625e-05
+    refiner: 1.4901161193847656e-07
 metrics:
   gt:
     masks: gt
@@ -165,150 +165,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 86.38808428005558
-        adds_below_2cm: 84.34343434343434
-        addx_auc: 62.92108174502076
-        add_auc: 42.69088516308217
-        addx_below_0.1d: 46.21212121212121
-        rotation_error_median_deg: 100.6941212877772
+        adds_auc: 86.66761674935375
+        adds_below_2cm: 84.59595959595958
+        addx_auc: 65.10040847412083
+        add_auc: 46.23555395909369
+        addx_below_0.1d: 46.717171717171716
+        rotation_error_median_deg: 88.20637518613547
       obj_000001:
         instances: 78
-        adds_auc: 90.31047340080681
+        adds_auc: 91.88820679975075
         adds_below_2cm: 96.15384615384616
-        addx_auc: 90.31047340080681
-        add_auc: 31.44543035265302
-        addx_below_0.1d: 91.02564102564102
-        rotation_error_median_deg: 172.0334936388567
+        addx_auc: 91.88820679975075
+        add_auc: 41.52919313474588
+        addx_below_0.1d: 94.87179487179486
+        rotation_error_median_deg: 142.09357701479362
       obj_000002:
         instances: 85
-        adds_auc: 84.45419656572733
-        adds_below_2cm: 81.17647058823529
-        addx_auc: 57.56179999082973
-        add_auc: 57.56179999082973
-        addx_below_0.1d: 17.647058823529413
-        rotation_error_median_deg: 34.546619788159575
+        adds_auc: 83.94391809609
+        adds_below_2cm: 83.52941176470588
+        addx_auc: 54.46184284898283
+        add_auc: 54.46184284898283
+        addx_below_0.1d: 16.470588235294116
+        rotation_error_median_deg: 40.792189112282955
       obj_000003:
         instances: 78
-        adds_auc: 91.04664076170741
+        adds_auc: 91.94388425703404
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.04664076170741
-        add_auc: 48.755566305519565
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 166.64600232496565
+        addx_auc: 91.94388425703404
+        add_auc: 48.07597714841281
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 130.27470723101678
       obj_000004:
         instances: 73
-        adds_auc: 90.03051188906997
-        adds_below_2cm: 87.67123287671232
-        addx_auc: 43.91467441761433
-        add_auc: 43.91467441761433
-        addx_below_0.1d: 32.87671232876712
-        rotation_error_median_deg: 63.93271286017743
+        adds_auc: 87.54245338264714
+        adds_below_2cm: 79.45205479452055
+        addx_auc: 53.78663250908448
+        add_auc: 53.78663250908448
+        addx_below_0.1d: 26.027397260273972
+        rotation_error_median_deg: 28.179394494747214
       obj_000005:
         instances: 82
-        adds_auc: 78.55600671381276
-        adds_below_2cm: 62.19512195121951
-        addx_auc: 35.411659070508236
-        add_auc: 35.411659070508236
-        addx_below_0.1d: 3.6585365853658534
-        rotation_error_median_deg: 77.12623520802356
+        adds_auc: 79.9683741239828
+        adds_below_2cm: 68.29268292682927
+        addx_auc: 37.912907393120186
+        add_auc: 37.912907393120186
+        addx_below_0.1d: 10.975609756097562
+        rotation_error_median_deg: 74.59430471034658
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 88.5339699752624
-        adds_below_2cm: 90.65656565656566
-        addx_auc: 65.06249865454909
-        add_auc: 46.88864063144288
-        addx_below_0.1d: 49.24242424242424
-        rotation_error_median_deg: 99.81178747590872
+        adds_auc: 84.03610337808986
+        adds_below_2cm: 79.7979797979798
+        addx_auc: 60.886961605042956
+        add_auc: 42.51035180600803
+        addx_below_0.1d: 27.525252525252526
+        rotation_error_median_deg: 111.64305594121547
       obj_000001:
         instances: 78
-        adds_auc: 91.34275142852627
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 91.34275142852627
-        add_auc: 42.92105376808566
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 146.1648135022679
+        adds_auc: 84.40468022768403
+        adds_below_2cm: 96.15384615384616
+        addx_auc: 84.40468022768403
+        add_auc: 35.63195126693951
+        addx_below_0.1d: 3.8461538461538463
+        rotation_error_median_deg: 121.38866919763299
       obj_000002:
         instances: 85
-        adds_auc: 86.32894491421067
-        adds_below_2cm: 85.88235294117646
-        addx_auc: 61.334332055372556
-        add_auc: 61.334332055372556
-        addx_below_0.1d: 23.52941176470588
-        rotation_error_median_deg: 34.91453219740065
+        adds_auc: 84.86680688085002
+        adds_below_2cm: 87.05882352941177
+        addx_auc: 56.332867574005576
+        add_auc: 56.332867574005576
+        addx_below_0.1d: 22.35294117647059
+        rotation_error_median_deg: 40.146998406929434
       obj_000003:
         instances: 78
-        adds_auc: 91.93141715066054
+        adds_auc: 91.93626661064508
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.93141715066054
-        add_auc: 49.55423914728251
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 146.54285242887786
+        addx_auc: 91.93626661064508
+        add_auc: 48.86602734343651
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 154.89993413275937
       obj_000004:
         instances: 73
-        adds_auc: 92.04015657766892
-        adds_below_2cm: 90.41095890410958
-        addx_auc: 42.094927408822485
-        add_auc: 42.094927408822485
-        addx_below_0.1d: 35.61643835616438
-        rotation_error_median_deg: 163.5282419938096
+        adds_auc: 78.05980719435932
+        adds_below_2cm: 35.61643835616438
+        addx_auc: 33.25668374398569
+        add_auc: 33.25668374398569
+        addx_below_0.1d: 2.73972602739726
+        rotation_error_median_deg: 169.99719333339624
       obj_000005:
         instances: 82
-        adds_auc: 83.11364503831936
-        adds_below_2cm: 86.58536585365853
-        addx_auc: 41.63647645568563
-        add_auc: 41.63647645568563
-        addx_below_0.1d: 7.317073170731707
-        rotation_error_median_deg: 73.7379930780435
+        adds_auc: 81.78431916303303
+        adds_below_2cm: 80.48780487804879
+        addx_auc: 41.05715912078395
+        add_auc: 41.05715912078395
+        addx_below_0.1d: 19.51219512195122
+        rotation_error_median_deg: 77.2813174599567
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 88.6478751996382
-        adds_below_2cm: 92.17171717171718
-        addx_auc: 65.57704472597558
-        add_auc: 45.117830690620394
-        addx_below_0.1d: 50.252525252525245
-        rotation_error_median_deg: 107.84708053011121
+        adds_auc: 87.14415889923266
+        adds_below_2cm: 88.88888888888889
+        addx_auc: 65.7823111363814
+        add_auc: 45.73439973144177
+        addx_below_0.1d: 49.24242424242424
+        rotation_error_median_deg: 98.87302643628566
       obj_000001:
         instances: 78
-        adds_auc: 91.21967030414369
+        adds_auc: 91.83520121559219
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.21967030414369
-        add_auc: 31.77121897531266
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 172.16149520101226
+        addx_auc: 91.83520121559219
+        add_auc: 33.86851242321494
+        addx_below_0.1d: 94.87179487179486
+        rotation_error_median_deg: 171.61319870808677
       obj_000002:
         instances: 85
-        adds_auc: 85.7198713737751
-        adds_below_2cm: 88.23529411764706
-        addx_auc: 58.987048120872096
-        add_auc: 58.987048120872096
-        addx_below_0.1d: 17.647058823529413
-        rotation_error_median_deg: 42.605129809415786
+        adds_auc: 84.29899797207361
+        adds_below_2cm: 90.58823529411765
+        addx_auc: 54.50882259390292
+        add_auc: 54.50882259390292
+        addx_below_0.1d: 15.294117647058824
+        rotation_error_median_deg: 39.22099016680513
       obj_000003:
         instances: 78
-        adds_auc: 92.15405286375812
+        adds_auc: 91.88165534954909
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.15405286375812
-        add_auc: 49.28799184149209
-        addx_below_0.1d: 91.02564102564102
-        rotation_error_median_deg: 168.3414226710198
+        addx_auc: 91.88165534954909
+        add_auc: 49.6307440733646
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 166.56179691854643
       obj_000004:
         instances: 73
-        adds_auc: 92.65721360543175
-        adds_below_2cm: 91.78082191780823
-        addx_auc: 47.13563318340545
-        add_auc: 47.13563318340545
-        addx_below_0.1d: 42.465753424657535
-        rotation_error_median_deg: 64.69646171706461
+        adds_auc: 88.28791261947303
+        adds_below_2cm: 82.1917808219178
+        addx_auc: 54.39412736492264
+        add_auc: 54.39412736492264
+        addx_below_0.1d: 32.87671232876712
+        rotation_error_median_deg: 28.46171180439023
       obj_000005:
         instances: 82
-        adds_auc: 83.60071895403196
-        adds_below_2cm: 89.02439024390245
-        addx_auc: 41.85671228269099
-        add_auc: 41.85671228269099
-        addx_below_0.1d: 10.975609756097562
-        rotation_error_median_deg: 82.73118421038029
+        adds_auc: 81.357678785839
+        adds_below_2cm: 79.26829268292683
+        addx_auc: 40.74589969393193
+        add_auc: 40.74589969393193
+        addx_below_0.1d: 18.29268292682927
+        rotation_error_median_deg: 77.18550815466179
   net:
     masks: net
     split: test
@@ -316,147 +316,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 71.71255780926906
-        adds_below_2cm: 65.15151515151516
-        addx_auc: 47.22912353220855
-        add_auc: 30.738413159995147
-        addx_below_0.1d: 27.525252525252526
-        rotation_error_median_deg: 116.89624739330877
+        adds_auc: 81.73342729544245
+        adds_below_2cm: 75.0
+        addx_auc: 60.152403124083186
+        add_auc: 41.70787951499756
+        addx_below_0.1d: 42.92929292929293
+        rotation_error_median_deg: 91.05190802808718
       obj_000001:
         instances: 78
-        adds_auc: 77.50182269532581
-        adds_below_2cm: 73.07692307692307
-        addx_auc: 77.50182269532581
-        add_auc: 24.765210880013193
-        addx_below_0.1d: 58.97435897435898
-        rotation_error_median_deg: 166.25394676473306
+        adds_auc: 88.20269959704821
+        adds_below_2cm: 87.17948717948718
+        addx_auc: 88.20269959704821
+        add_auc: 38.375880029516566
+        addx_below_0.1d: 84.61538461538461
+        rotation_error_median_deg: 137.28669576231292
       obj_000002:
         instances: 85
-        adds_auc: 68.87803616353636
-        adds_below_2cm: 55.294117647058826
-        addx_auc: 38.59995881068208
-        add_auc: 38.59995881068208
-        addx_below_0.1d: 11.76470588235294
-        rotation_error_median_deg: 55.51207129293249
+        adds_auc: 80.42201621814216
+        adds_below_2cm: 69.41176470588235
+        addx_auc: 49.13787755462201
+        add_auc: 49.13787755462201
+        addx_below_0.1d: 16.470588235294116
+        rotation_error_median_deg: 43.00457501453566
       obj_000003:
         instances: 78
-        adds_auc: 64.80971536479629
-        adds_below_2cm: 65.38461538461539
-        addx_auc: 64.80971536479629
-        add_auc: 34.25370923060612
-        addx_below_0.1d: 47.43589743589743
-        rotation_error_median_deg: 157.8589316790199
+        adds_auc: 88.72469302283905
+        adds_below_2cm: 88.46153846153845
+        addx_auc: 88.72469302283905
+        add_auc: 45.72073154079621
+        addx_below_0.1d: 84.61538461538461
+        rotation_error_median_deg: 135.57256939428703
       obj_000004:
         instances: 73
-        adds_auc: 81.35435297369145
-        adds_below_2cm: 79.45205479452055
-        addx_auc: 32.60126968583998
-        add_auc: 32.60126968583998
-        addx_below_0.1d: 17.80821917808219
-        rotation_error_median_deg: 123.35156774916015
+        adds_auc: 79.33811932554366
+        adds_below_2cm: 65.75342465753424
+        addx_auc: 45.53665638417427
+        add_auc: 45.53665638417427
+        addx_below_0.1d: 21.91780821917808
+        rotation_error_median_deg: 29.345374422395256
       obj_000005:
         instances: 82
-        adds_auc: 69.77114147233755
-        adds_below_2cm: 54.87804878048781
-        addx_auc: 27.642157685036334
-        add_auc: 27.642157685036334
-        addx_below_0.1d: 3.6585365853658534
-        rotation_error_median_deg: 94.03363333919582
+        adds_auc: 74.72103989158249
+        adds_below_2cm: 64.63414634146342
+        addx_auc: 34.34951645688966
+        add_auc: 34.34951645688966
+        addx_below_0.1d: 9.75609756097561
+        rotation_error_median_deg: 84.00999998364924
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 73.87098793854688
-        adds_below_2cm: 70.45454545454545
-        addx_auc: 50.79423928701621
-        add_auc: 36.581403483958006
-        addx_below_0.1d: 34.090909090909086
-        rotation_error_median_deg: 102.93495034835257
+        adds_auc: 79.58628948788227
+        adds_below_2cm: 70.2020202020202
+        addx_auc: 56.5652611887813
+        add_auc: 38.63012800729787
+        addx_below_0.1d: 24.242424242424242
+        rotation_error_median_deg: 114.65325078811803
       obj_000001:
         instances: 78
-        adds_auc: 79.33328439014193
-        adds_below_2cm: 76.92307692307693
-        addx_auc: 79.33328439014193
-        add_auc: 36.00487034741401
-        addx_below_0.1d: 65.38461538461539
-        rotation_error_median_deg: 138.63516702788525
+        adds_auc: 81.39754759559573
+        adds_below_2cm: 87.17948717948718
+        addx_auc: 81.39754759559573
+        add_auc: 33.8058632623814
+        addx_below_0.1d: 5.128205128205128
+        rotation_error_median_deg: 122.8523520944139
       obj_000002:
         instances: 85
-        adds_auc: 71.80134634667237
-        adds_below_2cm: 61.1764705882353
-        addx_auc: 41.938473108457025
-        add_auc: 41.938473108457025
-        addx_below_0.1d: 14.117647058823529
-        rotation_error_median_deg: 56.02471341535755
+        adds_auc: 81.34790122653823
+        adds_below_2cm: 74.11764705882354
+        addx_auc: 50.752642574681836
+        add_auc: 50.752642574681836
+        addx_below_0.1d: 16.470588235294116
+        rotation_error_median_deg: 40.42290439622671
       obj_000003:
         instances: 78
-        adds_auc: 65.46028716371805
-        adds_below_2cm: 67.94871794871796
-        addx_auc: 65.46028716371805
-        add_auc: 37.60808055028927
-        addx_below_0.1d: 53.84615384615385
-        rotation_error_median_deg: 125.76254174293558
+        adds_auc: 88.67677959331073
+        adds_below_2cm: 88.46153846153845
+        addx_auc: 88.67677959331073
+        add_auc: 45.98975311936124
+        addx_below_0.1d: 83.33333333333334
+        rotation_error_median_deg: 158.23683860095974
       obj_000004:
         instances: 73
-        adds_auc: 83.92044058553145
-        adds_below_2cm: 82.1917808219178
-        addx_auc: 40.44518536184803
-        add_auc: 40.44518536184803
-        addx_below_0.1d: 34.24657534246575
-        rotation_error_median_deg: 122.25137937215757
+        adds_auc: 71.23652768822645
+        adds_below_2cm: 26.027397260273972
+        addx_auc: 28.29254086195563
+        add_auc: 28.29254086195563
+        addx_below_0.1d: 0.0
+        rotation_error_median_deg: 171.11335187995903
       obj_000005:
         instances: 82
-        adds_auc: 73.15704049752469
-        adds_below_2cm: 65.85365853658537
-        addx_auc: 31.684876095501856
-        add_auc: 31.684876095501856
-        addx_below_0.1d: 6.097560975609756
-        rotation_error_median_deg: 90.00375614078601
+        adds_auc: 77.14968401171343
+        adds_below_2cm: 71.95121951219512
+        addx_auc: 37.188521135210884
+        add_auc: 37.188521135210884
+        addx_below_0.1d: 15.853658536585366
+        rotation_error_median_deg: 81.70259852654473
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 74.31516756314142
-        adds_below_2cm: 70.45454545454545
-        addx_auc: 49.72297035356538
-        add_auc: 32.900483403701415
-        addx_below_0.1d: 32.323232323232325
-        rotation_error_median_deg: 122.89021351164405
+        adds_auc: 82.44584489628762
+        adds_below_2cm: 78.28282828282829
+        addx_auc: 60.86749409327445
+        add_auc: 41.61305709545791
+        addx_below_0.1d: 42.42424242424242
+        rotation_error_median_deg: 104.63418441024588
       obj_000001:
         instances: 78
-        adds_auc: 79.67516331743607
-        adds_below_2cm: 76.92307692307693
-        addx_auc: 79.67516331743607
-        add_auc: 26.275182364893702
-        addx_below_0.1d: 64.1025641025641
-        rotation_error_median_deg: 166.12225104714904
+        adds_auc: 88.15449990170323
+        adds_below_2cm: 87.17948717948718
+        addx_auc: 88.15449990170323
+        add_auc: 32.86009876778893
+        addx_below_0.1d: 84.61538461538461
+        rotation_error_median_deg: 169.34691906484593
       obj_000002:
         instances: 85
-        adds_auc: 71.91360593517857
-        adds_below_2cm: 62.35294117647059
-        addx_auc: 40.716671567061255
-        add_auc: 40.716671567061255
-        addx_below_0.1d: 12.941176470588237
-        rotation_error_median_deg: 64.67741086855334
+        adds_auc: 80.91525525249374
+        adds_below_2cm: 75.29411764705883
+        addx_auc: 49.0361202773113
+        add_auc: 49.0361202773113
+        addx_below_0.1d: 11.76470588235294
+        rotation_error_median_deg: 44.20543842429812
       obj_000003:
         instances: 78
-        adds_auc: 65.98363782995834
-        adds_below_2cm: 64.1025641025641
-        addx_auc: 65.98363782995834
-        add_auc: 34.33280730712098
-        addx_below_0.1d: 52.56410256410257
-        rotation_error_median_deg: 156.22166278867945
+        adds_auc: 88.59020611352864
+        adds_below_2cm: 88.46153846153845
+        addx_auc: 88.59020611352864
+        add_auc: 46.89960296784608
+        addx_below_0.1d: 82.05128205128204
+        rotation_error_median_deg: 161.96083979635603
       obj_000004:
         instances: 73
-        adds_auc: 84.39245017686939
-        adds_below_2cm: 82.1917808219178
-        addx_auc: 35.02927641120127
-        add_auc: 35.02927641120127
-        addx_below_0.1d: 27.397260273972602
-        rotation_error_median_deg: 142.44256944065376
+        adds_auc: 80.12470207278868
+        adds_below_2cm: 67.12328767123287
+        addx_auc: 46.664367435254846
+        add_auc: 46.664367435254846
+        addx_below_0.1d: 20.54794520547945
+        rotation_error_median_deg: 28.2894353734778
       obj_000005:
         instances: 82
-        adds_auc: 74.1516651001764
-        adds_below_2cm: 68.29268292682927
-        addx_auc: 32.17385307203178
-        add_auc: 32.17385307203178
-        addx_below_0.1d: 7.317073170731707
-        rotation_error_median_deg: 97.3358384777254
+        adds_auc: 77.08423893193154
+        adds_below_2cm: 73.17073170731707
+        addx_auc: 37.08884204890423
+        add_auc: 37.08884204890423
+        addx_below_0.1d: 15.853658536585366
+        rotation_error_median_deg: 82.10520894544533
