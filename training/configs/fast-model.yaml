@@ -1,8 +1,8 @@
-# A latency-sized candidate for the built-in model: the compact preset with a narrower colour
-# CNN (16-32-64-128, PSP 128, up 32-32-32), fusion 128/256, heads 128 → 64 and a segmentation
-# network of half the width. Cost measured in session 3 (same machine, 2 threads, untrained
-# weights): 91 ms per five-object frame against 267 ms for the compact model, and 2.9 against
-# 1.07 estimator steps of 8 per second. Its accuracy is not measured yet (run: runs/fast).
+# The built-in model's config (models/default since 2026-12-16): the compact preset with a
+# narrower colour CNN (16-32-64-128, PSP 128, up 32-32-32), fusion 128/256, heads 128 → 64 and
+# a segmentation network of half the width. 57 ms per five-object frame in `densegrasp bench
+# perception` against 155 ms for compact, and 2.7× its training steps per second, at the same
+# per-pixel accuracy (training/README.md, "The built-in model").
 preset: compact
 seed: 1
 data:

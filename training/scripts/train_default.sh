@@ -5,7 +5,8 @@
 # segmentation network.
 # Usage: train_default.sh [DATA] [RUN_DIR] [ESTIMATOR_S] [REFINER_S] [SEG_S] [--set KEY=VALUE ...]
 # (the --set overrides apply to fresh runs only; a resumed run keeps its checkpoint's config)
-# MODEL_CONFIG picks the config of a fresh run (default: training/configs/default-model.yaml).
+# MODEL_CONFIG picks the config of a fresh run (default: training/configs/fast-model.yaml,
+# the built-in model's).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 train="$root/.venv/bin/densegrasp-train"
@@ -13,7 +14,7 @@ data="${1:-$root/data/synth}"
 run="${2:-$root/runs/default}"
 budgets=("${3:-2400}" "${4:-600}" "${5:-900}")
 shift $(( $# < 5 ? $# : 5 ))
-config="${MODEL_CONFIG:-$root/training/configs/default-model.yaml}"
+config="${MODEL_CONFIG:-$root/training/configs/fast-model.yaml}"
 
 phase() {  # STAGE BUDGET [EXTRA FLAGS]
   local stage=$1 budget=$2
