@@ -73,7 +73,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let objects = eval_objects(&estimator.model().manifest, &estimator.model().points)?;
     let mut per_pixel = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
     let mut iterative = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
-    let mut fitted = PoseEvaluator::new(objects, args.occlusion_bin)?;
+    let mut fitted = (args.runtime.depth_fit)
+        .then(|| PoseEvaluator::new(objects, args.occlusion_bin))
+        .transpose()?;
     let images = image_list(&dataset, &args)?;
     let bar = progress_bar(images.len());
     let mut timing_sum = StageTimings::default();
@@ -127,7 +129,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             per_pixel.process(g.obj_id, &g.pose, found.map(|f| &f.per_pixel), occlusion)?;
             let network = found.map(|f| f.network_pose());
             iterative.process(g.obj_id, &g.pose, network.as_ref(), occlusion)?;
-            fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
+            if let Some(fitted) = &mut fitted {
+                fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
+            }
             if let Some(f) = found {
                 results.push(BopResult {
                     scene_id,
@@ -151,7 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         total: timing_sum.total / n,
     };
     let (pp, it) = (per_pixel.evaluate(), iterative.evaluate());
-    let fit = args.runtime.depth_fit.then(|| fitted.evaluate());
+    let fit = fitted.map(|f| f.evaluate());
     let mut columns = vec![("pp", &pp), ("iter", &it)];
     columns.extend(fit.as_ref().map(|f| ("fit", f)));
     print_accuracy(

@@ -2,10 +2,10 @@
 //! rotation can be far off while its translation is close; ICP of the observed points onto the
 //! model, started from the pose and from its turns by the 24 rotations that map the model's
 //! axes onto themselves, finds the poses the points allow: a coarse pass from every start on a
-//! subsample with a wide correspondence radius, then the best few on all points. The winner explains the observed
-//! points best without putting model surface where the camera saw free space (a surface in
-//! front of the measured depth): the visible side alone cannot tell a pose from its mirror
-//! image, what the camera saw through can.
+//! subsample with a wide correspondence radius, then the best few on all points. The winner
+//! explains the observed points best without putting model surface where the camera saw free
+//! space (a surface in front of the measured depth): the visible side alone cannot tell a pose
+//! from its mirror image, what the camera saw through can.
 
 use nalgebra::{
     Isometry3, Matrix3, Matrix6, Point3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
@@ -47,9 +47,6 @@ pub struct DepthFitConfig {
     /// The network's own start scoring this or better is kept without trying the turns,
     /// metres (0: always search).
     pub accept_below: f64,
-    /// Starts from this many more turns, drawn uniformly from `seed` (the same every call).
-    pub random_turns: usize,
-    pub seed: u64,
     /// An object whose best score is above this is "not found": the depth does not confirm
     /// it (a mask on another object, or on the background), metres; absent: every fit stands.
     pub reject_above: Option<f64>,
@@ -70,8 +67,6 @@ impl Default for DepthFitConfig {
             axis_turns: true,
             turn_margin: 0.0005,
             accept_below: 0.0025,
-            random_turns: 0,
-            seed: 1,
             reject_above: None,
         }
     }
@@ -92,8 +87,6 @@ impl DepthFitConfig {
             ("max_correspondence", self.max_correspondence),
             ("score_truncation", self.score_truncation),
             ("free_space_margin", self.free_space_margin),
-            ("turn_margin", self.turn_margin.max(f64::MIN_POSITIVE)),
-            ("accept_below", self.accept_below.max(f64::MIN_POSITIVE)),
             ("reject_above", self.reject_above.unwrap_or(1.0)),
         ];
         for (field, value) in positive {
@@ -101,11 +94,18 @@ impl DepthFitConfig {
                 return Err((field.into(), format!("{value} must be a positive distance")));
             }
         }
-        if !(self.free_space_weight.is_finite() && self.free_space_weight >= 0.0) {
-            return Err((
-                "free_space_weight".into(),
-                format!("{} must be finite and not negative", self.free_space_weight),
-            ));
+        let not_negative = [
+            ("free_space_weight", self.free_space_weight),
+            ("turn_margin", self.turn_margin),
+            ("accept_below", self.accept_below),
+        ];
+        for (field, value) in not_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err((
+                    field.into(),
+                    format!("{value} must be finite and not negative"),
+                ));
+            }
         }
         Ok(())
     }
@@ -163,12 +163,11 @@ pub fn fit_to_depth(
     config: &DepthFitConfig,
 ) -> DepthFit {
     let centre = centroid(model.points.points());
-    let mut turns = if config.axis_turns {
+    let turns = if config.axis_turns {
         axis_turns()
     } else {
         vec![Rotation3::identity()]
     };
-    turns.extend(random_turns(config.random_turns, config.seed));
     let step = observed.len().div_ceil(config.coarse_points).max(1);
     let coarse: Vec<Point3<f64>> = observed.iter().step_by(step).copied().collect();
     let coarse_fit = |turn: &Rotation3<f64>| {
@@ -220,26 +219,6 @@ pub fn fit_to_depth(
         Some(turned) if turned.score + config.turn_margin < own.score => turned,
         _ => own,
     }
-}
-
-/// `n` rotations uniform over SO(3) (Shoemake's unit quaternions), the same for one seed.
-fn random_turns(n: usize, seed: u64) -> Vec<Rotation3<f64>> {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
-        .map(|_| {
-            let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
-            let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-            let tau = std::f64::consts::TAU;
-            let q = nalgebra::Quaternion::new(
-                b * (tau * u3).cos(),
-                a * (tau * u2).sin(),
-                a * (tau * u2).cos(),
-                b * (tau * u3).sin(),
-            );
-            UnitQuaternion::from_quaternion(q).to_rotation_matrix()
-        })
-        .collect()
 }
 
 /// The 24 proper rotations among the signed axis permutations; the identity first.
@@ -454,17 +433,6 @@ mod tests {
             for b in &turns[i + 1..] {
                 assert!(a.angle_to(b) > 1.0, "two turns coincide");
             }
-        }
-    }
-
-    #[test]
-    fn random_turns_are_rotations_fixed_by_the_seed() {
-        let turns = random_turns(16, 9);
-        assert_eq!(turns, random_turns(16, 9));
-        assert_ne!(turns, random_turns(16, 10));
-        for t in &turns {
-            assert!((t.matrix().determinant() - 1.0).abs() < 1e-9);
-            assert!((t.matrix() * t.matrix().transpose() - Matrix3::identity()).norm() < 1e-9);
         }
     }
 

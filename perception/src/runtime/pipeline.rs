@@ -86,13 +86,12 @@ impl PoseEstimator {
                 fit.validate().map_err(|(field, message)| {
                     PerceptionError::invalid(format!("runtime.depth_fit.{field}"), message)
                 })?;
-                let points = model.manifest.load_points(&model.dir)?;
                 model
                     .manifest
                     .objects
                     .iter()
-                    .zip(points)
-                    .map(|(o, p)| ModelPoints::new(&o.name, p).map(FitModel::new))
+                    .zip(&model.points)
+                    .map(|(o, p)| ModelPoints::new(&o.name, p.clone()).map(FitModel::new))
                     .collect::<Result<_>>()?
             }
         };
@@ -370,19 +369,13 @@ impl PoseEstimator {
         for (k, (det_index, _, input)) in batch.into_iter().enumerate() {
             let det = &mut detections[det_index];
             let fit = fits[k];
-            det.result = match (per_pixel[k], current[k]) {
-                (_, _)
-                    if fit
-                        .zip(reject_above)
-                        .is_some_and(|(f, limit)| f.score > limit) =>
-                {
-                    Err(format!(
-                        "the depth does not confirm the pose: fit score {:.4} m above {:.4} m",
-                        fit.map_or(0.0, |f| f.score),
-                        reject_above.unwrap_or(0.0)
-                    ))
-                }
-                (Some((first, score)), Some((last, _))) => {
+            let refused = fit.zip(reject_above).filter(|(f, limit)| f.score > *limit);
+            det.result = match (refused, per_pixel[k], current[k]) {
+                (Some((f, limit)), _, _) => Err(format!(
+                    "the depth does not confirm the pose: fit score {:.4} m above {limit:.4} m",
+                    f.score
+                )),
+                (None, Some((first, score)), Some((last, _))) => {
                     ObjectPose::new(det.obj_id, fit.map_or(last, |f| f.pose), score)
                         .map(|pose| FoundPose {
                             pose,
