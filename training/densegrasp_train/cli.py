@@ -48,6 +48,11 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="train the refiner from now on (estimator frozen) without waiting for the threshold",
     )
+    t.add_argument(
+        "--reset-refiner",
+        action="store_true",
+        help="with --init-from: a new refiner instead of the checkpoint's (estimator trained on)",
+    )
 
     e = sub.add_parser("eval", help="ADD / ADD-S / AUC of a checkpoint or of a results CSV")
     e.add_argument("--checkpoint", type=Path, help="pose checkpoint (pose_*.pt)")
@@ -105,6 +110,7 @@ def cmd_train(args) -> None:
         args.max_steps,
         args.start_refiner,
         args.init_from,
+        args.reset_refiner,
     )
     print(path)
 

@@ -280,6 +280,13 @@ class PoseRefiner(nn.Module):
         self.head_t = nn.ModuleList(
             nn.Linear(a, b) for a, b in zip(dims, [*dims[1:], num_objects * 3], strict=True)
         )
+        # Start at the identity residual: from a random initial rotation the refiner settled in
+        # a half-turn minimum (its first iteration flipped the banana, its second turned it back).
+        nn.init.zeros_(self.head_r[-1].weight)
+        nn.init.zeros_(self.head_t[-1].weight)
+        nn.init.zeros_(self.head_t[-1].bias)
+        with torch.no_grad():
+            self.head_r[-1].bias.copy_(torch.tensor([1.0, 0.0, 0.0, 0.0]).repeat(num_objects))
 
     def forward(self, points, embedding, obj_index):
         g = self.feat(points.transpose(1, 2), embedding)[:, :, None]  # [B, F, 1]

@@ -24,7 +24,7 @@ from .errors import ConfigError
 from .geometry import compose, inverse_transform_points, quaternion_to_matrix
 from .losses import estimator_loss, pose_distance, segmentation_loss
 from .metrics import auc, share_below
-from .networks import DenseFusion, Segmentation
+from .networks import DenseFusion, PoseRefiner, Segmentation
 from .runlog import atomic_torch_save, git_commit, write_curves, write_yaml
 
 log = logging.getLogger("densegrasp_train")
@@ -228,6 +228,15 @@ class PoseStage:
             self.start_refiner()
         return score
 
+    def reset_refiner(self) -> None:
+        """A new refiner (identity residual): one trained afresh on an estimator trained further
+        than the refiner it came with."""
+        if self.model.refiner is None:
+            raise ConfigError("model.variant", "only the iterative variant has a refiner")
+        self.model.refiner = PoseRefiner(self.cfg.model, len(self.objects)).to(self.device)
+        self.refiner = wrap_ddp(self.model.refiner, self.device)
+        self.optimiser = self._optimiser()
+
     def start_refiner(self) -> None:
         """Freezes the estimator and trains the refiner from now on (variant iterative)."""
         if self.model.refiner is None or self.schedule["refining"]:
@@ -352,14 +361,18 @@ def train(
     max_steps: int | None = None,
     start_refiner: bool = False,
     init_from: Path | None = None,
+    reset_refiner: bool = False,
 ) -> Path:
     """Runs (or resumes) one stage until its epochs, the time budget or max_steps run out;
     always leaves a complete checkpoint. Returns the checkpoint path. `start_refiner` starts
     the refiner stage now instead of waiting for the held-out threshold (short runs).
     `init_from` starts a fresh run (schedule, optimiser, position) from another checkpoint's
-    weights: fine-tuning, or more training under a new schedule."""
+    weights: fine-tuning, or more training under a new schedule; `reset_refiner` then replaces
+    its refiner by a new one."""
     if resume and init_from:
         raise ConfigError("init_from", "give either a checkpoint to resume or one to start from")
+    if reset_refiner and init_from is None:
+        raise ConfigError("reset_refiner", "a new refiner replaces one loaded by --init-from")
     started = time.monotonic()
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
@@ -378,6 +391,8 @@ def train(
         torch.set_rng_state(state["torch_rng"])
     if init_from is not None:
         load_weights(stage, init_from)
+    if reset_refiner and isinstance(stage, PoseStage):
+        stage.reset_refiner()
     if start_refiner and isinstance(stage, PoseStage):
         stage.start_refiner()
     if rank == 0:

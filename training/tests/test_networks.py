@@ -39,6 +39,19 @@ def test_every_variant_has_the_contract_shapes(tiny_config, variant):
         assert dq.shape == (5, 4) and dt.shape == (5, 3)
 
 
+def test_a_new_refiner_is_the_identity_residual(tiny_config):
+    """Before training, refining leaves every pose as it is, whatever the input."""
+    cfg = tiny_config()
+    model = DenseFusion(cfg.model, num_objects=3).eval()
+    n, e = cfg.data.num_points, cfg.model.embedding.dim
+    g = torch.Generator().manual_seed(1)
+    dq, dt = model.refiner(
+        torch.randn(4, n, 3, generator=g), torch.randn(4, e, n, generator=g), torch.arange(4) % 3
+    )
+    assert torch.equal(dq, torch.tensor([[1.0, 0.0, 0.0, 0.0]]).expand(4, 4))
+    assert torch.equal(dt, torch.zeros(4, 3))
+
+
 def test_batching_is_per_sample(tiny_config):
     """Each sample of a batch gets the same outputs as alone, with its own class head."""
     cfg = tiny_config()

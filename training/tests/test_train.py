@@ -100,3 +100,17 @@ def test_init_from_refuses_a_checkpoint_of_other_objects(tiny_config, tmp_path):
         train(tiny_config(), tmp_path / "b", max_steps=1, init_from=tmp_path / "other.pt")
     with pytest.raises(ConfigError, match="either"):
         train(tiny_config(), tmp_path / "c", resume=source, init_from=source)
+
+
+def test_reset_refiner_keeps_the_estimator_and_starts_a_new_refiner(tiny_config, tmp_path):
+    cfg = tiny_config("train.refine_threshold=10.0", "train.epochs=2")
+    source_path = train(cfg, tmp_path / "a", max_steps=12)
+    source = torch.load(source_path, weights_only=False)
+    fresh_dir = tmp_path / "b"
+    reset = train(tiny_config(), fresh_dir, max_steps=0, init_from=source_path, reset_refiner=True)
+    fresh = torch.load(reset, weights_only=False)
+    for key, value in fresh["stage"]["model"].items():
+        same = torch.equal(value, source["stage"]["model"][key])
+        assert same == key.startswith("estimator."), key
+    with pytest.raises(ConfigError, match="reset_refiner"):
+        train(tiny_config(), tmp_path / "c", max_steps=1, reset_refiner=True)
