@@ -15,6 +15,7 @@ from .config import Config, config_from_dict
 from .crops import PreparedObject, normalise_rgb, prepare_object, resize_nearest
 from .dataset import IMAGE_MEAN, IMAGE_STD
 from .geometry import matrix_to_quaternion, quaternion_to_matrix
+from .masks import object_masks
 from .networks import DenseFusion, Segmentation
 from .train import best_pose, refine
 
@@ -61,7 +62,8 @@ class Pipeline:
         return resize_nearest(labels, rgb.shape[0], rgb.shape[1])
 
     def masks_from_labels(self, labels: np.ndarray) -> dict:
-        return {o.obj_id: (o.obj_id, labels == k + 1) for k, o in enumerate(self.objects)}
+        masks = object_masks(labels, len(self.objects))
+        return {self.objects[c].obj_id: (self.objects[c].obj_id, m) for c, m in masks.items()}
 
     @torch.no_grad()
     def estimate(self, rgb, depth, masks: dict, camera: dict) -> dict:
