@@ -137,6 +137,9 @@ def export_model(
     extra_files: list[Path] = (),
 ) -> dict:
     """Writes the folder to OUT.tmp and renames it over OUT once complete and checked."""
+    for extra in extra_files:
+        if not Path(extra).is_file():
+            raise DataError(extra, "include", "not a file")
     pipeline, state = load_pipeline(pose_checkpoint, seg_checkpoint, data_root)
     if pipeline.segmentation is None:
         raise DataError(pose_checkpoint, "segmentation", "export needs --seg-checkpoint")
@@ -219,8 +222,11 @@ def export_model(
     }
     write_yaml(tmp / "manifest.yaml", manifest)
     for extra in extra_files:
-        if Path(extra).is_file():
-            shutil.copy(extra, tmp / Path(extra).name)
+        target = tmp / Path(extra).name
+        if target.exists():
+            shutil.rmtree(tmp)
+            raise DataError(extra, "include", f"{target.name} is a file of the model folder")
+        shutil.copy(extra, target)
     if out_dir.exists():
         shutil.rmtree(out_dir)
     tmp.rename(out_dir)

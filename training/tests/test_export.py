@@ -5,9 +5,11 @@ import json
 
 import numpy as np
 import onnxruntime as ort
+import pytest
 import yaml
 from PIL import Image
 
+from densegrasp_train.errors import DataError
 from densegrasp_train.export import export_model
 from densegrasp_train.train import train
 
@@ -103,3 +105,15 @@ def test_export_parity_and_golden_replay(tiny_config, tmp_path):
     assert checked >= 1
     labels = np.asarray(Image.open(g / "labels.png"))
     assert labels.shape == rgb.shape[:2] and labels.max() <= 3
+
+    again = tmp_path / "again"  # an include may not replace one of the model's own files
+    with pytest.raises(DataError, match="manifest.yaml is a file of the model folder"):
+        export_model(pose, seg, again, extra_files=[out / "manifest.yaml"])
+    assert not again.exists() and not (tmp_path / "again.tmp").exists()
+
+
+def test_export_refuses_a_missing_include_before_writing(tmp_path):
+    out = tmp_path / "model"
+    with pytest.raises(DataError, match=r"curves\.csv.*include"):
+        export_model(tmp_path / "pose.pt", None, out, extra_files=[tmp_path / "curves.csv"])
+    assert not out.exists() and not (tmp_path / "model.tmp").exists()
