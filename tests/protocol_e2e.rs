@@ -115,8 +115,8 @@ fn densefusion_without_a_model_is_a_clear_error() {
 
 /// The built-in model end to end on four of the twelve table configurations, with the depth
 /// fit of `configs/protocol.yaml`. The floors sit below the shipped model's measured level
-/// (2026-12-16: 17/20 here, 56/60 on the full protocol; without the depth fit the previous
-/// model made 6/60) so that a regression in perception, planning or judging shows.
+/// (2026-12-17: 19/20 here, 59/60 on the full protocol; without the depth fit 22/60) so that
+/// a regression in perception, planning or judging shows.
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);
@@ -129,7 +129,7 @@ fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     assert_eq!(report.attempts, 20);
     let not_found = report.failures[FailureReason::ObjectNotFound.as_str()];
     eprintln!("{}", report.to_markdown());
-    assert!(report.successes >= 14, "{}", report.to_markdown());
+    assert!(report.successes >= 16, "{}", report.to_markdown());
     assert!(
         not_found <= 3,
         "segmentation lost {not_found} of 20 objects"

@@ -149,14 +149,14 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: fbe70ba0adece9dea33e3e4634ae1cf79c5cf3a2+dirty
-  export_commit: 581ee23893f9433f452603cd4b503196b09dcfde
-  steps: 7042
-  wall_time_s: 2200.6
+  commit: c6cc1095dc13a52b019523363dc53d689ac34644
+  export_commit: c6cc1095dc13a52b019523363dc53d689ac34644
+  steps: 8625
+  wall_time_s: 1500.1
   parity_max_abs:
-    estimator: 2.86102294921875e-06
+    estimator: 3.814697265625e-06
     segmentation: 1.52587890625e-05
-    refiner: 1.4901161193847656e-07
+    refiner: 2.9802322387695312e-08
 metrics:
   gt:
     masks: gt
@@ -165,150 +165,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 86.66761674935375
-        adds_below_2cm: 84.59595959595958
-        addx_auc: 65.10040847412083
-        add_auc: 46.23555395909369
-        addx_below_0.1d: 46.717171717171716
-        rotation_error_median_deg: 88.20637518613547
+        adds_auc: 87.787179396216
+        adds_below_2cm: 87.87878787878788
+        addx_auc: 72.43152883358242
+        add_auc: 53.69024739796332
+        addx_below_0.1d: 57.32323232323232
+        rotation_error_median_deg: 69.56018391898286
       obj_000001:
         instances: 78
-        adds_auc: 91.88820679975075
+        adds_auc: 91.79869646673556
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.88820679975075
-        add_auc: 41.52919313474588
-        addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 142.09357701479362
+        addx_auc: 91.79869646673556
+        add_auc: 42.32763837530828
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 133.75008011462893
       obj_000002:
         instances: 85
-        adds_auc: 83.94391809609
-        adds_below_2cm: 83.52941176470588
-        addx_auc: 54.46184284898283
-        add_auc: 54.46184284898283
-        addx_below_0.1d: 16.470588235294116
-        rotation_error_median_deg: 40.792189112282955
+        adds_auc: 85.99821234652089
+        adds_below_2cm: 84.70588235294117
+        addx_auc: 64.18917616259773
+        add_auc: 64.18917616259773
+        addx_below_0.1d: 35.294117647058826
+        rotation_error_median_deg: 24.26680069685493
       obj_000003:
         instances: 78
-        adds_auc: 91.94388425703404
+        adds_auc: 92.15343904254121
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.94388425703404
-        add_auc: 48.07597714841281
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 130.27470723101678
+        addx_auc: 92.15343904254121
+        add_auc: 48.050520323156434
+        addx_below_0.1d: 87.17948717948718
+        rotation_error_median_deg: 138.0961797683192
       obj_000004:
         instances: 73
-        adds_auc: 87.54245338264714
-        adds_below_2cm: 79.45205479452055
-        addx_auc: 53.78663250908448
-        add_auc: 53.78663250908448
-        addx_below_0.1d: 26.027397260273972
-        rotation_error_median_deg: 28.179394494747214
+        adds_auc: 90.58058935270394
+        adds_below_2cm: 89.04109589041096
+        addx_auc: 75.32229387277565
+        add_auc: 75.32229387277565
+        addx_below_0.1d: 58.9041095890411
+        rotation_error_median_deg: 13.418526387325578
       obj_000005:
         instances: 82
-        adds_auc: 79.9683741239828
-        adds_below_2cm: 68.29268292682927
-        addx_auc: 37.912907393120186
-        add_auc: 37.912907393120186
-        addx_below_0.1d: 10.975609756097562
-        rotation_error_median_deg: 74.59430471034658
+        adds_auc: 80.69344607516499
+        adds_below_2cm: 74.39024390243902
+        addx_auc: 43.95582719968347
+        add_auc: 43.95582719968347
+        addx_below_0.1d: 15.853658536585366
+        rotation_error_median_deg: 66.683220469583
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 84.03610337808986
-        adds_below_2cm: 79.7979797979798
-        addx_auc: 60.886961605042956
-        add_auc: 42.51035180600803
-        addx_below_0.1d: 27.525252525252526
-        rotation_error_median_deg: 111.64305594121547
+        adds_auc: 88.32405002807906
+        adds_below_2cm: 89.14141414141415
+        addx_auc: 73.792474183432
+        add_auc: 54.931437294880695
+        addx_below_0.1d: 61.111111111111114
+        rotation_error_median_deg: 67.74794347630896
       obj_000001:
         instances: 78
-        adds_auc: 84.40468022768403
+        adds_auc: 92.30004761093991
         adds_below_2cm: 96.15384615384616
-        addx_auc: 84.40468022768403
-        add_auc: 35.63195126693951
-        addx_below_0.1d: 3.8461538461538463
-        rotation_error_median_deg: 121.38866919763299
+        addx_auc: 92.30004761093991
+        add_auc: 42.45778999561113
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 134.31690163071187
       obj_000002:
         instances: 85
-        adds_auc: 84.86680688085002
+        adds_auc: 86.63595450598616
         adds_below_2cm: 87.05882352941177
-        addx_auc: 56.332867574005576
-        add_auc: 56.332867574005576
-        addx_below_0.1d: 22.35294117647059
-        rotation_error_median_deg: 40.146998406929434
+        addx_auc: 66.11833644653595
+        add_auc: 66.11833644653595
+        addx_below_0.1d: 44.70588235294118
+        rotation_error_median_deg: 20.46221758643928
       obj_000003:
         instances: 78
-        adds_auc: 91.93626661064508
+        adds_auc: 92.51896586741283
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.93626661064508
-        add_auc: 48.86602734343651
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 154.89993413275937
+        addx_auc: 92.51896586741283
+        add_auc: 48.179191306093884
+        addx_below_0.1d: 87.17948717948718
+        rotation_error_median_deg: 134.69053011531884
       obj_000004:
         instances: 73
-        adds_auc: 78.05980719435932
-        adds_below_2cm: 35.61643835616438
-        addx_auc: 33.25668374398569
-        add_auc: 33.25668374398569
-        addx_below_0.1d: 2.73972602739726
-        rotation_error_median_deg: 169.99719333339624
+        adds_auc: 91.00654902738515
+        adds_below_2cm: 89.04109589041096
+        addx_auc: 77.15913464664078
+        add_auc: 77.15913464664078
+        addx_below_0.1d: 65.75342465753424
+        rotation_error_median_deg: 11.103974408174807
       obj_000005:
         instances: 82
-        adds_auc: 81.78431916303303
-        adds_below_2cm: 80.48780487804879
-        addx_auc: 41.05715912078395
-        add_auc: 41.05715912078395
-        addx_below_0.1d: 19.51219512195122
-        rotation_error_median_deg: 77.2813174599567
+        adds_auc: 81.41092873120299
+        adds_below_2cm: 78.04878048780488
+        addx_auc: 46.04821025710227
+        add_auc: 46.04821025710227
+        addx_below_0.1d: 18.29268292682927
+        rotation_error_median_deg: 60.36739312018018
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 87.14415889923266
-        adds_below_2cm: 88.88888888888889
-        addx_auc: 65.7823111363814
-        add_auc: 45.73439973144177
-        addx_below_0.1d: 49.24242424242424
-        rotation_error_median_deg: 98.87302643628566
+        adds_auc: 88.18728678535889
+        adds_below_2cm: 90.15151515151516
+        addx_auc: 73.5565091848843
+        add_auc: 54.675147999397566
+        addx_below_0.1d: 60.858585858585855
+        rotation_error_median_deg: 68.03327336799478
       obj_000001:
         instances: 78
-        adds_auc: 91.83520121559219
+        adds_auc: 92.41750530079229
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.83520121559219
-        add_auc: 33.86851242321494
-        addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 171.61319870808677
+        addx_auc: 92.41750530079229
+        add_auc: 42.45548917306081
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 134.96853928283622
       obj_000002:
         instances: 85
-        adds_auc: 84.29899797207361
-        adds_below_2cm: 90.58823529411765
-        addx_auc: 54.50882259390292
-        add_auc: 54.50882259390292
-        addx_below_0.1d: 15.294117647058824
-        rotation_error_median_deg: 39.22099016680513
+        adds_auc: 86.33133905819417
+        adds_below_2cm: 87.05882352941177
+        addx_auc: 65.50119640819283
+        add_auc: 65.50119640819283
+        addx_below_0.1d: 43.529411764705884
+        rotation_error_median_deg: 22.743687805722935
       obj_000003:
         instances: 78
-        adds_auc: 91.88165534954909
+        adds_auc: 92.47416504888683
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.88165534954909
-        add_auc: 49.6307440733646
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 166.56179691854643
+        addx_auc: 92.47416504888683
+        add_auc: 48.14800356280775
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 135.94852816529612
       obj_000004:
         instances: 73
-        adds_auc: 88.28791261947303
-        adds_below_2cm: 82.1917808219178
-        addx_auc: 54.39412736492264
-        add_auc: 54.39412736492264
-        addx_below_0.1d: 32.87671232876712
-        rotation_error_median_deg: 28.46171180439023
+        adds_auc: 90.56159235813868
+        adds_below_2cm: 90.41095890410958
+        addx_auc: 76.51352936667631
+        add_auc: 76.51352936667631
+        addx_below_0.1d: 60.273972602739725
+        rotation_error_median_deg: 11.992289861849446
       obj_000005:
         instances: 82
-        adds_auc: 81.357678785839
-        adds_below_2cm: 79.26829268292683
-        addx_auc: 40.74589969393193
-        add_auc: 40.74589969393193
-        addx_below_0.1d: 18.29268292682927
-        rotation_error_median_deg: 77.18550815466179
+        adds_auc: 81.41977719229567
+        adds_below_2cm: 81.70731707317073
+        addx_auc: 46.06731016812111
+        add_auc: 46.06731016812111
+        addx_below_0.1d: 20.73170731707317
+        rotation_error_median_deg: 58.746649334253455
   net:
     masks: net
     split: test
@@ -316,147 +316,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 81.73342729544245
-        adds_below_2cm: 75.0
-        addx_auc: 60.152403124083186
-        add_auc: 41.70787951499756
-        addx_below_0.1d: 42.92929292929293
-        rotation_error_median_deg: 91.05190802808718
+        adds_auc: 85.84629915976188
+        adds_below_2cm: 86.36363636363636
+        addx_auc: 70.81312333024256
+        add_auc: 52.77702932686649
+        addx_below_0.1d: 55.05050505050505
+        rotation_error_median_deg: 67.33376416236753
       obj_000001:
         instances: 78
-        adds_auc: 88.20269959704821
-        adds_below_2cm: 87.17948717948718
-        addx_auc: 88.20269959704821
-        add_auc: 38.375880029516566
-        addx_below_0.1d: 84.61538461538461
-        rotation_error_median_deg: 137.28669576231292
+        adds_auc: 89.22724252973104
+        adds_below_2cm: 93.58974358974359
+        addx_auc: 89.22724252973104
+        add_auc: 41.7395453432281
+        addx_below_0.1d: 91.02564102564102
+        rotation_error_median_deg: 129.74575243639484
       obj_000002:
         instances: 85
-        adds_auc: 80.42201621814216
-        adds_below_2cm: 69.41176470588235
-        addx_auc: 49.13787755462201
-        add_auc: 49.13787755462201
-        addx_below_0.1d: 16.470588235294116
-        rotation_error_median_deg: 43.00457501453566
+        adds_auc: 84.58320577823902
+        adds_below_2cm: 83.52941176470588
+        addx_auc: 63.27716283349599
+        add_auc: 63.27716283349599
+        addx_below_0.1d: 32.94117647058823
+        rotation_error_median_deg: 24.461226876360698
       obj_000003:
         instances: 78
-        adds_auc: 88.72469302283905
-        adds_below_2cm: 88.46153846153845
-        addx_auc: 88.72469302283905
-        add_auc: 45.72073154079621
-        addx_below_0.1d: 84.61538461538461
-        rotation_error_median_deg: 135.57256939428703
+        adds_auc: 88.67885944236976
+        adds_below_2cm: 92.3076923076923
+        addx_auc: 88.67885944236976
+        add_auc: 46.196083056813634
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 139.07649463594603
       obj_000004:
         instances: 73
-        adds_auc: 79.33811932554366
-        adds_below_2cm: 65.75342465753424
-        addx_auc: 45.53665638417427
-        add_auc: 45.53665638417427
-        addx_below_0.1d: 21.91780821917808
-        rotation_error_median_deg: 29.345374422395256
+        adds_auc: 88.90983227614183
+        adds_below_2cm: 87.67123287671232
+        addx_auc: 73.32369784060228
+        add_auc: 73.32369784060228
+        addx_below_0.1d: 50.68493150684932
+        rotation_error_median_deg: 15.13869288781445
       obj_000005:
         instances: 82
-        adds_auc: 74.72103989158249
-        adds_below_2cm: 64.63414634146342
-        addx_auc: 34.34951645688966
-        add_auc: 34.34951645688966
-        addx_below_0.1d: 9.75609756097561
-        rotation_error_median_deg: 84.00999998364924
+        adds_auc: 79.6821484497829
+        adds_below_2cm: 75.60975609756098
+        addx_auc: 44.515150825151494
+        add_auc: 44.515150825151494
+        addx_below_0.1d: 15.853658536585366
+        rotation_error_median_deg: 66.36121694853904
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 79.58628948788227
-        adds_below_2cm: 70.2020202020202
-        addx_auc: 56.5652611887813
-        add_auc: 38.63012800729787
-        addx_below_0.1d: 24.242424242424242
-        rotation_error_median_deg: 114.65325078811803
+        adds_auc: 86.36299282703528
+        adds_below_2cm: 86.61616161616162
+        addx_auc: 72.21996233496387
+        add_auc: 54.085440715591126
+        addx_below_0.1d: 59.34343434343434
+        rotation_error_median_deg: 66.44852660684417
       obj_000001:
         instances: 78
-        adds_auc: 81.39754759559573
-        adds_below_2cm: 87.17948717948718
-        addx_auc: 81.39754759559573
-        add_auc: 33.8058632623814
-        addx_below_0.1d: 5.128205128205128
-        rotation_error_median_deg: 122.8523520944139
+        adds_auc: 89.67615478672583
+        adds_below_2cm: 93.58974358974359
+        addx_auc: 89.67615478672583
+        add_auc: 41.87191795915105
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 130.42169538286373
       obj_000002:
         instances: 85
-        adds_auc: 81.34790122653823
-        adds_below_2cm: 74.11764705882354
-        addx_auc: 50.752642574681836
-        add_auc: 50.752642574681836
-        addx_below_0.1d: 16.470588235294116
-        rotation_error_median_deg: 40.42290439622671
+        adds_auc: 85.24147647089781
+        adds_below_2cm: 83.52941176470588
+        addx_auc: 65.22662579559983
+        add_auc: 65.22662579559983
+        addx_below_0.1d: 41.17647058823529
+        rotation_error_median_deg: 21.475906746034696
       obj_000003:
         instances: 78
-        adds_auc: 88.67677959331073
-        adds_below_2cm: 88.46153846153845
-        addx_auc: 88.67677959331073
-        add_auc: 45.98975311936124
-        addx_below_0.1d: 83.33333333333334
-        rotation_error_median_deg: 158.23683860095974
+        adds_auc: 88.99195111786973
+        adds_below_2cm: 92.3076923076923
+        addx_auc: 88.99195111786973
+        add_auc: 46.330546466302856
+        addx_below_0.1d: 87.17948717948718
+        rotation_error_median_deg: 134.90835425174043
       obj_000004:
         instances: 73
-        adds_auc: 71.23652768822645
-        adds_below_2cm: 26.027397260273972
-        addx_auc: 28.29254086195563
-        add_auc: 28.29254086195563
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 171.11335187995903
+        adds_auc: 89.32084689987215
+        adds_below_2cm: 87.67123287671232
+        addx_auc: 75.37897014842933
+        add_auc: 75.37897014842933
+        addx_below_0.1d: 57.534246575342465
+        rotation_error_median_deg: 11.659898529093923
       obj_000005:
         instances: 82
-        adds_auc: 77.14968401171343
-        adds_below_2cm: 71.95121951219512
-        addx_auc: 37.188521135210884
-        add_auc: 37.188521135210884
-        addx_below_0.1d: 15.853658536585366
-        rotation_error_median_deg: 81.70259852654473
+        adds_auc: 80.36966663787403
+        adds_below_2cm: 76.82926829268293
+        addx_auc: 46.82130926240405
+        add_auc: 46.82130926240405
+        addx_below_0.1d: 21.951219512195124
+        rotation_error_median_deg: 63.691614284365414
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 82.44584489628762
-        adds_below_2cm: 78.28282828282829
-        addx_auc: 60.86749409327445
-        add_auc: 41.61305709545791
-        addx_below_0.1d: 42.42424242424242
-        rotation_error_median_deg: 104.63418441024588
+        adds_auc: 86.19955661031253
+        adds_below_2cm: 86.36363636363636
+        addx_auc: 72.10437469631724
+        add_auc: 53.95590078386311
+        addx_below_0.1d: 58.333333333333336
+        rotation_error_median_deg: 65.11593128212694
       obj_000001:
         instances: 78
-        adds_auc: 88.15449990170323
-        adds_below_2cm: 87.17948717948718
-        addx_auc: 88.15449990170323
-        add_auc: 32.86009876778893
-        addx_below_0.1d: 84.61538461538461
-        rotation_error_median_deg: 169.34691906484593
+        adds_auc: 89.783920177845
+        adds_below_2cm: 93.58974358974359
+        addx_auc: 89.783920177845
+        add_auc: 41.872563798896785
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 131.09361401947973
       obj_000002:
         instances: 85
-        adds_auc: 80.91525525249374
-        adds_below_2cm: 75.29411764705883
-        addx_auc: 49.0361202773113
-        add_auc: 49.0361202773113
-        addx_below_0.1d: 11.76470588235294
-        rotation_error_median_deg: 44.20543842429812
+        adds_auc: 84.92659946748279
+        adds_below_2cm: 83.52941176470588
+        addx_auc: 64.67074465258202
+        add_auc: 64.67074465258202
+        addx_below_0.1d: 36.470588235294116
+        rotation_error_median_deg: 21.937879239757592
       obj_000003:
         instances: 78
-        adds_auc: 88.59020611352864
-        adds_below_2cm: 88.46153846153845
-        addx_auc: 88.59020611352864
-        add_auc: 46.89960296784608
-        addx_below_0.1d: 82.05128205128204
-        rotation_error_median_deg: 161.96083979635603
+        adds_auc: 88.93696242369673
+        adds_below_2cm: 92.3076923076923
+        addx_auc: 88.93696242369673
+        add_auc: 46.31476307095602
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 134.59917340563368
       obj_000004:
         instances: 73
-        adds_auc: 80.12470207278868
-        adds_below_2cm: 67.12328767123287
-        addx_auc: 46.664367435254846
-        add_auc: 46.664367435254846
-        addx_below_0.1d: 20.54794520547945
-        rotation_error_median_deg: 28.2894353734778
+        adds_auc: 88.70420699943557
+        adds_below_2cm: 84.93150684931507
+        addx_auc: 74.94739391860408
+        add_auc: 74.94739391860408
+        addx_below_0.1d: 58.9041095890411
+        rotation_error_median_deg: 11.67838985823565
       obj_000005:
         instances: 82
-        adds_auc: 77.08423893193154
-        adds_below_2cm: 73.17073170731707
-        addx_auc: 37.08884204890423
-        add_auc: 37.08884204890423
-        addx_below_0.1d: 15.853658536585366
-        rotation_error_median_deg: 82.10520894544533
+        adds_auc: 80.39953627874263
+        adds_below_2cm: 78.04878048780488
+        addx_auc: 47.1210186475559
+        add_auc: 47.1210186475559
+        addx_below_0.1d: 18.29268292682927
+        rotation_error_median_deg: 55.409743705659565
