@@ -9,9 +9,9 @@ import numpy as np
 MIN_MASK_PIXELS = 50
 
 
-def largest_component(mask: np.ndarray) -> np.ndarray | None:
+def largest_component(mask: np.ndarray) -> tuple[np.ndarray, int] | None:
     """The largest 4-connected component of a bool [H, W] mask (the first in row-major order
-    among equals); None when the mask is empty."""
+    among equals) and its pixel count; None when the mask is empty."""
     height, width = mask.shape
     inside = mask.ravel().tolist()
     component = [-1] * len(inside)
@@ -38,7 +38,7 @@ def largest_component(mask: np.ndarray) -> np.ndarray | None:
         next_id += 1
     if best_id < 0:
         return None
-    return (np.asarray(component) == best_id).reshape(height, width)
+    return (np.asarray(component) == best_id).reshape(height, width), best_size
 
 
 def object_masks(labels: np.ndarray, num_objects: int, min_pixels: int = MIN_MASK_PIXELS):
@@ -46,7 +46,7 @@ def object_masks(labels: np.ndarray, num_objects: int, min_pixels: int = MIN_MAS
     least `min_pixels` pixels."""
     masks = {}
     for c in range(num_objects):
-        mask = largest_component(labels == c + 1)
-        if mask is not None and mask.sum() >= min_pixels:
-            masks[c] = mask
+        found = largest_component(labels == c + 1)
+        if found is not None and found[1] >= min_pixels:
+            masks[c] = found[0]
     return masks

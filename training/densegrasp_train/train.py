@@ -24,7 +24,7 @@ from .errors import ConfigError
 from .geometry import compose, inverse_transform_points, quaternion_to_matrix
 from .losses import estimator_loss, pose_distance, segmentation_loss
 from .metrics import auc, share_below
-from .networks import DenseFusion, PoseRefiner, Segmentation
+from .networks import DenseFusion, Segmentation
 from .runlog import atomic_torch_save, git_commit, write_curves, write_yaml
 
 log = logging.getLogger("densegrasp_train")
@@ -228,15 +228,6 @@ class PoseStage:
             self.start_refiner()
         return score
 
-    def reset_refiner(self) -> None:
-        """A new refiner (identity residual): one trained afresh on an estimator trained further
-        than the refiner it came with."""
-        if self.model.refiner is None:
-            raise ConfigError("model.variant", "only the iterative variant has a refiner")
-        self.model.refiner = PoseRefiner(self.cfg.model, len(self.objects)).to(self.device)
-        self.refiner = wrap_ddp(self.model.refiner, self.device)
-        self.optimiser = self._optimiser()
-
     def start_refiner(self) -> None:
         """Freezes the estimator and trains the refiner from now on (variant iterative)."""
         if self.model.refiner is None or self.schedule["refining"]:
@@ -333,8 +324,9 @@ class SegmentationStage:
 
 
 # ---------------------------------------------------------------- the loop
-def load_weights(stage, path: Path) -> None:
-    """The network weights of checkpoint `path` into `stage`; its objects must be the same."""
+def load_weights(stage, path: Path, estimator_only: bool = False) -> None:
+    """The network weights of checkpoint `path` into `stage` (only the pose estimator's with
+    `estimator_only`); its objects must be the same."""
     state = torch.load(path, weights_only=False)
     if state.get("stage_name") not in (None, stage.name):
         raise ConfigError("init_from", f"{path} is a {state['stage_name']} checkpoint")
@@ -342,8 +334,16 @@ def load_weights(stage, path: Path) -> None:
     ours = [o.obj_id for o in stage.objects]
     if theirs != ours:
         raise ConfigError("init_from", f"{path} has objects {theirs}, the dataset {ours}")
+    target, weights = stage.model, state["stage"]["model"]
+    if estimator_only:
+        target = stage.model.estimator
+        weights = {
+            k.removeprefix("estimator."): v
+            for k, v in weights.items()
+            if k.startswith("estimator.")
+        }
     try:
-        stage.model.load_state_dict(state["stage"]["model"])
+        target.load_state_dict(weights)
     except RuntimeError as e:
         raise ConfigError("init_from", f"{path} does not fit this model: {e}") from None
 
@@ -367,8 +367,8 @@ def train(
     always leaves a complete checkpoint. Returns the checkpoint path. `start_refiner` starts
     the refiner stage now instead of waiting for the held-out threshold (short runs).
     `init_from` starts a fresh run (schedule, optimiser, position) from another checkpoint's
-    weights: fine-tuning, or more training under a new schedule; `reset_refiner` then replaces
-    its refiner by a new one."""
+    weights: fine-tuning, or more training under a new schedule; with `reset_refiner` only its
+    estimator's, the refiner stays the new one (for an estimator trained further)."""
     if resume and init_from:
         raise ConfigError("init_from", "give either a checkpoint to resume or one to start from")
     if reset_refiner and init_from is None:
@@ -390,9 +390,7 @@ def train(
         position, history = state["position"], state["history"]
         torch.set_rng_state(state["torch_rng"])
     if init_from is not None:
-        load_weights(stage, init_from)
-    if reset_refiner and isinstance(stage, PoseStage):
-        stage.reset_refiner()
+        load_weights(stage, init_from, reset_refiner and isinstance(stage, PoseStage))
     if start_refiner and isinstance(stage, PoseStage):
         stage.start_refiner()
     if rank == 0:

@@ -8,12 +8,13 @@ def test_largest_component_is_four_connected_and_first_among_equals():
     mask[0:2, 0:2] = True  # 4 px
     mask[2, 2] = True  # touches the first block only at a corner: its own component
     mask[3:5, 4:6] = True  # 4 px, later in row-major order
-    kept = largest_component(mask)
+    kept, size = largest_component(mask)
     expected = np.zeros_like(mask)
     expected[0:2, 0:2] = True
-    assert np.array_equal(kept, expected)
+    assert np.array_equal(kept, expected) and size == 4
     mask[5, 4] = True  # now the second block is the largest
-    assert largest_component(mask).sum() == 5 and largest_component(mask)[5, 4]
+    kept, size = largest_component(mask)
+    assert kept.sum() == size == 5 and kept[5, 4]
     assert largest_component(np.zeros((3, 3), bool)) is None
 
 

@@ -163,11 +163,6 @@ pub fn fit_to_depth(
     config: &DepthFitConfig,
 ) -> DepthFit {
     let centre = centroid(model.points.points());
-    let turns = if config.axis_turns {
-        axis_turns()
-    } else {
-        vec![Rotation3::identity()]
-    };
     let step = observed.len().div_ceil(config.coarse_points).max(1);
     let coarse: Vec<Point3<f64>> = observed.iter().step_by(step).copied().collect();
     let coarse_fit = |turn: &Rotation3<f64>| {
@@ -208,7 +203,11 @@ pub fn fit_to_depth(
     if own.score <= config.accept_below {
         return own;
     }
-    let mut others: Vec<DepthFit> = turns.iter().skip(1).map(coarse_fit).collect();
+    let mut others: Vec<DepthFit> = if config.axis_turns {
+        axis_turns().iter().skip(1).map(coarse_fit).collect()
+    } else {
+        Vec::new()
+    };
     others.sort_by(|a, b| a.score.total_cmp(&b.score));
     let best = others
         .iter()
