@@ -137,9 +137,10 @@ def cmd_eval(args) -> dict:
 def cmd_export(args) -> None:
     from .bop import open_dataset
     from .evaluate import evaluate_pipeline
-    from .export import export_model
+    from .export import check_includes, export_model
     from .inference import load_pipeline
 
+    check_includes(args.include)  # before the evaluation's minutes, not after
     metrics = None
     if args.eval_frames:
         pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)

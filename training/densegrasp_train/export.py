@@ -21,6 +21,10 @@ from .runlog import git_commit, write_yaml
 
 PARITY_TOLERANCE = 1e-4
 FORMAT_VERSION = 1
+# what export_model writes into the model folder; an --include may not take one of these names
+MODEL_FOLDER_ENTRIES = frozenset(
+    {"manifest.yaml", "estimator.onnx", "refiner.onnx", "segmentation.onnx", "points", "golden"}
+)
 
 
 class ParityError(RuntimeError):
@@ -127,6 +131,15 @@ def write_golden(pipeline: Pipeline, dataset: BopDataset, split: str, out: Path)
     return golden
 
 
+def check_includes(extra_files: list[Path]) -> None:
+    """Files to copy into the model folder must exist and may not replace one of its own."""
+    for extra in extra_files:
+        if not Path(extra).is_file():
+            raise DataError(extra, "include", "not a file")
+        if Path(extra).name in MODEL_FOLDER_ENTRIES:
+            raise DataError(extra, "include", f"{Path(extra).name} is a file of the model folder")
+
+
 def export_model(
     pose_checkpoint: Path,
     seg_checkpoint: Path | None,
@@ -137,9 +150,7 @@ def export_model(
     extra_files: list[Path] = (),
 ) -> dict:
     """Writes the folder to OUT.tmp and renames it over OUT once complete and checked."""
-    for extra in extra_files:
-        if not Path(extra).is_file():
-            raise DataError(extra, "include", "not a file")
+    check_includes(extra_files)
     pipeline, state = load_pipeline(pose_checkpoint, seg_checkpoint, data_root)
     if pipeline.segmentation is None:
         raise DataError(pose_checkpoint, "segmentation", "export needs --seg-checkpoint")
@@ -189,7 +200,7 @@ def export_model(
             }
         )
     write_golden(pipeline, dataset, golden_split or cfg.data.test_split, tmp / "golden")
-    position = state["position"]
+    position, lineage = state["position"], state.get("lineage", [])
     manifest = {
         "format_version": FORMAT_VERSION,
         "objects": object_entries,
@@ -216,17 +227,19 @@ def export_model(
             "export_commit": git_commit(),
             "steps": position["step"],
             "wall_time_s": round(position["wall_time_s"], 1),
+            # the runs before this checkpoint's, as --init-from chained them
+            "lineage": lineage,
+            "steps_in_all": position["step"] + sum(run["steps"] for run in lineage),
+            "wall_time_s_in_all": round(
+                position["wall_time_s"] + sum(run["wall_time_s"] for run in lineage), 1
+            ),
             "parity_max_abs": parity,
         },
         "metrics": metrics or {},
     }
     write_yaml(tmp / "manifest.yaml", manifest)
     for extra in extra_files:
-        target = tmp / Path(extra).name
-        if target.exists():
-            shutil.rmtree(tmp)
-            raise DataError(extra, "include", f"{target.name} is a file of the model folder")
-        shutil.copy(extra, target)
+        shutil.copy(extra, tmp / Path(extra).name)
     if out_dir.exists():
         shutil.rmtree(out_dir)
     tmp.rename(out_dir)

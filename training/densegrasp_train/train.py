@@ -324,9 +324,10 @@ class SegmentationStage:
 
 
 # ---------------------------------------------------------------- the loop
-def load_weights(stage, path: Path, estimator_only: bool = False) -> None:
+def load_weights(stage, path: Path, estimator_only: bool = False) -> list[dict]:
     """The network weights of checkpoint `path` into `stage` (only the pose estimator's with
-    `estimator_only`); its objects must be the same."""
+    `estimator_only`); its objects must be the same. Returns the lineage of the weights: the
+    runs they were trained in, the checkpoint's own last."""
     state = torch.load(path, weights_only=False)
     if state.get("stage_name") not in (None, stage.name):
         raise ConfigError("init_from", f"{path} is a {state['stage_name']} checkpoint")
@@ -346,6 +347,16 @@ def load_weights(stage, path: Path, estimator_only: bool = False) -> None:
         target.load_state_dict(weights)
     except RuntimeError as e:
         raise ConfigError("init_from", f"{path} does not fit this model: {e}") from None
+    position = state.get("position", {})
+    return [
+        *state.get("lineage", []),
+        {
+            "checkpoint": str(path),
+            "steps": position.get("step", 0),
+            "wall_time_s": round(position.get("wall_time_s", 0.0), 1),
+            "commit": state.get("commit", "unknown"),
+        },
+    ]
 
 
 def checkpoint_path(run_dir: Path, stage: str, which: str = "last") -> Path:
@@ -385,12 +396,15 @@ def train(
     stage = (PoseStage if stage_name == "pose" else SegmentationStage)(cfg, device)
     position = {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0, "best": None}
     history: list[dict] = []
+    # the earlier runs the weights come from (--init-from chains), for the model's provenance
+    lineage: list[dict] = []
     if state is not None:
         stage.load_state_dict(state["stage"])
         position, history = state["position"], state["history"]
+        lineage = state.get("lineage", [])
         torch.set_rng_state(state["torch_rng"])
     if init_from is not None:
-        load_weights(stage, init_from, reset_refiner and isinstance(stage, PoseStage))
+        lineage = load_weights(stage, init_from, reset_refiner and isinstance(stage, PoseStage))
     if start_refiner and isinstance(stage, PoseStage):
         stage.start_refiner()
     if rank == 0:
@@ -420,6 +434,7 @@ def train(
                     "stage": stage.state_dict(),
                     "position": dict(position),
                     "history": history,
+                    "lineage": lineage,
                     "torch_rng": torch.get_rng_state(),
                     "commit": git_commit(),
                     "stage_name": stage.name,

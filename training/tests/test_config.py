@@ -47,3 +47,15 @@ def test_cli_reports_bad_data_without_a_traceback(tmp_path, capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert "nowhere" in err and "Traceback" not in err
+
+
+def test_cli_export_checks_its_includes_before_evaluating(tmp_path, capsys):
+    """The checkpoint does not exist either: the include error comes first, before any
+    checkpoint is loaded or frame evaluated."""
+    missing = tmp_path / "curves.csv"
+    argv = ["export", "--checkpoint", str(tmp_path / "pose.pt"), "--out", str(tmp_path / "m")]
+    argv += ["--seg-checkpoint", str(tmp_path / "seg.pt"), "--eval-frames", "5"]
+    code = main([*argv, "--include", str(missing)])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "curves.csv" in err and "include" in err and "pose.pt" not in err and "seg.pt" not in err

@@ -6,11 +6,12 @@ import json
 import numpy as np
 import onnxruntime as ort
 import pytest
+import torch
 import yaml
 from PIL import Image
 
 from densegrasp_train.errors import DataError
-from densegrasp_train.export import export_model
+from densegrasp_train.export import MODEL_FOLDER_ENTRIES, check_includes, export_model
 from densegrasp_train.train import train
 
 
@@ -54,11 +55,19 @@ def contract_inputs(rgb, depth, mask, cam, m):
 
 def test_export_parity_and_golden_replay(tiny_config, tmp_path):
     cfg = tiny_config("train.epochs=2", "train.refine_threshold=10.0", "train.seg_epochs=1")
-    pose = train(cfg, tmp_path / "run")
+    first = train(cfg, tmp_path / "run")
+    pose = train(cfg, tmp_path / "more", max_steps=1, init_from=first)  # a chain of two runs
     seg = train(cfg, tmp_path / "run", stage_name="segmentation")
     out = tmp_path / "model"
     manifest = export_model(pose, seg, out)
     assert max(manifest["provenance"]["parity_max_abs"].values()) <= 1e-4
+    assert {p.name for p in out.iterdir()} == MODEL_FOLDER_ENTRIES
+    provenance, first_steps = (
+        manifest["provenance"],
+        torch.load(first, weights_only=False)["position"]["step"],
+    )
+    assert [run["checkpoint"] for run in provenance["lineage"]] == [str(first)]
+    assert provenance["steps"] == 1 and provenance["steps_in_all"] == first_steps + 1
     m = yaml.safe_load((out / "manifest.yaml").read_text())
     assert [o["id"] for o in m["objects"]] == [1, 2, 3] and m["refine_iterations"] == 2
     assert np.loadtxt(out / m["objects"][0]["points"]).shape[1] == 3
@@ -110,6 +119,13 @@ def test_export_parity_and_golden_replay(tiny_config, tmp_path):
     with pytest.raises(DataError, match="manifest.yaml is a file of the model folder"):
         export_model(pose, seg, again, extra_files=[out / "manifest.yaml"])
     assert not again.exists() and not (tmp_path / "again.tmp").exists()
+    with pytest.raises(DataError, match="points is a file of the model folder"):
+        check_includes([make_file(tmp_path / "points")])
+
+
+def make_file(path):
+    path.write_text("x")
+    return path
 
 
 def test_export_refuses_a_missing_include_before_writing(tmp_path):

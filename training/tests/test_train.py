@@ -81,6 +81,9 @@ def test_init_from_takes_the_weights_and_starts_a_fresh_schedule(tiny_config, tm
     started = train(fresh, tmp_path / "b", max_steps=1, init_from=tmp_path / "a" / "pose_last.pt")
     state = torch.load(started, weights_only=False)
     assert state["position"]["step"] == 1
+    assert [(run["checkpoint"], run["steps"]) for run in state["lineage"]] == [
+        (str(tmp_path / "a" / "pose_last.pt"), 6)
+    ]
     assert not state["stage"]["schedule"]["refining"]
     assert state["stage"]["schedule"]["lr"] == 1e-6
     for key, value in state["stage"]["model"].items():
@@ -89,6 +92,10 @@ def test_init_from_takes_the_weights_and_starts_a_fresh_schedule(tiny_config, tm
             assert torch.equal(value, theirs), key  # the estimator stage leaves it alone
         else:
             assert torch.allclose(value, theirs, atol=1e-5), key  # one step at lr 1e-6
+    resumed = torch.load(
+        train(fresh, tmp_path / "b", resume=started, max_steps=2), weights_only=False
+    )
+    assert resumed["lineage"] == state["lineage"]  # a resume continues the same run
 
 
 def test_init_from_refuses_a_checkpoint_of_other_objects(tiny_config, tmp_path):
