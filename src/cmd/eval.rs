@@ -50,8 +50,8 @@ pub struct Args {
     /// `eval --results` does; an instance without one is missed.
     #[arg(long, conflicts_with_all = ["results", "masks"])]
     pub score: Option<PathBuf>,
-    /// Also draw accuracy per occlusion bin (per-pixel blue, iterative orange, depth fit
-    /// green) as PNG.
+    /// Also draw ADD-S < 2 cm per occlusion bin as a PNG bar chart: per-pixel, iterative and
+    /// (with --depth-fit) the depth fit, with labelled axes and a legend.
     #[arg(long)]
     pub chart: Option<PathBuf>,
     /// Width of the occlusion bins, percent of invisible surface.
@@ -177,8 +177,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_bop_results(path, &results)?;
     }
     if let Some(path) = &args.chart {
-        let mut series = vec![&pp.occlusion_bins[..], &it.occlusion_bins[..]];
-        series.extend(fit.as_ref().map(|f| &f.occlusion_bins[..]));
+        let mut series = vec![
+            ("per-pixel", &pp.occlusion_bins[..]),
+            ("iterative", &it.occlusion_bins[..]),
+        ];
+        series.extend(fit.as_ref().map(|f| ("depth fit", &f.occlusion_bins[..])));
         write_occlusion_chart(path, &series)?;
     }
     Ok(())
