@@ -1,4 +1,4 @@
-"""`densegrasp-train {train,eval,export,import-reference}`."""
+"""`densegrasp-train {train,eval,export,import-reference,import-model}`."""
 
 from __future__ import annotations
 
@@ -91,6 +91,11 @@ def parser() -> argparse.ArgumentParser:
     i.add_argument("--data", required=True, help="BOP dataset with the same objects, in order")
     i.add_argument("--num-points", type=int, help="1000 for YCB-Video, 500 for LineMOD")
     i.add_argument("--out", type=Path, required=True)
+    m = sub.add_parser(
+        "import-model", help="model folder → pose.pt and segmentation.pt (to train on from)"
+    )
+    m.add_argument("--model", type=Path, required=True, help="model folder (manifest.yaml)")
+    m.add_argument("--out", type=Path, required=True, help="folder for the two checkpoints")
     return ap
 
 
@@ -194,6 +199,13 @@ def cmd_import(args) -> None:
     print(args.out)
 
 
+def cmd_import_model(args) -> None:
+    from .model_import import write_imported
+
+    for path in write_imported(args.model, args.out):
+        print(path)
+
+
 def strict_json(value):
     """JSON has no infinities or NaN (a median over missed instances is +inf): they become null,
     so any JSON reader takes the file."""
@@ -221,8 +233,10 @@ def main(argv: list[str] | None = None) -> int:
             print(text)
         elif args.command == "export":
             cmd_export(args)
-        else:
+        elif args.command == "import-reference":
             cmd_import(args)
+        else:
+            cmd_import_model(args)
     except (DataError, ConfigError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

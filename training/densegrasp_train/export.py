@@ -27,6 +27,17 @@ MODEL_FOLDER_ENTRIES = frozenset(
 )
 
 
+# each ONNX file's input and output names (docs/model-contract.md), in parity_inputs' order
+ONNX_IO = {
+    "estimator": (
+        ["rgb_crop", "points", "choose", "obj_index"],
+        ["rotation", "translation", "confidence", "embedding"],
+    ),
+    "refiner": (["points", "embedding", "obj_index"], ["rotation", "translation"]),
+    "segmentation": (["rgb"], ["logits"]),
+}
+
+
 class ParityError(RuntimeError):
     pass
 
@@ -74,7 +85,7 @@ def parity_inputs(cfg, num_objects: int, batch: int, seed: int = 0):
     emb = torch.log_softmax(torch.randn(batch, e, n, generator=g), 1)
     seg = cfg.model.segmentation
     rgb = torch.randn(1, 3, seg.input_height, seg.input_width, generator=g)
-    return (crop, points, choose, obj), (local, emb, obj), (rgb,)  # order of `names` below
+    return (crop, points, choose, obj), (local, emb, obj), (rgb,)  # the order of ONNX_IO
 
 
 def write_golden(pipeline: Pipeline, dataset: BopDataset, split: str, out: Path) -> dict:
@@ -160,14 +171,6 @@ def export_model(
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
     est_in, ref_in, seg_in = parity_inputs(cfg, len(objects), batch=2)
-    names = {
-        "estimator": (
-            ["rgb_crop", "points", "choose", "obj_index"],
-            ["rotation", "translation", "confidence", "embedding"],
-        ),
-        "refiner": (["points", "embedding", "obj_index"], ["rotation", "translation"]),
-        "segmentation": (["rgb"], ["logits"]),
-    }
     modules = {
         "estimator": (pipeline.model.estimator, est_in, True),
         "segmentation": (pipeline.segmentation, seg_in, False),
@@ -175,13 +178,13 @@ def export_model(
     if pipeline.model.refiner is not None:
         modules["refiner"] = (pipeline.model.refiner, ref_in, True)
     # parity on other inputs than the traced ones, with another batch size
-    checks = dict(zip(names, parity_inputs(cfg, len(objects), batch=3, seed=1), strict=True))
+    checks = dict(zip(ONNX_IO, parity_inputs(cfg, len(objects), batch=3, seed=1), strict=True))
     parity = {}
     for name, (module, inputs, batched) in modules.items():
         path = tmp / f"{name}.onnx"
-        export_onnx(module.eval(), inputs, path, *names[name], batched)
+        export_onnx(module.eval(), inputs, path, *ONNX_IO[name], batched)
         parity[name] = check_parity(
-            module, path, checks[name] if batched else inputs, names[name][0]
+            module, path, checks[name] if batched else inputs, ONNX_IO[name][0]
         )
     (tmp / "points").mkdir()
     object_entries = []
