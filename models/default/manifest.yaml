@@ -149,14 +149,29 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: c6cc1095dc13a52b019523363dc53d689ac34644
-  export_commit: c6cc1095dc13a52b019523363dc53d689ac34644
-  steps: 8625
-  wall_time_s: 1500.1
+  commit: 160869f5539c5adf1e9c2a4f35344439a36f85eb
+  export_commit: 160869f5539c5adf1e9c2a4f35344439a36f85eb
+  steps: 10148
+  wall_time_s: 1620.2
+  lineage:
+  - checkpoint: models/default (model folder)
+    steps: 8625
+    wall_time_s: 1500.1
+    commit: c6cc1095dc13a52b019523363dc53d689ac34644
+  - checkpoint: runs/imported/pose.pt
+    steps: 0
+    wall_time_s: 0.0
+    commit: 6afa119d4a39ba02007bced2311b65f1ba8c18a5+dirty
+  - checkpoint: runs/anneal/pose_last.pt
+    steps: 1747
+    wall_time_s: 900.1
+    commit: 95562f6f5e494e86e5fec13098e6b8f390b7f6a5+dirty
+  steps_in_all: 20520
+  wall_time_s_in_all: 4020.4
   parity_max_abs:
-    estimator: 3.814697265625e-06
-    segmentation: 1.52587890625e-05
-    refiner: 2.9802322387695312e-08
+    estimator: 1.9073486328125e-06
+    segmentation: 1.1444091796875e-05
+    refiner: 7.450580596923828e-09
 metrics:
   gt:
     masks: gt
@@ -165,150 +180,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 87.787179396216
-        adds_below_2cm: 87.87878787878788
-        addx_auc: 72.43152883358242
-        add_auc: 53.69024739796332
-        addx_below_0.1d: 57.32323232323232
-        rotation_error_median_deg: 69.56018391898286
+        adds_auc: 88.68415298107405
+        adds_below_2cm: 89.39393939393939
+        addx_auc: 75.15801998697675
+        add_auc: 55.85443597801398
+        addx_below_0.1d: 63.888888888888886
+        rotation_error_median_deg: 63.486146141952545
       obj_000001:
         instances: 78
-        adds_auc: 91.79869646673556
+        adds_auc: 92.40416525626095
         adds_below_2cm: 96.15384615384616
-        addx_auc: 91.79869646673556
-        add_auc: 42.32763837530828
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 133.75008011462893
+        addx_auc: 92.40416525626095
+        add_auc: 40.41696621814433
+        addx_below_0.1d: 94.87179487179486
+        rotation_error_median_deg: 150.58949586400382
       obj_000002:
         instances: 85
-        adds_auc: 85.99821234652089
-        adds_below_2cm: 84.70588235294117
-        addx_auc: 64.18917616259773
-        add_auc: 64.18917616259773
-        addx_below_0.1d: 35.294117647058826
-        rotation_error_median_deg: 24.26680069685493
+        adds_auc: 86.66857527352336
+        adds_below_2cm: 87.05882352941177
+        addx_auc: 66.62426938717742
+        add_auc: 66.62426938717742
+        addx_below_0.1d: 44.70588235294118
+        rotation_error_median_deg: 19.74645825859862
       obj_000003:
         instances: 78
-        adds_auc: 92.15343904254121
+        adds_auc: 92.6131358195223
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.15343904254121
-        add_auc: 48.050520323156434
-        addx_below_0.1d: 87.17948717948718
-        rotation_error_median_deg: 138.0961797683192
+        addx_auc: 92.6131358195223
+        add_auc: 48.17928115333376
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 136.89444810390188
       obj_000004:
         instances: 73
-        adds_auc: 90.58058935270394
-        adds_below_2cm: 89.04109589041096
-        addx_auc: 75.32229387277565
-        add_auc: 75.32229387277565
-        addx_below_0.1d: 58.9041095890411
-        rotation_error_median_deg: 13.418526387325578
+        adds_auc: 91.63661488218783
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 80.13665046304763
+        add_auc: 80.13665046304763
+        addx_below_0.1d: 68.4931506849315
+        rotation_error_median_deg: 9.980857110738759
       obj_000005:
         instances: 82
-        adds_auc: 80.69344607516499
-        adds_below_2cm: 74.39024390243902
-        addx_auc: 43.95582719968347
-        add_auc: 43.95582719968347
-        addx_below_0.1d: 15.853658536585366
-        rotation_error_median_deg: 66.683220469583
+        adds_auc: 82.12561656453452
+        adds_below_2cm: 76.82926829268293
+        addx_auc: 49.25242752146959
+        add_auc: 49.25242752146959
+        addx_below_0.1d: 25.609756097560975
+        rotation_error_median_deg: 52.80418549992508
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 88.32405002807906
-        adds_below_2cm: 89.14141414141415
-        addx_auc: 73.792474183432
-        add_auc: 54.931437294880695
-        addx_below_0.1d: 61.111111111111114
-        rotation_error_median_deg: 67.74794347630896
+        adds_auc: 89.15637861294118
+        adds_below_2cm: 90.65656565656566
+        addx_auc: 76.12869581039098
+        add_auc: 56.81280597065733
+        addx_below_0.1d: 65.9090909090909
+        rotation_error_median_deg: 60.87346193354346
       obj_000001:
         instances: 78
-        adds_auc: 92.30004761093991
+        adds_auc: 92.50705290071087
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.30004761093991
-        add_auc: 42.45778999561113
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 134.31690163071187
+        addx_auc: 92.50705290071087
+        add_auc: 40.55665657964846
+        addx_below_0.1d: 94.87179487179486
+        rotation_error_median_deg: 148.02308774647986
       obj_000002:
         instances: 85
-        adds_auc: 86.63595450598616
+        adds_auc: 87.40134452503753
         adds_below_2cm: 87.05882352941177
-        addx_auc: 66.11833644653595
-        add_auc: 66.11833644653595
-        addx_below_0.1d: 44.70588235294118
-        rotation_error_median_deg: 20.46221758643928
+        addx_auc: 68.09478604049379
+        add_auc: 68.09478604049379
+        addx_below_0.1d: 45.88235294117647
+        rotation_error_median_deg: 18.080250448106664
       obj_000003:
         instances: 78
-        adds_auc: 92.51896586741283
+        adds_auc: 92.68497382814473
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.51896586741283
-        add_auc: 48.179191306093884
-        addx_below_0.1d: 87.17948717948718
-        rotation_error_median_deg: 134.69053011531884
+        addx_auc: 92.68497382814473
+        add_auc: 48.1530233912009
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 134.98305506302418
       obj_000004:
         instances: 73
-        adds_auc: 91.00654902738515
-        adds_below_2cm: 89.04109589041096
-        addx_auc: 77.15913464664078
-        add_auc: 77.15913464664078
-        addx_below_0.1d: 65.75342465753424
-        rotation_error_median_deg: 11.103974408174807
+        adds_auc: 92.24159001226437
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 81.04430005423933
+        add_auc: 81.04430005423933
+        addx_below_0.1d: 71.23287671232876
+        rotation_error_median_deg: 9.954644261069772
       obj_000005:
         instances: 82
-        adds_auc: 81.41092873120299
-        adds_below_2cm: 78.04878048780488
-        addx_auc: 46.04821025710227
-        add_auc: 46.04821025710227
-        addx_below_0.1d: 18.29268292682927
-        rotation_error_median_deg: 60.36739312018018
+        adds_auc: 82.95363755001831
+        adds_below_2cm: 82.92682926829268
+        addx_auc: 51.47410217857209
+        add_auc: 51.47410217857209
+        addx_below_0.1d: 31.70731707317073
+        rotation_error_median_deg: 40.75082478858276
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 88.18728678535889
+        adds_auc: 89.14300692676652
         adds_below_2cm: 90.15151515151516
-        addx_auc: 73.5565091848843
-        add_auc: 54.675147999397566
-        addx_below_0.1d: 60.858585858585855
-        rotation_error_median_deg: 68.03327336799478
+        addx_auc: 76.08325220815092
+        add_auc: 56.80737652666736
+        addx_below_0.1d: 64.8989898989899
+        rotation_error_median_deg: 58.77662095013063
       obj_000001:
         instances: 78
-        adds_auc: 92.41750530079229
+        adds_auc: 92.42084476241608
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.41750530079229
-        add_auc: 42.45548917306081
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 134.96853928283622
+        addx_auc: 92.42084476241608
+        add_auc: 40.67292628211761
+        addx_below_0.1d: 94.87179487179486
+        rotation_error_median_deg: 145.37848055413912
       obj_000002:
         instances: 85
-        adds_auc: 86.33133905819417
-        adds_below_2cm: 87.05882352941177
-        addx_auc: 65.50119640819283
-        add_auc: 65.50119640819283
-        addx_below_0.1d: 43.529411764705884
-        rotation_error_median_deg: 22.743687805722935
+        adds_auc: 87.26831012260145
+        adds_below_2cm: 88.23529411764706
+        addx_auc: 67.9367796355262
+        add_auc: 67.9367796355262
+        addx_below_0.1d: 45.88235294117647
+        rotation_error_median_deg: 18.67761086369098
       obj_000003:
         instances: 78
-        adds_auc: 92.47416504888683
+        adds_auc: 92.61514968077044
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.47416504888683
-        add_auc: 48.14800356280775
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 135.94852816529612
+        addx_auc: 92.61514968077044
+        add_auc: 48.08245260107927
+        addx_below_0.1d: 91.02564102564102
+        rotation_error_median_deg: 136.83371148745653
       obj_000004:
         instances: 73
-        adds_auc: 90.56159235813868
-        adds_below_2cm: 90.41095890410958
-        addx_auc: 76.51352936667631
-        add_auc: 76.51352936667631
-        addx_below_0.1d: 60.273972602739725
-        rotation_error_median_deg: 11.992289861849446
+        adds_auc: 92.46909509742002
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 81.14935526115036
+        add_auc: 81.14935526115036
+        addx_below_0.1d: 69.86301369863014
+        rotation_error_median_deg: 10.049452870194024
       obj_000005:
         instances: 82
-        adds_auc: 81.41977719229567
-        adds_below_2cm: 81.70731707317073
-        addx_auc: 46.06731016812111
-        add_auc: 46.06731016812111
-        addx_below_0.1d: 20.73170731707317
-        rotation_error_median_deg: 58.746649334253455
+        adds_auc: 82.98206081265394
+        adds_below_2cm: 79.26829268292683
+        addx_auc: 51.39251479489935
+        add_auc: 51.39251479489935
+        addx_below_0.1d: 26.82926829268293
+        rotation_error_median_deg: 36.37821606207058
   net:
     masks: net
     split: test
@@ -316,147 +331,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 85.84629915976188
-        adds_below_2cm: 86.36363636363636
-        addx_auc: 70.81312333024256
-        add_auc: 52.77702932686649
-        addx_below_0.1d: 55.05050505050505
-        rotation_error_median_deg: 67.33376416236753
+        adds_auc: 86.63448099294959
+        adds_below_2cm: 86.86868686868688
+        addx_auc: 73.41445207661798
+        add_auc: 54.63882918265992
+        addx_below_0.1d: 61.36363636363637
+        rotation_error_median_deg: 63.591445691619604
       obj_000001:
         instances: 78
-        adds_auc: 89.22724252973104
-        adds_below_2cm: 93.58974358974359
-        addx_auc: 89.22724252973104
-        add_auc: 41.7395453432281
-        addx_below_0.1d: 91.02564102564102
-        rotation_error_median_deg: 129.74575243639484
+        adds_auc: 91.12672379549036
+        adds_below_2cm: 94.87179487179486
+        addx_auc: 91.12672379549036
+        add_auc: 39.937298647572796
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 147.46430042472338
       obj_000002:
         instances: 85
-        adds_auc: 84.58320577823902
+        adds_auc: 85.42172256463388
         adds_below_2cm: 83.52941176470588
-        addx_auc: 63.27716283349599
-        add_auc: 63.27716283349599
-        addx_below_0.1d: 32.94117647058823
-        rotation_error_median_deg: 24.461226876360698
+        addx_auc: 65.89393264673961
+        add_auc: 65.89393264673961
+        addx_below_0.1d: 41.17647058823529
+        rotation_error_median_deg: 20.048962488969007
       obj_000003:
         instances: 78
-        adds_auc: 88.67885944236976
+        adds_auc: 88.93846274478277
         adds_below_2cm: 92.3076923076923
-        addx_auc: 88.67885944236976
-        add_auc: 46.196083056813634
+        addx_auc: 88.93846274478277
+        add_auc: 46.32647670640972
         addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 139.07649463594603
+        rotation_error_median_deg: 140.62258751879585
       obj_000004:
         instances: 73
-        adds_auc: 88.90983227614183
-        adds_below_2cm: 87.67123287671232
-        addx_auc: 73.32369784060228
-        add_auc: 73.32369784060228
-        addx_below_0.1d: 50.68493150684932
-        rotation_error_median_deg: 15.13869288781445
+        adds_auc: 88.6429535817338
+        adds_below_2cm: 84.93150684931507
+        addx_auc: 76.67233171079651
+        add_auc: 76.67233171079651
+        addx_below_0.1d: 60.273972602739725
+        rotation_error_median_deg: 10.289723028527934
       obj_000005:
         instances: 82
-        adds_auc: 79.6821484497829
-        adds_below_2cm: 75.60975609756098
-        addx_auc: 44.515150825151494
-        add_auc: 44.515150825151494
-        addx_below_0.1d: 15.853658536585366
-        rotation_error_median_deg: 66.36121694853904
+        adds_auc: 80.87564561072338
+        adds_below_2cm: 79.26829268292683
+        addx_auc: 49.38391839515172
+        add_auc: 49.38391839515172
+        addx_below_0.1d: 26.82926829268293
+        rotation_error_median_deg: 53.82598928436015
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 86.36299282703528
-        adds_below_2cm: 86.61616161616162
-        addx_auc: 72.21996233496387
-        add_auc: 54.085440715591126
-        addx_below_0.1d: 59.34343434343434
-        rotation_error_median_deg: 66.44852660684417
+        adds_auc: 87.16557748642379
+        adds_below_2cm: 87.62626262626263
+        addx_auc: 74.48082161362323
+        add_auc: 55.69039312394587
+        addx_below_0.1d: 63.13131313131313
+        rotation_error_median_deg: 60.215549326164904
       obj_000001:
         instances: 78
-        adds_auc: 89.67615478672583
-        adds_below_2cm: 93.58974358974359
-        addx_auc: 89.67615478672583
-        add_auc: 41.87191795915105
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 130.42169538286373
+        adds_auc: 91.24043717374671
+        adds_below_2cm: 94.87179487179486
+        addx_auc: 91.24043717374671
+        add_auc: 40.06653297829344
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 147.5672729113379
       obj_000002:
         instances: 85
-        adds_auc: 85.24147647089781
+        adds_auc: 86.09577523313288
         adds_below_2cm: 83.52941176470588
-        addx_auc: 65.22662579559983
-        add_auc: 65.22662579559983
-        addx_below_0.1d: 41.17647058823529
-        rotation_error_median_deg: 21.475906746034696
+        addx_auc: 67.19148273601706
+        add_auc: 67.19148273601706
+        addx_below_0.1d: 47.05882352941176
+        rotation_error_median_deg: 21.361230761222686
       obj_000003:
         instances: 78
-        adds_auc: 88.99195111786973
+        adds_auc: 89.02687386739811
         adds_below_2cm: 92.3076923076923
-        addx_auc: 88.99195111786973
-        add_auc: 46.330546466302856
-        addx_below_0.1d: 87.17948717948718
-        rotation_error_median_deg: 134.90835425174043
+        addx_auc: 89.02687386739811
+        add_auc: 46.32730019739083
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 137.98815162948335
       obj_000004:
         instances: 73
-        adds_auc: 89.32084689987215
-        adds_below_2cm: 87.67123287671232
-        addx_auc: 75.37897014842933
-        add_auc: 75.37897014842933
-        addx_below_0.1d: 57.534246575342465
-        rotation_error_median_deg: 11.659898529093923
+        adds_auc: 89.46780938255381
+        adds_below_2cm: 86.3013698630137
+        addx_auc: 77.78494318561671
+        add_auc: 77.78494318561671
+        addx_below_0.1d: 60.273972602739725
+        rotation_error_median_deg: 9.862836054740995
       obj_000005:
         instances: 82
-        adds_auc: 80.36966663787403
-        adds_below_2cm: 76.82926829268293
-        addx_auc: 46.82130926240405
-        add_auc: 46.82130926240405
-        addx_below_0.1d: 21.951219512195124
-        rotation_error_median_deg: 63.691614284365414
+        adds_auc: 81.79489204223515
+        adds_below_2cm: 81.70731707317073
+        addx_auc: 51.81620359549029
+        add_auc: 51.81620359549029
+        addx_below_0.1d: 29.268292682926827
+        rotation_error_median_deg: 43.38837611543588
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 86.19955661031253
-        adds_below_2cm: 86.36363636363636
-        addx_auc: 72.10437469631724
-        add_auc: 53.95590078386311
-        addx_below_0.1d: 58.333333333333336
-        rotation_error_median_deg: 65.11593128212694
+        adds_auc: 87.20912061597832
+        adds_below_2cm: 87.62626262626263
+        addx_auc: 74.48531046600827
+        add_auc: 55.729917160380246
+        addx_below_0.1d: 61.111111111111114
+        rotation_error_median_deg: 58.20542009761865
       obj_000001:
         instances: 78
-        adds_auc: 89.783920177845
-        adds_below_2cm: 93.58974358974359
-        addx_auc: 89.783920177845
-        add_auc: 41.872563798896785
+        adds_auc: 91.15362433598636
+        adds_below_2cm: 94.87179487179486
+        addx_auc: 91.15362433598636
+        add_auc: 40.16800681101086
         addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 131.09361401947973
+        rotation_error_median_deg: 146.96952503341652
       obj_000002:
         instances: 85
-        adds_auc: 84.92659946748279
-        adds_below_2cm: 83.52941176470588
-        addx_auc: 64.67074465258202
-        add_auc: 64.67074465258202
-        addx_below_0.1d: 36.470588235294116
-        rotation_error_median_deg: 21.937879239757592
+        adds_auc: 85.96983153918906
+        adds_below_2cm: 85.88235294117646
+        addx_auc: 67.29402430671023
+        add_auc: 67.29402430671023
+        addx_below_0.1d: 42.35294117647059
+        rotation_error_median_deg: 19.609132946286888
       obj_000003:
         instances: 78
-        adds_auc: 88.93696242369673
+        adds_auc: 88.98518885357072
         adds_below_2cm: 92.3076923076923
-        addx_auc: 88.93696242369673
-        add_auc: 46.31476307095602
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 134.59917340563368
+        addx_auc: 88.98518885357072
+        add_auc: 46.28035927371854
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 137.22153945451706
       obj_000004:
         instances: 73
-        adds_auc: 88.70420699943557
-        adds_below_2cm: 84.93150684931507
-        addx_auc: 74.94739391860408
-        add_auc: 74.94739391860408
-        addx_below_0.1d: 58.9041095890411
-        rotation_error_median_deg: 11.67838985823565
+        adds_auc: 89.8972353852659
+        adds_below_2cm: 86.3013698630137
+        addx_auc: 78.14838437875589
+        add_auc: 78.14838437875589
+        addx_below_0.1d: 56.16438356164384
+        rotation_error_median_deg: 10.078069897774997
       obj_000005:
         instances: 82
-        adds_auc: 80.39953627874263
-        adds_below_2cm: 78.04878048780488
-        addx_auc: 47.1210186475559
-        add_auc: 47.1210186475559
-        addx_below_0.1d: 18.29268292682927
-        rotation_error_median_deg: 55.409743705659565
+        adds_auc: 81.8407006161425
+        adds_below_2cm: 79.26829268292683
+        addx_auc: 51.65397338684499
+        add_auc: 51.65397338684499
+        addx_below_0.1d: 26.82926829268293
+        rotation_error_median_deg: 38.44461520995286
