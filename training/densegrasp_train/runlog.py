@@ -51,6 +51,12 @@ def write_yaml(path: Path, data) -> None:
     atomic_write_text(path, yaml.safe_dump(data, sort_keys=False))
 
 
+def is_score(column: str) -> bool:
+    """A percentage (AUC, IoU, share below a threshold), plotted apart from losses in metres."""
+    parts = column.split("_")
+    return "auc" in parts or "iou" in parts or "below" in parts
+
+
 def write_curves(run_dir: Path, name: str, rows: list[dict]) -> None:
     """NAME.csv with every logged epoch and NAME.png plotting the numeric columns by step."""
     if not rows:
@@ -74,7 +80,7 @@ def write_curves(run_dir: Path, name: str, rows: list[dict]) -> None:
     for column in plotted:
         values = [row.get(column) for row in rows]
         if all(isinstance(v, (int, float)) for v in values):
-            axis = axes[1] if column.endswith(("auc", "iou", "below_2cm")) else axes[0]
+            axis = axes[1] if is_score(column) else axes[0]
             axis.plot(steps, values, marker=".", label=column)
     for axis, label in zip(axes, ("loss / distance (m)", "score (%)"), strict=True):
         axis.set_xlabel("step")

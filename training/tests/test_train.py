@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from densegrasp_train.errors import ConfigError
+from densegrasp_train.runlog import is_score
 from densegrasp_train.train import train
 
 
@@ -61,6 +62,13 @@ def test_refiner_stage_trains_with_estimator_frozen(tiny_config, tmp_path):
         assert same == key.startswith("estimator."), key
     rows = read_curves(tmp_path / "run" / "pose_curves.csv")
     assert rows[-1]["test_dist_refined"]
+    # the plot puts percentages on the score axis, metres on the loss axis, refined or not
+    scores = {c for c in rows[-1] if c.startswith(("train_", "test_")) and is_score(c)}
+    assert scores == {
+        "test_addx_auc",
+        "test_addx_below_2cm",
+        "test_addx_auc_refined",
+    }, scores
 
 
 def test_segmentation_stage(tiny_config, tmp_path):
