@@ -149,10 +149,10 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: 160869f5539c5adf1e9c2a4f35344439a36f85eb
-  export_commit: 160869f5539c5adf1e9c2a4f35344439a36f85eb
-  steps: 10148
-  wall_time_s: 1620.2
+  commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
+  export_commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
+  steps: 6129
+  wall_time_s: 900.0
   lineage:
   - checkpoint: models/default (model folder)
     steps: 8625
@@ -162,16 +162,20 @@ provenance:
     steps: 0
     wall_time_s: 0.0
     commit: 6afa119d4a39ba02007bced2311b65f1ba8c18a5+dirty
-  - checkpoint: runs/anneal/pose_last.pt
-    steps: 1747
-    wall_time_s: 900.1
-    commit: 95562f6f5e494e86e5fec13098e6b8f390b7f6a5+dirty
-  steps_in_all: 20520
-  wall_time_s_in_all: 4020.4
+  - checkpoint: runs/cont/pose_last.pt
+    steps: 3675
+    wall_time_s: 1200.2
+    commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
+  - checkpoint: runs/anneal2/pose_last.pt
+    steps: 2202
+    wall_time_s: 540.2
+    commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
+  steps_in_all: 20631
+  wall_time_s_in_all: 4140.5
   parity_max_abs:
-    estimator: 1.9073486328125e-06
+    estimator: 3.814697265625e-06
     segmentation: 1.1444091796875e-05
-    refiner: 7.450580596923828e-09
+    refiner: 5.587935447692871e-09
 metrics:
   gt:
     masks: gt
@@ -180,150 +184,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 88.68415298107405
-        adds_below_2cm: 89.39393939393939
-        addx_auc: 75.15801998697675
-        add_auc: 55.85443597801398
-        addx_below_0.1d: 63.888888888888886
-        rotation_error_median_deg: 63.486146141952545
+        adds_auc: 89.2313861397946
+        adds_below_2cm: 90.65656565656566
+        addx_auc: 76.45763915894605
+        add_auc: 57.56038025544854
+        addx_below_0.1d: 66.66666666666666
+        rotation_error_median_deg: 59.061906783721
       obj_000001:
         instances: 78
-        adds_auc: 92.40416525626095
+        adds_auc: 92.53362243293573
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.40416525626095
-        add_auc: 40.41696621814433
+        addx_auc: 92.53362243293573
+        add_auc: 42.654779963778296
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 150.58949586400382
+        rotation_error_median_deg: 134.21601196359248
       obj_000002:
         instances: 85
-        adds_auc: 86.66857527352336
-        adds_below_2cm: 87.05882352941177
-        addx_auc: 66.62426938717742
-        add_auc: 66.62426938717742
+        adds_auc: 87.74107063180665
+        adds_below_2cm: 88.23529411764706
+        addx_auc: 68.63750344238542
+        add_auc: 68.63750344238542
         addx_below_0.1d: 44.70588235294118
-        rotation_error_median_deg: 19.74645825859862
+        rotation_error_median_deg: 22.16188622386963
       obj_000003:
         instances: 78
-        adds_auc: 92.6131358195223
+        adds_auc: 92.65689008414505
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.6131358195223
-        add_auc: 48.17928115333376
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 136.89444810390188
+        addx_auc: 92.65689008414505
+        add_auc: 48.192060596657925
+        addx_below_0.1d: 91.02564102564102
+        rotation_error_median_deg: 143.37584249588204
       obj_000004:
         instances: 73
-        adds_auc: 91.63661488218783
+        adds_auc: 92.14178238432483
         adds_below_2cm: 91.78082191780823
-        addx_auc: 80.13665046304763
-        add_auc: 80.13665046304763
-        addx_below_0.1d: 68.4931506849315
-        rotation_error_median_deg: 9.980857110738759
+        addx_auc: 81.5612589169182
+        add_auc: 81.5612589169182
+        addx_below_0.1d: 78.08219178082192
+        rotation_error_median_deg: 9.79560245032413
       obj_000005:
         instances: 82
-        adds_auc: 82.12561656453452
-        adds_below_2cm: 76.82926829268293
-        addx_auc: 49.25242752146959
-        add_auc: 49.25242752146959
-        addx_below_0.1d: 25.609756097560975
-        rotation_error_median_deg: 52.80418549992508
+        adds_auc: 82.95691129296576
+        adds_below_2cm: 81.70731707317073
+        addx_auc: 51.987955601405936
+        add_auc: 51.987955601405936
+        addx_below_0.1d: 29.268292682926827
+        rotation_error_median_deg: 37.06289741913413
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 89.15637861294118
-        adds_below_2cm: 90.65656565656566
-        addx_auc: 76.12869581039098
-        add_auc: 56.81280597065733
-        addx_below_0.1d: 65.9090909090909
-        rotation_error_median_deg: 60.87346193354346
+        adds_auc: 89.46278029805124
+        adds_below_2cm: 91.41414141414141
+        addx_auc: 77.03623120512371
+        add_auc: 58.10392121364427
+        addx_below_0.1d: 68.93939393939394
+        rotation_error_median_deg: 58.482446671029436
       obj_000001:
         instances: 78
-        adds_auc: 92.50705290071087
+        adds_auc: 92.670975917943
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.50705290071087
-        add_auc: 40.55665657964846
+        addx_auc: 92.670975917943
+        add_auc: 42.718083442461236
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 148.02308774647986
+        rotation_error_median_deg: 133.3182346071464
       obj_000002:
         instances: 85
-        adds_auc: 87.40134452503753
-        adds_below_2cm: 87.05882352941177
-        addx_auc: 68.09478604049379
-        add_auc: 68.09478604049379
-        addx_below_0.1d: 45.88235294117647
-        rotation_error_median_deg: 18.080250448106664
+        adds_auc: 88.10031217420891
+        adds_below_2cm: 89.41176470588236
+        addx_auc: 69.96048594542236
+        add_auc: 69.96048594542236
+        addx_below_0.1d: 49.411764705882355
+        rotation_error_median_deg: 21.090087220579946
       obj_000003:
         instances: 78
-        adds_auc: 92.68497382814473
+        adds_auc: 92.80019133903377
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.68497382814473
-        add_auc: 48.1530233912009
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 134.98305506302418
+        addx_auc: 92.80019133903377
+        add_auc: 48.23020194724001
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 142.85219805174043
       obj_000004:
         instances: 73
-        adds_auc: 92.24159001226437
+        adds_auc: 92.28228707742826
         adds_below_2cm: 91.78082191780823
-        addx_auc: 81.04430005423933
-        add_auc: 81.04430005423933
-        addx_below_0.1d: 71.23287671232876
-        rotation_error_median_deg: 9.954644261069772
+        addx_auc: 81.872526797821
+        add_auc: 81.872526797821
+        addx_below_0.1d: 78.08219178082192
+        rotation_error_median_deg: 9.846871449893078
       obj_000005:
         instances: 82
-        adds_auc: 82.95363755001831
-        adds_below_2cm: 82.92682926829268
-        addx_auc: 51.47410217857209
-        add_auc: 51.47410217857209
-        addx_below_0.1d: 31.70731707317073
-        rotation_error_median_deg: 40.75082478858276
+        adds_auc: 83.24525018738791
+        adds_below_2cm: 84.14634146341463
+        addx_auc: 52.890631102234245
+        add_auc: 52.890631102234245
+        addx_below_0.1d: 34.146341463414636
+        rotation_error_median_deg: 36.71169030602368
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 89.14300692676652
-        adds_below_2cm: 90.15151515151516
-        addx_auc: 76.08325220815092
-        add_auc: 56.80737652666736
-        addx_below_0.1d: 64.8989898989899
-        rotation_error_median_deg: 58.77662095013063
+        adds_auc: 89.2833986013658
+        adds_below_2cm: 91.16161616161617
+        addx_auc: 76.86422875320326
+        add_auc: 57.92632872803662
+        addx_below_0.1d: 68.43434343434343
+        rotation_error_median_deg: 57.755977277393086
       obj_000001:
         instances: 78
-        adds_auc: 92.42084476241608
+        adds_auc: 92.69321938674217
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.42084476241608
-        add_auc: 40.67292628211761
+        addx_auc: 92.69321938674217
+        add_auc: 42.748619751412434
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 145.37848055413912
+        rotation_error_median_deg: 132.41995179841103
       obj_000002:
         instances: 85
-        adds_auc: 87.26831012260145
-        adds_below_2cm: 88.23529411764706
-        addx_auc: 67.9367796355262
-        add_auc: 67.9367796355262
-        addx_below_0.1d: 45.88235294117647
-        rotation_error_median_deg: 18.67761086369098
+        adds_auc: 87.77874669538389
+        adds_below_2cm: 89.41176470588236
+        addx_auc: 69.68499320798479
+        add_auc: 69.68499320798479
+        addx_below_0.1d: 49.411764705882355
+        rotation_error_median_deg: 19.526526019472477
       obj_000003:
         instances: 78
-        adds_auc: 92.61514968077044
+        adds_auc: 92.84737044559938
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.61514968077044
-        add_auc: 48.08245260107927
-        addx_below_0.1d: 91.02564102564102
-        rotation_error_median_deg: 136.83371148745653
+        addx_auc: 92.84737044559938
+        add_auc: 48.23771703856981
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 142.33280162074234
       obj_000004:
         instances: 73
-        adds_auc: 92.46909509742002
+        adds_auc: 92.06387635865723
         adds_below_2cm: 91.78082191780823
-        addx_auc: 81.14935526115036
-        add_auc: 81.14935526115036
-        addx_below_0.1d: 69.86301369863014
-        rotation_error_median_deg: 10.049452870194024
+        addx_auc: 81.40416891732151
+        add_auc: 81.40416891732151
+        addx_below_0.1d: 78.08219178082192
+        rotation_error_median_deg: 10.289584868019311
       obj_000005:
         instances: 82
-        adds_auc: 82.98206081265394
-        adds_below_2cm: 79.26829268292683
-        addx_auc: 51.39251479489935
-        add_auc: 51.39251479489935
-        addx_below_0.1d: 26.82926829268293
-        rotation_error_median_deg: 36.37821606207058
+        adds_auc: 82.8328740475708
+        adds_below_2cm: 82.92682926829268
+        addx_auc: 52.61551001378915
+        add_auc: 52.61551001378915
+        addx_below_0.1d: 31.70731707317073
+        rotation_error_median_deg: 35.11544362827681
   net:
     masks: net
     split: test
@@ -331,147 +335,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 86.63448099294959
-        adds_below_2cm: 86.86868686868688
-        addx_auc: 73.41445207661798
-        add_auc: 54.63882918265992
-        addx_below_0.1d: 61.36363636363637
-        rotation_error_median_deg: 63.591445691619604
+        adds_auc: 86.87757955178124
+        adds_below_2cm: 86.36363636363636
+        addx_auc: 74.21534178808226
+        add_auc: 55.84734250917987
+        addx_below_0.1d: 61.86868686868687
+        rotation_error_median_deg: 57.009474209351744
       obj_000001:
         instances: 78
-        adds_auc: 91.12672379549036
+        adds_auc: 91.10978583164875
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.12672379549036
-        add_auc: 39.937298647572796
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 147.46430042472338
+        addx_auc: 91.10978583164875
+        add_auc: 42.08264791513995
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 131.1050450262298
       obj_000002:
         instances: 85
-        adds_auc: 85.42172256463388
-        adds_below_2cm: 83.52941176470588
-        addx_auc: 65.89393264673961
-        add_auc: 65.89393264673961
-        addx_below_0.1d: 41.17647058823529
-        rotation_error_median_deg: 20.048962488969007
+        adds_auc: 86.21301899350762
+        adds_below_2cm: 84.70588235294117
+        addx_auc: 67.50246466634076
+        add_auc: 67.50246466634076
+        addx_below_0.1d: 38.82352941176471
+        rotation_error_median_deg: 20.376546420533845
       obj_000003:
         instances: 78
-        adds_auc: 88.93846274478277
+        adds_auc: 89.06435506011556
         adds_below_2cm: 92.3076923076923
-        addx_auc: 88.93846274478277
-        add_auc: 46.32647670640972
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 140.62258751879585
+        addx_auc: 89.06435506011556
+        add_auc: 46.35402529561185
+        addx_below_0.1d: 87.17948717948718
+        rotation_error_median_deg: 141.87463548429463
       obj_000004:
         instances: 73
-        adds_auc: 88.6429535817338
-        adds_below_2cm: 84.93150684931507
-        addx_auc: 76.67233171079651
-        add_auc: 76.67233171079651
-        addx_below_0.1d: 60.273972602739725
-        rotation_error_median_deg: 10.289723028527934
+        adds_auc: 87.97284891396995
+        adds_below_2cm: 78.08219178082192
+        addx_auc: 75.75473494228294
+        add_auc: 75.75473494228294
+        addx_below_0.1d: 63.013698630136986
+        rotation_error_median_deg: 9.621186840994705
       obj_000005:
         instances: 82
-        adds_auc: 80.87564561072338
-        adds_below_2cm: 79.26829268292683
-        addx_auc: 49.38391839515172
-        add_auc: 49.38391839515172
-        addx_below_0.1d: 26.82926829268293
-        rotation_error_median_deg: 53.82598928436015
+        adds_auc: 81.73345566630304
+        adds_below_2cm: 81.70731707317073
+        addx_auc: 52.26880466359071
+        add_auc: 52.26880466359071
+        addx_below_0.1d: 31.70731707317073
+        rotation_error_median_deg: 37.526901087494394
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 87.16557748642379
-        adds_below_2cm: 87.62626262626263
-        addx_auc: 74.48082161362323
-        add_auc: 55.69039312394587
-        addx_below_0.1d: 63.13131313131313
-        rotation_error_median_deg: 60.215549326164904
+        adds_auc: 87.13037166630656
+        adds_below_2cm: 86.86868686868688
+        addx_auc: 74.81142391744152
+        add_auc: 56.40673999015215
+        addx_below_0.1d: 64.14141414141415
+        rotation_error_median_deg: 55.99654544093702
       obj_000001:
         instances: 78
-        adds_auc: 91.24043717374671
+        adds_auc: 91.25096218612791
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.24043717374671
-        add_auc: 40.06653297829344
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 147.5672729113379
+        addx_auc: 91.25096218612791
+        add_auc: 42.1292371461994
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 130.5175206140268
       obj_000002:
         instances: 85
-        adds_auc: 86.09577523313288
-        adds_below_2cm: 83.52941176470588
-        addx_auc: 67.19148273601706
-        add_auc: 67.19148273601706
-        addx_below_0.1d: 47.05882352941176
-        rotation_error_median_deg: 21.361230761222686
+        adds_auc: 86.55542510599594
+        adds_below_2cm: 84.70588235294117
+        addx_auc: 68.6883472511212
+        add_auc: 68.6883472511212
+        addx_below_0.1d: 48.23529411764706
+        rotation_error_median_deg: 19.429537962692912
       obj_000003:
         instances: 78
-        adds_auc: 89.02687386739811
+        adds_auc: 89.19997340079651
         adds_below_2cm: 92.3076923076923
-        addx_auc: 89.02687386739811
-        add_auc: 46.32730019739083
+        addx_auc: 89.19997340079651
+        add_auc: 46.39648284356952
         addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 137.98815162948335
+        rotation_error_median_deg: 142.80673156875542
       obj_000004:
         instances: 73
-        adds_auc: 89.46780938255381
-        adds_below_2cm: 86.3013698630137
-        addx_auc: 77.78494318561671
-        add_auc: 77.78494318561671
-        addx_below_0.1d: 60.273972602739725
-        rotation_error_median_deg: 9.862836054740995
+        adds_auc: 88.35563443009353
+        adds_below_2cm: 78.08219178082192
+        addx_auc: 76.37527234580817
+        add_auc: 76.37527234580817
+        addx_below_0.1d: 63.013698630136986
+        rotation_error_median_deg: 9.326825541350573
       obj_000005:
         instances: 82
-        adds_auc: 81.79489204223515
-        adds_below_2cm: 81.70731707317073
-        addx_auc: 51.81620359549029
-        add_auc: 51.81620359549029
-        addx_below_0.1d: 29.268292682926827
-        rotation_error_median_deg: 43.38837611543588
+        adds_auc: 81.96849844077938
+        adds_below_2cm: 84.14634146341463
+        addx_auc: 53.23609091312586
+        add_auc: 53.23609091312586
+        addx_below_0.1d: 31.70731707317073
+        rotation_error_median_deg: 35.57425407345107
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 87.20912061597832
-        adds_below_2cm: 87.62626262626263
-        addx_auc: 74.48531046600827
-        add_auc: 55.729917160380246
-        addx_below_0.1d: 61.111111111111114
-        rotation_error_median_deg: 58.20542009761865
+        adds_auc: 86.99126446250102
+        adds_below_2cm: 86.86868686868688
+        addx_auc: 74.73022940616036
+        add_auc: 56.318582098842974
+        addx_below_0.1d: 63.63636363636363
+        rotation_error_median_deg: 56.21446590830339
       obj_000001:
         instances: 78
-        adds_auc: 91.15362433598636
+        adds_auc: 91.26999252477404
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.15362433598636
-        add_auc: 40.16800681101086
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 146.96952503341652
+        addx_auc: 91.26999252477404
+        add_auc: 42.14045911013747
+        addx_below_0.1d: 92.3076923076923
+        rotation_error_median_deg: 129.9340098058076
       obj_000002:
         instances: 85
-        adds_auc: 85.96983153918906
+        adds_auc: 86.20465707859279
         adds_below_2cm: 85.88235294117646
-        addx_auc: 67.29402430671023
-        add_auc: 67.29402430671023
-        addx_below_0.1d: 42.35294117647059
-        rotation_error_median_deg: 19.609132946286888
+        addx_auc: 68.34215067798485
+        add_auc: 68.34215067798485
+        addx_below_0.1d: 47.05882352941176
+        rotation_error_median_deg: 19.884584639951267
       obj_000003:
         instances: 78
-        adds_auc: 88.98518885357072
+        adds_auc: 89.23959226391881
         adds_below_2cm: 92.3076923076923
-        addx_auc: 88.98518885357072
-        add_auc: 46.28035927371854
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 137.22153945451706
+        addx_auc: 89.23959226391881
+        add_auc: 46.407334979721746
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 143.74731959330825
       obj_000004:
         instances: 73
-        adds_auc: 89.8972353852659
-        adds_below_2cm: 86.3013698630137
-        addx_auc: 78.14838437875589
-        add_auc: 78.14838437875589
-        addx_below_0.1d: 56.16438356164384
-        rotation_error_median_deg: 10.078069897774997
+        adds_auc: 88.43542256216145
+        adds_below_2cm: 79.45205479452055
+        addx_auc: 76.40596749258202
+        add_auc: 76.40596749258202
+        addx_below_0.1d: 63.013698630136986
+        rotation_error_median_deg: 9.852852801628217
       obj_000005:
         instances: 82
-        adds_auc: 81.8407006161425
-        adds_below_2cm: 79.26829268292683
-        addx_auc: 51.65397338684499
-        add_auc: 51.65397338684499
-        addx_below_0.1d: 26.82926829268293
-        rotation_error_median_deg: 38.44461520995286
+        adds_auc: 81.53159711226489
+        adds_below_2cm: 81.70731707317073
+        addx_auc: 53.04623037535142
+        add_auc: 53.04623037535142
+        addx_below_0.1d: 30.48780487804878
+        rotation_error_median_deg: 33.421757250387614
