@@ -175,7 +175,7 @@ def cmd_export(args) -> None:
 def cmd_import(args) -> None:
     from .bop import BopDataset
     from .importer import import_reference
-    from .runlog import atomic_torch_save, git_commit
+    from .train import save_weights
 
     cfg, model = import_reference(args.pose, args.refine, args.num_points)
     cfg.data.root = args.data
@@ -186,16 +186,7 @@ def cmd_import(args) -> None:
             "models",
             f"{len(objects)} objects, the checkpoint has {model.estimator.num_objects}",
         )
-    atomic_torch_save(
-        {
-            "config": cfg.to_dict(),
-            "commit": git_commit(),
-            "stage_name": "pose",
-            "stage": {"model": model.state_dict(), "objects": [o.obj_id for o in objects]},
-            "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0},
-        },
-        args.out,
-    )
+    save_weights(args.out, cfg, "pose", model.state_dict(), [o.obj_id for o in objects])
     print(args.out)
 
 

@@ -24,7 +24,7 @@ from .config import Config, config_from_dict
 from .errors import DataError
 from .export import ONNX_IO, ParityError, check_parity, export_onnx, parity_inputs
 from .networks import DenseFusion, Segmentation
-from .runlog import atomic_torch_save, git_commit
+from .train import run_record, save_weights
 
 PROBE_SEED = 0
 
@@ -142,16 +142,17 @@ def import_model(folder: Path) -> tuple[Config, list[int], DenseFusion, Segmenta
     ids = [o["id"] for o in manifest["objects"]]
     model = DenseFusion(cfg.model, len(ids))
     segmentation = Segmentation(cfg.model.segmentation, len(ids))
-    traced = parity_inputs(cfg, len(ids), batch=2)
-    checks = parity_inputs(cfg, len(ids), batch=3, seed=1)
+    # the export's inputs: traced with batch 2, parity on others with batch 3
+    traced = dict(zip(ONNX_IO, parity_inputs(cfg, len(ids), batch=2), strict=True))
+    checks = dict(zip(ONNX_IO, parity_inputs(cfg, len(ids), batch=3, seed=1), strict=True))
     parts = {"estimator": model.estimator, "segmentation": segmentation}
     if model.refiner is not None:
         if not manifest.get("refiner"):
             raise DataError(folder / "manifest.yaml", "refiner", "missing for an iterative model")
         parts["refiner"] = model.refiner
     for name, module in parts.items():
-        k = list(ONNX_IO).index(name)
-        load_onnx_weights(module, folder / manifest[name]["file"], name, traced[k], checks[k])
+        file = folder / manifest[name]["file"]
+        load_onnx_weights(module, file, name, traced[name], checks[name])
     return cfg, ids, model, segmentation, manifest
 
 
@@ -162,28 +163,15 @@ def write_imported(folder: Path, out_dir: Path) -> tuple[Path, Path]:
     prov = manifest["provenance"]
     lineage = [
         *prov.get("lineage", []),
-        {
-            "checkpoint": f"{folder} (model folder)",
-            "steps": prov.get("steps", 0),
-            "wall_time_s": prov.get("wall_time_s", 0.0),
-            "commit": prov.get("commit", "unknown"),
-        },
+        run_record(
+            f"{folder} (model folder)",
+            prov.get("steps", 0),
+            prov.get("wall_time_s", 0.0),
+            prov.get("commit"),
+        ),
     ]
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = out_dir / "pose.pt", out_dir / "segmentation.pt"
-    for path, stage, module, runs in zip(
-        paths, ("pose", "segmentation"), (model, segmentation), (lineage, []), strict=True
-    ):
-        atomic_torch_save(
-            {
-                "config": cfg.to_dict(),
-                "commit": git_commit(),
-                "stage_name": stage,
-                "stage": {"model": module.state_dict(), "objects": ids},
-                "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0},
-                "lineage": runs,
-                "imported_from": str(folder),
-            },
-            path,
-        )
+    save_weights(paths[0], cfg, "pose", model.state_dict(), ids, lineage)
+    save_weights(paths[1], cfg, "segmentation", segmentation.state_dict(), ids)
     return paths

@@ -350,13 +350,38 @@ def load_weights(stage, path: Path, estimator_only: bool = False) -> list[dict]:
     position = state.get("position", {})
     return [
         *state.get("lineage", []),
-        {
-            "checkpoint": str(path),
-            "steps": position.get("step", 0),
-            "wall_time_s": round(position.get("wall_time_s", 0.0), 1),
-            "commit": state.get("commit", "unknown"),
-        },
+        run_record(
+            path, position.get("step", 0), position.get("wall_time_s", 0.0), state.get("commit")
+        ),
     ]
+
+
+def run_record(checkpoint, steps: int, wall_time_s: float, commit: str | None) -> dict:
+    """One run of a lineage: where its weights were and how long they had trained."""
+    return {
+        "checkpoint": str(checkpoint),
+        "steps": steps,
+        "wall_time_s": round(wall_time_s, 1),
+        "commit": commit or "unknown",
+    }
+
+
+def save_weights(
+    path: Path, cfg: Config, stage_name: str, model: dict, objects: list[int], lineage=()
+) -> None:
+    """A checkpoint of weights only (no optimiser, schedule or position): what --init-from,
+    eval and export read; imports write these."""
+    atomic_torch_save(
+        {
+            "config": cfg.to_dict(),
+            "commit": git_commit(),
+            "stage_name": stage_name,
+            "stage": {"model": model, "objects": objects},
+            "position": {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0},
+            "lineage": list(lineage),
+        },
+        path,
+    )
 
 
 def checkpoint_path(run_dir: Path, stage: str, which: str = "last") -> Path:

@@ -215,10 +215,20 @@ mod tests {
         assert_eq!(bar_height(&img, centre(3, 1), SERIES_COLOURS[1]), 0);
     }
 
-    fn dark_pixels(img: &RgbImage, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> usize {
+    /// The pixels of `colour` in the rectangle, row by row.
+    fn pixels_of(
+        img: &RgbImage,
+        xs: std::ops::Range<u32>,
+        ys: std::ops::Range<u32>,
+        colour: [u8; 3],
+    ) -> Vec<(u32, u32)> {
         ys.flat_map(|y| xs.clone().map(move |x| (x, y)))
-            .filter(|&(x, y)| img.get_pixel(x, y).0 == TEXT)
-            .count()
+            .filter(|&(x, y)| img.get_pixel(x, y).0 == colour)
+            .collect()
+    }
+
+    fn dark_pixels(img: &RgbImage, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> usize {
+        pixels_of(img, xs, ys, TEXT).len()
     }
 
     #[test]
@@ -226,10 +236,7 @@ mod tests {
         // The font's '-' is one row of six pixels at the glyph's left (0x3F in row 3).
         let mut img = RgbImage::from_pixel(16, 8, Rgb(BACKGROUND));
         draw_text(&mut img, 8, 0, "-", TEXT);
-        let set: Vec<(u32, u32)> = (0..8)
-            .flat_map(|y| (0..16).map(move |x| (x, y)))
-            .filter(|&(x, y)| img.get_pixel(x, y).0 == TEXT)
-            .collect();
+        let set = pixels_of(&img, 0..16, 0..8, TEXT);
         assert_eq!(set, (8..14).map(|x| (x, 3)).collect::<Vec<_>>());
         assert_eq!(text_width("0-25"), 32);
     }
@@ -258,11 +265,8 @@ mod tests {
         assert!(dark_pixels(&img, LEFT..RIGHT, X_TITLE_ROW..X_TITLE_ROW + GLYPH) > 0);
         let legend = LEGEND_ROW..LEGEND_ROW + GLYPH;
         for colour in &SERIES_COLOURS[..2] {
-            let swatch = (LEFT..RIGHT)
-                .flat_map(|x| legend.clone().map(move |y| (x, y)))
-                .filter(|&(x, y)| img.get_pixel(x, y).0 == *colour)
-                .count();
-            assert_eq!(swatch as u32, GLYPH * GLYPH);
+            let swatch = pixels_of(&img, LEFT..RIGHT, legend.clone(), *colour);
+            assert_eq!(swatch.len() as u32, GLYPH * GLYPH);
         }
         assert_eq!(dark_pixels(&img, LEFT..RIGHT, TOP..BOTTOM), 0);
     }
