@@ -64,6 +64,12 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--limit", type=int, help="first N frames only")
     e.add_argument("--write-results", type=Path, help="also write the poses as a BOP CSV")
     e.add_argument("--output", type=Path, help="write the metrics JSON here too")
+    e.add_argument(
+        "--best-point",
+        action="store_true",
+        help="also score each instance's per-point pose closest to the truth (the bound a "
+        "perfect confidence would reach)",
+    )
 
     x = sub.add_parser("export", help="ONNX model folder with manifest and golden file")
     x.add_argument("--checkpoint", type=Path, required=True)
@@ -135,7 +141,7 @@ def cmd_eval(args) -> dict:
     pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
     dataset = open_dataset(pipeline.cfg.data)
     return evaluate_pipeline(
-        pipeline, dataset, args.split, args.masks, args.limit, args.write_results
+        pipeline, dataset, args.split, args.masks, args.limit, args.write_results, args.best_point
     )
 
 

@@ -7,13 +7,17 @@ import csv
 from pathlib import Path
 
 import numpy as np
+import torch
 from tqdm import tqdm
 
 from .bop import BopDataset, FrameRecord
 from .errors import DataError
+from .geometry import quaternion_to_matrix, transform_points
+from .losses import mean_point_distance
 from .metrics import PoseEvaluator, add, adds
 
 INF = float("inf")
+RANKING_POINTS = 200  # model points that rank the hypotheses; all of them score the winner
 
 
 def rotation_error(r_est, r_gt) -> float:
@@ -42,6 +46,24 @@ def score(evaluator: PoseEvaluator, dataset: BopDataset, obj_id, pose, gt_r, gt_
     )
 
 
+def closest_hypothesis(rotations, translations, points, gt_r, gt_t, symmetric: bool) -> int:
+    """Index of the per-point pose (rotations [N, 4] wxyz, translations [N, 3]) nearest the
+    true pose by ADD, or ADD-S for a symmetric object: the one a perfect confidence would
+    pick. Ranked on RANKING_POINTS of the model points [M, 3]."""
+    step = max(1, len(points) // RANKING_POINTS)
+    pts = torch.as_tensor(np.asarray(points)[::step], dtype=torch.float64)
+    pred = transform_points(
+        quaternion_to_matrix(torch.as_tensor(rotations, dtype=torch.float64)),
+        torch.as_tensor(translations, dtype=torch.float64),
+        pts,
+    )
+    target = transform_points(
+        torch.as_tensor(gt_r, dtype=torch.float64), torch.as_tensor(gt_t, dtype=torch.float64), pts
+    )
+    dist = mean_point_distance(pred[None], target[None], torch.tensor([symmetric]))[0]
+    return int(dist.argmin())
+
+
 def evaluate_pipeline(
     pipeline,
     dataset: BopDataset,
@@ -49,12 +71,17 @@ def evaluate_pipeline(
     masks: str = "gt",
     limit: int | None = None,
     results_csv: Path | None = None,
+    best_point: bool = False,
 ) -> dict:
-    """Scores of the per-pixel pose and of each refinement iteration, per object and pooled."""
+    """Scores of the per-pixel pose and of each refinement iteration, per object and pooled.
+    `best_point` adds the score of each instance's per-point pose closest to the truth: the
+    bound a perfect confidence would reach (set against the per-pixel score, it tells whether
+    the confidence or the predictions limit the estimator)."""
     if masks == "net" and pipeline.segmentation is None:
         raise DataError("eval", "masks", "net masks need a segmentation checkpoint")
     frames = dataset.frames(split)[:limit]
     stages = ["per_pixel"] + [f"iteration_{k + 1}" for k in range(pipeline.refine_iterations)]
+    stages += ["best_point"] if best_point else []
     evaluators = {s: new_evaluator(dataset) for s in stages}
     rows = []
     for frame in tqdm(frames, desc=f"eval {split}", unit="frame"):
@@ -72,6 +99,8 @@ def evaluate_pipeline(
             if res is not None:
                 q, t, _ = res.per_pixel
                 poses = [_pose(q, t)] + [_pose(q, t) for q, t in res.iterations]
+                if best_point:
+                    poses.append(_closest_pose(dataset, inst, res))
                 rows.append(_result_row(frame, inst.obj_id, res.per_pixel[2], *res.final_pose()))
             for name, pose in zip(stages, poses, strict=True):
                 score(evaluators[name], dataset, inst.obj_id, pose, inst.rotation, inst.translation)
@@ -93,6 +122,15 @@ def _pose(q, t):
     return quaternion_to_matrix(torch.as_tensor(q, dtype=torch.float64)).numpy(), np.asarray(
         t, float
     )
+
+
+def _closest_pose(dataset: BopDataset, inst, res):
+    obj = dataset.objects[dataset.class_of[inst.obj_id]]
+    rotations, translations = res.hypotheses
+    k = closest_hypothesis(
+        rotations, translations, obj.points, inst.rotation, inst.translation, obj.symmetric
+    )
+    return _pose(rotations[k], translations[k])
 
 
 def _result_row(frame: FrameRecord, obj_id: int, conf: float, r, t) -> dict:

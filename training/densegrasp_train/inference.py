@@ -25,6 +25,7 @@ class ObjectResult:
     obj_id: int
     prepared: PreparedObject
     per_pixel: tuple[np.ndarray, np.ndarray, float]  # rotation wxyz, translation, confidence
+    hypotheses: tuple[np.ndarray, np.ndarray]  # every point's rotation [N, 4], translation [N, 3]
     iterations: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
 
     def final_pose(self) -> tuple[np.ndarray, np.ndarray]:
@@ -92,6 +93,7 @@ class Pipeline:
                 prepared[k][0],
                 prepared[k][1],
                 (r[n, best[n]].numpy(), t[n, best[n]].numpy(), float(c[n, best[n]])),
+                (r[n].numpy(), t[n].numpy()),
             )
             for n, k in enumerate(keys)
         }

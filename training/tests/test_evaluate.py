@@ -7,7 +7,12 @@ import numpy as np
 import torch
 
 from densegrasp_train.bop import BopDataset
-from densegrasp_train.evaluate import evaluate_pipeline, evaluate_results, write_results_csv
+from densegrasp_train.evaluate import (
+    closest_hypothesis,
+    evaluate_pipeline,
+    evaluate_results,
+    write_results_csv,
+)
 from densegrasp_train.inference import Pipeline
 from densegrasp_train.networks import DenseFusion
 
@@ -54,3 +59,41 @@ def test_pipeline_poses_rescored_from_csv_agree(tiny_config, tiny_dataset, tmp_p
     for key in ("adds_auc", "add_auc", "adds_below_2cm", "addx_below_0.1d"):
         assert np.isclose(direct["iteration_2"]["pooled"][key], again["pooled"][key], atol=1e-3)
     assert direct["per_pixel"]["pooled"]["instances"] == again["pooled"]["instances"]
+
+
+def test_closest_hypothesis_ranks_by_add_or_by_adds_for_symmetric_objects():
+    # A cylinder sampled at eight angles: a quarter turn about its axis maps it onto itself.
+    angles = np.arange(8) * np.pi / 4
+    points = np.array(
+        [
+            [0.03 * np.cos(a), 0.03 * np.sin(a), z]
+            for a in angles
+            for z in np.linspace(-0.05, 0.05, 10)
+        ]
+    )
+    gt_r, gt_t = np.eye(3), np.array([0.1, -0.05, 0.8])
+    quarter_turn = [np.cos(np.pi / 4), 0.0, 0.0, np.sin(np.pi / 4)]  # wxyz about z
+    tilted = [np.cos(0.3), np.sin(0.3), 0.0, 0.0]
+    rotations = np.array([tilted, tilted, [1.0, 0, 0, 0], quarter_turn, tilted])
+    translations = np.array([gt_t + 0.05, gt_t, gt_t + [0.01, 0, 0], gt_t, gt_t - 0.02])
+    assert closest_hypothesis(rotations, translations, points, gt_r, gt_t, False) == 2
+    assert closest_hypothesis(rotations, translations, points, gt_r, gt_t, True) == 3
+
+
+def test_best_point_bounds_the_most_confident_pose(tiny_config, tiny_dataset):
+    cfg = tiny_config()
+    ds = BopDataset(tiny_dataset)
+    torch.manual_seed(0)
+    model = DenseFusion(cfg.model, len(ds.objects))
+    # Untrained, but each point's translation is the observed point itself (a zero offset):
+    # errors of centimetres that the choice of point changes, within the AUC's 0.1 m.
+    last = model.estimator.head_t[-1]
+    torch.nn.init.zeros_(last.weight)
+    torch.nn.init.zeros_(last.bias)
+    pipeline = Pipeline(cfg, ds.objects, model)
+    result = evaluate_pipeline(pipeline, ds, "test", "gt", best_point=True)
+    best, confident = result["best_point"]["pooled"], result["per_pixel"]["pooled"]
+    assert best["instances"] == confident["instances"]
+    assert best["adds_auc"] > confident["adds_auc"]
+    assert best["addx_auc"] > confident["addx_auc"]
+    assert "best_point" not in evaluate_pipeline(pipeline, ds, "test", "gt")
