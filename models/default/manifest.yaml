@@ -149,10 +149,10 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
-  export_commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
-  steps: 6129
-  wall_time_s: 900.0
+  commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  export_commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  steps: 2538
+  wall_time_s: 900.3
   lineage:
   - checkpoint: models/default (model folder)
     steps: 8625
@@ -170,12 +170,28 @@ provenance:
     steps: 2202
     wall_time_s: 540.2
     commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
-  steps_in_all: 20631
-  wall_time_s_in_all: 4140.5
+  - checkpoint: models/default (model folder)
+    steps: 6129
+    wall_time_s: 900.0
+    commit: 1ab50c595461d69e0e172a8904dd324dd501b74f
+  - checkpoint: runs/imported/pose.pt
+    steps: 0
+    wall_time_s: 0.0
+    commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  - checkpoint: runs/more1/pose_last.pt
+    steps: 3063
+    wall_time_s: 2700.0
+    commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  - checkpoint: runs/more2/pose_last.pt
+    steps: 1121
+    wall_time_s: 600.5
+    commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  steps_in_all: 27353
+  wall_time_s_in_all: 8341.3
   parity_max_abs:
     estimator: 3.814697265625e-06
     segmentation: 1.1444091796875e-05
-    refiner: 5.587935447692871e-09
+    refiner: 1.862645149230957e-09
 metrics:
   gt:
     masks: gt
@@ -184,150 +200,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 89.2313861397946
-        adds_below_2cm: 90.65656565656566
-        addx_auc: 76.45763915894605
-        add_auc: 57.56038025544854
-        addx_below_0.1d: 66.66666666666666
-        rotation_error_median_deg: 59.061906783721
+        adds_auc: 89.56657664964149
+        adds_below_2cm: 91.16161616161617
+        addx_auc: 77.9634826442683
+        add_auc: 58.857738093631504
+        addx_below_0.1d: 70.95959595959596
+        rotation_error_median_deg: 45.669682601141204
       obj_000001:
         instances: 78
-        adds_auc: 92.53362243293573
+        adds_auc: 92.54363895874727
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.53362243293573
-        add_auc: 42.654779963778296
+        addx_auc: 92.54363895874727
+        add_auc: 41.423611398892405
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 134.21601196359248
+        rotation_error_median_deg: 145.34147920801547
       obj_000002:
         instances: 85
-        adds_auc: 87.74107063180665
-        adds_below_2cm: 88.23529411764706
-        addx_auc: 68.63750344238542
-        add_auc: 68.63750344238542
-        addx_below_0.1d: 44.70588235294118
-        rotation_error_median_deg: 22.16188622386963
+        adds_auc: 88.27985341730879
+        adds_below_2cm: 91.76470588235294
+        addx_auc: 71.3458456928673
+        add_auc: 71.3458456928673
+        addx_below_0.1d: 51.76470588235295
+        rotation_error_median_deg: 17.51213010144353
       obj_000003:
         instances: 78
-        adds_auc: 92.65689008414505
+        adds_auc: 92.5902018882827
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.65689008414505
-        add_auc: 48.192060596657925
-        addx_below_0.1d: 91.02564102564102
-        rotation_error_median_deg: 143.37584249588204
+        addx_auc: 92.5902018882827
+        add_auc: 48.330824863184944
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 137.92158813719243
       obj_000004:
         instances: 73
-        adds_auc: 92.14178238432483
-        adds_below_2cm: 91.78082191780823
-        addx_auc: 81.5612589169182
-        add_auc: 81.5612589169182
-        addx_below_0.1d: 78.08219178082192
-        rotation_error_median_deg: 9.79560245032413
+        adds_auc: 93.34239601310486
+        adds_below_2cm: 94.52054794520548
+        addx_auc: 83.27987006747134
+        add_auc: 83.27987006747134
+        addx_below_0.1d: 84.93150684931507
+        rotation_error_median_deg: 9.49065406013662
       obj_000005:
         instances: 82
-        adds_auc: 82.95691129296576
-        adds_below_2cm: 81.70731707317073
-        addx_auc: 51.987955601405936
-        add_auc: 51.987955601405936
-        addx_below_0.1d: 29.268292682926827
-        rotation_error_median_deg: 37.06289741913413
+        adds_auc: 82.95733507320435
+        adds_below_2cm: 78.04878048780488
+        addx_auc: 55.00540526351902
+        add_auc: 55.00540526351902
+        addx_below_0.1d: 37.80487804878049
+        rotation_error_median_deg: 29.247031745580284
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 89.46278029805124
-        adds_below_2cm: 91.41414141414141
-        addx_auc: 77.03623120512371
-        add_auc: 58.10392121364427
-        addx_below_0.1d: 68.93939393939394
-        rotation_error_median_deg: 58.482446671029436
+        adds_auc: 89.92750457241634
+        adds_below_2cm: 91.66666666666666
+        addx_auc: 78.78654726416838
+        add_auc: 59.64779957707624
+        addx_below_0.1d: 71.21212121212122
+        rotation_error_median_deg: 45.651101115540854
       obj_000001:
         instances: 78
-        adds_auc: 92.670975917943
+        adds_auc: 92.67807929656976
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.670975917943
-        add_auc: 42.718083442461236
+        addx_auc: 92.67807929656976
+        add_auc: 41.500503932758086
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 133.3182346071464
+        rotation_error_median_deg: 145.73450801435084
       obj_000002:
         instances: 85
-        adds_auc: 88.10031217420891
-        adds_below_2cm: 89.41176470588236
-        addx_auc: 69.96048594542236
-        add_auc: 69.96048594542236
-        addx_below_0.1d: 49.411764705882355
-        rotation_error_median_deg: 21.090087220579946
+        adds_auc: 88.55994294687439
+        adds_below_2cm: 91.76470588235294
+        addx_auc: 72.0732195738533
+        add_auc: 72.0732195738533
+        addx_below_0.1d: 52.94117647058824
+        rotation_error_median_deg: 15.821497072748098
       obj_000003:
         instances: 78
-        adds_auc: 92.80019133903377
+        adds_auc: 92.68466907192465
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.80019133903377
-        add_auc: 48.23020194724001
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 142.85219805174043
+        addx_auc: 92.68466907192465
+        add_auc: 48.31548982197849
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 136.40645033701483
       obj_000004:
         instances: 73
-        adds_auc: 92.28228707742826
-        adds_below_2cm: 91.78082191780823
-        addx_auc: 81.872526797821
-        add_auc: 81.872526797821
-        addx_below_0.1d: 78.08219178082192
-        rotation_error_median_deg: 9.846871449893078
+        adds_auc: 93.67291995908913
+        adds_below_2cm: 94.52054794520548
+        addx_auc: 84.0248488688852
+        add_auc: 84.0248488688852
+        addx_below_0.1d: 84.93150684931507
+        rotation_error_median_deg: 9.21770997913935
       obj_000005:
         instances: 82
-        adds_auc: 83.24525018738791
-        adds_below_2cm: 84.14634146341463
-        addx_auc: 52.890631102234245
-        add_auc: 52.890631102234245
-        addx_below_0.1d: 34.146341463414636
-        rotation_error_median_deg: 36.71169030602368
+        adds_auc: 83.83758627735968
+        adds_below_2cm: 80.48780487804879
+        addx_auc: 57.26022664222066
+        add_auc: 57.26022664222066
+        addx_below_0.1d: 37.80487804878049
+        rotation_error_median_deg: 24.375557752909902
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 89.2833986013658
-        adds_below_2cm: 91.16161616161617
-        addx_auc: 76.86422875320326
-        add_auc: 57.92632872803662
-        addx_below_0.1d: 68.43434343434343
-        rotation_error_median_deg: 57.755977277393086
+        adds_auc: 89.85689023483978
+        adds_below_2cm: 92.17171717171718
+        addx_auc: 78.76545924509466
+        add_auc: 59.64378458078509
+        addx_below_0.1d: 71.46464646464646
+        rotation_error_median_deg: 45.94462788528222
       obj_000001:
         instances: 78
-        adds_auc: 92.69321938674217
+        adds_auc: 92.63856804829712
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.69321938674217
-        add_auc: 42.748619751412434
+        addx_auc: 92.63856804829712
+        add_auc: 41.52160266180683
         addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 132.41995179841103
+        rotation_error_median_deg: 146.12997661877887
       obj_000002:
         instances: 85
-        adds_auc: 87.77874669538389
-        adds_below_2cm: 89.41176470588236
-        addx_auc: 69.68499320798479
-        add_auc: 69.68499320798479
-        addx_below_0.1d: 49.411764705882355
-        rotation_error_median_deg: 19.526526019472477
+        adds_auc: 88.3287206028712
+        adds_below_2cm: 91.76470588235294
+        addx_auc: 71.92018586921654
+        add_auc: 71.92018586921654
+        addx_below_0.1d: 51.76470588235295
+        rotation_error_median_deg: 16.171870389863408
       obj_000003:
         instances: 78
-        adds_auc: 92.84737044559938
+        adds_auc: 92.60371076611581
         adds_below_2cm: 96.15384615384616
-        addx_auc: 92.84737044559938
-        add_auc: 48.23771703856981
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 142.33280162074234
+        addx_auc: 92.60371076611581
+        add_auc: 48.2552397142217
+        addx_below_0.1d: 89.74358974358975
+        rotation_error_median_deg: 135.59700251327152
       obj_000004:
         instances: 73
-        adds_auc: 92.06387635865723
-        adds_below_2cm: 91.78082191780823
-        addx_auc: 81.40416891732151
-        add_auc: 81.40416891732151
-        addx_below_0.1d: 78.08219178082192
-        rotation_error_median_deg: 10.289584868019311
+        adds_auc: 93.48358239409369
+        adds_below_2cm: 94.52054794520548
+        addx_auc: 83.67626562330128
+        add_auc: 83.67626562330128
+        addx_below_0.1d: 84.93150684931507
+        rotation_error_median_deg: 9.057402509616646
       obj_000005:
         instances: 82
-        adds_auc: 82.8328740475708
+        adds_auc: 83.99804148840055
         adds_below_2cm: 82.92682926829268
-        addx_auc: 52.61551001378915
-        add_auc: 52.61551001378915
-        addx_below_0.1d: 31.70731707317073
-        rotation_error_median_deg: 35.11544362827681
+        addx_auc: 57.78462136182097
+        add_auc: 57.78462136182097
+        addx_below_0.1d: 40.243902439024396
+        rotation_error_median_deg: 24.06793443003994
   net:
     masks: net
     split: test
@@ -335,147 +351,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 396
-        adds_auc: 86.87757955178124
-        adds_below_2cm: 86.36363636363636
-        addx_auc: 74.21534178808226
-        add_auc: 55.84734250917987
-        addx_below_0.1d: 61.86868686868687
-        rotation_error_median_deg: 57.009474209351744
+        adds_auc: 87.36768693918553
+        adds_below_2cm: 88.13131313131312
+        addx_auc: 76.55192952905256
+        add_auc: 57.963069313932834
+        addx_below_0.1d: 68.93939393939394
+        rotation_error_median_deg: 40.72231521169016
       obj_000001:
         instances: 78
-        adds_auc: 91.10978583164875
+        adds_auc: 91.36105382846522
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.10978583164875
-        add_auc: 42.08264791513995
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 131.1050450262298
+        addx_auc: 91.36105382846522
+        add_auc: 41.01155939370361
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 146.0699138204162
       obj_000002:
         instances: 85
-        adds_auc: 86.21301899350762
-        adds_below_2cm: 84.70588235294117
-        addx_auc: 67.50246466634076
-        add_auc: 67.50246466634076
-        addx_below_0.1d: 38.82352941176471
-        rotation_error_median_deg: 20.376546420533845
+        adds_auc: 86.53077029386974
+        adds_below_2cm: 85.88235294117646
+        addx_auc: 70.62258489426343
+        add_auc: 70.62258489426343
+        addx_below_0.1d: 48.23529411764706
+        rotation_error_median_deg: 18.421005605820564
       obj_000003:
         instances: 78
-        adds_auc: 89.06435506011556
+        adds_auc: 89.08863243595924
         adds_below_2cm: 92.3076923076923
-        addx_auc: 89.06435506011556
-        add_auc: 46.35402529561185
-        addx_below_0.1d: 87.17948717948718
-        rotation_error_median_deg: 141.87463548429463
+        addx_auc: 89.08863243595924
+        add_auc: 46.600346497715854
+        addx_below_0.1d: 88.46153846153845
+        rotation_error_median_deg: 137.9889394362101
       obj_000004:
         instances: 73
-        adds_auc: 87.97284891396995
-        adds_below_2cm: 78.08219178082192
-        addx_auc: 75.75473494228294
-        add_auc: 75.75473494228294
-        addx_below_0.1d: 63.013698630136986
-        rotation_error_median_deg: 9.621186840994705
+        adds_auc: 90.50157387660474
+        adds_below_2cm: 90.41095890410958
+        addx_auc: 80.1659847131317
+        add_auc: 80.1659847131317
+        addx_below_0.1d: 76.71232876712328
+        rotation_error_median_deg: 9.516948612265994
       obj_000005:
         instances: 82
-        adds_auc: 81.73345566630304
-        adds_below_2cm: 81.70731707317073
-        addx_auc: 52.26880466359071
-        add_auc: 52.26880466359071
-        addx_below_0.1d: 31.70731707317073
-        rotation_error_median_deg: 37.526901087494394
+        adds_auc: 81.21183517465782
+        adds_below_2cm: 78.04878048780488
+        addx_auc: 56.18954482416483
+        add_auc: 56.18954482416483
+        addx_below_0.1d: 41.46341463414634
+        rotation_error_median_deg: 27.133190813228477
     iteration_1:
       pooled:
         instances: 396
-        adds_auc: 87.13037166630656
-        adds_below_2cm: 86.86868686868688
-        addx_auc: 74.81142391744152
-        add_auc: 56.40673999015215
-        addx_below_0.1d: 64.14141414141415
-        rotation_error_median_deg: 55.99654544093702
+        adds_auc: 87.78734953200204
+        adds_below_2cm: 89.39393939393939
+        addx_auc: 77.37579853785354
+        add_auc: 58.75299417852135
+        addx_below_0.1d: 70.2020202020202
+        rotation_error_median_deg: 37.91333195686747
       obj_000001:
         instances: 78
-        adds_auc: 91.25096218612791
+        adds_auc: 91.48177798572567
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.25096218612791
-        add_auc: 42.1292371461994
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 130.5175206140268
+        addx_auc: 91.48177798572567
+        add_auc: 41.08219259132442
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 146.35196928039878
       obj_000002:
         instances: 85
-        adds_auc: 86.55542510599594
-        adds_below_2cm: 84.70588235294117
-        addx_auc: 68.6883472511212
-        add_auc: 68.6883472511212
-        addx_below_0.1d: 48.23529411764706
-        rotation_error_median_deg: 19.429537962692912
+        adds_auc: 86.88362714927788
+        adds_below_2cm: 87.05882352941177
+        addx_auc: 71.36124734835467
+        add_auc: 71.36124734835467
+        addx_below_0.1d: 50.588235294117645
+        rotation_error_median_deg: 17.247013666362886
       obj_000003:
         instances: 78
-        adds_auc: 89.19997340079651
+        adds_auc: 89.20331033906048
         adds_below_2cm: 92.3076923076923
-        addx_auc: 89.19997340079651
-        add_auc: 46.39648284356952
+        addx_auc: 89.20331033906048
+        add_auc: 46.594940512382124
         addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 142.80673156875542
+        rotation_error_median_deg: 137.37305074523567
       obj_000004:
         instances: 73
-        adds_auc: 88.35563443009353
-        adds_below_2cm: 78.08219178082192
-        addx_auc: 76.37527234580817
-        add_auc: 76.37527234580817
-        addx_below_0.1d: 63.013698630136986
-        rotation_error_median_deg: 9.326825541350573
+        adds_auc: 91.06831559532236
+        adds_below_2cm: 90.41095890410958
+        addx_auc: 81.04830017644332
+        add_auc: 81.04830017644332
+        addx_below_0.1d: 76.71232876712328
+        rotation_error_median_deg: 9.184554354142865
       obj_000005:
         instances: 82
-        adds_auc: 81.96849844077938
-        adds_below_2cm: 84.14634146341463
-        addx_auc: 53.23609091312586
-        add_auc: 53.23609091312586
-        addx_below_0.1d: 31.70731707317073
-        rotation_error_median_deg: 35.57425407345107
+        adds_auc: 82.08212437998714
+        adds_below_2cm: 82.92682926829268
+        addx_auc: 58.326334572971795
+        add_auc: 58.326334572971795
+        addx_below_0.1d: 45.1219512195122
+        rotation_error_median_deg: 22.678063947018053
     iteration_2:
       pooled:
         instances: 396
-        adds_auc: 86.99126446250102
-        adds_below_2cm: 86.86868686868688
-        addx_auc: 74.73022940616036
-        add_auc: 56.318582098842974
-        addx_below_0.1d: 63.63636363636363
-        rotation_error_median_deg: 56.21446590830339
+        adds_auc: 87.74243670988646
+        adds_below_2cm: 89.39393939393939
+        addx_auc: 77.3540882164829
+        add_auc: 58.7497085797139
+        addx_below_0.1d: 69.94949494949495
+        rotation_error_median_deg: 37.07068666052307
       obj_000001:
         instances: 78
-        adds_auc: 91.26999252477404
+        adds_auc: 91.43251932183006
         adds_below_2cm: 94.87179487179486
-        addx_auc: 91.26999252477404
-        add_auc: 42.14045911013747
-        addx_below_0.1d: 92.3076923076923
-        rotation_error_median_deg: 129.9340098058076
+        addx_auc: 91.43251932183006
+        add_auc: 41.106110203035435
+        addx_below_0.1d: 93.58974358974359
+        rotation_error_median_deg: 146.38186858229193
       obj_000002:
         instances: 85
-        adds_auc: 86.20465707859279
-        adds_below_2cm: 85.88235294117646
-        addx_auc: 68.34215067798485
-        add_auc: 68.34215067798485
-        addx_below_0.1d: 47.05882352941176
-        rotation_error_median_deg: 19.884584639951267
+        adds_auc: 86.61080081670653
+        adds_below_2cm: 87.05882352941177
+        addx_auc: 71.08029275948398
+        add_auc: 71.08029275948398
+        addx_below_0.1d: 48.23529411764706
+        rotation_error_median_deg: 17.00282525285262
       obj_000003:
         instances: 78
-        adds_auc: 89.23959226391881
+        adds_auc: 89.13324612747519
         adds_below_2cm: 92.3076923076923
-        addx_auc: 89.23959226391881
-        add_auc: 46.407334979721746
+        addx_auc: 89.13324612747519
+        add_auc: 46.54812947681279
         addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 143.74731959330825
+        rotation_error_median_deg: 137.84517407332442
       obj_000004:
         instances: 73
-        adds_auc: 88.43542256216145
-        adds_below_2cm: 79.45205479452055
-        addx_auc: 76.40596749258202
-        add_auc: 76.40596749258202
-        addx_below_0.1d: 63.013698630136986
-        rotation_error_median_deg: 9.852852801628217
+        adds_auc: 91.09420754574718
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 81.02481177749294
+        add_auc: 81.02481177749294
+        addx_below_0.1d: 75.34246575342466
+        rotation_error_median_deg: 8.859403263109114
       obj_000005:
         instances: 82
-        adds_auc: 81.53159711226489
+        adds_auc: 82.2200909877032
         adds_below_2cm: 81.70731707317073
-        addx_auc: 53.04623037535142
-        add_auc: 53.04623037535142
-        addx_below_0.1d: 30.48780487804878
-        rotation_error_median_deg: 33.421757250387614
+        addx_auc: 58.731636859538916
+        add_auc: 58.731636859538916
+        addx_below_0.1d: 47.5609756097561
+        rotation_error_median_deg: 21.81428768754652
