@@ -116,9 +116,12 @@ fn rust_and_trainer_eval_agree_on_the_same_poses() {
         .arg(&python_json));
     let read =
         |p: &Path| -> Value { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    let (rust_report, python_report) = (read(&rust_json), read(&python_json));
+    // The same instances under the visibility floor are left out by both.
+    assert_eq!(rust_report["excluded"], python_report["excluded"]);
     let (rust, python) = (
-        read(&rust_json)["estimates"].clone(),
-        read(&python_json)["estimates"].clone(),
+        rust_report["estimates"].clone(),
+        python_report["estimates"].clone(),
     );
 
     let manifest = Manifest::load(&models.join("manifest.yaml")).unwrap();

@@ -75,7 +75,8 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let dir = tempfile::tempdir().unwrap();
     let model_dir = models(&dir.path().join("models"));
     let f = frame();
-    // Ground truth: object 1 exactly where the pipeline puts it, object 2 15 cm away from it.
+    // Ground truth: object 1 exactly where the pipeline puts it, object 2 15 cm away from it,
+    // and a second object 1 hidden behind the first (no visible pixel: not a target).
     let mut est = PoseEstimator::load(&model_dir, RuntimeConfig::default()).unwrap();
     let result = est
         .estimate_with_masks(&f, &[(1, mask(1)), (2, mask(2))])
@@ -91,14 +92,22 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
             obj_id: 2,
             pose: Translation3::new(0.15, 0.0, 0.0) * pose(1),
         },
+        GtInstance {
+            obj_id: 1,
+            pose: Translation3::new(0.0, 0.0, 0.1) * pose(0),
+        },
     ];
-    let masks: Vec<InstanceMasks> = [1, 2]
+    let mut masks: Vec<InstanceMasks> = [1, 2]
         .iter()
         .map(|&o| InstanceMasks {
             full: mask(o),
             visible: mask(o),
         })
         .collect();
+    masks.push(InstanceMasks {
+        full: mask(1),
+        visible: vec![false; W * H],
+    });
     let infos: Vec<GtInfo> = masks
         .iter()
         .map(|m| GtInfo::from_masks(&m.full, &m.visible, &f.depth, W as u32))
@@ -155,6 +164,13 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let green = &it["objects"]["green_cube"];
     assert_eq!(green["add_auc"].as_f64(), Some(0.0), "{green}");
     assert_eq!(it["all"]["count"].as_u64(), Some(2));
+    assert_eq!(
+        (
+            report["excluded"].as_u64(),
+            report["min_visib_fract"].as_f64()
+        ),
+        (Some(1), Some(0.1))
+    );
     assert!((it["all"]["adds_lt_2cm"].as_f64().unwrap() - 50.0).abs() < 1e-9);
     // One instance below 0.1 m scores AUC 100 in the toolbox's formula, so only the count is
     // checked for the per-pixel column.
@@ -168,6 +184,43 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
         "{csv}"
     );
     assert!(json_path.with_extension("json.config.json").is_file());
+
+    // Every annotated instance scored: the hidden one counts as missed.
+    let eval_all = |floor: &str| {
+        Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+            .args(["eval", "--min-visib-fract", floor, "--data"])
+            .arg(&data)
+            .arg("--models")
+            .arg(&model_dir)
+            .arg("--json")
+            .arg(&json_path)
+            .output()
+            .unwrap()
+    };
+    let out = eval_all("0");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let all = &report["iterative"]["all"];
+    assert_eq!(
+        (
+            all["count"].as_u64(),
+            all["missed"].as_u64(),
+            report["excluded"].as_u64()
+        ),
+        (Some(3), Some(1), Some(0)),
+        "{report}"
+    );
+    let out = eval_all("1.5");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("--min-visib-fract"),
+        "{stderr}"
+    );
 
     // estimate on the dataset's own files, segmenting with the network.
     let out_dir = dir.path().join("estimate");

@@ -2,6 +2,7 @@
 //! < 2 cm per object, per-pixel and iterative, and after the depth fit with `--depth-fit`)
 //! and Table 3 (seconds per frame per stage).
 //! With `--score CSV` it scores given poses (a BOP results file) instead of running the model.
+//! Both score BOP's targets: the instances at least 10 % visible (`--min-visib-fract`).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -10,7 +11,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use perception::atomic::write_atomic;
-use perception::bop::{BopDataset, Scene as BopScene};
+use perception::bop::{BopDataset, GtInstance, Scene as BopScene, MIN_VISIB_FRACT};
 use perception::metrics::bop_results::{parse_bop_results, write_bop_results, BopResult};
 use perception::metrics::chart::write_occlusion_chart;
 use perception::metrics::{
@@ -60,6 +61,10 @@ pub struct Args {
     /// Evaluate at most this many images (0 = all).
     #[arg(long, default_value_t = 0)]
     pub max_images: usize,
+    /// Score only the instances at least this visible (`visib_fract` of scene_gt_info.json,
+    /// BOP's `visib_gt_min`); 0 scores every annotated instance.
+    #[arg(long, default_value_t = MIN_VISIB_FRACT, value_parser = parse_fraction)]
+    pub min_visib_fract: f64,
     #[command(flatten)]
     pub runtime: RuntimeArgs,
 }
@@ -81,19 +86,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut timing_sum = StageTimings::default();
     let mut results = Vec::new();
     let mut scenes = SceneCache::default();
+    let mut excluded = 0;
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
-        let gt: Vec<_> = scene
-            .gt
-            .get(&im_id)
-            .map(|v| {
-                v.iter()
-                    .enumerate()
-                    .filter(|(_, g)| estimator.model().manifest.class_index(g.obj_id).is_some())
-                    .collect()
-            })
-            .unwrap_or_default();
+        let manifest = &estimator.model().manifest;
+        let (gt, left_out) = image_targets(scene, im_id, args.min_visib_fract, |id| {
+            manifest.class_index(id).is_some()
+        })?;
+        excluded += left_out;
         let estimate = match args.masks {
             MaskSource::Gt => {
                 let masks = scene.load_masks(im_id)?;
@@ -162,11 +163,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &args,
         &format!("{:?} masks", args.masks),
         images.len(),
+        excluded,
         &columns,
     );
     print_timing(&timing);
     let mut report = json!({
         "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
+        "min_visib_fract": args.min_visib_fract, "excluded": excluded,
         "per_pixel": pp, "iterative": it, "timing_s": timing,
     });
     if let Some(f) = &fit {
@@ -218,11 +221,16 @@ fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
     let images = image_list(&dataset, args)?;
     let bar = progress_bar(images.len());
     let mut scenes = SceneCache::default();
+    let mut excluded = 0;
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
         let mut used: HashMap<u32, usize> = HashMap::new();
-        for g in scene.gt.get(&im_id).into_iter().flatten() {
+        let (targets, left_out) = image_targets(scene, im_id, args.min_visib_fract, |id| {
+            evaluator.object(id).is_some()
+        })?;
+        excluded += left_out;
+        for (_, g) in targets {
             let Some(object) = evaluator.object(g.obj_id) else {
                 continue;
             };
@@ -245,14 +253,43 @@ fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let summary = evaluator.evaluate();
     let source = format!("poses of {}", csv.display());
-    print_accuracy(args, &source, images.len(), &[("est", &summary)]);
+    print_accuracy(args, &source, images.len(), excluded, &[("est", &summary)]);
     write_report(
         args,
         json!({
             "data": args.data, "split": args.split, "images": images.len(),
+            "min_visib_fract": args.min_visib_fract, "excluded": excluded,
             "results": csv, "estimates": summary,
         }),
     )
+}
+
+/// The image's targets (`Scene::targets`) among the objects `known` and how many instances of
+/// those objects the visibility floor left out.
+fn image_targets(
+    scene: &BopScene,
+    im_id: u32,
+    min_visib_fract: f64,
+    known: impl Fn(u32) -> bool,
+) -> anyhow::Result<(Vec<(usize, &GtInstance)>, usize)> {
+    let annotated = scene
+        .gt
+        .get(&im_id)
+        .map_or(0, |v| v.iter().filter(|g| known(g.obj_id)).count());
+    let targets: Vec<_> = scene
+        .targets(im_id, min_visib_fract)?
+        .into_iter()
+        .filter(|(_, g)| known(g.obj_id))
+        .collect();
+    let left_out = annotated - targets.len();
+    Ok((targets, left_out))
+}
+
+fn parse_fraction(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("{text:?} is not a fraction in [0, 1]")),
+    }
 }
 
 /// The images of the split, in scene order, cut to `--max-images`.
@@ -334,16 +371,19 @@ fn print_accuracy(
     args: &Args,
     source: &str,
     images: usize,
+    excluded: usize,
     columns: &[(&str, &EvaluationSummary)],
 ) {
     let Some((_, first)) = columns.first() else {
         return;
     };
     println!(
-        "Table 1: ADD-S on {} / {} ({source}), {images} images, {} instances",
+        "Table 1: ADD-S on {} / {} ({source}), {images} images, {} instances \
+         ({excluded} below visib_fract {} not scored)",
         args.data.display(),
         args.split,
-        first.all.count
+        first.all.count,
+        args.min_visib_fract
     );
     let mut header = format!("{:<28} {:>6}", "object", "count");
     for (label, _) in columns {

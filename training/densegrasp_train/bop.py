@@ -42,6 +42,11 @@ def read_image(path: Path, field_name: str) -> np.ndarray:
         raise DataError(path, field_name, f"cannot decode: {err}") from err
 
 
+# BOP's `visib_gt_min`: an instance less visible is not an evaluation target (one out of view
+# or fully hidden leaves nothing to estimate from).
+MIN_VISIB_FRACT = 0.1
+
+
 @dataclass
 class ObjectInfo:
     obj_id: int
@@ -58,6 +63,7 @@ class Instance:
     rotation: np.ndarray  # [3, 3] float64
     translation: np.ndarray  # [3] float64, m
     visible_pixels: int | None  # scene_gt_info px_count_visib, if present
+    visib_fract: float | None  # scene_gt_info visib_fract, if present
 
 
 @dataclass
@@ -72,6 +78,19 @@ class FrameRecord:
     @property
     def scene_dir(self) -> Path:
         return self.split_dir / f"{self.scene_id:06d}"
+
+    def targets(self, min_visib_fract: float = MIN_VISIB_FRACT) -> list[Instance]:
+        """The instances an evaluation scores: at least `min_visib_fract` visible (0: all)."""
+        if min_visib_fract <= 0:
+            return list(self.instances)
+        for inst in self.instances:
+            if inst.visib_fract is None:
+                raise DataError(
+                    self.scene_dir / "scene_gt_info.json",
+                    f"{self.im_id}[{inst.gt_index}].visib_fract",
+                    "missing: it selects the targets (--min-visib-fract 0 scores every instance)",
+                )
+        return [i for i in self.instances if i.visib_fract >= min_visib_fract]
 
     def rgb_path(self) -> Path:
         png = self.scene_dir / "rgb" / f"{self.im_id:06d}.png"
@@ -243,9 +262,18 @@ class BopDataset:
                     )
                 if obj_id not in self.class_of:
                     continue  # a modelled object the networks do not learn (a distractor)
-                info = infos.get(im_key, [{}] * (gt_index + 1))
-                visible = info[gt_index].get("px_count_visib") if gt_index < len(info) else None
-                instances.append(Instance(gt_index, obj_id, r, t_mm / 1000.0, visible))
+                info = infos.get(im_key, [])
+                entry = info[gt_index] if gt_index < len(info) else {}
+                instances.append(
+                    Instance(
+                        gt_index,
+                        obj_id,
+                        r,
+                        t_mm / 1000.0,
+                        entry.get("px_count_visib"),
+                        entry.get("visib_fract"),
+                    )
+                )
             frames.append(
                 FrameRecord(
                     split_dir,

@@ -9,6 +9,7 @@ import math
 import sys
 from pathlib import Path
 
+from .bop import MIN_VISIB_FRACT
 from .config import load_config
 from .errors import ConfigError, DataError
 
@@ -69,6 +70,13 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="also score each instance's per-point pose closest to the truth (the bound a "
         "perfect confidence would reach)",
+    )
+    e.add_argument(
+        "--min-visib-fract",
+        type=float,
+        default=MIN_VISIB_FRACT,
+        help="score only instances at least this visible (scene_gt_info visib_fract; BOP's "
+        f"visib_gt_min, default {MIN_VISIB_FRACT}); 0 scores every annotated instance",
     )
 
     x = sub.add_parser("export", help="ONNX model folder with manifest and golden file")
@@ -133,7 +141,9 @@ def cmd_eval(args) -> dict:
     if args.results:
         if not args.data:
             raise ConfigError("--data", "scoring a results CSV needs the dataset")
-        return evaluate_results(args.results, BopDataset(args.data), args.split)
+        return evaluate_results(
+            args.results, BopDataset(args.data), args.split, args.min_visib_fract
+        )
     if not args.checkpoint:
         raise ConfigError("--checkpoint", "give a checkpoint or --results")
     from .inference import load_pipeline
@@ -141,7 +151,14 @@ def cmd_eval(args) -> dict:
     pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
     dataset = open_dataset(pipeline.cfg.data)
     return evaluate_pipeline(
-        pipeline, dataset, args.split, args.masks, args.limit, args.write_results, args.best_point
+        pipeline,
+        dataset,
+        args.split,
+        args.masks,
+        args.limit,
+        args.write_results,
+        args.best_point,
+        args.min_visib_fract,
     )
 
 

@@ -1,5 +1,6 @@
 """`densegrasp-train eval`: the pipeline on a BOP split (ground-truth or network masks), or
-a BOP results CSV, scored with ADD, ADD-S, AUC < 0.1 m, < 2 cm and < 0.1 d."""
+a BOP results CSV, scored with ADD, ADD-S, AUC < 0.1 m, < 2 cm and < 0.1 d on BOP's targets
+(the instances at least 10 % visible, `--min-visib-fract`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from .bop import BopDataset, FrameRecord
+from .bop import MIN_VISIB_FRACT, BopDataset, FrameRecord
 from .errors import DataError
 from .geometry import quaternion_to_matrix, transform_points
 from .losses import mean_point_distance
@@ -72,8 +73,10 @@ def evaluate_pipeline(
     limit: int | None = None,
     results_csv: Path | None = None,
     best_point: bool = False,
+    min_visib_fract: float = MIN_VISIB_FRACT,
 ) -> dict:
-    """Scores of the per-pixel pose and of each refinement iteration, per object and pooled.
+    """Scores of the per-pixel pose and of each refinement iteration, per object and pooled,
+    over the instances at least `min_visib_fract` visible (the others counted as excluded).
     `best_point` adds the score of each instance's per-point pose closest to the truth: the
     bound a perfect confidence would reach (set against the per-pixel score, it tells whether
     the confidence or the predictions limit the estimator)."""
@@ -83,16 +86,18 @@ def evaluate_pipeline(
     stages = ["per_pixel"] + [f"iteration_{k + 1}" for k in range(pipeline.refine_iterations)]
     stages += ["best_point"] if best_point else []
     evaluators = {s: new_evaluator(dataset) for s in stages}
-    rows = []
+    rows, excluded = [], 0
     for frame in tqdm(frames, desc=f"eval {split}", unit="frame"):
+        scored = frame.targets(min_visib_fract)
+        excluded += len(frame.instances) - len(scored)
         rgb, depth = frame.load_rgb(), frame.load_depth()
         if masks == "gt":
-            chosen = {i.gt_index: (i.obj_id, frame.load_mask(i.gt_index)) for i in frame.instances}
+            chosen = {i.gt_index: (i.obj_id, frame.load_mask(i.gt_index)) for i in scored}
         else:
             labels = pipeline.segment(rgb)
             chosen = pipeline.masks_from_labels(labels)
         results = pipeline.estimate(rgb, depth, chosen, frame.camera)
-        for inst in frame.instances:
+        for inst in scored:
             key = inst.gt_index if masks == "gt" else inst.obj_id
             res = results.get(key)
             poses = [None] * len(stages)
@@ -110,6 +115,8 @@ def evaluate_pipeline(
         "masks": masks,
         "split": split,
         "frames": len(frames),
+        "min_visib_fract": min_visib_fract,
+        "excluded": excluded,
         **{name: e.evaluate() for name, e in evaluators.items()},
     }
 
@@ -176,18 +183,29 @@ def read_results_csv(path: Path) -> dict:
     return out
 
 
-def evaluate_results(csv_path: Path, dataset: BopDataset, split: str) -> dict:
-    """Scores a results CSV. An instance takes the highest-scoring unused estimate of its
-    object in its image; instances without one count as missed."""
+def evaluate_results(
+    csv_path: Path, dataset: BopDataset, split: str, min_visib_fract: float = MIN_VISIB_FRACT
+) -> dict:
+    """Scores a results CSV. A target instance (at least `min_visib_fract` visible) takes the
+    highest-scoring unused estimate of its object in its image; one without counts as missed."""
     estimates = read_results_csv(csv_path)
     evaluator = new_evaluator(dataset)
+    excluded = 0
     for frame in dataset.frames(split):
         used: dict = {}
-        for inst in frame.instances:
+        scored = frame.targets(min_visib_fract)
+        excluded += len(frame.instances) - len(scored)
+        for inst in scored:
             key = (frame.scene_id, frame.im_id, inst.obj_id)
             ranked = sorted(estimates.get(key, []), key=lambda e: -e[0])
             k = used.get(key, 0)
             used[key] = k + 1
             pose = ranked[k][1:] if k < len(ranked) else None
             score(evaluator, dataset, inst.obj_id, pose, inst.rotation, inst.translation)
-    return {"split": split, "results": str(csv_path), "estimates": evaluator.evaluate()}
+    return {
+        "split": split,
+        "results": str(csv_path),
+        "min_visib_fract": min_visib_fract,
+        "excluded": excluded,
+        "estimates": evaluator.evaluate(),
+    }

@@ -1,12 +1,16 @@
-"""The evaluator: perfect and missing estimates from a results CSV, and the pipeline's
-poses written as a CSV and scored again give the same figures."""
+"""The evaluator: perfect and missing estimates from a results CSV, the targets chosen by
+visibility, and the pipeline's poses written as a CSV and scored again give the same figures."""
 
+import json
 import math
+import shutil
 
 import numpy as np
+import pytest
 import torch
 
 from densegrasp_train.bop import BopDataset
+from densegrasp_train.errors import DataError
 from densegrasp_train.evaluate import (
     closest_hypothesis,
     evaluate_pipeline,
@@ -47,6 +51,40 @@ def test_perfect_and_missing_estimates(tiny_dataset, tmp_path):
     pooled = evaluate_results(tmp_path / "some.csv", ds, "test")["estimates"]["pooled"]
     assert pooled["instances"] == len(rows)
     assert math.isclose(pooled["adds_below_2cm"], 100.0 * (len(rows) - 1) / len(rows))
+
+
+def test_instances_below_the_visibility_floor_are_not_targets(tiny_dataset, tmp_path):
+    root = tmp_path / "data"
+    shutil.copytree(tiny_dataset, root)
+    frame = BopDataset(root).frames("test")[0]
+    info_path = frame.scene_dir / "scene_gt_info.json"
+    infos = json.loads(info_path.read_text())
+    entry = infos[str(frame.im_id)][frame.instances[0].gt_index]
+    entry["visib_fract"] = 0.05  # below BOP's 0.1: not a target
+    info_path.write_text(json.dumps(infos))
+    ds = BopDataset(root)
+    rows = gt_rows(ds, "test")  # rows[0]: that instance
+    csv = tmp_path / "without_it.csv"
+    write_results_csv(csv, rows[1:])
+
+    default = evaluate_results(csv, ds, "test")
+    assert (default["excluded"], default["min_visib_fract"]) == (1, 0.1)
+    assert default["estimates"]["pooled"]["instances"] == len(rows) - 1
+    assert math.isclose(default["estimates"]["pooled"]["adds_below_2cm"], 100.0)
+    every = evaluate_results(csv, ds, "test", min_visib_fract=0.0)
+    assert every["excluded"] == 0
+    assert every["estimates"]["pooled"]["instances"] == len(rows)
+    assert math.isclose(
+        every["estimates"]["pooled"]["adds_below_2cm"], 100.0 * (len(rows) - 1) / len(rows)
+    )
+
+    del entry["visib_fract"]
+    info_path.write_text(json.dumps(infos))
+    ds = BopDataset(root)
+    where = rf"scene_gt_info.json: {frame.im_id}\[{frame.instances[0].gt_index}\]\.visib_fract"
+    with pytest.raises(DataError, match=where):
+        evaluate_results(csv, ds, "test")
+    assert evaluate_results(csv, ds, "test", min_visib_fract=0.0)["excluded"] == 0
 
 
 def test_pipeline_poses_rescored_from_csv_agree(tiny_config, tiny_dataset, tmp_path):

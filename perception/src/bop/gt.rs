@@ -11,6 +11,10 @@ use super::json::{read_json, write_json};
 use crate::error::{PerceptionError, Result};
 use crate::pose::ObjectPose;
 
+/// BOP's `visib_gt_min`: an instance less visible than this is not an evaluation target (one
+/// out of view or fully hidden leaves nothing to estimate from).
+pub const MIN_VISIB_FRACT: f64 = 0.1;
+
 /// One annotated object instance of an image: model → camera, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GtInstance {

@@ -182,6 +182,30 @@ impl Scene {
             .map_err(|e| e.in_file(self.dir.join(layout::SCENE_CAMERA)))
     }
 
+    /// The image's evaluation targets as `(GT index, instance)`, in GT order: the instances
+    /// at least `min_visib_fract` visible by `scene_gt_info.json`, every one when it is 0.
+    pub fn targets(&self, im_id: u32, min_visib_fract: f64) -> Result<Vec<(usize, &GtInstance)>> {
+        let instances = self.gt.get(&im_id).map_or(&[][..], Vec::as_slice);
+        if min_visib_fract <= 0.0 {
+            return Ok(instances.iter().enumerate().collect());
+        }
+        let infos = self.gt_info.get(&im_id).map_or(&[][..], Vec::as_slice);
+        let mut targets = Vec::new();
+        for (k, instance) in instances.iter().enumerate() {
+            let info = infos.get(k).ok_or_else(|| {
+                PerceptionError::format(
+                    self.dir.join(layout::SCENE_GT_INFO),
+                    format!("{im_id}[{k}].visib_fract"),
+                    "missing: it selects the evaluation targets (0 scores every instance)",
+                )
+            })?;
+            if info.visib_fract >= min_visib_fract {
+                targets.push((k, instance));
+            }
+        }
+        Ok(targets)
+    }
+
     /// The full and visible masks of each GT instance of the image, in GT order.
     pub fn load_masks(&self, im_id: u32) -> Result<Vec<InstanceMasks>> {
         let count = self.gt.get(&im_id).map_or(0, Vec::len);

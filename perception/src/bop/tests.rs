@@ -356,6 +356,45 @@ fn reads_lmo_camera_scene_and_models_info() {
 }
 
 #[test]
+fn targets_follow_the_visibility_floor_and_need_the_gt_info() {
+    // The LM-O sample: 1,517 annotated instances, 43 of them under 10 % visible (3 fully
+    // hidden), counted from its scene_gt_info.json with Python.
+    let scene = BopDataset::open(lmo("")).unwrap().scene("test", 2).unwrap();
+    let count = |floor: f64| -> usize {
+        scene
+            .gt
+            .keys()
+            .map(|&im| scene.targets(im, floor).unwrap().len())
+            .sum()
+    };
+    assert_eq!(
+        (count(0.0), count(MIN_VISIB_FRACT), count(1e-9)),
+        (1517, 1474, 1514)
+    );
+    let im = *scene.gt.keys().next().unwrap();
+    let indices: Vec<usize> = scene
+        .targets(im, 0.0)
+        .unwrap()
+        .iter()
+        .map(|t| t.0)
+        .collect();
+    assert_eq!(indices, (0..scene.gt[&im].len()).collect::<Vec<_>>());
+
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("synth");
+    write_sample(&root);
+    let scene_dir = root.join("train_synt/000002");
+    std::fs::remove_file(scene_dir.join("scene_gt_info.json")).unwrap();
+    let scene = Scene::open(&scene_dir).unwrap();
+    let err = scene.targets(4, MIN_VISIB_FRACT).unwrap_err().to_string();
+    assert!(
+        err.contains("scene_gt_info.json") && err.contains("4[0].visib_fract"),
+        "{err}"
+    );
+    assert_eq!(scene.targets(4, 0.0).unwrap().len(), 2);
+}
+
+#[test]
 fn lmo_model_loads_into_an_object_model() {
     // All eight LM-O models take seconds in the dev profile (exact O(n²) diameters): load the
     // ape alone, from a folder that links its PLY and keeps only its models_info entry.
