@@ -115,8 +115,8 @@ fn densefusion_without_a_model_is_a_clear_error() {
 
 /// The built-in model end to end on four of the twelve table configurations, with the depth
 /// fit of `configs/protocol.yaml`. The floors sit below the shipped model's measured level
-/// (2026-12-17, session 9's model: 20/20 here, 60/60 on the full protocol; without the depth
-/// fit 22/60) so that a regression in perception, planning or judging shows.
+/// (2026-12-17, session 10's model: 19/20 here, 60/60 on the full protocol; without the depth
+/// fit 21/60) so that a regression in perception, planning or judging shows.
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);

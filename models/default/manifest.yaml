@@ -149,10 +149,10 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
-  export_commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
-  steps: 2538
-  wall_time_s: 900.3
+  commit: 8f5f4c6d5b987108c8b1f55c6d612ced149a9510
+  export_commit: 8f5f4c6d5b987108c8b1f55c6d612ced149a9510
+  steps: 3892
+  wall_time_s: 1500.1
   lineage:
   - checkpoint: models/default (model folder)
     steps: 8625
@@ -186,10 +186,22 @@ provenance:
     steps: 1121
     wall_time_s: 600.5
     commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
-  steps_in_all: 27353
-  wall_time_s_in_all: 8341.3
+  - checkpoint: runs/more3/pose_last.pt
+    steps: 2538
+    wall_time_s: 900.3
+    commit: b287432c0faaa471a25dc5dc974a7a6ce0c57479
+  - checkpoint: runs/more4/pose_last.pt
+    steps: 3195
+    wall_time_s: 3000.6
+    commit: e1d0f58673f137c398dab8c6a9957f7fd445796b+dirty
+  - checkpoint: runs/more5/pose_last.pt
+    steps: 1586
+    wall_time_s: 1200.3
+    commit: 8f5f4c6d5b987108c8b1f55c6d612ced149a9510
+  steps_in_all: 36026
+  wall_time_s_in_all: 14042.3
   parity_max_abs:
-    estimator: 3.814697265625e-06
+    estimator: 2.86102294921875e-06
     segmentation: 1.1444091796875e-05
     refiner: 1.862645149230957e-09
 metrics:
@@ -197,301 +209,305 @@ metrics:
     masks: gt
     split: test
     frames: 100
+    min_visib_fract: 0.1
+    excluded: 12
     per_pixel:
       pooled:
-        instances: 396
-        adds_auc: 89.56657664964149
-        adds_below_2cm: 91.16161616161617
-        addx_auc: 77.9634826442683
-        add_auc: 58.857738093631504
-        addx_below_0.1d: 70.95959595959596
-        rotation_error_median_deg: 45.669682601141204
+        instances: 384
+        adds_auc: 92.53510088102229
+        adds_below_2cm: 94.01041666666666
+        addx_auc: 81.26356740807546
+        add_auc: 61.537384287218636
+        addx_below_0.1d: 75.52083333333334
+        rotation_error_median_deg: 44.816039986922135
       obj_000001:
-        instances: 78
-        adds_auc: 92.54363895874727
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.54363895874727
-        add_auc: 41.423611398892405
-        addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 145.34147920801547
+        instances: 75
+        adds_auc: 96.37392027953996
+        adds_below_2cm: 100.0
+        addx_auc: 96.37392027953996
+        add_auc: 43.17015752992807
+        addx_below_0.1d: 98.66666666666667
+        rotation_error_median_deg: 138.36415947173944
       obj_000002:
-        instances: 85
-        adds_auc: 88.27985341730879
-        adds_below_2cm: 91.76470588235294
-        addx_auc: 71.3458456928673
-        add_auc: 71.3458456928673
-        addx_below_0.1d: 51.76470588235295
-        rotation_error_median_deg: 17.51213010144353
+        instances: 82
+        adds_auc: 91.82159508756322
+        adds_below_2cm: 95.1219512195122
+        addx_auc: 75.92403097583525
+        add_auc: 75.92403097583525
+        addx_below_0.1d: 60.97560975609756
+        rotation_error_median_deg: 14.495153359477944
       obj_000003:
-        instances: 78
-        adds_auc: 92.5902018882827
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.5902018882827
-        add_auc: 48.330824863184944
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 137.92158813719243
+        instances: 75
+        adds_auc: 96.35626796910397
+        adds_below_2cm: 100.0
+        addx_auc: 96.35626796910397
+        add_auc: 50.23993123221988
+        addx_below_0.1d: 94.66666666666667
+        rotation_error_median_deg: 136.19554157237485
       obj_000004:
         instances: 73
-        adds_auc: 93.34239601310486
-        adds_below_2cm: 94.52054794520548
-        addx_auc: 83.27987006747134
-        add_auc: 83.27987006747134
+        adds_auc: 93.4873505439164
+        adds_below_2cm: 93.15068493150685
+        addx_auc: 84.344185411904
+        add_auc: 84.344185411904
         addx_below_0.1d: 84.93150684931507
-        rotation_error_median_deg: 9.49065406013662
+        rotation_error_median_deg: 8.651331398095287
       obj_000005:
-        instances: 82
-        adds_auc: 82.95733507320435
-        adds_below_2cm: 78.04878048780488
-        addx_auc: 55.00540526351902
-        add_auc: 55.00540526351902
-        addx_below_0.1d: 37.80487804878049
-        rotation_error_median_deg: 29.247031745580284
+        instances: 79
+        adds_auc: 86.26876208179314
+        adds_below_2cm: 82.27848101265823
+        addx_auc: 58.09813240025281
+        add_auc: 58.09813240025281
+        addx_below_0.1d: 41.77215189873418
+        rotation_error_median_deg: 26.469501922343795
     iteration_1:
       pooled:
-        instances: 396
-        adds_auc: 89.92750457241634
-        adds_below_2cm: 91.66666666666666
-        addx_auc: 78.78654726416838
-        add_auc: 59.64779957707624
-        addx_below_0.1d: 71.21212121212122
-        rotation_error_median_deg: 45.651101115540854
+        instances: 384
+        adds_auc: 93.03458986971933
+        adds_below_2cm: 95.3125
+        addx_auc: 82.29848284935629
+        add_auc: 62.565949427892406
+        addx_below_0.1d: 77.86458333333334
+        rotation_error_median_deg: 42.68067705262923
       obj_000001:
-        instances: 78
-        adds_auc: 92.67807929656976
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.67807929656976
-        add_auc: 41.500503932758086
-        addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 145.73450801435084
+        instances: 75
+        adds_auc: 96.4537312024466
+        adds_below_2cm: 100.0
+        addx_auc: 96.4537312024466
+        add_auc: 43.26853337745129
+        addx_below_0.1d: 98.66666666666667
+        rotation_error_median_deg: 138.77990780862737
       obj_000002:
-        instances: 85
-        adds_auc: 88.55994294687439
-        adds_below_2cm: 91.76470588235294
-        addx_auc: 72.0732195738533
-        add_auc: 72.0732195738533
-        addx_below_0.1d: 52.94117647058824
-        rotation_error_median_deg: 15.821497072748098
+        instances: 82
+        adds_auc: 92.19794793151245
+        adds_below_2cm: 93.90243902439023
+        addx_auc: 76.6528131367163
+        add_auc: 76.6528131367163
+        addx_below_0.1d: 63.41463414634146
+        rotation_error_median_deg: 14.251013562776915
       obj_000003:
-        instances: 78
-        adds_auc: 92.68466907192465
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.68466907192465
-        add_auc: 48.31548982197849
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 136.40645033701483
+        instances: 75
+        adds_auc: 96.43931839738713
+        adds_below_2cm: 100.0
+        addx_auc: 96.43931839738713
+        add_auc: 50.27742312717018
+        addx_below_0.1d: 94.66666666666667
+        rotation_error_median_deg: 135.5547535967768
       obj_000004:
         instances: 73
-        adds_auc: 93.67291995908913
-        adds_below_2cm: 94.52054794520548
-        addx_auc: 84.0248488688852
-        add_auc: 84.0248488688852
+        adds_auc: 93.785764831413
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 84.89718438890111
+        add_auc: 84.89718438890111
         addx_below_0.1d: 84.93150684931507
-        rotation_error_median_deg: 9.21770997913935
+        rotation_error_median_deg: 8.688418125166887
       obj_000005:
-        instances: 82
-        adds_auc: 83.83758627735968
-        adds_below_2cm: 80.48780487804879
-        addx_auc: 57.26022664222066
-        add_auc: 57.26022664222066
-        addx_below_0.1d: 37.80487804878049
-        rotation_error_median_deg: 24.375557752909902
+        instances: 79
+        adds_auc: 87.80513699498822
+        adds_below_2cm: 91.13924050632912
+        addx_auc: 61.57870740790248
+        add_auc: 61.57870740790248
+        addx_below_0.1d: 50.63291139240506
+        rotation_error_median_deg: 22.15380208172777
     iteration_2:
       pooled:
-        instances: 396
-        adds_auc: 89.85689023483978
-        adds_below_2cm: 92.17171717171718
-        addx_auc: 78.76545924509466
-        add_auc: 59.64378458078509
-        addx_below_0.1d: 71.46464646464646
-        rotation_error_median_deg: 45.94462788528222
+        instances: 384
+        adds_auc: 92.95788089646534
+        adds_below_2cm: 95.3125
+        addx_auc: 82.13702889940843
+        add_auc: 62.432752439960936
+        addx_below_0.1d: 78.38541666666666
+        rotation_error_median_deg: 43.06640202957453
       obj_000001:
-        instances: 78
-        adds_auc: 92.63856804829712
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.63856804829712
-        add_auc: 41.52160266180683
-        addx_below_0.1d: 94.87179487179486
-        rotation_error_median_deg: 146.12997661877887
+        instances: 75
+        adds_auc: 96.4206837098383
+        adds_below_2cm: 100.0
+        addx_auc: 96.4206837098383
+        add_auc: 43.32405403093829
+        addx_below_0.1d: 98.66666666666667
+        rotation_error_median_deg: 139.19918067428256
       obj_000002:
-        instances: 85
-        adds_auc: 88.3287206028712
-        adds_below_2cm: 91.76470588235294
-        addx_auc: 71.92018586921654
-        add_auc: 71.92018586921654
-        addx_below_0.1d: 51.76470588235295
-        rotation_error_median_deg: 16.171870389863408
+        instances: 82
+        adds_auc: 92.07725369195488
+        adds_below_2cm: 93.90243902439023
+        addx_auc: 76.58485798002074
+        add_auc: 76.58485798002074
+        addx_below_0.1d: 64.63414634146342
+        rotation_error_median_deg: 13.891708703339518
       obj_000003:
-        instances: 78
-        adds_auc: 92.60371076611581
-        adds_below_2cm: 96.15384615384616
-        addx_auc: 92.60371076611581
-        add_auc: 48.2552397142217
-        addx_below_0.1d: 89.74358974358975
-        rotation_error_median_deg: 135.59700251327152
+        instances: 75
+        adds_auc: 96.342557143975
+        adds_below_2cm: 100.0
+        addx_auc: 96.342557143975
+        add_auc: 50.23045251389324
+        addx_below_0.1d: 94.66666666666667
+        rotation_error_median_deg: 135.9139291240045
       obj_000004:
         instances: 73
-        adds_auc: 93.48358239409369
-        adds_below_2cm: 94.52054794520548
-        addx_auc: 83.67626562330128
-        add_auc: 83.67626562330128
-        addx_below_0.1d: 84.93150684931507
-        rotation_error_median_deg: 9.057402509616646
+        adds_auc: 93.77689539312654
+        adds_below_2cm: 91.78082191780823
+        addx_auc: 84.82640855776705
+        add_auc: 84.82640855776705
+        addx_below_0.1d: 86.3013698630137
+        rotation_error_median_deg: 9.314489495817979
       obj_000005:
-        instances: 82
-        adds_auc: 83.99804148840055
-        adds_below_2cm: 82.92682926829268
-        addx_auc: 57.78462136182097
-        add_auc: 57.78462136182097
-        addx_below_0.1d: 40.243902439024396
-        rotation_error_median_deg: 24.06793443003994
+        instances: 79
+        adds_auc: 87.66460183586217
+        adds_below_2cm: 91.13924050632912
+        addx_auc: 61.112469542230954
+        add_auc: 61.112469542230954
+        addx_below_0.1d: 50.63291139240506
+        rotation_error_median_deg: 27.938618157556856
   net:
     masks: net
     split: test
     frames: 100
+    min_visib_fract: 0.1
+    excluded: 12
     per_pixel:
       pooled:
-        instances: 396
-        adds_auc: 87.36768693918553
-        adds_below_2cm: 88.13131313131312
-        addx_auc: 76.55192952905256
-        add_auc: 57.963069313932834
-        addx_below_0.1d: 68.93939393939394
-        rotation_error_median_deg: 40.72231521169016
+        instances: 384
+        adds_auc: 90.41785987892405
+        adds_below_2cm: 90.88541666666666
+        addx_auc: 79.49395682218055
+        add_auc: 60.371420011700664
+        addx_below_0.1d: 72.91666666666666
+        rotation_error_median_deg: 43.56935934055596
       obj_000001:
-        instances: 78
-        adds_auc: 91.36105382846522
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 91.36105382846522
-        add_auc: 41.01155939370361
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 146.0699138204162
+        instances: 75
+        adds_auc: 95.0251608655335
+        adds_below_2cm: 98.66666666666667
+        addx_auc: 95.0251608655335
+        add_auc: 43.009565855495154
+        addx_below_0.1d: 96.0
+        rotation_error_median_deg: 138.24062554354765
       obj_000002:
-        instances: 85
-        adds_auc: 86.53077029386974
-        adds_below_2cm: 85.88235294117646
-        addx_auc: 70.62258489426343
-        add_auc: 70.62258489426343
-        addx_below_0.1d: 48.23529411764706
-        rotation_error_median_deg: 18.421005605820564
+        instances: 82
+        adds_auc: 89.8128667049642
+        adds_below_2cm: 89.02439024390245
+        addx_auc: 74.46244862297341
+        add_auc: 74.46244862297341
+        addx_below_0.1d: 58.536585365853654
+        rotation_error_median_deg: 16.93253807009239
       obj_000003:
-        instances: 78
-        adds_auc: 89.08863243595924
-        adds_below_2cm: 92.3076923076923
-        addx_auc: 89.08863243595924
-        add_auc: 46.600346497715854
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 137.9889394362101
+        instances: 75
+        adds_auc: 92.71577583332818
+        adds_below_2cm: 96.0
+        addx_auc: 92.71577583332818
+        add_auc: 48.37780564862126
+        addx_below_0.1d: 93.33333333333333
+        rotation_error_median_deg: 138.29822791783562
       obj_000004:
         instances: 73
-        adds_auc: 90.50157387660474
-        adds_below_2cm: 90.41095890410958
-        addx_auc: 80.1659847131317
-        add_auc: 80.1659847131317
+        adds_auc: 90.7736946940294
+        adds_below_2cm: 89.04109589041096
+        addx_auc: 80.8175464438407
+        add_auc: 80.8175464438407
         addx_below_0.1d: 76.71232876712328
-        rotation_error_median_deg: 9.516948612265994
+        rotation_error_median_deg: 8.543178923327238
       obj_000005:
-        instances: 82
-        adds_auc: 81.21183517465782
-        adds_below_2cm: 78.04878048780488
-        addx_auc: 56.18954482416483
-        add_auc: 56.18954482416483
-        addx_below_0.1d: 41.46341463414634
-        rotation_error_median_deg: 27.133190813228477
+        instances: 79
+        adds_auc: 85.4554248664688
+        adds_below_2cm: 82.27848101265823
+        addx_auc: 59.108186930561246
+        add_auc: 59.108186930561246
+        addx_below_0.1d: 43.037974683544306
+        rotation_error_median_deg: 28.662496798802582
     iteration_1:
       pooled:
-        instances: 396
-        adds_auc: 87.78734953200204
-        adds_below_2cm: 89.39393939393939
-        addx_auc: 77.37579853785354
-        add_auc: 58.75299417852135
-        addx_below_0.1d: 70.2020202020202
-        rotation_error_median_deg: 37.91333195686747
+        instances: 384
+        adds_auc: 91.0082547537633
+        adds_below_2cm: 92.44791666666666
+        addx_auc: 80.62788052873401
+        add_auc: 61.496644254730285
+        addx_below_0.1d: 75.0
+        rotation_error_median_deg: 38.149281433216224
       obj_000001:
-        instances: 78
-        adds_auc: 91.48177798572567
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 91.48177798572567
-        add_auc: 41.08219259132442
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 146.35196928039878
+        instances: 75
+        adds_auc: 95.092634342761
+        adds_below_2cm: 98.66666666666667
+        addx_auc: 95.092634342761
+        add_auc: 43.094603845960975
+        addx_below_0.1d: 96.0
+        rotation_error_median_deg: 138.08732958983308
       obj_000002:
-        instances: 85
-        adds_auc: 86.88362714927788
-        adds_below_2cm: 87.05882352941177
-        addx_auc: 71.36124734835467
-        add_auc: 71.36124734835467
-        addx_below_0.1d: 50.588235294117645
-        rotation_error_median_deg: 17.247013666362886
+        instances: 82
+        adds_auc: 90.29549599152446
+        adds_below_2cm: 89.02439024390245
+        addx_auc: 75.37414626891005
+        add_auc: 75.37414626891005
+        addx_below_0.1d: 59.756097560975604
+        rotation_error_median_deg: 16.665292182527832
       obj_000003:
-        instances: 78
-        adds_auc: 89.20331033906048
-        adds_below_2cm: 92.3076923076923
-        addx_auc: 89.20331033906048
-        add_auc: 46.594940512382124
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 137.37305074523567
+        instances: 75
+        adds_auc: 92.7895426261692
+        adds_below_2cm: 96.0
+        addx_auc: 92.7895426261692
+        add_auc: 48.39601236425046
+        addx_below_0.1d: 93.33333333333333
+        rotation_error_median_deg: 137.6480508489724
       obj_000004:
         instances: 73
-        adds_auc: 91.06831559532236
-        adds_below_2cm: 90.41095890410958
-        addx_auc: 81.04830017644332
-        add_auc: 81.04830017644332
+        adds_auc: 91.40590041132562
+        adds_below_2cm: 89.04109589041096
+        addx_auc: 81.779365292126
+        add_auc: 81.779365292126
         addx_below_0.1d: 76.71232876712328
-        rotation_error_median_deg: 9.184554354142865
+        rotation_error_median_deg: 8.832224935949775
       obj_000005:
-        instances: 82
-        adds_auc: 82.08212437998714
-        adds_below_2cm: 82.92682926829268
-        addx_auc: 58.326334572971795
-        add_auc: 58.326334572971795
-        addx_below_0.1d: 45.1219512195122
-        rotation_error_median_deg: 22.678063947018053
+        instances: 79
+        adds_auc: 87.00819999739967
+        adds_below_2cm: 89.87341772151899
+        addx_auc: 62.57792724211709
+        add_auc: 62.57792724211709
+        addx_below_0.1d: 51.89873417721519
+        rotation_error_median_deg: 20.34373743378565
     iteration_2:
       pooled:
-        instances: 396
-        adds_auc: 87.74243670988646
-        adds_below_2cm: 89.39393939393939
-        addx_auc: 77.3540882164829
-        add_auc: 58.7497085797139
-        addx_below_0.1d: 69.94949494949495
-        rotation_error_median_deg: 37.07068666052307
+        instances: 384
+        adds_auc: 90.98344633244851
+        adds_below_2cm: 93.22916666666666
+        addx_auc: 80.51940905136676
+        add_auc: 61.41481700516558
+        addx_below_0.1d: 74.21875
+        rotation_error_median_deg: 37.460242167681336
       obj_000001:
-        instances: 78
-        adds_auc: 91.43251932183006
-        adds_below_2cm: 94.87179487179486
-        addx_auc: 91.43251932183006
-        add_auc: 41.106110203035435
-        addx_below_0.1d: 93.58974358974359
-        rotation_error_median_deg: 146.38186858229193
+        instances: 75
+        adds_auc: 95.05302668104943
+        adds_below_2cm: 98.66666666666667
+        addx_auc: 95.05302668104943
+        add_auc: 43.13700921846834
+        addx_below_0.1d: 96.0
+        rotation_error_median_deg: 137.9339976955571
       obj_000002:
-        instances: 85
-        adds_auc: 86.61080081670653
-        adds_below_2cm: 87.05882352941177
-        addx_auc: 71.08029275948398
-        add_auc: 71.08029275948398
-        addx_below_0.1d: 48.23529411764706
-        rotation_error_median_deg: 17.00282525285262
+        instances: 82
+        adds_auc: 90.25627478187774
+        adds_below_2cm: 90.2439024390244
+        addx_auc: 75.37218426972237
+        add_auc: 75.37218426972237
+        addx_below_0.1d: 59.756097560975604
+        rotation_error_median_deg: 16.44505364539504
       obj_000003:
-        instances: 78
-        adds_auc: 89.13324612747519
-        adds_below_2cm: 92.3076923076923
-        addx_auc: 89.13324612747519
-        add_auc: 46.54812947681279
-        addx_below_0.1d: 88.46153846153845
-        rotation_error_median_deg: 137.84517407332442
+        instances: 75
+        adds_auc: 92.66968852326113
+        adds_below_2cm: 96.0
+        addx_auc: 92.66968852326113
+        add_auc: 48.33767059006273
+        addx_below_0.1d: 93.33333333333333
+        rotation_error_median_deg: 137.804720324722
       obj_000004:
         instances: 73
-        adds_auc: 91.09420754574718
+        adds_auc: 91.65222910029193
         adds_below_2cm: 91.78082191780823
-        addx_auc: 81.02481177749294
-        add_auc: 81.02481177749294
+        addx_auc: 82.13593252025336
+        add_auc: 82.13593252025336
         addx_below_0.1d: 75.34246575342466
-        rotation_error_median_deg: 8.859403263109114
+        rotation_error_median_deg: 9.129174372557133
       obj_000005:
-        instances: 82
-        adds_auc: 82.2200909877032
-        adds_below_2cm: 81.70731707317073
-        addx_auc: 58.731636859538916
-        add_auc: 58.731636859538916
-        addx_below_0.1d: 47.5609756097561
-        rotation_error_median_deg: 21.81428768754652
+        instances: 79
+        adds_auc: 86.84212077886546
+        adds_below_2cm: 89.87341772151899
+        addx_auc: 61.935803878591855
+        add_auc: 61.935803878591855
+        addx_below_0.1d: 49.36708860759494
+        rotation_error_median_deg: 27.495958675840985
