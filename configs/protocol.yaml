@@ -1,4 +1,4 @@
-# `densegrasp protocol`: the paper's 60-grasp experiment in simulation (issue 7).
+# `densegrasp protocol`: the paper's 60-grasp experiment in simulation.
 # Units: metres, radians, seconds, kg; degrees only where a field name says `_deg`.
 
 locations: 4              # random table locations of every object (the paper: 4)
@@ -30,8 +30,9 @@ camera:
   cy: 239.5
 near: 0.1
 
-# `builtin`: the five procedural grasp objects. Real meshes (--objects DIR):
-# {dir: ../shared/assets/ycbv/models, unit: m, names: [005_tomato_soup_can, ...]}
+# `builtin`: the five procedural grasp objects. Real meshes (--objects DIR; `dir` relative to
+# the working directory): {dir: ../shared/assets/ycbv/models, unit: m,
+# names: [005_tomato_soup_can, ...]}
 objects: builtin
 
 # The robot while it looks at the table; the head camera's pose comes from FK.

@@ -15,7 +15,8 @@ depth_scale: 0.1       # mm per unit of the depth PNGs (0.05 mm precision up to 
 near: 0.1              # nothing closer than this is drawn
 
 # `builtin`: the five procedural grasp objects (ids 1..5) and the distractors (ids 6..).
-# Real meshes instead: {dir: ../../shared/assets/ycbv/models, unit: m, names: [005_tomato_soup_can, ...]}
+# Real meshes instead (`dir` relative to this file's folder):
+# {dir: ../../shared/assets/ycbv/models, unit: m, names: [005_tomato_soup_can, ...]}
 objects: builtin
 
 scenes: 1000           # train and test together (--scenes overrides)

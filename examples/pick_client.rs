@@ -10,6 +10,7 @@
 //! default configs/server.yaml), `--domain-id D`, `--attempts N`, `--time-limit S`,
 //! `--plan-only`, `--wait S` (seconds for the server and for the result, default 300).
 
+use densegrasp_core::config::load_yaml;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -61,7 +62,7 @@ fn parse() -> anyhow::Result<Args> {
 
 fn main() -> anyhow::Result<()> {
     let args = parse()?;
-    let mut config = ServerConfig::load(&args.config)?;
+    let mut config = load_yaml::<ServerConfig>(&args.config)?;
     if args.domain_id.is_some() {
         config.ros.domain_id = args.domain_id;
     }

@@ -1,13 +1,14 @@
 //! Issue 4's cross-check: the Rust `densegrasp eval --score` and the trainer's
 //! `densegrasp-train eval --results` score the same BOP results CSV to the same figures
 //! (1e-6), on a small simulator dataset of the built-in objects and the shipped model's points.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use perception::bop::BopDataset;
-use perception::metrics::bop_results::{write_bop_results, BopResult};
+use perception::metrics::{write_bop_results, BopResult};
 use perception::runtime::Manifest;
 use serde_json::Value;
 

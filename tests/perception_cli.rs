@@ -1,15 +1,16 @@
 //! `densegrasp eval` and `estimate` end to end on a one-image BOP dataset, with the analytic
 //! test networks of perception/tests/make_test_models.py (real ONNX Runtime).
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use nalgebra::{Isometry3, Translation3};
 use perception::bop::{
     CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists, ImageRecord, InstanceMasks,
 };
 use perception::runtime::{PoseEstimator, RuntimeConfig};
-use perception::{CameraIntrinsics, RgbdFrame};
 use serde_json::Value;
 
 const W: usize = 64;

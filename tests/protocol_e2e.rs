@@ -1,5 +1,7 @@
 //! End-to-end runs of the grasp protocol on the shipped config, with fewer configurations.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
+use densegrasp_core::config::load_yaml;
 use std::path::Path;
 
 use indicatif::ProgressBar;
@@ -15,7 +17,7 @@ fn config(locations: usize, orientations: usize, poses: PoseSourceKind) -> Proto
         env!("CARGO_MANIFEST_DIR"),
         "/configs/protocol.yaml"
     ));
-    let mut config = ProtocolConfig::load(path).unwrap();
+    let mut config = load_yaml::<ProtocolConfig>(path).unwrap();
     config.locations = locations;
     config.orientations = orientations;
     config.poses = poses;
@@ -115,8 +117,8 @@ fn densefusion_without_a_model_is_a_clear_error() {
 
 /// The built-in model end to end on four of the twelve table configurations, with the depth
 /// fit of `configs/protocol.yaml`. The floors sit below the shipped model's measured level
-/// (2026-12-17, session 10's model: 19/20 here, 60/60 on the full protocol; without the depth
-/// fit 21/60) so that a regression in perception, planning or judging shows.
+/// (`models/default`, measured 2026-12-17: 19/20 here, 60/60 on the full protocol; without the
+/// depth fit 21/60) so that a regression in perception, planning or judging shows.
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);

@@ -2,6 +2,7 @@
 //! each test on its own DDS domain. The pipeline is a scripted one (known poses, set stage
 //! times and failures), so what is checked is the ROS layer: goal semantics, feedback,
 //! results, cancel, busy policy, time limit, and steadiness over many goals.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod serve_support;
 

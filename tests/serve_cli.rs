@@ -1,5 +1,6 @@
 //! `densegrasp serve` as its own process, in sim mode with the shipped config, answering a
 //! client in this process over DDS.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod serve_support;
 

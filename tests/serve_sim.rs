@@ -2,6 +2,7 @@
 //! sim-harness rendered by the head camera, the grasp planner with whole-body IK, and the
 //! grasp-success judge against the true poses. Few goals, debug builds: each attempt renders
 //! a 640 × 480 frame and plans.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod serve_support;
 

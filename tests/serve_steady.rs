@@ -1,5 +1,6 @@
 //! Steadiness over many goals: threads and memory of this process, which is why this test has
 //! a binary of its own (tests running beside it would start and stop threads).
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod serve_support;
 

@@ -3,6 +3,7 @@
 //! message checks run with small stand-ins whose outputs follow from the frame alone; one
 //! test feeds a rendered frame of the simulated table through the real components
 //! (DenseFusion from models/default, the grasp planner with whole-body IK).
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod serve_support;
 
@@ -18,13 +19,13 @@ use densegrasp::serve::msgs::{
 use densegrasp::serve::node::until_matched;
 use densegrasp::serve::pipeline::{GraspPlan, JointMotion, Perception, StageResult, Target};
 use densegrasp::serve::topics::{FrameEstimator, MotionPlanner, TopicsPipeline};
+use densegrasp_core::mix;
+use densegrasp_core::RgbdFrame;
 use nalgebra::{Isometry3, Translation3};
-use perception::RgbdFrame;
 use ros2_client::action::GoalStatusEnum;
 use ros2_client::{MessageTypeName, Name, Node, Publisher, QosProfile, Subscription};
 use serve_support::*;
 use sim_harness::catalog::Catalog;
-use sim_harness::protocol::table::mix;
 use sim_harness::protocol::{Poses, SimTable};
 
 /// Puts the object at the back-projected principal-point pixel: a pose that follows from the

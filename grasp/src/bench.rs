@@ -5,9 +5,9 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+use densegrasp_core::ObjectModel;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use parry3d_f64::query;
-use perception::ObjectModel;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -15,8 +15,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::planner::GraspPlanner;
-use crate::pose_source::WorldObjectPose;
-use crate::scene::{Scene, Table};
+use crate::scene::Scene;
+use crate::world_pose::WorldObjectPose;
+use densegrasp_core::Table;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

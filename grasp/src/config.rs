@@ -1,11 +1,9 @@
 //! The planner's configuration: sampling density, check tolerances and score weights.
 //! Every field has a default; `configs/planner.yaml` spells them out.
 
-use std::path::Path;
-
+use densegrasp_core::config::{all_finite, non_empty, non_negative, positive, Validate};
+use densegrasp_core::FieldError;
 use serde::{Deserialize, Serialize};
-
-use crate::error::{GraspError, Result};
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -192,30 +190,9 @@ impl Default for ScoreConfig {
     }
 }
 
-impl PlannerConfig {
-    /// Reads and validates a YAML file; errors name the file and the field.
-    pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| GraspError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let config: Self = serde_saphyr::from_str(&text).map_err(|e| GraspError::Config {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        config.validate().map_err(|e| GraspError::Config {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        Ok(config)
-    }
-
-    pub fn to_yaml(&self) -> String {
-        serde_saphyr::to_string(self).unwrap_or_default()
-    }
-
+impl Validate for PlannerConfig {
     /// Checks ranges the planner relies on.
-    pub fn validate(&self) -> Result<()> {
+    fn validate(&self) -> Result<(), FieldError> {
         let c = &self.candidates;
         let k = &self.checks;
         let s = &self.score;
@@ -228,7 +205,7 @@ impl PlannerConfig {
             .iter()
             .find(|f| !(-1.0..=1.0).contains(*f))
         {
-            return Err(GraspError::invalid(
+            return Err(FieldError::new(
                 "candidates.long_axis_offsets",
                 format!("{f} is outside [-1, 1]"),
             ));
@@ -249,7 +226,7 @@ impl PlannerConfig {
         non_empty("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
         all_finite("checks.edge_probe_offsets", &k.edge_probe_offsets)?;
         if k.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0]) || k.edge_probe_offsets[0] <= 0.0 {
-            return Err(GraspError::invalid(
+            return Err(FieldError::new(
                 "checks.edge_probe_offsets",
                 "must be positive and increasing",
             ));
@@ -266,7 +243,7 @@ impl PlannerConfig {
             .iter()
             .find(|(_, v)| !v.is_finite())
         {
-            return Err(GraspError::invalid(
+            return Err(FieldError::new(
                 format!("reach.initial_joints.{joint}"),
                 format!("{v} is not finite"),
             ));
@@ -285,50 +262,18 @@ impl PlannerConfig {
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(GraspError::invalid(field, format!("must be > 0, got {v}")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(GraspError::invalid(
-            field,
-            format!("must be finite and ≥ 0, got {v}"),
-        ))
-    }
-}
-
-fn non_empty(field: &str, v: &[f64]) -> Result<()> {
-    if v.is_empty() {
-        Err(GraspError::invalid(field, "must not be empty"))
-    } else {
-        Ok(())
-    }
-}
-
-fn all_finite(field: &str, v: &[f64]) -> Result<()> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(GraspError::invalid(field, format!("{x} is not finite"))),
-        None => Ok(()),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use densegrasp_core::config::{load_yaml, parse_yaml, to_yaml};
+    use std::path::Path;
 
     #[test]
     fn yaml_round_trip_keeps_every_field() {
         let mut config = PlannerConfig::default();
         config.checks.friction_mu = 0.35;
         config.candidates.long_axis_offsets = vec![-0.5, 0.5];
-        let back: PlannerConfig = serde_saphyr::from_str(&config.to_yaml()).unwrap();
+        let back: PlannerConfig = parse_yaml(&to_yaml(&config).unwrap()).unwrap();
         assert_eq!(back, config);
     }
 
@@ -338,7 +283,10 @@ mod tests {
             env!("CARGO_MANIFEST_DIR"),
             "/../configs/planner.yaml"
         ));
-        assert_eq!(PlannerConfig::load(path).unwrap(), PlannerConfig::default());
+        assert_eq!(
+            load_yaml::<PlannerConfig>(path).unwrap(),
+            PlannerConfig::default()
+        );
     }
 
     #[test]
@@ -347,13 +295,13 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("planner.yaml");
         std::fs::write(&path, "checks:\n  friction_mu: -0.2\n").unwrap();
-        let err = PlannerConfig::load(&path).unwrap_err().to_string();
+        let err = load_yaml::<PlannerConfig>(&path).unwrap_err().to_string();
         assert!(
             err.contains("checks.friction_mu") && err.contains("planner.yaml"),
             "{err}"
         );
         std::fs::write(&path, "checks:\n  frictoin_mu: 0.2\n").unwrap();
-        let err = PlannerConfig::load(&path).unwrap_err().to_string();
+        let err = load_yaml::<PlannerConfig>(&path).unwrap_err().to_string();
         assert!(err.contains("frictoin_mu"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -48,18 +48,9 @@ pub enum ClosureFailure {
 
 const VARS_PER_CONTACT: usize = 4;
 
-/// Minimal finger force holding `load` (a force, e.g. m·g, applied at `centre_of_mass`).
-pub fn min_grip_force(
-    contacts: &[Contact],
-    centre_of_mass: &Point3<f64>,
-    load: &Vector3<f64>,
-    friction: Friction,
-) -> Result<ClosureForces, ClosureFailure> {
-    min_grip_wrench(contacts, centre_of_mass, load, &Vector3::zeros(), friction)
-}
-
-/// As [`min_grip_force`], with a load moment about the centre of mass as well (e.g. the
-/// inertial −I·α of a shake): the contacts must supply −`load` and −`moment`.
+/// The minimal finger force holding a load (a force, e.g. m·g, applied at `centre_of_mass`)
+/// and a load moment about the centre of mass (e.g. the inertial −I·α of a shake): the
+/// contacts must supply −`load` and −`moment`.
 pub fn min_grip_wrench(
     contacts: &[Contact],
     centre_of_mass: &Point3<f64>,
@@ -167,6 +158,16 @@ fn tangent_basis(n: &Unit<Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Minimal finger force holding `load` (a force, e.g. m·g, applied at `centre_of_mass`).
+    pub fn min_grip_force(
+        contacts: &[Contact],
+        centre_of_mass: &Point3<f64>,
+        load: &Vector3<f64>,
+        friction: Friction,
+    ) -> Result<ClosureForces, ClosureFailure> {
+        min_grip_wrench(contacts, centre_of_mass, load, &Vector3::zeros(), friction)
+    }
 
     const G: f64 = 9.81;
 

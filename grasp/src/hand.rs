@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 use robot_model::Gripper;
 
 use crate::error::{GraspError, Result};
-use crate::obstacles::Placed;
+use crate::obstacles::HandPart;
 
 /// Openings are sampled this finely (metres); a query takes the next wider sample, so the
 /// open hand is never checked narrower than it is.
@@ -14,7 +14,7 @@ const OPENING_STEP: f64 = 0.001;
 
 struct HandSample {
     opening: f64,
-    parts: Vec<Placed>,
+    parts: Vec<HandPart>,
     /// How far the fingertips reach along the approach beyond the palm origin.
     tip_depth: f64,
 }
@@ -81,7 +81,7 @@ impl<'g> HandModel<'g> {
     }
 
     /// Palm and finger shapes placed with the palm at `palm` (world), fingers `opening` apart.
-    pub fn place(&self, opening: f64, palm: &Isometry3<f64>) -> Vec<Placed> {
+    pub fn place(&self, opening: f64, palm: &Isometry3<f64>) -> Vec<HandPart> {
         self.sample(opening)
             .parts
             .iter()

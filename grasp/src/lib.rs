@@ -4,36 +4,40 @@
 //!
 //! Frames: the planner works in the world frame (z up, the table's top plane in the
 //! scene); plans give `hand_palm_link` poses in the robot's base frame. Units: metres,
-//! radians, kilograms, newtons.
+//! radians, kilograms, newtons. It depends on `densegrasp_core` and `robot_model` only.
 
 pub mod bench;
-pub mod candidates;
-pub mod closing;
-pub mod config;
-pub mod contacts;
-pub mod error;
-pub mod force_closure;
-pub mod hand;
-pub mod loads;
-pub mod model;
-pub mod obb;
-pub mod obstacles;
-pub mod plan;
-pub mod planner;
-pub mod pose_source;
-pub mod reach;
-pub mod scene;
-pub mod support;
+mod candidates;
+mod closing;
+mod config;
+mod contacts;
+mod error;
+mod force_closure;
+mod hand;
+mod loads;
+mod model;
+mod obb;
+mod obstacles;
+mod plan;
+mod planner;
+mod reach;
+mod scene;
+mod support;
+mod world_pose;
 
 pub use candidates::Candidate;
-pub use config::PlannerConfig;
+pub use config::{CandidateConfig, CheckConfig, PlannerConfig, ReachConfig, ScoreConfig};
+pub use contacts::{find_contacts, ContactPair};
 pub use error::{GraspError, Result};
+pub use force_closure::{Contact, Friction};
 pub use hand::HandModel;
-pub use obstacles::Obstacle;
+pub use loads::{required_grip_force, shake_loads, HeldBody, Load};
+pub use model::PreparedModel;
+pub use obstacles::{HandPart, ObstacleKind};
 pub use plan::{
     BodyPose, GraspPlan, PlanReport, PlanTiming, RejectReason, Rejection, ScoreTerms, Stage,
 };
 pub use planner::GraspPlanner;
-pub use pose_source::{CameraFramePoses, OraclePoses, PoseSource, WorldObjectPose};
 pub use reach::{HsrReach, ReachEnvironment, ReachRequest};
-pub use scene::{Scene, Table};
+pub use scene::Scene;
+pub use world_pose::WorldObjectPose;

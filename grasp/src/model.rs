@@ -1,8 +1,8 @@
 //! An object model made ready for planning: validated, with its collision mesh built once.
 
+use densegrasp_core::ObjectModel;
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use parry3d_f64::shape::{SharedShape, TriMesh};
-use perception::ObjectModel;
 
 use crate::error::{GraspError, Result};
 
@@ -104,8 +104,8 @@ pub(crate) fn projection_range(points: &[Point3<f64>], dir: &Vector3<f64>) -> (f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use densegrasp_core::Symmetry;
     use parry3d_f64::query::PointQuery;
-    use perception::Symmetry;
 
     #[test]
     fn hull_holds_a_concave_mesh() {
@@ -133,7 +133,7 @@ mod tests {
             triangles.push([cap[0], cap[2], cap[1]]);
             triangles.push([cap[0] + n, cap[1] + n, cap[2] + n]);
         }
-        let mesh = perception::Mesh::uniform(positions.clone(), triangles, [0, 0, 0]);
+        let mesh = densegrasp_core::Mesh::uniform(positions.clone(), triangles, [0, 0, 0]);
         let model = ObjectModel::from_mesh(1, "ell", mesh, Symmetry::none(), 0.1, 50, 1).unwrap();
         let prepared = PreparedModel::new(model).unwrap();
         let identity = nalgebra::Isometry3::identity();

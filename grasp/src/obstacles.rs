@@ -8,7 +8,7 @@ use serde::Serialize;
 
 /// What a hand part ran into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Obstacle {
+pub enum ObstacleKind {
     Table,
     /// The object to be grasped (e.g. the palm reaching too deep).
     Target,
@@ -18,8 +18,8 @@ pub enum Obstacle {
     Cloud,
 }
 
-/// A placed shape: parry shape and its pose in the world.
-pub type Placed = (SharedShape, Isometry3<f64>);
+/// One shape of the hand at its pose in the world.
+pub type HandPart = (SharedShape, Isometry3<f64>);
 
 /// Which obstacles a query considers besides the other objects and the cloud.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,29 +87,30 @@ impl<'a> SceneObstacles<'a> {
     fn each(
         &self,
         include: Include,
-    ) -> impl Iterator<Item = (Obstacle, &dyn Shape, &Isometry3<f64>)> {
-        let table =
-            include
-                .table
-                .then_some((Obstacle::Table, &self.table.0 as &dyn Shape, &self.table.1));
+    ) -> impl Iterator<Item = (ObstacleKind, &dyn Shape, &Isometry3<f64>)> {
+        let table = include.table.then_some((
+            ObstacleKind::Table,
+            &self.table.0 as &dyn Shape,
+            &self.table.1,
+        ));
         let target = include.target.then_some((
-            Obstacle::Target,
+            ObstacleKind::Target,
             self.target.0 as &dyn Shape,
             &self.target.1,
         ));
         let others = self
             .others
             .iter()
-            .map(|(id, shape, pose)| (Obstacle::Object(*id), *shape, pose));
+            .map(|(id, shape, pose)| (ObstacleKind::Object(*id), *shape, pose));
         let cloud = self
             .cloud
             .as_ref()
-            .map(|c| (Obstacle::Cloud, c as &dyn Shape, &*IDENTITY));
+            .map(|c| (ObstacleKind::Cloud, c as &dyn Shape, &*IDENTITY));
         table.into_iter().chain(target).chain(others).chain(cloud)
     }
 
     /// The first obstacle any part overlaps, with the parts where they are.
-    pub fn overlap(&self, parts: &[Placed], include: Include) -> Option<Obstacle> {
+    pub fn overlap(&self, parts: &[HandPart], include: Include) -> Option<ObstacleKind> {
         self.each(include).find_map(|(what, shape, pose)| {
             parts
                 .iter()
@@ -121,7 +122,7 @@ impl<'a> SceneObstacles<'a> {
     }
 
     /// Whether any part overlaps the table: the cheapest scene query, asked first.
-    pub fn overlaps_table(&self, parts: &[Placed]) -> bool {
+    pub fn overlaps_table(&self, parts: &[HandPart]) -> bool {
         let (table, table_pose) = &self.table;
         parts.iter().any(|(part, part_pose)| {
             query::intersection_test(part_pose, part.as_ref(), table_pose, table).unwrap_or(true)
@@ -130,7 +131,7 @@ impl<'a> SceneObstacles<'a> {
 
     /// Smallest distance from the parts to the table, capped at `cap`: an upper bound of
     /// `clearance` that costs a fraction of it.
-    pub fn table_clearance(&self, parts: &[Placed], cap: f64) -> f64 {
+    pub fn table_clearance(&self, parts: &[HandPart], cap: f64) -> f64 {
         let (table, table_pose) = &self.table;
         parts.iter().fold(cap, |best, (part, part_pose)| {
             let d = query::distance(part_pose, part.as_ref(), table_pose, table).unwrap_or(0.0);
@@ -142,10 +143,10 @@ impl<'a> SceneObstacles<'a> {
     /// of the motion done at first contact (0 = already touching at the start).
     pub fn first_hit(
         &self,
-        parts: &[Placed],
+        parts: &[HandPart],
         motion: &Vector3<f64>,
         include: Include,
-    ) -> Option<(Obstacle, f64)> {
+    ) -> Option<(ObstacleKind, f64)> {
         let options = ShapeCastOptions {
             max_time_of_impact: 1.0,
             target_distance: 0.0,
@@ -153,7 +154,7 @@ impl<'a> SceneObstacles<'a> {
             compute_impact_geometry_on_penetration: false,
         };
         let still = Vector3::zeros();
-        let mut first: Option<(Obstacle, f64)> = None;
+        let mut first: Option<(ObstacleKind, f64)> = None;
         for (what, shape, pose) in self.each(include) {
             for (part, part_pose) in parts {
                 let hit = query::cast_shapes(
@@ -180,7 +181,7 @@ impl<'a> SceneObstacles<'a> {
     }
 
     /// Smallest distance from the parts to any obstacle but the target, capped at `cap`.
-    pub fn clearance(&self, parts: &[Placed], cap: f64) -> f64 {
+    pub fn clearance(&self, parts: &[HandPart], cap: f64) -> f64 {
         let mut best = cap;
         for (_, shape, pose) in self.each(Include::ALL_BUT_TARGET) {
             for (part, part_pose) in parts {
@@ -224,7 +225,7 @@ mod tests {
             &[Point3::new(-0.3, 0.0, 0.05)],
             0.005,
         );
-        let probe = |x: f64, z: f64| -> Vec<Placed> {
+        let probe = |x: f64, z: f64| -> Vec<HandPart> {
             vec![(
                 SharedShape::new(Ball::new(0.01)),
                 Isometry3::translation(x, 0.0, z),
@@ -233,11 +234,11 @@ mod tests {
         assert_eq!(scene.overlap(&probe(0.0, 0.2), Include::EVERYTHING), None);
         assert_eq!(
             scene.overlap(&probe(0.0, 0.005), Include::EVERYTHING),
-            Some(Obstacle::Table)
+            Some(ObstacleKind::Table)
         );
         assert_eq!(
             scene.overlap(&probe(0.0, 0.04), Include::EVERYTHING),
-            Some(Obstacle::Target)
+            Some(ObstacleKind::Target)
         );
         assert_eq!(
             scene.overlap(&probe(0.0, 0.04), Include::ALL_BUT_TARGET),
@@ -252,7 +253,7 @@ mod tests {
                 Include::ALL_BUT_TARGET,
             )
             .unwrap();
-        assert_eq!(what, Obstacle::Object(9));
+        assert_eq!(what, ObstacleKind::Object(9));
         assert!((toi - 0.5).abs() < 1e-6, "{toi}");
         let (what, _) = scene
             .first_hit(
@@ -261,7 +262,7 @@ mod tests {
                 Include::ALL_BUT_TARGET,
             )
             .unwrap();
-        assert_eq!(what, Obstacle::Cloud);
+        assert_eq!(what, ObstacleKind::Cloud);
         // Ball at height 0.1 above the table top, far from everything else.
         let d = scene.clearance(&probe(-0.6, 0.11), 1.0);
         assert!((d - 0.1).abs() < 1e-6, "{d}");

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::candidates::Candidate;
 use crate::force_closure::Contact;
-use crate::obstacles::Obstacle;
+use crate::obstacles::ObstacleKind;
 
 /// The moments of a grasp a check is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -23,7 +23,7 @@ pub enum RejectReason {
     /// The object is wider along this closing axis (plus the clearance) than the hand opens.
     TooWide { extent: f64, max_opening: f64 },
     /// Palm or a finger meets an obstacle.
-    HandCollision { stage: Stage, with: Obstacle },
+    HandCollision { stage: Stage, with: ObstacleKind },
     /// A finger's ray along the closing axis finds no surface of the object.
     NoContact,
     /// The contacts close narrower than the hand can.

@@ -4,9 +4,10 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
+use densegrasp_core::config::Validate;
+use densegrasp_core::{ObjectModel, Table};
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::{Cuboid, SharedShape};
-use perception::ObjectModel;
 use rayon::prelude::*;
 use robot_model::{Gripper, RobotModel};
 
@@ -19,12 +20,12 @@ use crate::force_closure::{ClosureFailure, Friction};
 use crate::hand::HandModel;
 use crate::loads::{required_grip_force, shake_loads, HeldBody, Load};
 use crate::model::PreparedModel;
-use crate::obstacles::{Include, Obstacle, Placed, SceneObstacles};
+use crate::obstacles::{HandPart, Include, ObstacleKind, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
-use crate::pose_source::{PoseSource, WorldObjectPose};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
-use crate::scene::{Scene, Table};
+use crate::scene::Scene;
 use crate::support::settle_on_table;
+use crate::world_pose::WorldObjectPose;
 
 pub struct GraspPlanner<'m> {
     config: PlannerConfig,
@@ -38,7 +39,7 @@ struct Screened {
     candidate: Candidate,
     palm_in_world: Isometry3<f64>,
     opening: f64,
-    open_hand: Vec<Placed>,
+    open_hand: Vec<HandPart>,
     pair: ContactPair,
     /// The score with the table's clearance standing in for the whole scene's: no
     /// candidate scores higher once checked.
@@ -92,15 +93,6 @@ impl<'m> GraspPlanner<'m> {
 
     pub fn config(&self) -> &PlannerConfig {
         &self.config
-    }
-
-    /// Plans every object the source gives a pose for.
-    pub fn plan_all(&self, source: &dyn PoseSource, scene: &Scene) -> Result<Vec<PlanReport>> {
-        let poses = source.poses()?;
-        poses
-            .iter()
-            .map(|p| self.plan(p.obj_id, &poses, scene))
-            .collect()
     }
 
     /// Ranked plans for `target_id`; the other poses are obstacles.
@@ -380,7 +372,7 @@ impl<'m> GraspPlanner<'m> {
         if ctx.obstacles.overlaps_table(&open_hand) {
             return Err(RejectReason::HandCollision {
                 stage: Stage::Grasp,
-                with: Obstacle::Table,
+                with: ObstacleKind::Table,
             });
         }
         let pair = find_contacts(

@@ -1,18 +1,18 @@
 //! Whole-body reach through robot-model: IK at the pre-grasp, the approach and the lift
 //! swept with the body checked against the environment.
 
+use densegrasp_core::{PlacedShape, Table};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 use robot_model::{
     swept_hand_motion, BasePose, CollisionModel, Environment, IkFailure, IkOptions, JointConfig,
-    Obstacle, RobotModel, SweepFailure, SweepOptions, WholeBodyIk,
+    RobotModel, SweepFailure, SweepOptions, WholeBodyIk,
 };
 
 use crate::config::ReachConfig;
 use crate::error::{GraspError, Result};
 use crate::hand::HandModel;
 use crate::plan::{BodyPose, RejectReason, Stage};
-use crate::scene::Table;
 
 const MOTOR_JOINT: &str = "hand_motor_joint";
 
@@ -190,21 +190,17 @@ fn robot_environment(
     to_robot: &Isometry3<f64>,
     with_target: bool,
 ) -> Environment {
-    let (cuboid, table_pose) = env.table.cuboid();
-    let obstacle = |(id, shape, pose): &(u32, SharedShape, Isometry3<f64>)| Obstacle {
+    let obstacle = |(id, shape, pose): &(u32, SharedShape, Isometry3<f64>)| PlacedShape {
         name: format!("object {id}"),
         shape: shape.clone(),
         pose: to_robot * pose,
     };
-    let mut objects: Vec<Obstacle> = env.others.iter().map(obstacle).collect();
+    let mut objects: Vec<PlacedShape> = env.others.iter().map(obstacle).collect();
     if with_target {
         objects.push(obstacle(&env.target));
     }
     Environment {
-        table: Some(robot_model::Table {
-            half_extents: cuboid.half_extents,
-            pose: to_robot * table_pose,
-        }),
+        table: Some(env.table.in_frame(to_robot)),
         objects,
         points: env.cloud.iter().map(|p| to_robot * p).collect(),
         point_radius: env.point_radius,

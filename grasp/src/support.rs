@@ -5,7 +5,7 @@
 use nalgebra::{Isometry3, Translation3};
 
 use crate::model::PreparedModel;
-use crate::scene::Table;
+use densegrasp_core::Table;
 
 /// `pose` moved along the table's normal so the model's lowest vertex lies on the top, if that
 /// takes at most `max_shift` metres; otherwise (an object held, or on another one) unchanged.
@@ -34,8 +34,8 @@ pub fn settle_on_table(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use densegrasp_core::{Mesh, ObjectModel, Symmetry};
     use nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
-    use perception::{Mesh, ObjectModel, Symmetry};
 
     fn cube() -> PreparedModel {
         let mesh = Mesh::cuboid(Point3::origin(), Vector3::repeat(0.04), [200, 0, 0]);

@@ -3,14 +3,14 @@
 mod common;
 
 use common::*;
-use grasp::{GraspError, Obstacle, RejectReason, Stage};
+use densegrasp_core::Symmetry;
+use grasp::{GraspError, ObstacleKind, RejectReason, Stage};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use perception::Symmetry;
 
 /// The paper's expected closing direction for a resting pose: the narrowest horizontal axis
 /// of the model's box that fits, or for a symmetric object any direction across the axis.
 fn closing_error_deg(
-    model: &perception::ObjectModel,
+    model: &densegrasp_core::ObjectModel,
     pose: &Isometry3<f64>,
     closing: &Vector3<f64>,
 ) -> f64 {
@@ -125,7 +125,7 @@ fn a_candidate_through_the_table_is_rejected_for_the_table() {
             matches!(
                 r.reason,
                 RejectReason::HandCollision {
-                    with: Obstacle::Table,
+                    with: ObstacleKind::Table,
                     ..
                 }
             ),
@@ -160,7 +160,7 @@ fn a_neighbour_in_the_way_blocks_the_hand() {
                 matches!(
                     x.reason,
                     RejectReason::HandCollision {
-                        with: Obstacle::Object(21),
+                        with: ObstacleKind::Object(21),
                         ..
                     }
                 )
@@ -181,7 +181,7 @@ fn a_neighbour_in_the_way_blocks_the_hand() {
         .filter_map(|x| match x.reason {
             RejectReason::HandCollision {
                 stage,
-                with: Obstacle::Object(21),
+                with: ObstacleKind::Object(21),
             } => Some(stage),
             _ => None,
         })
@@ -212,7 +212,7 @@ fn bad_input_gives_typed_errors() {
         Err(GraspError::NoTable)
     ));
     let flat = box_mesh([0.1, 0.1, 0.0]);
-    let flat_model = perception::ObjectModel {
+    let flat_model = densegrasp_core::ObjectModel {
         id: 70,
         name: "flat".into(),
         bbox: flat.aabb(),

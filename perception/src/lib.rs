@@ -1,27 +1,13 @@
-//! Perception: the workspace's shared value types (camera, RGB-D frame, object model, pose),
-//! mesh and dataset I/O, and (later) the DenseFusion runtime and pose metrics.
+//! Perception: RGB-D frames in, object poses out. DenseFusion on ONNX Runtime (segmentation,
+//! per-pixel fusion of colour and geometry, the most confident pixel's pose, iterative
+//! refinement) and the depth fit after it; the pose metrics of the field (ADD, ADD-S, the
+//! YCB-Video AUC); and the readers and writers of meshes and datasets (BOP, YCB-Video).
 //!
-//! Conventions (DESIGN.md §2): metres and radians inside; camera frame is OpenCV's
-//! (x right, y down, z forward); a pose maps model coordinates into the camera frame (m2c).
+//! The value types it works on (camera, frame, object model, pose) are `densegrasp_core`'s.
 
-pub mod atomic;
 pub mod bop;
-pub mod camera;
-pub mod error;
-pub mod frame;
-pub mod linemod;
-pub mod mesh;
 pub mod mesh_io;
 pub mod metrics;
-pub mod object;
-pub mod pose;
 pub mod raster;
 pub mod runtime;
 pub mod ycbv;
-
-pub use camera::CameraIntrinsics;
-pub use error::PerceptionError;
-pub use frame::RgbdFrame;
-pub use mesh::{Mesh, Texture};
-pub use object::{Aabb, ContinuousSymmetry, ObjectModel, Symmetry};
-pub use pose::ObjectPose;

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use image::DynamicImage;
 
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::{DataError, Result};
 
 /// A decoded single-channel image, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,8 +16,8 @@ pub struct Gray<T> {
 
 fn open(path: &Path) -> Result<DynamicImage> {
     image::open(path).map_err(|e| match e {
-        image::ImageError::IoError(io) => PerceptionError::io(path, io),
-        other => PerceptionError::format(path, "png", other.to_string()),
+        image::ImageError::IoError(io) => DataError::io(path, io),
+        other => DataError::format(path, "png", other.to_string()),
     })
 }
 
@@ -49,7 +49,7 @@ pub fn read_u16(path: &Path) -> Result<Gray<u16>> {
                 pixels: img.into_raw(),
             })
         }
-        other => Err(PerceptionError::format(
+        other => Err(DataError::format(
             path,
             "png.color_type",
             format!("expected 16-bit greyscale, found {:?}", other.color()),
@@ -64,7 +64,7 @@ pub fn read_u8(path: &Path) -> Result<Gray<u8>> {
     let pixels = match img {
         DynamicImage::ImageLuma8(g) => g.into_raw(),
         DynamicImage::ImageLuma16(_) => {
-            return Err(PerceptionError::format(
+            return Err(DataError::format(
                 path,
                 "png.color_type",
                 "expected 8 bits, found 16-bit greyscale",
@@ -89,7 +89,7 @@ pub fn depth_metres(raw: &[u16], metres_per_unit: f64) -> Vec<f32> {
 /// Checks that an image has the size the camera says.
 pub fn check_size(path: &Path, width: u32, height: u32, expected: (u32, u32)) -> Result<()> {
     if (width, height) != expected {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             path,
             "size",
             format!(

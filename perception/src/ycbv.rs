@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 
-use crate::camera::CameraIntrinsics;
-use crate::error::{PerceptionError, Result};
-use crate::frame::RgbdFrame;
-use crate::pose::{isometry_from_rt, ObjectPose};
 use crate::raster;
+use densegrasp_core::CameraIntrinsics;
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::{isometry_from_rt, ObjectPose};
+use densegrasp_core::{DataError, Result};
 
 pub use mat5::{parse_mat, read_mat_file, MatArray};
 
@@ -36,7 +36,7 @@ fn field<'a>(
     name: &str,
 ) -> Result<&'a MatArray> {
     vars.get(name)
-        .ok_or_else(|| PerceptionError::format(path, name, "missing"))
+        .ok_or_else(|| DataError::format(path, name, "missing"))
 }
 
 /// Reads `DIR/PREFIX-{color,depth,label}.png` and `DIR/PREFIX-meta.mat`.
@@ -46,7 +46,7 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
     let vars = read_mat_file(&meta_path)?;
     let k = field(&meta_path, &vars, "intrinsic_matrix")?;
     if k.dims != [3, 3] {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             &meta_path,
             "intrinsic_matrix",
             format!("dimensions {:?}, 3x3 expected", k.dims),
@@ -58,7 +58,7 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
         .copied()
         .unwrap_or(0.0);
     if !(factor_depth.is_finite() && factor_depth > 0.0) {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             &meta_path,
             "factor_depth",
             format!("{factor_depth} is not > 0"),
@@ -96,7 +96,7 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
         raster::rgb_bytes(&color.pixels),
         raster::depth_metres(&depth.pixels, 1.0 / factor_depth),
     )
-    .map_err(|e| PerceptionError::format(&meta_path, "frame", e.to_string()))?;
+    .map_err(|e| DataError::format(&meta_path, "frame", e.to_string()))?;
     Ok(YcbvFrame {
         frame,
         labels: labels.pixels,
@@ -117,7 +117,7 @@ fn read_poses(
         && poses.dims[1] == 4
         && poses.data.len() == 12 * n;
     if !dims_ok {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             path,
             "poses",
             format!(
@@ -130,7 +130,7 @@ fn read_poses(
         .map(|i| {
             let cls = classes.data[i];
             if !(cls >= 1.0 && cls.fract() == 0.0) {
-                return Err(PerceptionError::format(
+                return Err(DataError::format(
                     path,
                     format!("cls_indexes[{i}]"),
                     format!("{cls} is not a class index"),
@@ -153,14 +153,14 @@ fn read_poses(
                 isometry_from_rt(&rot, [at(0, 3), at(1, 3), at(2, 3)]),
                 1.0,
             )
-            .map_err(|e| PerceptionError::format(path, format!("poses[{i}]"), e.to_string()))
+            .map_err(|e| DataError::format(path, format!("poses[{i}]"), e.to_string()))
         })
         .collect()
 }
 
 /// Class names in order (line k is class k + 1).
 pub fn read_classes(path: &Path) -> Result<Vec<String>> {
-    let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
     Ok(text
         .lines()
         .map(str::trim)
@@ -171,7 +171,7 @@ pub fn read_classes(path: &Path) -> Result<Vec<String>> {
 
 /// Points of an `x y z` per line file (metres).
 pub fn read_xyz(path: &Path) -> Result<Vec<Point3<f64>>> {
-    let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
     text.lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
@@ -187,7 +187,7 @@ pub fn read_xyz(path: &Path) -> Result<Vec<Point3<f64>>> {
                 {
                     Ok(Point3::new(*x, *y, *z))
                 }
-                _ => Err(PerceptionError::format(
+                _ => Err(DataError::format(
                     path,
                     format!("line {}", i + 1),
                     format!("`{line}` is not three numbers"),
@@ -281,7 +281,7 @@ mod tests {
             );
             assert!(model.adds(&shift(0.02), &gt.pose) > adds_1cm, "{name}");
             // Shifted far beyond its size, every point is at least (shift − diameter) away.
-            let diameter = crate::mesh::farthest_pair_distance(model.points());
+            let diameter = densegrasp_core::farthest_pair_distance(model.points());
             assert!(
                 model.adds(&shift(0.5), &gt.pose) >= 0.5 - diameter,
                 "{name}"

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception::metrics::ModelPoints;
-use perception::runtime::depth_fit::{fit_to_depth, FitModel};
 use perception::runtime::DepthFitConfig;
+use perception::runtime::{fit_to_depth, FitModel};
 use perception::ycbv::{points_path, read_classes, read_frame, read_xyz};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/ycbv");

@@ -1,14 +1,15 @@
 //! Golden parity (docs/model-contract.md): the Rust pipeline reproduces the trainer's golden
 //! file — `choose` exactly, `points` to 1e-6 m, poses within 1e-4 m and 1e-4 rad, labels on ≥ 99.9 %
 //! of pixels. Runs on `$DENSEGRASP_GOLDEN_MODEL`, else on the built-in `models/default`.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::{Path, PathBuf};
 
+use densegrasp_core::quaternion_from_wxyz;
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use nalgebra::{Isometry3, Translation3, Vector3};
-use perception::pose::quaternion_from_wxyz;
 use perception::raster;
 use perception::runtime::{PoseEstimator, RuntimeConfig};
-use perception::{CameraIntrinsics, RgbdFrame};
 use serde_json::Value;
 
 /// `$DENSEGRASP_GOLDEN_MODEL`, else the built-in model, which ships its golden file.

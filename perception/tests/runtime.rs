@@ -1,13 +1,14 @@
 //! The runtime against the real ONNX Runtime with tiny analytic networks that
 //! `make_test_models.py` writes (see its docstring for what each network computes).
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
-use perception::{CameraIntrinsics, RgbdFrame};
 
 const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 

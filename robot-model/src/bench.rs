@@ -3,12 +3,13 @@
 
 use std::time::Instant;
 
-use nalgebra::{Point3, Translation3, Vector3};
+use densegrasp_core::{PlacedShape, Table};
+use nalgebra::{Point3, Translation3, Vector2};
 use parry3d_f64::shape::SharedShape;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::collision::{CollisionModel, Environment, Obstacle, Table};
+use crate::collision::{CollisionModel, Environment};
 use crate::ik::{IkOptions, WholeBodyIk};
 use crate::model::{RobotModel, HAND_LINK};
 
@@ -84,16 +85,17 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
     // Collision checks of the solutions against a table, two objects and a point cloud.
     let environment = Environment {
         table: Some(Table {
-            half_extents: Vector3::new(0.4, 0.8, 0.36),
-            pose: Translation3::new(0.9, 0.0, 0.36).into(),
+            top: Translation3::new(0.9, 0.0, 0.72).into(),
+            half_extents: Vector2::new(0.4, 0.8),
+            thickness: 0.72,
         }),
         objects: vec![
-            Obstacle {
+            PlacedShape {
                 name: "can".into(),
                 shape: SharedShape::cylinder(0.05, 0.035),
                 pose: Translation3::new(0.8, 0.1, 0.77).into(),
             },
-            Obstacle {
+            PlacedShape {
                 name: "box".into(),
                 shape: SharedShape::cuboid(0.05, 0.08, 0.1),
                 pose: Translation3::new(0.9, -0.2, 0.82).into(),

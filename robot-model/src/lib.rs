@@ -6,8 +6,9 @@
 //! `base_x_joint`, `base_y_joint`, `base_yaw_joint`.
 //!
 //! ```
-//! use nalgebra::{Translation3, Vector3};
-//! use robot_model::{CollisionModel, Environment, Gripper, IkOptions, JointConfig, RobotModel, Table, WholeBodyIk};
+//! use densegrasp_core::Table;
+//! use nalgebra::{Translation3, Vector2};
+//! use robot_model::{CollisionModel, Environment, Gripper, IkOptions, JointConfig, RobotModel, WholeBodyIk};
 //!
 //! let robot = RobotModel::hsrb();
 //! let q = JointConfig::new().with("arm_lift_joint", 0.2).with("arm_flex_joint", -1.0);
@@ -20,7 +21,7 @@
 //! assert!(solution.position_error < 1e-3);
 //!
 //! // Nothing but a table far away: free.
-//! let table = Table { half_extents: Vector3::new(0.4, 0.6, 0.36), pose: Translation3::new(3.0, 0.0, 0.36).into() };
+//! let table = Table { top: Translation3::new(3.0, 0.0, 0.72).into(), half_extents: Vector2::new(0.4, 0.6), thickness: 0.72 };
 //! let env = Environment { table: Some(table), ..Environment::default() };
 //! let collision = CollisionModel::hsrb(&robot);
 //! assert!(collision.check(&solution.config, &env).unwrap().is_none());
@@ -41,8 +42,8 @@ pub mod model;
 mod stl;
 
 pub use collision::{
-    swept_hand_motion, Collider, CollisionModel, CollisionReport, Contact, Environment, Obstacle,
-    SweepFailure, SweepOptions, SweptMotion, Table, HSRB_ALLOWED_PAIRS,
+    swept_hand_motion, Collider, CollisionModel, CollisionReport, Contact, Environment,
+    SweepFailure, SweepOptions, SweptMotion, HSRB_ALLOWED_PAIRS,
 };
 pub use description::PackageMap;
 pub use error::RobotModelError;

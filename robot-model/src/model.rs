@@ -182,11 +182,6 @@ impl RobotModel {
         self.fk_link(q, CAMERA_LINK)
     }
 
-    /// The hand (palm) frame in the world.
-    pub fn hand_pose(&self, q: &JointConfig) -> Result<Isometry3<f64>, RobotModelError> {
-        self.fk_link(q, HAND_LINK)
-    }
-
     /// World poses of all links (indexed like `description().links`) from joint values as
     /// returned by [`RobotModel::joint_values`].
     pub fn link_poses(&self, values: &[f64]) -> Vec<Isometry3<f64>> {

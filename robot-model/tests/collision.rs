@@ -1,21 +1,24 @@
 //! Collision checks on configurations whose answer is known by construction.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod common;
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use densegrasp_core::{PlacedShape, Table};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use parry3d_f64::shape::SharedShape;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use robot_model::{
-    swept_hand_motion, Collider, CollisionModel, Environment, IkOptions, JointConfig, Obstacle,
-    RobotModel, SweepFailure, SweepOptions, Table, WholeBodyIk, HAND_LINK,
+    swept_hand_motion, Collider, CollisionModel, Environment, IkOptions, JointConfig, RobotModel,
+    SweepFailure, SweepOptions, WholeBodyIk, HAND_LINK,
 };
 
 /// A 4 cm table top at 0.56–0.60 m, from x = 0.6 to 1.4.
 fn table() -> Table {
     Table {
-        half_extents: Vector3::new(0.4, 0.6, 0.02),
-        pose: Translation3::new(1.0, 0.0, 0.58).into(),
+        top: Translation3::new(1.0, 0.0, 0.6).into(),
+        half_extents: Vector2::new(0.4, 0.6),
+        thickness: 0.04,
     }
 }
 
@@ -162,7 +165,7 @@ fn table_objects_and_points() {
     // A can right where the palm is, then far away.
     let palm = robot.fk_link(&above, HAND_LINK).unwrap();
     let can = |at: Isometry3<f64>| Environment {
-        objects: vec![Obstacle {
+        objects: vec![PlacedShape {
             name: "can".into(),
             shape: SharedShape::cylinder(0.05, 0.035),
             pose: at,
@@ -254,7 +257,7 @@ fn swept_motion_finds_a_thin_plate_between_free_endpoints() {
     // A 2 mm plate standing across a 30 cm sideways move at finger height: both ends of
     // the move clear it, the move does not.
     let side = Vector3::new(0.0, 0.3, 0.0);
-    let plate = Obstacle {
+    let plate = PlacedShape {
         name: "plate".into(),
         shape: SharedShape::cuboid(0.05, 0.001, 0.03),
         pose: Translation3::new(0.9, 0.15, 0.90).into(),

@@ -7,9 +7,9 @@
 //! Kinect-class structured light, ≈ 1.4 mm at 1 m); disparity steps of 1/8 px with a 7.5 cm
 //! baseline and a 570 px IR focal length (≈ 2.9 mm depth steps at 1 m).
 
+use densegrasp_core::config::Validate;
+use densegrasp_core::{CameraIntrinsics, DataError, FieldError, Result};
 use nalgebra::Vector3;
-use perception::error::{PerceptionError, Result};
-use perception::CameraIntrinsics;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -95,17 +95,16 @@ impl XtionConfig {
             ..Self::default()
         }
     }
+}
 
-    /// Checks every field; `prefix` names the config section in errors (e.g. "sensor").
-    pub fn validate(&self, prefix: &str) -> Result<()> {
+impl Validate for XtionConfig {
+    /// Checks every field.
+    fn validate(&self) -> Result<(), FieldError> {
         let check = |field: &str, ok: bool, v: f64, rule: &str| {
             if ok {
                 Ok(())
             } else {
-                Err(PerceptionError::invalid(
-                    format!("{prefix}.{field}"),
-                    format!("{rule}, got {v}"),
-                ))
+                Err(FieldError::new(field, format!("{rule}, got {v}")))
             }
         };
         let non_negative = |v: f64| v >= 0.0;
@@ -178,7 +177,9 @@ impl XtionConfig {
         }
         Ok(())
     }
+}
 
+impl XtionConfig {
     /// Depth noise σ at depth `z`.
     pub fn sigma(&self, z: f64) -> f64 {
         self.sigma_base + self.sigma_per_z2 * z * z
@@ -221,7 +222,7 @@ pub struct Xtion {
 
 impl Xtion {
     pub fn new(config: XtionConfig, camera: CameraIntrinsics) -> Result<Self> {
-        config.validate("sensor")?;
+        config.validate().map_err(|e| e.within("sensor"))?;
         camera.validate()?;
         Ok(Self { config, camera })
     }
@@ -235,7 +236,7 @@ impl Xtion {
     pub fn observe(&self, clean: &RenderOutput, seed: u64) -> Result<SensorImage> {
         let (w, h) = (self.camera.width as usize, self.camera.height as usize);
         if clean.width != self.camera.width || clean.height != self.camera.height {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "render.size",
                 format!(
                     "render is {}x{} but the sensor is {w}x{h}",
@@ -370,7 +371,11 @@ mod tests {
             dropout: 1.5,
             ..XtionConfig::default()
         };
-        let err = cfg.validate("sensor").unwrap_err().to_string();
+        let err = cfg
+            .validate()
+            .map_err(|e| e.within("sensor"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("sensor.dropout"), "{err}");
         let cfg = XtionConfig {
             quantisation: Quantisation::Disparity {
@@ -380,7 +385,11 @@ mod tests {
             },
             ..XtionConfig::default()
         };
-        let err = cfg.validate("sensor").unwrap_err().to_string();
+        let err = cfg
+            .validate()
+            .map_err(|e| e.within("sensor"))
+            .unwrap_err()
+            .to_string();
         assert!(
             err.contains("sensor.quantisation.disparity.baseline"),
             "{err}"

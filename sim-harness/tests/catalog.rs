@@ -1,10 +1,11 @@
 //! The builtin catalog against the real objects: sizes, closed surfaces, masses, the YCB
 //! scans' extents; and loading real meshes by config.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::Path;
 
+use densegrasp_core::{Aabb, ObjectModel};
 use perception::mesh_io::LengthUnit;
-use perception::{Aabb, ObjectModel};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 
 const YCB_MODELS: &str = concat!(

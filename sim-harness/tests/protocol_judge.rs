@@ -1,11 +1,13 @@
 //! The grasp-success judge on a planned grasp of a box: success against the truth it was
 //! planned on; each failure reason when the truth or the physics differ in one way.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
-use grasp::model::PreparedModel;
-use grasp::{GraspPlan, GraspPlanner, HandModel, PlannerConfig, Scene, Table, WorldObjectPose};
+use densegrasp_core::Table;
+use densegrasp_core::{Mesh, ObjectModel, Symmetry};
+use grasp::PreparedModel;
+use grasp::{GraspPlan, GraspPlanner, HandModel, PlannerConfig, Scene, WorldObjectPose};
 use nalgebra::{Isometry3, Point3, Vector2, Vector3};
 use parry3d_f64::shape::ConvexPolyhedron;
-use perception::{Mesh, ObjectModel, Symmetry};
 use robot_model::{Gripper, RobotModel};
 use sim_harness::protocol::{FailureReason, Judge, JudgeConfig, TrueBody, TrueWorld};
 

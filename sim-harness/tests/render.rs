@@ -1,10 +1,11 @@
 //! The rasterizer against analytic geometry: planes, a sphere, a box, occlusion, threads.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use densegrasp_core::{CameraIntrinsics, Mesh, Texture};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use perception::{CameraIntrinsics, Mesh, Texture};
 use sim_harness::render::{Instance, Light, RenderMesh, RenderOutput, Renderer};
 
 fn xtion() -> CameraIntrinsics {

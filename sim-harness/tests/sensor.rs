@@ -1,7 +1,8 @@
 //! The Xtion model on clean renders: determinism, σ(z), missing depth, quantisation, colour.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
+use densegrasp_core::{CameraIntrinsics, Mesh};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use perception::{CameraIntrinsics, Mesh};
 use sim_harness::render::{Instance, Light, RenderMesh, RenderOutput, Renderer};
 use sim_harness::sensor::{Quantisation, Xtion, XtionConfig};
 

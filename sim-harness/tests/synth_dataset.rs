@@ -1,6 +1,8 @@
 //! A small dataset written by `synthesize`, checked through the BOP reader against the
 //! geometry: masks, visibility, depth, poses, determinism, and refusals of bad input.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
+use densegrasp_core::config::load_yaml;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -14,7 +16,7 @@ use sim_harness::synth::{synthesize, Occlusion, Split, SynthConfig, SynthError, 
 const CONFIG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/synth.yaml");
 
 fn small_config() -> SynthConfig {
-    let mut config = SynthConfig::load(Path::new(CONFIG)).unwrap();
+    let mut config = load_yaml::<SynthConfig>(Path::new(CONFIG)).unwrap();
     config.scenes = 2; // one train scene, one test scene
     config.views_per_scene = 2;
     config
@@ -175,9 +177,9 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
 /// Model points that the depth image shows (|projected z − depth| < 1 cm) fall into the
 /// visible mask; the depth inside the mask lies on the posed model surface.
 fn check_pose_against_images(
-    model: &perception::ObjectModel,
+    model: &densegrasp_core::ObjectModel,
     pose: &Isometry3<f64>,
-    frame: &perception::RgbdFrame,
+    frame: &densegrasp_core::RgbdFrame,
     visible: &[bool],
 ) {
     let cam = &frame.intrinsics;
@@ -270,7 +272,7 @@ fn config_errors_name_the_file_and_the_field() {
         .replace("views_per_scene: 3", "views_per_scene: 0");
     let path = tmp.path().join("bad.yaml");
     std::fs::write(&path, text).unwrap();
-    let err = SynthConfig::load(&path).unwrap_err().to_string();
+    let err = load_yaml::<SynthConfig>(&path).unwrap_err().to_string();
     assert!(
         err.contains("bad.yaml") && err.contains("views_per_scene"),
         "{err}"
@@ -279,7 +281,7 @@ fn config_errors_name_the_file_and_the_field() {
         .unwrap()
         .replace("tilt_deg: [35.0, 60.0]", "tilt_deg: [-10.0, 60.0]");
     std::fs::write(&path, text).unwrap();
-    let err = SynthConfig::load(&path).unwrap_err().to_string();
+    let err = load_yaml::<SynthConfig>(&path).unwrap_err().to_string();
     assert!(
         err.contains("bad.yaml") && err.contains("camera.tilt_deg"),
         "{err}"

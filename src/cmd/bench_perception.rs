@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use perception::{CameraIntrinsics, RgbdFrame};
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use serde_json::json;
 
 use super::estimate::RuntimeArgs;

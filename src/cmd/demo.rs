@@ -1,6 +1,7 @@
 //! `densegrasp demo`: one table configuration cleared with the full pipeline (rendered view →
 //! DenseFusion → plan → IK → execution → judge); an HTML page of the steps and a summary.
 
+use densegrasp_core::config::load_yaml;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -25,7 +26,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut config = ProtocolConfig::load(&args.config)?;
+    let mut config = load_yaml::<ProtocolConfig>(&args.config)?;
     if let Some(p) = args.poses {
         config.poses = p.into();
     }
@@ -34,7 +35,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let report = run_and_write(&config, &args.out, "demo")?;
     let page = args.out.join("index.html");
-    perception::atomic::write_atomic(&page, html(&report).as_bytes())
+    densegrasp_core::write_atomic(&page, html(&report).as_bytes())
         .with_context(|| format!("writing {}", page.display()))?;
     print!("{}", summary(&report));
     println!("steps: {}", page.display());

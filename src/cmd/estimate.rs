@@ -4,14 +4,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use densegrasp_core::quaternion_wxyz;
+use densegrasp_core::write_atomic;
+use densegrasp_core::RgbdFrame;
 use image::{Rgb, RgbImage};
 use nalgebra::Point3;
-use perception::atomic::write_atomic;
 use perception::bop::CameraInfo;
-use perception::pose::quaternion_wxyz;
 use perception::raster;
 use perception::runtime::{DepthFitConfig, Detection, PoseEstimator, RuntimeConfig};
-use perception::RgbdFrame;
 use serde_json::json;
 
 /// Flags shared by the perception subcommands.

@@ -8,15 +8,15 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use densegrasp_core::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
-use perception::atomic::write_atomic;
 use perception::bop::{BopDataset, GtInstance, Scene as BopScene, MIN_VISIB_FRACT};
-use perception::metrics::bop_results::{parse_bop_results, write_bop_results, BopResult};
-use perception::metrics::chart::write_occlusion_chart;
+use perception::metrics::write_occlusion_chart;
 use perception::metrics::{
     invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator,
 };
+use perception::metrics::{parse_bop_results, write_bop_results, BopResult};
 use perception::runtime::{Detection, Manifest, StageTimings};
 use serde_json::json;
 

@@ -19,6 +19,6 @@ use anyhow::Context;
 /// Writes `value` as pretty JSON through a temporary file, so a crash leaves no half-written file.
 pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(value)?;
-    perception::atomic::write_atomic(path, text.as_bytes())
+    densegrasp_core::write_atomic(path, text.as_bytes())
         .with_context(|| format!("writing {}", path.display()))
 }

@@ -1,6 +1,7 @@
 //! `densegrasp protocol`: the 60-grasp experiment in simulation; prints the report and
 //! writes it (JSON, Markdown, pictures, the config used) to the output folder.
 
+use densegrasp_core::config::{load_yaml, write_yaml};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -61,7 +62,7 @@ impl From<PoseArg> for PoseSourceKind {
 
 /// The config with the command line's overrides applied.
 pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
-    let mut config = ProtocolConfig::load(&args.config)?;
+    let mut config = load_yaml::<ProtocolConfig>(&args.config)?;
     if let Some(p) = args.poses {
         config.poses = p.into();
     }
@@ -93,7 +94,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let report = run_and_write(&config, &args.out, "protocol")?;
     print!("{}", summary(&report));
     if let Some(json) = &args.json {
-        perception::atomic::write_atomic(json, report.to_json().as_bytes())
+        densegrasp_core::write_atomic(json, report.to_json().as_bytes())
             .with_context(|| format!("writing {}", json.display()))?;
     }
     println!("report: {}", args.out.join("report.md").display());
@@ -119,7 +120,7 @@ pub fn run_and_write(
         (None, PoseSourceKind::Noisy) => Poses::Noisy(config.noise),
         (None, _) => Poses::Oracle,
     };
-    write(&out.join(format!("{name}.used.yaml")), &config.to_yaml())?;
+    write_yaml(&out.join(format!("{name}.used.yaml")), config)?;
     let progress = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} attempts [{elapsed_precise} < {eta}]")
             .context("progress bar template")?,
@@ -132,7 +133,7 @@ pub fn run_and_write(
 }
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    perception::atomic::write_atomic(path, text.as_bytes())
+    densegrasp_core::write_atomic(path, text.as_bytes())
         .with_context(|| format!("writing {}", path.display()))
 }
 

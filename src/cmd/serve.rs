@@ -1,3 +1,4 @@
+use densegrasp_core::config::{load_yaml, to_yaml, Validate};
 use std::path::{Path, PathBuf};
 
 use densegrasp::serve::components::topics_components;
@@ -20,13 +21,13 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut config = ServerConfig::load(&args.config)?;
+    let mut config = load_yaml::<ServerConfig>(&args.config)?;
     if let Some(id) = args.domain_id {
         config.ros.domain_id = Some(id);
         config.validate()?;
     }
     let domain_id = config.domain_id()?;
-    tracing::info!(domain_id, "config in use:\n{}", config.to_yaml());
+    tracing::info!(domain_id, "config in use:\n{}", to_yaml(&config)?);
     let world = config.world.clone();
     let camera_frame = config.frames.camera.clone();
     let make_pipeline: MakePipeline = Box::new(move |node| {
@@ -38,7 +39,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let base = Path::new(".");
         let pipeline: Box<dyn PickPipeline> = match &world {
             WorldConfig::Sim(sim) => {
-                let protocol = ProtocolConfig::load(&base.join(&sim.protocol))
+                let protocol = load_yaml::<ProtocolConfig>(&base.join(&sim.protocol))
                     .map_err(|e| failed(WorldError::new(format!("world.protocol: {e}"))))?;
                 Box::new(
                     SimPipeline::new(sim, protocol, base)

@@ -1,3 +1,4 @@
+use densegrasp_core::config::load_yaml;
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -21,7 +22,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut config = SynthConfig::load(&args.config)?;
+    let mut config = load_yaml::<SynthConfig>(&args.config)?;
     if let Some(scenes) = args.scenes {
         config.scenes = scenes;
     }

@@ -1,7 +1,8 @@
 //! `sensor_msgs` camera messages → [`RgbdFrame`]: checks encodings, sizes and intrinsics, so a
 //! bad message becomes a clear BAD_CAMERA_DATA instead of a wrong pose.
 
-use perception::{CameraIntrinsics, RgbdFrame};
+use densegrasp_core::config::Validate;
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 
 use super::msgs::{CameraInfo, Image};
 

@@ -5,16 +5,18 @@
 //! settings and the cloud stride come from a protocol-format config (`world.protocol`): the
 //! node has no TF listener, so the camera's pose is the forward kinematics of that posture.
 
+use densegrasp_core::config::load_yaml;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use grasp::{GraspPlanner, Table, WorldObjectPose};
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::Table;
+use grasp::{GraspPlanner, WorldObjectPose};
 use nalgebra::Isometry3;
 use perception::runtime::PoseEstimator;
-use perception::RgbdFrame;
 use robot_model::JointConfig;
 use sim_harness::catalog::Catalog;
-use sim_harness::protocol::table::{best_plan, observe_posture, table_top, world_cloud};
+use sim_harness::protocol::{best_plan, observe_posture, table_top, world_cloud};
 use sim_harness::protocol::{load_estimator, ProtocolConfig};
 
 use super::codes::ErrorCode;
@@ -40,7 +42,7 @@ impl FrameEstimator for DenseFusion {
             Target::Any => true,
         };
         let mut why = Vec::new();
-        let mut best: Option<(String, perception::ObjectPose)> = None;
+        let mut best: Option<(String, densegrasp_core::ObjectPose)> = None;
         for d in estimate.detections.into_iter().filter(|d| wanted(&d.name)) {
             match d.result {
                 Ok(found) if best.as_ref().is_none_or(|b| found.pose.score > b.1.score) => {
@@ -135,7 +137,7 @@ pub fn topics_components(
     let error = |what: &str, e: &dyn std::fmt::Display| {
         WorldError::new(format!("topics mode: {what}: {e}"))
     };
-    let protocol = ProtocolConfig::load(&base.join(&topics.protocol))
+    let protocol = load_yaml::<ProtocolConfig>(&base.join(&topics.protocol))
         .map_err(|e| error("world.protocol", &e))?;
     let catalog = Catalog::from_config(&protocol.objects, base)
         .map_err(|e| error("the object catalog", &e))?;

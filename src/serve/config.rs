@@ -1,32 +1,16 @@
 //! `configs/server.yaml`: the node's names, DDS interop settings, goal limits and world source.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+
+use densegrasp_core::config::Validate;
+use densegrasp_core::FieldError;
 
 use ros2_client::ServiceMapping;
 use serde::{Deserialize, Serialize};
 use sim_harness::protocol::PoseSourceKind;
 
-#[derive(Debug, thiserror::Error)]
-pub enum ConfigError {
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
-    #[error("server config field `{field}`: {message}")]
-    Invalid {
-        field: &'static str,
-        message: String,
-    },
-}
-
-fn invalid(field: &'static str, message: impl Into<String>) -> ConfigError {
-    ConfigError::Invalid {
-        field,
-        message: message.into(),
-    }
+fn invalid(field: &str, message: impl Into<String>) -> FieldError {
+    FieldError::new(field, message)
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -169,25 +153,8 @@ pub struct TopicsConfig {
     pub protocol: PathBuf,
 }
 
-impl ServerConfig {
-    pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let config: Self = serde_saphyr::from_str(&text).map_err(|e| ConfigError::Parse {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    pub fn to_yaml(&self) -> String {
-        serde_saphyr::to_string(self).unwrap_or_default()
-    }
-
-    pub fn validate(&self) -> Result<(), ConfigError> {
+impl Validate for ServerConfig {
+    fn validate(&self) -> Result<(), FieldError> {
         if self.ros.distro != COMPILED_DISTRO {
             return Err(invalid(
                 "ros.distro",
@@ -249,9 +216,11 @@ impl ServerConfig {
         }
         Ok(())
     }
+}
 
+impl ServerConfig {
     /// The DDS domain: the config's, else `ROS_DOMAIN_ID`, else 0.
-    pub fn domain_id(&self) -> Result<u16, ConfigError> {
+    pub fn domain_id(&self) -> Result<u16, FieldError> {
         domain_id_from(
             self.ros.domain_id,
             std::env::var("ROS_DOMAIN_ID").ok().as_deref(),
@@ -268,7 +237,7 @@ pub const COMPILED_DISTRO: &str = "jazzy";
 /// The largest domain id whose ports stay valid with the default DDS port mapping.
 const MAX_DOMAIN_ID: u16 = 232;
 
-fn check_domain_id(field: &'static str, id: u16) -> Result<u16, ConfigError> {
+fn check_domain_id(field: &str, id: u16) -> Result<u16, FieldError> {
     if id <= MAX_DOMAIN_ID {
         Ok(id)
     } else {
@@ -276,7 +245,7 @@ fn check_domain_id(field: &'static str, id: u16) -> Result<u16, ConfigError> {
     }
 }
 
-fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, ConfigError> {
+fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, FieldError> {
     match (configured, env.map(str::trim).filter(|s| !s.is_empty())) {
         (Some(id), _) => check_domain_id("ros.domain_id", id),
         (None, Some(text)) => {
@@ -292,9 +261,11 @@ fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, Con
 #[cfg(test)]
 mod tests {
     use super::*;
+    use densegrasp_core::config::{load_yaml, parse_yaml, to_yaml};
+    use std::path::Path;
 
     fn shipped() -> ServerConfig {
-        ServerConfig::load(Path::new(concat!(
+        load_yaml::<ServerConfig>(Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/configs/server.yaml"
         )))
@@ -304,7 +275,7 @@ mod tests {
     #[test]
     fn shipped_config_loads_and_round_trips() {
         let config = shipped();
-        let back: ServerConfig = serde_saphyr::from_str(&config.to_yaml()).unwrap();
+        let back: ServerConfig = parse_yaml(&to_yaml(&config).unwrap()).unwrap();
         assert_eq!(back, config);
     }
 
@@ -350,7 +321,7 @@ mod tests {
                 .unwrap()
                 .replace("busy_policy:", "busy_polcy:");
         std::fs::write(&path, text).unwrap();
-        let err = ServerConfig::load(&path).unwrap_err().to_string();
+        let err = load_yaml::<ServerConfig>(&path).unwrap_err().to_string();
         assert!(
             err.contains("server.yaml") && err.contains("busy_polcy"),
             "{err}"

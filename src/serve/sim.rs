@@ -8,10 +8,11 @@
 //! step and verify report the judge's failure where it physically happens. A picked object
 //! leaves the table; once it is empty the next configuration is drawn.
 
+use densegrasp_core::mix;
 use ros2_client::{Node, Publisher};
 use sim_harness::catalog::Catalog;
-use sim_harness::protocol::judge::Verdict;
-use sim_harness::protocol::table::{mix, observe_posture};
+use sim_harness::protocol::observe_posture;
+use sim_harness::protocol::Verdict;
 use sim_harness::protocol::{
     load_estimator, FailureReason, Observation, PoseNoise, PoseSourceKind, Poses, ProtocolConfig,
     SimTable,

@@ -5,7 +5,7 @@
 
 use std::time::{Duration, Instant};
 
-use perception::RgbdFrame;
+use densegrasp_core::RgbdFrame;
 use ros2_client::{MessageTypeName, Name, Node, Publisher, QosProfile, Subscription};
 
 use super::camera::rgbd_frame;

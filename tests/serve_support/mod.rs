@@ -4,6 +4,7 @@
 // Each test binary uses a different subset of these helpers.
 #![allow(dead_code)]
 
+use densegrasp_core::config::load_yaml;
 use std::future::Future;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
@@ -98,7 +99,7 @@ impl PickPipeline for Scripted {
 }
 
 pub fn config(policy: BusyPolicy) -> ServerConfig {
-    let mut config = ServerConfig::load(std::path::Path::new(concat!(
+    let mut config = load_yaml::<ServerConfig>(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/configs/server.yaml"
     )))
@@ -115,7 +116,7 @@ pub fn root() -> &'static std::path::Path {
 
 /// The shipped simulated world (`configs/protocol.yaml`).
 pub fn protocol_config() -> ProtocolConfig {
-    ProtocolConfig::load(&root().join("configs/protocol.yaml")).unwrap()
+    load_yaml::<ProtocolConfig>(&root().join("configs/protocol.yaml")).unwrap()
 }
 
 /// Sim mode as the shipped server config sets it up, with `poses` as the pose source and

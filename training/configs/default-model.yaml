@@ -1,7 +1,6 @@
-# The compact preset on the simulator's five grasp objects (the built-in model until
-# 2026-12-15; now fast-model.yaml). Epochs are cut to 1,000 instances so the held-out
-# evaluation and the schedule (decay below 1.6 cm, refiner below 1.3 cm) run every few
-# minutes on 2 cores.
+# The compact preset on the simulator's five grasp objects (the built-in model's config is
+# fast-model.yaml). Epochs are cut to 1,000 instances so the held-out evaluation and the
+# schedule (decay below 1.6 cm, refiner below 1.3 cm) run every few minutes on 2 cores.
 preset: compact
 seed: 1
 data:

@@ -1,8 +1,7 @@
-# The built-in model's config (models/default since 2026-12-16): the compact preset with a
-# narrower colour CNN (16-32-64-128, PSP 128, up 32-32-32), fusion 128/256, heads 128 → 64 and
-# a segmentation network of half the width. 57 ms per five-object frame in `densegrasp bench
-# perception` against 155 ms for compact, and 2.7× its training steps per second, at the same
-# per-pixel accuracy (training/README.md, "The built-in model").
+# The built-in model's config (models/default): the compact preset with a narrower colour CNN
+# (16-32-64-128, PSP 128, up 32-32-32), fusion 128/256, heads 128 → 64 and a segmentation
+# network of half the width; 2.7× compact's training steps per second. How models/default was
+# trained on it, and its figures: training/README.md, "The built-in model".
 preset: compact
 seed: 1
 data:

@@ -24,8 +24,9 @@ def mean_point_distance(
     pred: torch.Tensor, target: torch.Tensor, symmetric: torch.Tensor
 ) -> torch.Tensor:
     """pred [B, L, M, 3] (L pose hypotheses of M model points), target [B, M, 3] (same model
-    points at the true pose), symmetric [B] bool → [B, L]: ADD, or ADD-S (distance to the
-    nearest true model point) for symmetric objects."""
+    points at the true pose), symmetric [B] bool → [B, L]: ADD, or, for symmetric objects,
+    DenseFusion's loss form of ADD-S: each predicted point to the nearest true model point.
+    The metric (metrics.adds) runs the other way, from each true point, as the toolbox does."""
     matched = target[:, None].expand_as(pred)
     if bool(symmetric.any()):
         rows = []

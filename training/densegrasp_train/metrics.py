@@ -20,10 +20,18 @@ def add(r_est, t_est, r_gt, t_gt, points: np.ndarray) -> float:
 
 
 def adds(r_est, t_est, r_gt, t_gt, points: np.ndarray) -> float:
-    """Mean distance from each estimated model point to the nearest true-posed one."""
+    """ADD-S as the YCB-Video toolbox and bop_toolkit (`adi`) compute it: for each model point
+    in the true pose, the distance to the nearest model point in the estimated pose, averaged.
+    (The training loss in losses.py runs the other way; it is not this metric.)"""
     est = torch.from_numpy(points @ np.asarray(r_est).T + np.asarray(t_est))
     gt = torch.from_numpy(points @ np.asarray(r_gt).T + np.asarray(t_gt))
-    nearest = torch.cat([torch.cdist(chunk, gt).min(1).values for chunk in est.split(4096)])
+    # Exact differences, not the matrix-product expansion that loses digits at small distances.
+    nearest = torch.cat(
+        [
+            torch.cdist(chunk, est, compute_mode="donot_use_mm_for_euclid_dist").min(1).values
+            for chunk in gt.split(4096)
+        ]
+    )
     return float(nearest.mean())
 
 

@@ -3,9 +3,10 @@
 
 use std::f64::consts::{PI, TAU};
 
-use grasp::{GraspPlanner, PlannerConfig, Scene, Table, WorldObjectPose};
+use densegrasp_core::Table;
+use densegrasp_core::{Mesh, ObjectModel, Symmetry};
+use grasp::{GraspPlanner, PlannerConfig, Scene, WorldObjectPose};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
-use perception::{Mesh, ObjectModel, Symmetry};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use robot_model::{Gripper, RobotModel};

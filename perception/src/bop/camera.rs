@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use super::geometry::{pose_from_mm, pose_to_mm};
 use super::json::{read_json, write_json};
-use crate::camera::CameraIntrinsics;
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::config::Validate;
+use densegrasp_core::CameraIntrinsics;
+use densegrasp_core::{DataError, Result};
 
 /// `camera.json`: the intrinsics shared by the dataset and its depth scale (mm per unit).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,7 +64,7 @@ impl CameraInfo {
     }
 
     pub fn validate(&self) -> Result<()> {
-        self.intrinsics.validate()?;
+        self.intrinsics.validate().map_err(|e| e.within("camera"))?;
         validate_depth_scale("depth_scale", self.depth_scale)
     }
 }
@@ -72,7 +73,7 @@ pub(crate) fn validate_depth_scale(field: &str, depth_scale: f64) -> Result<()> 
     if depth_scale.is_finite() && depth_scale > 0.0 {
         Ok(())
     } else {
-        Err(PerceptionError::invalid(
+        Err(DataError::invalid(
             field,
             format!("must be finite and > 0 mm per unit, got {depth_scale}"),
         ))
@@ -121,7 +122,7 @@ pub(crate) fn read_scene_camera(path: &Path) -> Result<BTreeMap<u32, SceneCamera
     raw.into_iter()
         .map(|(im_id, r)| {
             let field = |name: &str| format!("{im_id}.{name}");
-            let fail = |name: &str, m: String| PerceptionError::format(path, field(name), m);
+            let fail = |name: &str, m: String| DataError::format(path, field(name), m);
             validate_depth_scale(&field("depth_scale"), r.depth_scale)
                 .map_err(|e| e.in_file(path))?;
             let world_to_camera = match (r.cam_r_w2c, r.cam_t_w2c) {

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Matrix4};
 
-use crate::pose::{isometry_from_rt, rotation_row_major};
+use densegrasp_core::{isometry_from_rt, rotation_row_major};
 
 /// Largest deviation of RᵀR from the identity accepted as a rotation: LM-O's annotations
 /// deviate by up to 2e-3; a corrupt matrix by far more. Accepted ones are re-orthonormalised.

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use super::geometry::{pose_from_mm, pose_to_mm};
 use super::json::{read_json, write_json};
-use crate::error::{PerceptionError, Result};
-use crate::pose::ObjectPose;
+use densegrasp_core::ObjectPose;
+use densegrasp_core::{DataError, Result};
 
 /// BOP's `visib_gt_min`: an instance less visible than this is not an evaluation target (one
 /// out of view or fully hidden leaves nothing to estimate from).
@@ -113,7 +113,7 @@ pub(crate) fn read_scene_gt(path: &Path) -> Result<BTreeMap<u32, Vec<GtInstance>
                 .enumerate()
                 .map(|(k, g)| {
                     let pose = pose_from_mm(&g.cam_r_m2c, &g.cam_t_m2c).map_err(|m| {
-                        PerceptionError::format(path, format!("{im_id}[{k}].cam_R_m2c"), m)
+                        DataError::format(path, format!("{im_id}[{k}].cam_R_m2c"), m)
                     })?;
                     Ok(GtInstance {
                         obj_id: g.obj_id,

@@ -5,8 +5,8 @@ use std::path::Path;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{DynamicImage, ExtendedColorType, ImageEncoder};
 
-use crate::atomic::write_atomic;
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::write_atomic;
+use densegrasp_core::{DataError, Result};
 
 /// A decoded image: size and row-major samples.
 pub(crate) struct Raster<T> {
@@ -26,7 +26,7 @@ fn encode(
     // Fast compression: datasets hold many images, and PNG stays lossless either way.
     PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
         .write_image(bytes, width, height, color)
-        .map_err(|e| PerceptionError::format(path, "image", e.to_string()))?;
+        .map_err(|e| DataError::format(path, "image", e.to_string()))?;
     write_atomic(path, &png)
 }
 
@@ -46,9 +46,8 @@ pub(crate) fn write_mask(path: &Path, width: u32, height: u32, mask: &[bool]) ->
 }
 
 fn decode(path: &Path) -> Result<DynamicImage> {
-    let bytes = std::fs::read(path).map_err(|e| PerceptionError::io(path, e))?;
-    image::load_from_memory(&bytes)
-        .map_err(|e| PerceptionError::format(path, "image", e.to_string()))
+    let bytes = std::fs::read(path).map_err(|e| DataError::io(path, e))?;
+    image::load_from_memory(&bytes).map_err(|e| DataError::format(path, "image", e.to_string()))
 }
 
 pub(crate) fn read_rgb(path: &Path) -> Result<Raster<u8>> {
@@ -68,7 +67,7 @@ pub(crate) fn read_depth(path: &Path) -> Result<Raster<u16>> {
             height: image.height(),
             data: image.into_raw(),
         }),
-        other => Err(PerceptionError::format(
+        other => Err(DataError::format(
             path,
             "image",
             format!("depth must be a 16-bit grey PNG, got {:?}", other.color()),

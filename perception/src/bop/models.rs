@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use super::geometry::{transform_from_mm, transform_to_mm};
 use super::json::{read_json, write_json};
-use crate::error::{PerceptionError, Result};
 use crate::mesh_io::{load_mesh, write_ply, LengthUnit};
-use crate::object::{Aabb, ContinuousSymmetry, ObjectModel, Symmetry};
+use densegrasp_core::{Aabb, ContinuousSymmetry, ObjectModel, Symmetry};
+use densegrasp_core::{DataError, Result};
 
 /// One object's entry of `models_info.json`, in metres.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,7 +87,7 @@ impl ModelsInfo {
 }
 
 fn info_from_raw(path: &Path, id: u32, r: RawModelInfo) -> Result<ModelInfo> {
-    let fail = |field: String, m: String| PerceptionError::format(path, format!("{id}.{field}"), m);
+    let fail = |field: String, m: String| DataError::format(path, format!("{id}.{field}"), m);
     if !r.diameter.is_finite() || r.diameter <= 0.0 {
         return Err(fail(
             "diameter".into(),
@@ -172,11 +172,11 @@ pub fn model_file_name(obj_id: u32) -> String {
 /// model and `dir/models_info.json`. Creates `dir`.
 pub fn write_models(dir: impl AsRef<Path>, models: &[ObjectModel]) -> Result<()> {
     let dir = dir.as_ref();
-    std::fs::create_dir_all(dir).map_err(|e| PerceptionError::io(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, e))?;
     let mut ids = std::collections::BTreeSet::new();
     for model in models {
         if !ids.insert(model.id) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("models[{}].id", model.name),
                 format!("object id {} appears twice", model.id),
             ));

@@ -9,9 +9,9 @@ use super::images::{read_depth, read_mask, read_rgb};
 use super::layout;
 use super::models::{load_models, ModelLoading, ModelsInfo};
 use super::writer::InstanceMasks;
-use crate::error::{PerceptionError, Result};
-use crate::frame::RgbdFrame;
-use crate::object::ObjectModel;
+use densegrasp_core::ObjectModel;
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::{DataError, Result};
 
 /// A dataset folder: `camera.json`, `models/`, and split folders of six-digit scene folders.
 #[derive(Clone, Debug)]
@@ -71,7 +71,7 @@ impl BopDataset {
 
     pub fn scene_ids(&self, split: &str) -> Result<&[u32]> {
         self.splits.get(split).map(Vec::as_slice).ok_or_else(|| {
-            PerceptionError::invalid(
+            DataError::invalid(
                 "split",
                 format!("{} has no split `{split}` with scenes", self.root.display()),
             )
@@ -116,7 +116,7 @@ impl Scene {
         let cameras = read_scene_camera(&dir.join(layout::SCENE_CAMERA))?;
         let optional = |name: &str| {
             let path = dir.join(name);
-            Ok::<_, PerceptionError>(path.exists().then_some(path))
+            Ok::<_, DataError>(path.exists().then_some(path))
         };
         let gt = match optional(layout::SCENE_GT)? {
             Some(p) => read_scene_gt(&p)?,
@@ -144,7 +144,7 @@ impl Scene {
 
     fn camera(&self, im_id: u32) -> Result<&SceneCamera> {
         self.cameras.get(&im_id).ok_or_else(|| {
-            PerceptionError::format(
+            DataError::format(
                 self.dir.join(layout::SCENE_CAMERA),
                 im_id.to_string(),
                 "no entry for this image",
@@ -162,7 +162,7 @@ impl Scene {
         let rgb = read_rgb(&rgb_path)?;
         let depth = read_depth(&depth_path)?;
         if (depth.width, depth.height) != (rgb.width, rgb.height) {
-            return Err(PerceptionError::format(
+            return Err(DataError::format(
                 &depth_path,
                 "image",
                 format!(
@@ -193,7 +193,7 @@ impl Scene {
         let mut targets = Vec::new();
         for (k, instance) in instances.iter().enumerate() {
             let info = infos.get(k).ok_or_else(|| {
-                PerceptionError::format(
+                DataError::format(
                     self.dir.join(layout::SCENE_GT_INFO),
                     format!("{im_id}[{k}].visib_fract"),
                     "missing: it selects the evaluation targets (0 scores every instance)",
@@ -216,7 +216,7 @@ impl Scene {
                 let visible_path = self.dir.join("mask_visib").join(&name);
                 let visible = read_mask(&visible_path)?;
                 if (full.width, full.height) != (visible.width, visible.height) {
-                    return Err(PerceptionError::format(
+                    return Err(DataError::format(
                         visible_path,
                         "image",
                         "size differs from mask/",
@@ -232,10 +232,10 @@ impl Scene {
 }
 
 fn subfolders(dir: &Path) -> Result<Vec<PathBuf>> {
-    let entries = std::fs::read_dir(dir).map_err(|e| PerceptionError::io(dir, e))?;
+    let entries = std::fs::read_dir(dir).map_err(|e| DataError::io(dir, e))?;
     let mut out = Vec::new();
     for entry in entries {
-        let path = entry.map_err(|e| PerceptionError::io(dir, e))?.path();
+        let path = entry.map_err(|e| DataError::io(dir, e))?.path();
         if path.is_dir() {
             out.push(path);
         }

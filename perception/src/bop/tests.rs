@@ -3,10 +3,9 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::*;
-use crate::camera::CameraIntrinsics;
-use crate::frame::RgbdFrame;
-use crate::mesh::tests::unit_cube;
-use crate::object::{ObjectModel, Symmetry};
+use densegrasp_core::CameraIntrinsics;
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::{ObjectModel, Symmetry};
 
 fn lmo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -486,4 +485,13 @@ fn missing_files_and_corrupt_fields_are_named() {
         err.contains("models_info.json: field `3`") && err.contains("size_z"),
         "{err}"
     );
+}
+
+/// The unit cube [0, 1]³ with outward-facing triangles.
+fn unit_cube() -> densegrasp_core::Mesh {
+    densegrasp_core::Mesh::cuboid(
+        nalgebra::Point3::new(0.5, 0.5, 0.5),
+        nalgebra::Vector3::repeat(1.0),
+        [200, 10, 10],
+    )
 }

@@ -12,10 +12,10 @@ use super::gt::{write_scene_gt, write_scene_gt_info, GtInfo, GtInstance};
 use super::images::{write_depth, write_mask, write_rgb};
 use super::layout;
 use super::models::write_models;
-use crate::error::{PerceptionError, Result};
-use crate::frame::RgbdFrame;
-use crate::object::ObjectModel;
-use crate::pose::ObjectPose;
+use densegrasp_core::ObjectModel;
+use densegrasp_core::ObjectPose;
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::{DataError, Result};
 
 /// What to do when the dataset folder already exists and is not empty.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,7 +69,7 @@ impl DatasetWriter {
     ) -> Result<Self> {
         let root = root.as_ref().to_path_buf();
         if if_exists == IfExists::Refuse && !is_absent_or_empty(&root)? {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "dataset root",
                 format!(
                     "{} exists and is not empty; choose another folder or allow overwriting",
@@ -80,7 +80,7 @@ impl DatasetWriter {
         let partial = sibling(&root, "partial")?;
         if partial.exists() {
             tracing::warn!(partial = %partial.display(), "removing the leftovers of an interrupted run");
-            std::fs::remove_dir_all(&partial).map_err(|e| PerceptionError::io(&partial, e))?;
+            std::fs::remove_dir_all(&partial).map_err(|e| DataError::io(&partial, e))?;
         }
         create_dir(&partial)?;
         camera.write(&partial.join("camera.json"))?;
@@ -106,7 +106,7 @@ impl DatasetWriter {
             || split.starts_with('.')
             || split == "models"
         {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "split",
                 format!("`{split}` is not a split name"),
             ));
@@ -115,7 +115,7 @@ impl DatasetWriter {
         let fresh = !self.finished.lock().map_err(poisoned)?.contains(&key)
             && self.open.lock().map_err(poisoned)?.insert(key.clone());
         if !fresh {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "scene",
                 format!(
                     "{split}/{} was already opened",
@@ -145,7 +145,7 @@ impl DatasetWriter {
     pub fn finish(self) -> Result<PathBuf> {
         let open = self.open.lock().map_err(poisoned)?;
         if let Some((split, id)) = open.iter().next() {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "scene",
                 format!(
                     "{split}/{} was opened but not finished; the dataset stays in {}",
@@ -154,22 +154,21 @@ impl DatasetWriter {
                 ),
             ));
         }
-        let rename = |from: &Path, to: &Path| {
-            std::fs::rename(from, to).map_err(|e| PerceptionError::io(to, e))
-        };
+        let rename =
+            |from: &Path, to: &Path| std::fs::rename(from, to).map_err(|e| DataError::io(to, e));
         if !self.root.exists() {
             rename(&self.partial, &self.root)?;
         } else if is_absent_or_empty(&self.root)? || self.if_exists == IfExists::Overwrite {
             // Move the old folder aside first, so the root is never missing a whole dataset.
             let old = sibling(&self.root, "old")?;
             if old.exists() {
-                std::fs::remove_dir_all(&old).map_err(|e| PerceptionError::io(&old, e))?;
+                std::fs::remove_dir_all(&old).map_err(|e| DataError::io(&old, e))?;
             }
             rename(&self.root, &old)?;
             rename(&self.partial, &self.root)?;
-            std::fs::remove_dir_all(&old).map_err(|e| PerceptionError::io(&old, e))?;
+            std::fs::remove_dir_all(&old).map_err(|e| DataError::io(&old, e))?;
         } else {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "dataset root",
                 format!(
                     "{} was filled by someone else meanwhile",
@@ -203,14 +202,14 @@ impl SceneWriter {
         frame.validate()?;
         validate_depth_scale("depth_scale", image.depth_scale)?;
         if self.cameras.contains_key(&im_id) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "im_id",
                 format!("image {im_id} was already added"),
             ));
         }
         let n = image.instances.len();
         if image.infos.len() != n || image.masks.len() != n {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "image",
                 format!(
                     "{n} instances but {} infos and {} masks",
@@ -222,7 +221,7 @@ impl SceneWriter {
         let pixels = frame.intrinsics.pixel_count();
         for (k, (m, g)) in image.masks.iter().zip(image.instances).enumerate() {
             if m.full.len() != pixels || m.visible.len() != pixels {
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!("masks[{k}]"),
                     format!(
                         "{} / {} pixels for a {pixels}-pixel image",
@@ -280,7 +279,7 @@ fn quantise_depth(depth: &[f32], depth_scale: f64, width: u32) -> Result<Vec<u16
         .map(|(i, &d)| {
             let units = (f64::from(d) * units_per_metre).round();
             if units > f64::from(u16::MAX) {
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!(
                         "frame.depth[{}, {}]",
                         i % width as usize,
@@ -298,14 +297,14 @@ fn is_absent_or_empty(dir: &Path) -> Result<bool> {
     match std::fs::read_dir(dir) {
         Ok(mut entries) => Ok(entries.next().is_none()),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(true),
-        Err(e) => Err(PerceptionError::io(dir, e)),
+        Err(e) => Err(DataError::io(dir, e)),
     }
 }
 
 /// `ROOT.SUFFIX` beside `ROOT`.
 fn sibling(root: &Path, suffix: &str) -> Result<PathBuf> {
     let name = root.file_name().ok_or_else(|| {
-        PerceptionError::invalid(
+        DataError::invalid(
             "dataset root",
             format!("{} has no folder name", root.display()),
         )
@@ -314,9 +313,9 @@ fn sibling(root: &Path, suffix: &str) -> Result<PathBuf> {
 }
 
 fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| PerceptionError::io(dir, e))
+    std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, e))
 }
 
-fn poisoned<T>(_: std::sync::PoisonError<T>) -> PerceptionError {
-    PerceptionError::invalid("dataset writer", "a thread panicked while writing a scene")
+fn poisoned<T>(_: std::sync::PoisonError<T>) -> DataError {
+    DataError::invalid("dataset writer", "a thread panicked while writing a scene")
 }

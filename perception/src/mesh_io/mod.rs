@@ -26,8 +26,8 @@ pub use ply_write::write_ply;
 pub use texture::load_texture;
 pub use unit::LengthUnit;
 
-use crate::error::{PerceptionError, Result};
-use crate::mesh::Mesh;
+use densegrasp_core::Mesh;
+use densegrasp_core::{DataError, Result};
 
 /// How to read a mesh file.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,7 +68,7 @@ pub fn load_mesh_with(path: impl AsRef<Path>, options: &MeshOptions) -> Result<M
         Some("obj") => obj::load(path, options)?,
         Some("ply") => ply_read::load(path, options)?,
         _ => {
-            return Err(PerceptionError::format(
+            return Err(DataError::format(
                 path,
                 "extension",
                 "unknown mesh format (expected .obj or .ply)",

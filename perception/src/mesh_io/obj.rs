@@ -13,8 +13,8 @@ use nalgebra::Point3;
 
 use super::texture::resolve_texture;
 use super::MeshOptions;
-use crate::error::{PerceptionError, Result};
-use crate::mesh::{Mesh, Texture};
+use densegrasp_core::{DataError, Result};
+use densegrasp_core::{Mesh, Texture};
 
 /// One face corner: 0-based indices into the file's `v` and `vt` lists.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -47,7 +47,7 @@ struct ObjData {
 }
 
 pub(super) fn load(path: &Path, options: &MeshOptions) -> Result<Mesh> {
-    let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
     let data = parse(path, &text, options)?;
     let texture = data.texture(path, options)?;
     data.build(path, texture, options)
@@ -59,7 +59,7 @@ fn parse(path: &Path, text: &str, options: &MeshOptions) -> Result<ObjData> {
     let mut current_material = None;
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
-        let fail = |m: String| PerceptionError::format(path, format!("line {line}"), m);
+        let fail = |m: String| DataError::format(path, format!("line {line}"), m);
         let mut words = raw.split_ascii_whitespace();
         match words.next() {
             Some("v") => {
@@ -104,7 +104,7 @@ fn parse(path: &Path, text: &str, options: &MeshOptions) -> Result<ObjData> {
         }
     }
     if data.faces.is_empty() {
-        return Err(PerceptionError::format(path, "f", "the file has no faces"));
+        return Err(DataError::format(path, "f", "the file has no faces"));
     }
     Ok(data)
 }
@@ -155,7 +155,7 @@ impl ObjData {
             [] => return Ok(None),
             [one] => one,
             _ => {
-                return Err(PerceptionError::format(
+                return Err(DataError::format(
                     path,
                     "usemtl",
                     "faces use more than one texture; one texture per mesh is supported",
@@ -173,7 +173,7 @@ impl ObjData {
                     .is_none()
                     || f.corners.iter().any(|c| c.vt.is_none())
             }) {
-                return Err(PerceptionError::format(
+                return Err(DataError::format(
                     path,
                     format!("line {}", face.line),
                     "in a textured mesh every face needs the texture and texture coordinates",
@@ -232,7 +232,7 @@ impl ObjData {
             }
         }
         if mesh.positions.len() > u32::MAX as usize {
-            return Err(PerceptionError::format(path, "f", "too many vertices"));
+            return Err(DataError::format(path, "f", "too many vertices"));
         }
         Ok(mesh)
     }
@@ -269,10 +269,10 @@ fn load_materials(mtl: &Path, options: &MeshOptions, out: &mut Vec<Material>) ->
             tracing::warn!(mtl = %mtl.display(), "material library missing; using the fallback colour");
             return Ok(());
         }
-        Err(e) => return Err(PerceptionError::io(mtl, e)),
+        Err(e) => return Err(DataError::io(mtl, e)),
     };
     for (i, raw) in text.lines().enumerate() {
-        let fail = |m: String| PerceptionError::format(mtl, format!("line {}", i + 1), m);
+        let fail = |m: String| DataError::format(mtl, format!("line {}", i + 1), m);
         let mut words = raw.split_ascii_whitespace();
         match words.next() {
             Some("newmtl") => out.push(Material {

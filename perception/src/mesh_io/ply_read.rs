@@ -8,8 +8,8 @@ use nalgebra::Point3;
 
 use super::texture::resolve_texture;
 use super::MeshOptions;
-use crate::error::{PerceptionError, Result};
-use crate::mesh::Mesh;
+use densegrasp_core::Mesh;
+use densegrasp_core::{DataError, Result};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Scalar {
@@ -93,8 +93,8 @@ struct Header {
 
 /// Loads a PLY file into a mesh in metres.
 pub(super) fn load(path: &Path, options: &MeshOptions) -> Result<Mesh> {
-    let bytes = std::fs::read(path).map_err(|e| PerceptionError::io(path, e))?;
-    let fail = |field: &str, message: String| PerceptionError::format(path, field, message);
+    let bytes = std::fs::read(path).map_err(|e| DataError::io(path, e))?;
+    let fail = |field: &str, message: String| DataError::format(path, field, message);
     let header = parse_header(&bytes).map_err(|m| fail("header", m))?;
     let body = &bytes[header.body_start..];
     let mut reader = match header.encoding {
@@ -239,7 +239,7 @@ impl Geometry {
         options: &MeshOptions,
     ) -> Result<Mesh> {
         if self.positions.is_empty() {
-            return Err(PerceptionError::format(
+            return Err(DataError::format(
                 path,
                 "vertex",
                 "no vertices with x, y, z properties",

@@ -3,9 +3,9 @@
 use std::path::Path;
 
 use super::LengthUnit;
-use crate::atomic::write_atomic;
-use crate::error::{PerceptionError, Result};
-use crate::mesh::Mesh;
+use densegrasp_core::write_atomic;
+use densegrasp_core::Mesh;
+use densegrasp_core::{DataError, Result};
 
 /// Writes `mesh` as a binary little-endian PLY with coordinates in `unit` (as `float`, the BOP
 /// convention) and, when the mesh has a texture or vertex colours, `red green blue` per vertex
@@ -15,7 +15,7 @@ pub fn write_ply(path: impl AsRef<Path>, mesh: &Mesh, unit: LengthUnit) -> Resul
     let path = path.as_ref();
     mesh.validate(&path.display().to_string())?;
     if mesh.positions.len() > i32::MAX as usize {
-        return Err(PerceptionError::invalid(
+        return Err(DataError::invalid(
             format!("{}.positions", path.display()),
             "too many vertices for PLY `int` indices",
         ));

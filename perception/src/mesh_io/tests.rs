@@ -3,7 +3,6 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::*;
-use crate::mesh::tests::unit_cube;
 
 fn shared(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -343,4 +342,13 @@ fn ply_writer_bakes_texture_to_vertex_colours() {
     assert!(back.texture.is_none());
     let want: Vec<_> = (0..4).map(|i| mesh.vertex_color(i)).collect();
     assert_eq!(back.colors.unwrap(), want);
+}
+
+/// The unit cube [0, 1]³ with outward-facing triangles.
+fn unit_cube() -> densegrasp_core::Mesh {
+    densegrasp_core::Mesh::cuboid(
+        nalgebra::Point3::new(0.5, 0.5, 0.5),
+        nalgebra::Vector3::repeat(1.0),
+        [200, 10, 10],
+    )
 }

@@ -4,14 +4,14 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::MeshOptions;
-use crate::error::{PerceptionError, Result};
-use crate::mesh::Texture;
+use densegrasp_core::Texture;
+use densegrasp_core::{DataError, Result};
 
 /// Loads an 8-bit image file as an RGB texture.
 pub fn load_texture(path: &Path) -> Result<Texture> {
-    let bytes = std::fs::read(path).map_err(|e| PerceptionError::io(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| DataError::io(path, e))?;
     let image = image::load_from_memory(&bytes)
-        .map_err(|e| PerceptionError::format(path, "image", e.to_string()))?
+        .map_err(|e| DataError::format(path, "image", e.to_string()))?
         .into_rgb8();
     Ok(Texture {
         width: image.width(),
@@ -32,7 +32,7 @@ pub(super) fn resolve_texture(
         return load_texture(file).map(|t| Some(Arc::new(t)));
     }
     if options.fallback_color.is_none() {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             referrer,
             field,
             format!("texture file {} does not exist", file.display()),

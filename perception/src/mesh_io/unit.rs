@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::{DataError, Result};
 
 /// Unit of the coordinates in a file. Config strings: `"m"` and `"mm"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -28,7 +28,7 @@ impl LengthUnit {
     /// Parses a config value; an unknown unit is an error naming `field`.
     pub fn parse(field: &str, text: &str) -> Result<Self> {
         text.parse()
-            .map_err(|message: String| PerceptionError::invalid(field, message))
+            .map_err(|message: String| DataError::invalid(field, message))
     }
 
     pub fn as_str(self) -> &'static str {

@@ -6,9 +6,9 @@ use std::path::Path;
 
 use nalgebra::Isometry3;
 
-use crate::atomic::write_atomic;
-use crate::error::{PerceptionError, Result};
-use crate::pose::{isometry_from_rt, rotation_row_major};
+use densegrasp_core::write_atomic;
+use densegrasp_core::{isometry_from_rt, rotation_row_major};
+use densegrasp_core::{DataError, Result};
 
 pub const HEADER: &str = "scene_id,im_id,obj_id,score,R,t,time";
 
@@ -60,7 +60,7 @@ pub fn write_bop_results(path: &Path, rows: &[BopResult]) -> Result<()> {
 pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
     let mut lines = text.lines();
     if lines.next().map(str::trim) != Some(HEADER) {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             path,
             "header",
             format!("expected `{HEADER}`"),
@@ -74,7 +74,7 @@ pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
             let field = |name: &str| format!("line {row}.{name}");
             let cols: Vec<&str> = line.split(',').collect();
             if cols.len() != 7 {
-                return Err(PerceptionError::format(
+                return Err(DataError::format(
                     path,
                     field("columns"),
                     format!("{} columns, 7 expected", cols.len()),
@@ -82,20 +82,12 @@ pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
             }
             let num = |c: usize, name: &str| -> Result<f64> {
                 cols[c].trim().parse().map_err(|_| {
-                    PerceptionError::format(
-                        path,
-                        field(name),
-                        format!("`{}` is not a number", cols[c]),
-                    )
+                    DataError::format(path, field(name), format!("`{}` is not a number", cols[c]))
                 })
             };
             let id = |c: usize, name: &str| -> Result<u32> {
                 cols[c].trim().parse().map_err(|_| {
-                    PerceptionError::format(
-                        path,
-                        field(name),
-                        format!("`{}` is not an id", cols[c]),
-                    )
+                    DataError::format(path, field(name), format!("`{}` is not an id", cols[c]))
                 })
             };
             let numbers = |c: usize, name: &str, n: usize| -> Result<Vec<f64>> {
@@ -103,7 +95,7 @@ pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
                     cols[c].split_whitespace().map(str::parse).collect();
                 match v {
                     Ok(v) if v.len() == n && v.iter().all(|x| x.is_finite()) => Ok(v),
-                    _ => Err(PerceptionError::format(
+                    _ => Err(DataError::format(
                         path,
                         field(name),
                         format!("expected {n} finite numbers"),

@@ -9,9 +9,9 @@ use std::path::Path;
 use font8x8::legacy::BASIC_LEGACY;
 use image::{ImageFormat, Rgb, RgbImage};
 
-use crate::atomic::write_atomic;
-use crate::error::{PerceptionError, Result};
 use crate::metrics::evaluator::OcclusionBin;
+use densegrasp_core::write_atomic;
+use densegrasp_core::{DataError, Result};
 
 pub const CHART_WIDTH: u32 = 640;
 pub const CHART_HEIGHT: u32 = 420;
@@ -84,14 +84,14 @@ pub type Series<'a> = (&'a str, &'a [OcclusionBin]);
 /// Draws the chart; every series must have the same bins.
 pub fn draw_occlusion_chart(series: &[Series]) -> Result<RgbImage> {
     if series.is_empty() || series.len() > SERIES_COLOURS.len() {
-        return Err(PerceptionError::invalid(
+        return Err(DataError::invalid(
             "chart.series",
             format!("{} series (1 to 4 can be drawn)", series.len()),
         ));
     }
     let n_bins = series[0].1.len();
     if n_bins == 0 || series.iter().any(|(_, bins)| bins.len() != n_bins) {
-        return Err(PerceptionError::invalid(
+        return Err(DataError::invalid(
             "chart.series",
             "series are empty or differ in their number of bins",
         ));
@@ -165,7 +165,7 @@ pub fn write_occlusion_chart(path: &Path, series: &[Series]) -> Result<()> {
     let img = draw_occlusion_chart(series)?;
     let mut bytes = Cursor::new(Vec::new());
     img.write_to(&mut bytes, ImageFormat::Png)
-        .map_err(|e| PerceptionError::format(path, "png", e.to_string()))?;
+        .map_err(|e| DataError::format(path, "png", e.to_string()))?;
     write_atomic(path, bytes.get_ref())
 }
 

@@ -4,7 +4,7 @@ use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
 use nalgebra::{Isometry3, Point3};
 
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::{DataError, Result};
 
 /// An object's model points (object frame, metres) with a k-d tree over them for ADD-S.
 #[derive(Clone, Debug)]
@@ -17,7 +17,7 @@ impl ModelPoints {
     /// `name` labels the error when the points are empty or not finite.
     pub fn new(name: &str, points: Vec<Point3<f64>>) -> Result<Self> {
         if points.is_empty() {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.points"),
                 "no model points",
             ));
@@ -26,7 +26,7 @@ impl ModelPoints {
             .iter()
             .position(|p| !p.coords.iter().all(|c| c.is_finite()))
         {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.points[{i}]"),
                 "model point is not finite",
             ));

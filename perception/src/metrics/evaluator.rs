@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use nalgebra::Isometry3;
 use serde::Serialize;
 
-use crate::error::{PerceptionError, Result};
 use crate::metrics::auc::{share_below, share_below_each, ycb_auc};
 use crate::metrics::distance::ModelPoints;
+use densegrasp_core::{DataError, Result};
 
 /// ADD-S below this counts as a success in the paper's "< 2 cm" column.
 pub const SUCCESS_DISTANCE: f64 = 0.02;
@@ -100,7 +100,7 @@ impl PoseEvaluator {
     /// `bin_width` in percent (the occlusion bins), e.g. 10.
     pub fn new(objects: Vec<EvalObject>, bin_width: f64) -> Result<Self> {
         if !(bin_width.is_finite() && bin_width > 0.0 && bin_width <= 100.0) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "occlusion_bin_width",
                 format!("{bin_width} is not in (0, 100]"),
             ));
@@ -129,7 +129,7 @@ impl PoseEvaluator {
         occlusion: Option<f64>,
     ) -> Result<InstanceRecord> {
         let object = self.objects.get(&obj_id).ok_or_else(|| {
-            PerceptionError::invalid(
+            DataError::invalid(
                 "obj_id",
                 format!("object {obj_id} is not among the evaluated models"),
             )

@@ -2,14 +2,16 @@
 //! YCB-Video toolbox's AUC up to 0.1 m, shares below 2 cm and below 0.1 × diameter, accuracy
 //! per occlusion bin, and the BOP results CSV. Distances are metres, scores percentages.
 
-pub mod auc;
-pub mod bop_results;
-pub mod chart;
-pub mod distance;
-pub mod evaluator;
-pub mod occlusion;
+mod auc;
+mod bop_results;
+mod chart;
+mod distance;
+mod evaluator;
+mod occlusion;
 
 pub use auc::{share_below, ycb_auc, AUC_MAX_DISTANCE};
+pub use bop_results::{parse_bop_results, write_bop_results, BopResult};
+pub use chart::write_occlusion_chart;
 pub use distance::ModelPoints;
 pub use evaluator::{EvalObject, EvaluationSummary, MetricSummary, OcclusionBin, PoseEvaluator};
 pub use occlusion::invisible_surface_percentage;

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Point3};
 
-use crate::camera::CameraIntrinsics;
+use densegrasp_core::CameraIntrinsics;
 
 /// A model point counts as invisible where its depth under the true pose differs from the
 /// measured depth by more than this (the paper: 20 mm).

@@ -11,8 +11,9 @@ use nalgebra::{
     Isometry3, Matrix3, Matrix6, Point3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
 };
 
-use crate::frame::RgbdFrame;
 use crate::metrics::ModelPoints;
+use densegrasp_core::config::{at_least_one, non_negative, positive, Validate};
+use densegrasp_core::{FieldError, RgbdFrame};
 
 /// Settings of the depth fit (`RuntimeConfig::depth_fit`; absent: the network's pose stands).
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
@@ -72,40 +73,25 @@ impl Default for DepthFitConfig {
     }
 }
 
-impl DepthFitConfig {
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        for (field, n) in [
-            ("coarse_points", self.coarse_points),
-            ("refined_starts", self.refined_starts),
-        ] {
-            if n == 0 {
-                return Err((field.into(), "must be at least 1".into()));
-            }
-        }
-        let positive = [
+impl Validate for DepthFitConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        at_least_one("coarse_points", self.coarse_points)?;
+        at_least_one("refined_starts", self.refined_starts)?;
+        for (field, value) in [
             ("coarse_correspondence", self.coarse_correspondence),
             ("max_correspondence", self.max_correspondence),
             ("score_truncation", self.score_truncation),
             ("free_space_margin", self.free_space_margin),
             ("reject_above", self.reject_above.unwrap_or(1.0)),
-        ];
-        for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((field.into(), format!("{value} must be a positive distance")));
-            }
+        ] {
+            positive(field, value)?;
         }
-        let not_negative = [
+        for (field, value) in [
             ("free_space_weight", self.free_space_weight),
             ("turn_margin", self.turn_margin),
             ("accept_below", self.accept_below),
-        ];
-        for (field, value) in not_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err((
-                    field.into(),
-                    format!("{value} must be finite and not negative"),
-                ));
-            }
+        ] {
+            non_negative(field, value)?;
         }
         Ok(())
     }
@@ -344,7 +330,7 @@ fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::CameraIntrinsics;
+    use densegrasp_core::CameraIntrinsics;
 
     /// The surface of an L-shaped block (no symmetry but the identity) 12 × 4 × 2 cm: 3,000
     /// points drawn uniformly on the faces of its two arms, those inside the other arm

@@ -5,7 +5,7 @@ use std::sync::OnceLock;
 
 use ort::environment::Environment;
 
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::{DataError, Result};
 
 /// Environment variable naming the library file (ort's own convention).
 pub const ORT_DYLIB_VAR: &str = "ORT_DYLIB_PATH";
@@ -21,7 +21,7 @@ pub fn find_onnxruntime(configured: Option<&Path>) -> Result<PathBuf> {
         return if path.is_file() {
             Ok(path)
         } else {
-            Err(PerceptionError::invalid(
+            Err(DataError::invalid(
                 origin,
                 format!("{} is not a file", path.display()),
             ))
@@ -42,7 +42,7 @@ pub fn find_onnxruntime(configured: Option<&Path>) -> Result<PathBuf> {
         .flat_map(|r| r.ancestors())
         .find_map(|dir| in_venv(&dir.join(".venv")))
         .ok_or_else(|| {
-            PerceptionError::invalid(
+            DataError::invalid(
                 ORT_DYLIB_VAR,
                 "ONNX Runtime library not found: set ORT_DYLIB_PATH (or runtime.onnxruntime_library) to \
                  libonnxruntime.so.*, or install the onnxruntime wheel in the project's .venv (scripts/setup-python.sh)",
@@ -86,10 +86,10 @@ pub fn environment(configured: Option<&Path>) -> Result<&'static Environment> {
     }
     let path = find_onnxruntime(configured)?;
     let built = ort::init_from(&path)
-        .map_err(|e| PerceptionError::format(&path, "onnxruntime", e.to_string()))?
+        .map_err(|e| DataError::format(&path, "onnxruntime", e.to_string()))?
         .with_name("densegrasp")
         .build()
-        .map_err(|e| PerceptionError::format(&path, "onnxruntime", e.to_string()))?;
+        .map_err(|e| DataError::format(&path, "onnxruntime", e.to_string()))?;
     Ok(ENVIRONMENT.get_or_init(|| built))
 }
 

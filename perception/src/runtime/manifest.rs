@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 use serde::Deserialize;
 
-use crate::error::{PerceptionError, Result};
 use crate::ycbv::read_xyz;
+use densegrasp_core::{DataError, Result};
 
 pub const FORMAT_VERSION: u32 = 1;
 
@@ -61,18 +61,18 @@ pub struct Manifest {
 
 impl Manifest {
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| PerceptionError::io(path, e))?;
+        let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
         // The free-form `metrics` may hold `.inf` (e.g. a median of missed instances).
         let mut options = serde_saphyr::Options::default();
         options.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
         let manifest: Self = serde_saphyr::from_str_with_options(&text, options)
-            .map_err(|e| PerceptionError::format(path, "manifest", e.to_string()))?;
+            .map_err(|e| DataError::format(path, "manifest", e.to_string()))?;
         manifest.validate(path)?;
         Ok(manifest)
     }
 
     fn validate(&self, path: &Path) -> Result<()> {
-        let bad = |field: &str, msg: String| Err(PerceptionError::format(path, field, msg));
+        let bad = |field: &str, msg: String| Err(DataError::format(path, field, msg));
         if self.format_version != FORMAT_VERSION {
             return bad(
                 "format_version",

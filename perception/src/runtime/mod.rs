@@ -2,15 +2,15 @@
 //! tensors against the manifest, and run segmentation → per-object crops and points → one
 //! batched estimator call → K refinement iterations → optionally a fit to the observed depth.
 
-pub mod depth_fit;
-pub mod library;
-pub mod manifest;
-pub mod masks;
-pub mod model;
-pub mod pipeline;
-pub mod preprocess;
+mod depth_fit;
+mod library;
+mod manifest;
+mod masks;
+mod model;
+mod pipeline;
+mod preprocess;
 
-pub use depth_fit::DepthFitConfig;
+pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel};
 pub use library::{find_onnxruntime, ORT_DYLIB_VAR};
 pub use manifest::Manifest;
 pub use model::{DenseFusionModel, RuntimeConfig};

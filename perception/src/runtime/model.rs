@@ -10,10 +10,10 @@ use ort::session::{Session, SessionInputValue};
 use ort::value::{Outlet, Tensor, TensorElementType, ValueType};
 use serde::Deserialize;
 
-use crate::error::{PerceptionError, Result};
 use crate::runtime::depth_fit::DepthFitConfig;
 use crate::runtime::library::environment;
 use crate::runtime::manifest::Manifest;
+use densegrasp_core::{DataError, Result};
 
 /// Runtime settings (the `runtime` section of the perception config).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -64,7 +64,7 @@ fn spec(name: &'static str, ty: TensorElementType, dims: Vec<Dim>) -> Spec {
 }
 
 fn check_outlets(path: &Path, role: &str, outlets: &[Outlet], specs: &[Spec]) -> Result<()> {
-    let bad = |field: String, msg: String| Err(PerceptionError::format(path, field, msg));
+    let bad = |field: String, msg: String| Err(DataError::format(path, field, msg));
     let names: Vec<&str> = outlets.iter().map(|o| o.name()).collect();
     for s in specs {
         let Some(outlet) = outlets.iter().find(|o| o.name() == s.name) else {
@@ -135,7 +135,7 @@ impl DenseFusionModel {
         let open = |file: &Path| -> Result<(PathBuf, Session)> {
             let path = dir.join(file);
             if !path.is_file() {
-                return Err(PerceptionError::io(
+                return Err(DataError::io(
                     &path,
                     std::io::Error::new(std::io::ErrorKind::NotFound, "ONNX file not found"),
                 ));
@@ -151,7 +151,7 @@ impl DenseFusionModel {
                         .map_err(Into::into)
                 })
                 .and_then(|mut b| b.commit_from_file(&path))
-                .map_err(|e| PerceptionError::format(&path, "onnx", e.to_string()))?;
+                .map_err(|e| DataError::format(&path, "onnx", e.to_string()))?;
             Ok((path, session))
         };
         let (seg_path, segmentation) = open(&manifest.segmentation.file)?;
@@ -312,7 +312,7 @@ fn f32_tensor(
 ) -> Result<SessionInputValue<'static>> {
     Tensor::from_array((shape, data))
         .map(Into::into)
-        .map_err(|e| PerceptionError::format(path, "input", e.to_string()))
+        .map_err(|e| DataError::format(path, "input", e.to_string()))
 }
 
 fn i64_tensor(
@@ -322,7 +322,7 @@ fn i64_tensor(
 ) -> Result<SessionInputValue<'static>> {
     Tensor::from_array((shape, data))
         .map(Into::into)
-        .map_err(|e| PerceptionError::format(path, "input", e.to_string()))
+        .map_err(|e| DataError::format(path, "input", e.to_string()))
 }
 
 /// Runs a session and copies the named f32 outputs out.
@@ -334,20 +334,20 @@ fn run(
 ) -> Result<HashMap<String, Vec<f32>>> {
     let result = session
         .run(inputs)
-        .map_err(|e| PerceptionError::format(path, "run", e.to_string()))?;
+        .map_err(|e| DataError::format(path, "run", e.to_string()))?;
     outputs
         .iter()
         .map(|name| {
             let value = result.get(*name).ok_or_else(|| {
-                PerceptionError::format(
+                DataError::format(
                     path,
                     format!("output.{name}"),
                     "missing from the run's outputs",
                 )
             })?;
-            let (_, data) = value.try_extract_tensor::<f32>().map_err(|e| {
-                PerceptionError::format(path, format!("output.{name}"), e.to_string())
-            })?;
+            let (_, data) = value
+                .try_extract_tensor::<f32>()
+                .map_err(|e| DataError::format(path, format!("output.{name}"), e.to_string()))?;
             Ok((name.to_string(), data.to_vec()))
         })
         .collect()

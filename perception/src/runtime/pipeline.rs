@@ -8,16 +8,17 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use crate::error::{PerceptionError, Result};
-use crate::frame::RgbdFrame;
 use crate::metrics::ModelPoints;
-use crate::pose::{quaternion_from_wxyz, ObjectPose};
 use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
 use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
+use densegrasp_core::config::Validate;
+use densegrasp_core::RgbdFrame;
+use densegrasp_core::{quaternion_from_wxyz, ObjectPose};
+use densegrasp_core::{DataError, Result};
 
 /// Seconds spent per stage of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -83,9 +84,8 @@ impl PoseEstimator {
         let fit_models = match &config.depth_fit {
             None => Vec::new(),
             Some(fit) => {
-                fit.validate().map_err(|(field, message)| {
-                    PerceptionError::invalid(format!("runtime.depth_fit.{field}"), message)
-                })?;
+                fit.validate()
+                    .map_err(|e| e.within("depth_fit").within("runtime"))?;
                 model
                     .manifest
                     .objects
@@ -184,13 +184,13 @@ impl PoseEstimator {
         let mut list = Vec::with_capacity(masks.len());
         for (obj_id, mask) in masks {
             if self.model.manifest.class_index(*obj_id).is_none() {
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!("masks[obj {obj_id}]"),
                     "object is not in the model's manifest",
                 ));
             }
             if mask.len() != frame.intrinsics.pixel_count() {
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!("masks[obj {obj_id}]"),
                     format!(
                         "{} pixels, the frame has {}",
@@ -416,7 +416,7 @@ fn expect_len(
     if got == expected {
         return Ok(());
     }
-    Err(PerceptionError::format(
+    Err(DataError::format(
         model.dir.join(format!("{network}.onnx")),
         format!("output.{name}"),
         format!("{got} values, {expected} expected"),

@@ -2,8 +2,8 @@
 //! normalisation, the segmentation resize, the crop window, point sampling and `choose`.
 //! Pixel u spans [u, u + 1) in the continuous coordinates of the crop rules below.
 
-use crate::frame::RgbdFrame;
 use crate::runtime::manifest::{Manifest, Normalisation};
+use densegrasp_core::RgbdFrame;
 
 /// `(rgb / 255 − mean) / std` per channel.
 pub fn normalise(rgb: [u8; 3], n: &Normalisation) -> [f32; 3] {

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 
-use crate::error::{PerceptionError, Result};
+use densegrasp_core::{DataError, Result};
 
 const HEADER_LEN: usize = 128;
 const MI_MATRIX: u32 = 14;
@@ -40,12 +40,12 @@ impl MatArray {
 
 /// Reads every top-level numeric matrix of a MAT-file, keyed by variable name.
 pub fn read_mat_file(path: &Path) -> Result<BTreeMap<String, MatArray>> {
-    let bytes = std::fs::read(path).map_err(|e| PerceptionError::io(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| DataError::io(path, e))?;
     parse_mat(path, &bytes)
 }
 
 pub fn parse_mat(path: &Path, bytes: &[u8]) -> Result<BTreeMap<String, MatArray>> {
-    let err = |field: &str, msg: String| PerceptionError::format(path, field, msg);
+    let err = |field: &str, msg: String| DataError::format(path, field, msg);
     if bytes.len() < HEADER_LEN || !bytes.starts_with(b"MATLAB 5.0 MAT-file") {
         return Err(err("header", "not a MATLAB 5.0 MAT-file".into()));
     }
@@ -102,7 +102,7 @@ impl<'a> Cursor<'a> {
             .get(pos..pos + 4)
             .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
             .ok_or_else(|| {
-                PerceptionError::format(self.path, "element", format!("truncated at byte {pos}"))
+                DataError::format(self.path, "element", format!("truncated at byte {pos}"))
             })
     }
 
@@ -113,7 +113,7 @@ impl<'a> Cursor<'a> {
         if first >> 16 != 0 {
             let (ty, len) = (first & 0xffff, (first >> 16) as usize);
             if len > 4 {
-                return Err(PerceptionError::format(
+                return Err(DataError::format(
                     self.path,
                     "element",
                     format!("small element of {len} bytes at byte {}", self.pos),
@@ -126,7 +126,7 @@ impl<'a> Cursor<'a> {
         let len = self.u32_at(self.pos + 4)? as usize;
         let start = self.pos + 8;
         let body = self.bytes.get(start..start + len).ok_or_else(|| {
-            PerceptionError::format(
+            DataError::format(
                 self.path,
                 "element",
                 format!(
@@ -154,7 +154,7 @@ fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> 
     let (_, flags) = c.element()?;
     let class = *flags
         .first()
-        .ok_or_else(|| PerceptionError::format(path, "array flags", "empty"))?;
+        .ok_or_else(|| DataError::format(path, "array flags", "empty"))?;
     let is_complex = flags.get(1).is_some_and(|f| f & 0x08 != 0);
     let (_, dims_raw) = c.element()?;
     let dims: Vec<usize> = dims_raw
@@ -168,7 +168,7 @@ fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> 
     }
     let (ty, real) = c.element()?;
     let data = decode_numbers(ty, real).ok_or_else(|| {
-        PerceptionError::format(
+        DataError::format(
             path,
             format!("{name}.data"),
             format!("unsupported storage type {ty}"),
@@ -176,7 +176,7 @@ fn parse_matrix(path: &Path, body: &[u8]) -> Result<Option<(String, MatArray)>> 
     })?;
     let expected: usize = dims.iter().product();
     if data.len() != expected {
-        return Err(PerceptionError::format(
+        return Err(DataError::format(
             path,
             format!("{name}.data"),
             format!("{} values for dimensions {dims:?}", data.len()),

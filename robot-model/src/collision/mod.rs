@@ -6,7 +6,8 @@ mod swept;
 
 pub use swept::{swept_hand_motion, SweepFailure, SweepOptions, SweptMotion};
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use densegrasp_core::{PlacedShape, Table};
+use nalgebra::{Isometry3, Point3};
 use parry3d_f64::bounding_volume::BoundingVolume;
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
@@ -24,27 +25,12 @@ pub const HSRB_ALLOWED_PAIRS: [(&str, &str); 3] = [
     ("wrist_roll_link", "hand_r_proximal_link"),
 ];
 
-/// A box-shaped table: half extents along its own axes, and its pose in the world.
-#[derive(Clone, Debug)]
-pub struct Table {
-    pub half_extents: Vector3<f64>,
-    pub pose: Isometry3<f64>,
-}
-
-/// Any parry shape at a world pose.
-#[derive(Clone)]
-pub struct Obstacle {
-    pub name: String,
-    pub shape: SharedShape,
-    pub pose: Isometry3<f64>,
-}
-
 /// What the robot must not touch. Points are world-frame samples of observed surfaces, each
 /// a ball of `point_radius`.
 #[derive(Clone, Default)]
 pub struct Environment {
     pub table: Option<Table>,
-    pub objects: Vec<Obstacle>,
+    pub objects: Vec<PlacedShape>,
     pub points: Vec<Point3<f64>>,
     pub point_radius: f64,
 }
@@ -207,10 +193,8 @@ impl<'m> CollisionModel<'m> {
             }
         }
         let table = env.table.as_ref().map(|t| {
-            (
-                SharedShape::cuboid(t.half_extents.x, t.half_extents.y, t.half_extents.z),
-                t.pose,
-            )
+            let (cuboid, pose) = t.cuboid();
+            (SharedShape::new(cuboid), pose)
         });
         for (body, shapes) in world.iter().enumerate() {
             if let Some((shape, pose)) = &table {

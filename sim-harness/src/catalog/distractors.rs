@@ -1,7 +1,7 @@
 //! Clutter objects for training scenes: uniformly coloured, so their symmetries are exact.
 
+use densegrasp_core::{Mesh, Symmetry};
 use nalgebra::{Isometry3, Point3, Vector3};
-use perception::{Mesh, Symmetry};
 
 use super::loft::{loft, stack_along_z, Ring, Station};
 use super::ProceduralObject;

@@ -5,8 +5,8 @@
 //! exactly the same positions mark a colour seam: no strip joins them (it would have no
 //! area), and welding by position (`Mesh::check_watertight`) still sees one closed surface.
 
+use densegrasp_core::Mesh;
 use nalgebra::{Point3, Vector3};
-use perception::Mesh;
 
 /// One cross-section: a closed loop of points with a colour per point.
 #[derive(Clone, Debug)]

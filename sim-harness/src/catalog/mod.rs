@@ -14,8 +14,8 @@ pub mod ycb;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use densegrasp_core::{DataError, Mesh, ObjectModel, Symmetry};
 use perception::mesh_io::{load_mesh_with, LengthUnit, MeshOptions};
-use perception::{Mesh, ObjectModel, PerceptionError, Symmetry};
 use serde::{Deserialize, Serialize};
 
 pub use loft::{fit_to_box, loft, stack_along_z, Ring, Station};
@@ -38,7 +38,7 @@ pub struct ProceduralObject {
 
 impl ProceduralObject {
     /// The object as a model: built, scaled to its real size, centred, points sampled.
-    pub fn model(&self, id: u32) -> Result<ObjectModel, PerceptionError> {
+    pub fn model(&self, id: u32) -> Result<ObjectModel, DataError> {
         let mut mesh = (self.build)();
         let [x, y, z] = self.size_mm;
         fit_to_box(&mut mesh, nalgebra::Vector3::new(x, y, z) / 1000.0);
@@ -100,13 +100,13 @@ pub struct Catalog {
 
 impl Catalog {
     /// The five procedural grasp objects (ids 1..5) and the distractors (ids 6..).
-    pub fn builtin() -> Result<Self, PerceptionError> {
+    pub fn builtin() -> Result<Self, DataError> {
         let objects = numbered_models(&ycb::grasp_objects(), 1)?;
         Self::with_builtin_distractors(objects)
     }
 
     /// Loads `names` from `dir` (ids 1.. in that order), followed by the builtin distractors.
-    pub fn from_dir(config: &DirCatalog) -> Result<Self, PerceptionError> {
+    pub fn from_dir(config: &DirCatalog) -> Result<Self, DataError> {
         let options = MeshOptions {
             unit: config.unit,
             fallback_color: Some([150, 150, 150]),
@@ -118,7 +118,7 @@ impl Catalog {
             .map(|(i, name)| {
                 let field = format!("objects.names[{i}]");
                 let path = mesh_file(&config.dir, name).ok_or_else(|| {
-                    PerceptionError::invalid(
+                    DataError::invalid(
                         &field,
                         format!("no mesh for `{name}` in {}", config.dir.display()),
                     )
@@ -129,7 +129,7 @@ impl Catalog {
                     .copied()
                     .or_else(|| YCB_MASSES.iter().find(|m| m.0 == name).map(|m| m.1))
                     .ok_or_else(|| {
-                        PerceptionError::invalid(
+                        DataError::invalid(
                             format!("objects.masses.{name}"),
                             "unknown mass: give it in the config",
                         )
@@ -151,7 +151,7 @@ impl Catalog {
     }
 
     /// The catalog a config names; a relative `dir` is taken from `base` (the config's folder).
-    pub fn from_config(config: &CatalogConfig, base: &Path) -> Result<Self, PerceptionError> {
+    pub fn from_config(config: &CatalogConfig, base: &Path) -> Result<Self, DataError> {
         match config {
             CatalogConfig::Builtin(_) => Self::builtin(),
             CatalogConfig::Dir(dir) => Self::from_dir(&DirCatalog {
@@ -161,7 +161,7 @@ impl Catalog {
         }
     }
 
-    fn with_builtin_distractors(objects: Vec<ObjectModel>) -> Result<Self, PerceptionError> {
+    fn with_builtin_distractors(objects: Vec<ObjectModel>) -> Result<Self, DataError> {
         let first_id = objects.iter().map(|o| o.id).max().unwrap_or(0) + 1;
         let distractors = numbered_models(&distractors::distractor_objects(), first_id)?;
         Ok(Self {
@@ -187,7 +187,7 @@ impl Catalog {
 fn numbered_models(
     objects: &[ProceduralObject],
     first_id: u32,
-) -> Result<Vec<ObjectModel>, PerceptionError> {
+) -> Result<Vec<ObjectModel>, DataError> {
     objects
         .iter()
         .zip(first_id..)

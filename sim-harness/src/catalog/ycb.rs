@@ -7,8 +7,8 @@
 
 use std::f64::consts::PI;
 
+use densegrasp_core::{Mesh, Symmetry};
 use nalgebra::{Point3, Vector3};
-use perception::{Mesh, Symmetry};
 
 use super::loft::{loft, stack_along_z, Ring, Station};
 use super::{Paint, ProceduralObject};

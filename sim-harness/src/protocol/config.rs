@@ -2,11 +2,12 @@
 //! robot posture, pose source, planner and judge.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
+use densegrasp_core::config::{at_least_one, non_negative, Validate};
+use densegrasp_core::{CameraIntrinsics, FieldError};
 use grasp::PlannerConfig;
 use perception::runtime::DepthFitConfig;
-use perception::CameraIntrinsics;
 use serde::{Deserialize, Serialize};
 
 use super::judge::JudgeConfig;
@@ -84,94 +85,39 @@ pub struct ProtocolConfig {
     pub depth_fit: Option<DepthFitConfig>,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum ConfigError {
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
-    #[error("{path}: field `{field}`: {message}")]
-    Field {
-        path: PathBuf,
-        field: String,
-        message: String,
-    },
-}
-
 impl ProtocolConfig {
-    /// Reads and validates a YAML file; errors name the file and the field.
-    pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let config: Self = serde_saphyr::from_str(&text).map_err(|e| ConfigError::Parse {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        config
-            .validate()
-            .map_err(|(field, message)| ConfigError::Field {
-                path: path.to_owned(),
-                field,
-                message,
-            })?;
-        Ok(config)
-    }
-
     /// Table configurations: every location in every orientation.
     pub fn configurations(&self) -> usize {
         self.locations * self.orientations
     }
+}
 
-    pub fn to_yaml(&self) -> String {
-        serde_saphyr::to_string(self).unwrap_or_default()
-    }
-
-    /// Checks the fields the runner relies on: `Err((field, message))`.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let field = |f: &str, m: String| Err((f.to_string(), m));
-        for (name, n) in [
-            ("locations", self.locations),
-            ("orientations", self.orientations),
-        ] {
-            if n == 0 {
-                return field(name, "must be at least 1".into());
-            }
-        }
-        if self.cloud_stride == 0 {
-            return field("cloud_stride", "must be at least 1".into());
-        }
+impl Validate for ProtocolConfig {
+    /// Checks the fields the runner relies on.
+    fn validate(&self) -> Result<(), FieldError> {
+        at_least_one("locations", self.locations)?;
+        at_least_one("orientations", self.orientations)?;
+        at_least_one("cloud_stride", self.cloud_stride)?;
         for (name, v) in [
             ("noise.translation_sigma", self.noise.translation_sigma),
             ("noise.rotation_sigma_deg", self.noise.rotation_sigma_deg),
             ("pose_error_limit", self.pose_error_limit),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return field(name, format!("must be finite and ≥ 0, got {v}"));
-            }
+            non_negative(name, v)?;
         }
         if let Some((j, v)) = self.observe_joints.iter().find(|(_, v)| !v.is_finite()) {
-            return field(&format!("observe_joints.{j}"), format!("{v} is not finite"));
+            return Err(FieldError::new(
+                format!("observe_joints.{j}"),
+                format!("{v} is not finite"),
+            ));
         }
-        if let Err(e) = self.camera.validate() {
-            return field("camera", e.to_string());
+        self.camera.validate().map_err(|e| e.within("camera"))?;
+        self.scene.validate().map_err(|e| e.within("scene"))?;
+        self.sensor.validate().map_err(|e| e.within("sensor"))?;
+        self.planner.validate().map_err(|e| e.within("planner"))?;
+        if let Some(fit) = &self.depth_fit {
+            fit.validate().map_err(|e| e.within("depth_fit"))?;
         }
-        if let Err(e) = self.scene.validate() {
-            return field("scene", e.to_string());
-        }
-        if let Err(e) = self.sensor.validate("sensor") {
-            return field("sensor", e.to_string());
-        }
-        if let Err(e) = self.planner.validate() {
-            return field("planner", e.to_string());
-        }
-        if let Some(Err((f, m))) = self.depth_fit.as_ref().map(DepthFitConfig::validate) {
-            return field(&format!("depth_fit.{f}"), m);
-        }
-        self.judge.validate().map_err(|m| ("judge".to_string(), m))
+        self.judge.validate().map_err(|e| e.within("judge"))
     }
 }

@@ -9,19 +9,17 @@
 //! ±z and rotational ones about the same axes through the pad midpoint, like ACRONYM's);
 //! the lifted object and hand meet no other object and the arm nothing on the way up.
 
+use densegrasp_core::config::{non_negative, positive, Validate};
+use densegrasp_core::{FieldError, ObjectModel, PlacedShape, Table};
+use grasp::{
+    find_contacts, required_grip_force, shake_loads, Candidate, Contact, Friction, GraspPlan,
+    HandModel, HeldBody, Load, PreparedModel,
+};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::{ConvexPolyhedron, Shape};
-use perception::ObjectModel;
-use robot_model::{CollisionModel, Environment, JointConfig, Obstacle, RobotModel};
+use robot_model::{CollisionModel, Environment, JointConfig, RobotModel};
 use serde::{Deserialize, Serialize};
-
-use grasp::candidates::Candidate;
-use grasp::contacts::find_contacts;
-use grasp::force_closure::{Contact, Friction};
-use grasp::loads::{required_grip_force, shake_loads, HeldBody, Load};
-use grasp::model::PreparedModel;
-use grasp::{GraspPlan, HandModel, Table};
 
 use super::report::FailureReason;
 
@@ -61,35 +59,27 @@ impl Default for JudgeConfig {
     }
 }
 
-impl JudgeConfig {
-    pub fn validate(&self) -> Result<(), String> {
-        let checks = [
-            ("judge.friction_mu", self.friction_mu, false),
-            ("judge.torsional_friction", self.torsional_friction, false),
-            ("judge.max_grip_force", self.max_grip_force, true),
-            ("judge.shake_linear_accel", self.shake_linear_accel, false),
-            ("judge.shake_angular_accel", self.shake_angular_accel, false),
-            ("judge.sweep_step", self.sweep_step, true),
-            (
-                "judge.edge_normal_tolerance",
-                self.edge_normal_tolerance,
-                true,
-            ),
-        ];
-        for (field, v, strictly) in checks {
-            let ok = v.is_finite() && if strictly { v > 0.0 } else { v >= 0.0 };
-            if !ok {
-                return Err(format!(
-                    "field `{field}`: must be finite and {} 0, got {v}",
-                    if strictly { ">" } else { "≥" }
-                ));
-            }
+impl Validate for JudgeConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        for (field, v) in [
+            ("friction_mu", self.friction_mu),
+            ("torsional_friction", self.torsional_friction),
+            ("shake_linear_accel", self.shake_linear_accel),
+            ("shake_angular_accel", self.shake_angular_accel),
+        ] {
+            non_negative(field, v)?;
         }
+        positive("max_grip_force", self.max_grip_force)?;
+        positive("sweep_step", self.sweep_step)?;
+        positive("edge_normal_tolerance", self.edge_normal_tolerance)?;
         if self.edge_probe_offsets.is_empty()
             || self.edge_probe_offsets[0] <= 0.0
             || self.edge_probe_offsets.windows(2).any(|w| w[1] <= w[0])
         {
-            return Err("field `judge.edge_probe_offsets`: must be positive and increasing".into());
+            return Err(FieldError::new(
+                "edge_probe_offsets",
+                "must be positive and increasing",
+            ));
         }
         Ok(())
     }
@@ -268,7 +258,7 @@ impl<'m> Judge<'m> {
     /// table is not checked (the object leaves it).
     fn sweep_hand(
         &self,
-        parts: &[grasp::obstacles::Placed],
+        parts: &[grasp::HandPart],
         from: &Isometry3<f64>,
         to: &Isometry3<f64>,
         world: &TrueWorld,
@@ -341,18 +331,14 @@ impl<'m> Judge<'m> {
     /// around it is the hand check's job, as in the planner).
     fn environment(&self, world: &TrueWorld, target: usize) -> Environment {
         let to_robot = world.robot_base.inverse();
-        let (cuboid, table_pose) = world.table.cuboid();
         Environment {
-            table: Some(robot_model::Table {
-                half_extents: cuboid.half_extents,
-                pose: to_robot * table_pose,
-            }),
+            table: Some(world.table.in_frame(&to_robot)),
             objects: world
                 .objects
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i != target)
-                .map(|(_, o)| Obstacle {
+                .map(|(_, o)| PlacedShape {
                     name: o.model().name.clone(),
                     shape: o.prepared.shape.clone(),
                     pose: to_robot * o.pose,

@@ -1,14 +1,18 @@
 //! The 60-grasp protocol of the paper: table configurations, attempts, judging and the report.
 
-pub mod config;
-pub mod judge;
-pub mod picture;
-pub mod report;
-pub mod runner;
-pub mod table;
+mod config;
+mod error;
+mod judge;
+mod picture;
+mod poses;
+mod report;
+mod runner;
+mod table;
 
 pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig};
+pub use error::ProtocolError;
 pub use judge::{Judge, JudgeConfig, TrueBody, TrueWorld, Verdict};
+pub use poses::{load_estimator, Poses};
 pub use report::{AttemptRecord, FailureReason, ProtocolReport};
-pub use runner::{load_estimator, run_protocol, Poses, ProtocolError};
-pub use table::{Observation, SimTable};
+pub use runner::run_protocol;
+pub use table::{best_plan, observe_posture, table_top, world_cloud, Observation, SimTable};

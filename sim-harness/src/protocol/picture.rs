@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use densegrasp_core::{CameraIntrinsics, DataError};
 use image::{ImageFormat, Rgb, RgbImage};
 use nalgebra::{Isometry3, Point3};
-use perception::{CameraIntrinsics, PerceptionError};
 
 use crate::render::{Instance, RenderMesh, Renderer};
 
@@ -32,11 +32,9 @@ impl Picture {
         rgb: &[u8],
         camera: CameraIntrinsics,
         world_from_camera: &Isometry3<f64>,
-    ) -> Result<Self, PerceptionError> {
-        let image =
-            RgbImage::from_raw(camera.width, camera.height, rgb.to_vec()).ok_or_else(|| {
-                PerceptionError::invalid("picture.rgb", "size does not match the camera")
-            })?;
+    ) -> Result<Self, DataError> {
+        let image = RgbImage::from_raw(camera.width, camera.height, rgb.to_vec())
+            .ok_or_else(|| DataError::invalid("picture.rgb", "size does not match the camera"))?;
         Ok(Self {
             image,
             camera,
@@ -51,7 +49,7 @@ impl Picture {
         mesh: &RenderMesh,
         world_from_object: &Isometry3<f64>,
         colour: [u8; 3],
-    ) -> Result<(), PerceptionError> {
+    ) -> Result<(), DataError> {
         let mask = renderer.silhouette(&Instance {
             mesh,
             model_to_camera: self.camera_from_world * world_from_object,
@@ -112,11 +110,11 @@ impl Picture {
     }
 
     /// Writes the PNG through a temporary file.
-    pub fn save(&self, path: &Path) -> Result<(), PerceptionError> {
+    pub fn save(&self, path: &Path) -> Result<(), DataError> {
         let mut bytes = std::io::Cursor::new(Vec::new());
         self.image
             .write_to(&mut bytes, ImageFormat::Png)
-            .map_err(|e| PerceptionError::format(path, "png", e.to_string()))?;
-        perception::atomic::write_atomic(path, bytes.get_ref())
+            .map_err(|e| DataError::format(path, "png", e.to_string()))?;
+        densegrasp_core::write_atomic(path, bytes.get_ref())
     }
 }

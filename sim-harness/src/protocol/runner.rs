@@ -2,71 +2,21 @@
 //! the head camera's view of what is still on the table, estimates poses, plans against the
 //! estimate, executes against the truth and judges; the object then leaves the table.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
+use densegrasp_core::{mix, DataError, FieldError};
 use grasp::HandModel;
 use indicatif::ProgressBar;
-use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
-use perception::PerceptionError;
 use robot_model::{Gripper, RobotModel};
 
-use super::config::{PoseNoise, PoseSourceKind, ProtocolConfig};
+use super::config::{PoseSourceKind, ProtocolConfig};
+use super::error::ProtocolError;
+use super::poses::Poses;
 use super::report::{AttemptRecord, FailureReason, ProtocolReport, StageTimings};
-use super::table::{mix, SimTable};
+use super::table::SimTable;
 use crate::catalog::Catalog;
-use crate::scene::{Placement, SceneError};
-
-#[derive(Debug, thiserror::Error)]
-pub enum ProtocolError {
-    #[error(transparent)]
-    Perception(#[from] PerceptionError),
-    #[error(transparent)]
-    Scene(#[from] SceneError),
-    #[error(transparent)]
-    Grasp(#[from] grasp::GraspError),
-    #[error("robot model: {0}")]
-    Robot(#[from] robot_model::RobotModelError),
-    #[error("field `{field}`: {message}")]
-    Config { field: String, message: String },
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-}
-
-/// Where the estimated poses come from during a run.
-pub enum Poses<'a> {
-    Oracle,
-    Noisy(PoseNoise),
-    DenseFusion(&'a mut PoseEstimator),
-}
-
-/// Loads the DenseFusion model folder, with a clear error when it is missing; `depth_fit`
-/// turns on the fit of its poses to the observed depth.
-pub fn load_estimator(
-    dir: &Path,
-    depth_fit: Option<DepthFitConfig>,
-) -> Result<PoseEstimator, ProtocolError> {
-    if !dir.join("manifest.yaml").is_file() {
-        return Err(ProtocolError::Config {
-            field: "models".into(),
-            message: format!(
-                "no DenseFusion model in {} (manifest.yaml missing): train and export one, or \
-                 pass `--poses oracle` to run with the true poses",
-                dir.display()
-            ),
-        });
-    }
-    Ok(PoseEstimator::load(
-        dir,
-        RuntimeConfig {
-            depth_fit,
-            ..RuntimeConfig::default()
-        },
-    )?)
-}
+use crate::scene::Placement;
 
 /// Runs the table configurations: every location in every orientation. Pictures go to `out/images` when
 /// `out` is given and `config.images` is set.
@@ -85,10 +35,7 @@ pub fn run_protocol(
     let images = match out {
         Some(dir) if config.images => {
             let dir = dir.join("images");
-            std::fs::create_dir_all(&dir).map_err(|source| ProtocolError::Io {
-                path: dir.clone(),
-                source,
-            })?;
+            std::fs::create_dir_all(&dir).map_err(|e| DataError::io(&dir, e))?;
             Some(dir)
         }
         _ => None,
@@ -146,13 +93,12 @@ fn attempt_on(
     poses: &mut Poses,
     images: Option<&Path>,
 ) -> Result<AttemptRecord, ProtocolError> {
-    let model = table
-        .catalog()
-        .by_id(target.obj_id)
-        .ok_or_else(|| ProtocolError::Config {
-            field: "objects".into(),
-            message: format!("scene object {} is not in the catalog", target.obj_id),
-        })?;
+    let model = table.catalog().by_id(target.obj_id).ok_or_else(|| {
+        FieldError::new(
+            "objects",
+            format!("scene object {} is not in the catalog", target.obj_id),
+        )
+    })?;
     let mut timings = StageTimings::default();
 
     let seen = table.observe(poses, attempt.seed)?;

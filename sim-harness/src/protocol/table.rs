@@ -8,22 +8,25 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
-use grasp::model::PreparedModel;
-use grasp::{GraspPlan, GraspPlanner, HandModel, RejectReason, Table, WorldObjectPose};
+use densegrasp_core::config::Validate;
+use densegrasp_core::{mix, Table};
+use densegrasp_core::{DataError, FieldError, RgbdFrame};
+use grasp::PreparedModel;
+use grasp::{GraspPlan, GraspPlanner, HandModel, RejectReason, WorldObjectPose};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector2, Vector3};
 use parry3d_f64::shape::ConvexPolyhedron;
 use perception::metrics::ModelPoints;
-use perception::{PerceptionError, RgbdFrame};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use robot_model::{Gripper, JointConfig, RobotModel};
 
 use super::config::{PoseNoise, ProtocolConfig};
+use super::error::ProtocolError;
 use super::judge::{Judge, TrueBody, TrueWorld, Verdict};
 use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
+use super::poses::Poses;
 use super::report::FailureReason;
-use super::runner::{Poses, ProtocolError};
 use crate::catalog::Catalog;
 use crate::render::{Instance, RenderMesh, Renderer};
 use crate::scene::{Placement, Scene, SceneBuilder};
@@ -74,9 +77,7 @@ impl<'m> SimTable<'m> {
         gripper: &'m Gripper,
         hand: &'m HandModel<'m>,
     ) -> Result<Self, ProtocolError> {
-        config
-            .validate()
-            .map_err(|(field, message)| ProtocolError::Config { field, message })?;
+        config.validate()?;
         let planner = GraspPlanner::new(
             config.planner.clone(),
             catalog.objects.clone(),
@@ -98,7 +99,7 @@ impl<'m> SimTable<'m> {
             meshes.insert(m.id, RenderMesh::new(&m.mesh, &m.name)?);
             prepared.insert(m.id, PreparedModel::new(m.clone())?);
             let hull = ConvexPolyhedron::from_convex_hull(&m.mesh.positions).ok_or_else(|| {
-                PerceptionError::invalid(
+                DataError::invalid(
                     format!("{}.positions", m.name),
                     "no convex hull (flat mesh)",
                 )
@@ -184,10 +185,10 @@ impl<'m> SimTable<'m> {
 
     /// Renders what is on the table and estimates poses; `seed` drives the sensor (and noise).
     pub fn observe(&self, poses: &mut Poses, seed: u64) -> Result<Observation, ProtocolError> {
-        let layout = self.layout.as_ref().ok_or_else(|| ProtocolError::Config {
-            field: "table".into(),
-            message: "no configuration laid on the table".into(),
-        })?;
+        let layout = self
+            .layout
+            .as_ref()
+            .ok_or_else(|| FieldError::new("table", "no configuration laid on the table"))?;
         let clock = Instant::now();
         let frame = self.render(layout, seed)?;
         let render_s = clock.elapsed().as_secs_f64();
@@ -449,12 +450,4 @@ fn perturb(pose: &Isometry3<f64>, noise: &PoseNoise, rng: &mut ChaCha8Rng) -> Is
         Translation3::from(pose.translation.vector + shift),
         turn * pose.rotation,
     )
-}
-
-/// Derives independent seeds (splitmix64 finaliser).
-pub fn mix(a: u64, b: u64) -> u64 {
-    let mut z = a ^ b.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use perception::CameraIntrinsics;
+use densegrasp_core::{CameraIntrinsics, FieldError};
 use serde::Serialize;
 
 use super::{Instance, RenderMesh, Renderer};
@@ -60,10 +60,10 @@ pub fn run_render_bench(
         .iter()
         .map(|p| {
             let model = catalog.by_id(p.obj_id).ok_or_else(|| {
-                SceneError::config(
+                SceneError::from(FieldError::new(
                     "objects",
                     format!("object {} is not in the catalog", p.obj_id),
-                )
+                ))
             })?;
             Ok((
                 RenderMesh::new(&model.mesh, &model.name)?,
@@ -92,7 +92,7 @@ pub fn run_render_bench(
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|e| SceneError::config("threads", e.to_string()))?;
+            .map_err(|e| SceneError::from(FieldError::new("threads", e.to_string())))?;
         pool.install(|| {
             let first = renderer.render(&instances, &light, scene.background_colour)?;
             let covered = first.instance.iter().filter(|&&i| i != 0).count();

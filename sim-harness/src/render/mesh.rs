@@ -3,9 +3,9 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use densegrasp_core::Result;
+use densegrasp_core::{Mesh, Texture};
 use nalgebra::{Point3, Vector3};
-use perception::error::Result;
-use perception::{Mesh, Texture};
 
 /// Faces meeting at a steeper angle than this keep separate normals (a can's rim stays sharp,
 /// its side is shaded smoothly).

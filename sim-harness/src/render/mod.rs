@@ -24,9 +24,9 @@ mod raster;
 mod setup;
 mod shade;
 
+use densegrasp_core::config::Validate;
+use densegrasp_core::{CameraIntrinsics, DataError, Result};
 use nalgebra::{Isometry3, Vector3};
-use perception::error::{PerceptionError, Result};
-use perception::CameraIntrinsics;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -67,7 +67,7 @@ impl Default for Light {
 impl Light {
     pub fn validate(&self) -> Result<()> {
         if !self.direction.iter().all(|c| c.is_finite()) || self.direction.norm() == 0.0 {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "light.direction",
                 format!(
                     "must be a finite non-zero vector, got {:?}",
@@ -77,7 +77,7 @@ impl Light {
         }
         for (name, v) in [("ambient", self.ambient), ("diffuse", self.diffuse)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!("light.{name}"),
                     format!("must be finite and >= 0, got {v}"),
                 ));
@@ -117,9 +117,9 @@ pub struct Renderer {
 impl Renderer {
     /// A renderer for `camera`, drawing nothing closer than `near` metres.
     pub fn new(camera: CameraIntrinsics, near: f64) -> Result<Self> {
-        camera.validate()?;
+        camera.validate().map_err(|e| e.within("camera"))?;
         if !(near.is_finite() && near > 0.0) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "render.near",
                 format!("near plane must be finite and > 0 m, got {near}"),
             ));
@@ -274,7 +274,7 @@ impl Band<'_> {
 fn validate_instances(instances: &[Instance]) -> Result<()> {
     for (k, inst) in instances.iter().enumerate() {
         if inst.id == 0 {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("instances[{k}].id"),
                 "instance id 0 is reserved for the background",
             ));
@@ -283,7 +283,7 @@ fn validate_instances(instances: &[Instance]) -> Result<()> {
         let finite = iso.translation.vector.iter().all(|c| c.is_finite())
             && iso.rotation.coords.iter().all(|c| c.is_finite());
         if !finite {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("instances[{k}].model_to_camera"),
                 "pose contains NaN or infinity",
             ));
@@ -294,8 +294,8 @@ fn validate_instances(instances: &[Instance]) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    use densegrasp_core::Mesh;
     use nalgebra::Point3;
-    use perception::Mesh;
 
     use super::*;
 

@@ -3,8 +3,8 @@
 //! [`RasterTri`] (exact fixed-point coverage) and [`ShadeTri`] (perspective-correct depth and
 //! barycentrics from the unclipped camera-space triangle).
 
+use densegrasp_core::{CameraIntrinsics, Texture};
 use nalgebra::{Point3, Vector3};
-use perception::{CameraIntrinsics, Texture};
 use rayon::prelude::*;
 
 use super::mesh::Albedo;

@@ -1,7 +1,7 @@
 //! The head camera's pose: world-from-camera, OpenCV optical axes (x right, y down, z forward).
 
+use densegrasp_core::{CameraIntrinsics, FieldError};
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use perception::CameraIntrinsics;
 
 use super::config::CameraConfig;
 use super::SceneError;
@@ -55,14 +55,14 @@ pub fn check_camera_sees_table(
             };
             let in_camera = choice.world_from_camera().inverse() * table_centre;
             if intrinsics.pixel_of(&in_camera).is_none() {
-                return Err(SceneError::config(
+                return Err(SceneError::from(FieldError::new(
                     "camera.pan_offset_deg",
                     format!(
                         "a head turned {pan_deg}° away from the table centre cannot see the table \
                          (the centre falls outside the {}×{} image)",
                         intrinsics.width, intrinsics.height
                     ),
-                ));
+                )));
             }
         }
     }

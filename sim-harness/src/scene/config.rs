@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::SceneError;
+use densegrasp_core::config::{at_least_one, non_negative, positive, Validate};
+use densegrasp_core::FieldError;
 
 /// A closed interval `[min, max]` of a random quantity.
 pub type Interval = [f64; 2];
@@ -114,9 +115,9 @@ impl Default for SceneConfig {
     }
 }
 
-impl SceneConfig {
-    /// Checks every field; errors name it (`scene.camera.tilt_deg`, …).
-    pub fn validate(&self) -> Result<(), SceneError> {
+impl Validate for SceneConfig {
+    /// Checks every field; errors name it (`camera.tilt_deg`, …).
+    fn validate(&self) -> Result<(), FieldError> {
         let t = &self.table;
         for (field, v) in [
             ("table.size[0]", t.size[0]),
@@ -131,7 +132,7 @@ impl SceneConfig {
         positive("camera.distance", c.distance[0])?;
         interval("camera.tilt_deg", c.tilt_deg)?;
         if c.tilt_deg[0] <= 0.0 || c.tilt_deg[1] >= 90.0 {
-            return Err(SceneError::config(
+            return Err(FieldError::new(
                 "camera.tilt_deg",
                 format!(
                     "{:?}: the camera must look down at the table (0° < tilt < 90°); at or below \
@@ -148,7 +149,7 @@ impl SceneConfig {
             ("distractors_per_scene", self.distractors_per_scene),
         ] {
             if lo > hi {
-                return Err(SceneError::config(field, format!("min {lo} > max {hi}")));
+                return Err(FieldError::new(field, format!("min {lo} > max {hi}")));
             }
         }
         let l = &self.lighting;
@@ -158,43 +159,15 @@ impl SceneConfig {
         non_negative("lighting.ambient", l.ambient[0])?;
         non_negative("lighting.diffuse", l.diffuse[0])?;
         non_negative("placement.edge_margin", self.placement.edge_margin)?;
-        if self.placement.max_attempts == 0 {
-            return Err(SceneError::config(
-                "placement.max_attempts",
-                "must be at least 1",
-            ));
-        }
-        Ok(())
+        at_least_one("placement.max_attempts", self.placement.max_attempts)
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), SceneError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(SceneError::config(
-            field,
-            format!("must be finite and > 0, got {v}"),
-        ))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<(), SceneError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(SceneError::config(
-            field,
-            format!("must be finite and >= 0, got {v}"),
-        ))
-    }
-}
-
-fn interval(field: &str, [lo, hi]: Interval) -> Result<(), SceneError> {
+fn interval(field: &str, [lo, hi]: Interval) -> Result<(), FieldError> {
     if lo.is_finite() && hi.is_finite() && lo <= hi {
         Ok(())
     } else {
-        Err(SceneError::config(
+        Err(FieldError::new(
             field,
             format!("[{lo}, {hi}] is not an interval"),
         ))

@@ -31,7 +31,7 @@ struct Piece<'b> {
 impl<'b> Piece<'b> {
     fn new(body: &'b RigidBody, annotated: bool) -> Self {
         let points = body.hull.points();
-        let centre = perception::Aabb::from_points(points).center();
+        let centre = densegrasp_core::Aabb::from_points(points).center();
         let radius = points
             .iter()
             .map(|p| (p - centre).norm())

@@ -16,9 +16,10 @@ mod config;
 mod layout;
 pub mod resting;
 
+use densegrasp_core::config::Validate;
+use densegrasp_core::{CameraIntrinsics, DataError, FieldError, Mesh};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::intersection_test;
-use perception::{CameraIntrinsics, Mesh, PerceptionError};
 use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -34,8 +35,6 @@ pub use resting::{RestingFace, RigidBody};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("scene config: field `{field}`: {message}")]
-    Config { field: String, message: String },
     #[error(
         "field `table.size`: the {size_x}×{size_y} m table is too small for {objects} objects: \
          object {obj_id} found no free place in {attempts} attempts"
@@ -48,15 +47,12 @@ pub enum SceneError {
         attempts: usize,
     },
     #[error(transparent)]
-    Perception(#[from] PerceptionError),
+    Data(#[from] DataError),
 }
 
-impl SceneError {
-    pub fn config(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self::Config {
-            field: field.into(),
-            message: message.into(),
-        }
+impl From<FieldError> for SceneError {
+    fn from(e: FieldError) -> Self {
+        Self::Data(e.into())
     }
 }
 
@@ -117,25 +113,25 @@ impl SceneBuilder {
         intrinsics: CameraIntrinsics,
     ) -> Result<Self, SceneError> {
         config.validate()?;
-        intrinsics.validate()?;
+        intrinsics.validate().map_err(|e| e.within("camera"))?;
         check_camera_sees_table(&config.camera, &intrinsics, table_centre(&config.table))?;
         if config.objects_per_scene[1] > catalog.objects.len() {
-            return Err(SceneError::config(
+            return Err(SceneError::from(FieldError::new(
                 "objects_per_scene",
                 format!(
                     "up to {} distinct objects asked, the catalog has {}",
                     config.objects_per_scene[1],
                     catalog.objects.len()
                 ),
-            ));
+            )));
         }
         if config.distractors_per_scene[1] > 0 && catalog.distractors.is_empty() {
-            return Err(SceneError::config(
+            return Err(SceneError::from(FieldError::new(
                 "distractors_per_scene",
                 "the catalog has no distractors",
-            ));
+            )));
         }
-        let bodies = |models: &[perception::ObjectModel]| {
+        let bodies = |models: &[densegrasp_core::ObjectModel]| {
             models
                 .iter()
                 .map(RigidBody::of)
@@ -337,7 +333,7 @@ pub fn table_centre(table: &TableConfig) -> Point3<f64> {
 /// Horizontal extent (min, max) of the hull rotated by `rotation`, relative to the origin.
 fn footprint(body: &RigidBody, rotation: &UnitQuaternion<f64>) -> (Point3<f64>, Point3<f64>) {
     let rotated: Vec<Point3<f64>> = body.hull.points().iter().map(|p| rotation * p).collect();
-    let aabb = perception::Aabb::from_points(&rotated);
+    let aabb = densegrasp_core::Aabb::from_points(&rotated);
     (aabb.min, aabb.max)
 }
 

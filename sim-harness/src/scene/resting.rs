@@ -3,9 +3,9 @@
 //! An object at rest on a table touches it with a face of its convex hull; the rest is stable
 //! when the centre of mass projects (along the face normal) strictly inside that face.
 
+use densegrasp_core::{FieldError, Mesh, ObjectModel};
 use nalgebra::{Point2, Point3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::ConvexPolyhedron;
-use perception::{Mesh, ObjectModel};
 
 use super::SceneError;
 
@@ -41,18 +41,18 @@ pub struct RigidBody {
 impl RigidBody {
     pub fn of(model: &ObjectModel) -> Result<Self, SceneError> {
         let hull = ConvexPolyhedron::from_convex_hull(&model.mesh.positions).ok_or_else(|| {
-            SceneError::config(
+            SceneError::from(FieldError::new(
                 format!("objects[{}].mesh", model.name),
                 "the mesh is flat or degenerate: no convex hull",
-            )
+            ))
         })?;
         let centre_of_mass = centre_of_mass(&model.mesh);
         let stable_faces = stable_faces(&hull, &centre_of_mass);
         if stable_faces.is_empty() {
-            return Err(SceneError::config(
+            return Err(SceneError::from(FieldError::new(
                 format!("objects[{}].mesh", model.name),
                 "no stable resting face (centre of mass outside every hull face)",
-            ));
+            )));
         }
         Ok(Self {
             obj_id: model.id,

@@ -1,11 +1,9 @@
 //! The synthesis config (`configs/synth.yaml`): camera, objects, scenes, sensor, splits.
 
-use std::path::{Path, PathBuf};
-
-use perception::CameraIntrinsics;
+use densegrasp_core::config::{at_least_one, positive, Validate};
+use densegrasp_core::{CameraIntrinsics, FieldError};
 use serde::{Deserialize, Serialize};
 
-use super::SynthError;
 use crate::catalog::CatalogConfig;
 use crate::scene::SceneConfig;
 use crate::sensor::XtionConfig;
@@ -34,54 +32,22 @@ pub struct SynthConfig {
 }
 
 impl SynthConfig {
-    /// Reads and checks a config file; errors name the file and the field.
-    pub fn load(path: &Path) -> Result<Self, SynthError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let config: Self = serde_saphyr::from_str(&text).map_err(|e| SynthError::Config {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        config.validate().map_err(|e| e.in_file(path))?;
-        Ok(config)
-    }
-
-    pub fn to_yaml(&self) -> Result<String, SynthError> {
-        serde_saphyr::to_string(self).map_err(|e| SynthError::Config {
-            path: PathBuf::from("synth_config.yaml"),
-            message: e.to_string(),
-        })
-    }
-
     /// Scenes of (train, test).
     pub fn split_sizes(&self) -> (usize, usize) {
         let test =
             ((self.scenes as f64 * self.test_fraction).round() as usize).clamp(1, self.scenes);
         (self.scenes - test, test)
     }
+}
 
-    pub fn validate(&self) -> Result<(), SynthError> {
-        let invalid = |field: &str, message: String| SynthError::Field {
-            field: field.to_string(),
-            message,
-        };
-        self.camera.validate()?;
-        if !(self.depth_scale.is_finite() && self.depth_scale > 0.0) {
-            return Err(invalid(
-                "depth_scale",
-                format!("must be > 0 mm, got {}", self.depth_scale),
-            ));
-        }
-        if !(self.near.is_finite() && self.near > 0.0) {
-            return Err(invalid("near", format!("must be > 0 m, got {}", self.near)));
-        }
-        if self.views_per_scene == 0 {
-            return Err(invalid("views_per_scene", "must be at least 1".into()));
-        }
+impl Validate for SynthConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        self.camera.validate().map_err(|e| e.within("camera"))?;
+        positive("depth_scale", self.depth_scale)?;
+        positive("near", self.near)?;
+        at_least_one("views_per_scene", self.views_per_scene)?;
         if self.scenes < 2 {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "scenes",
                 format!(
                     "{} scenes cannot fill a train and a test split",
@@ -90,19 +56,18 @@ impl SynthConfig {
             ));
         }
         if !(0.0..1.0).contains(&self.test_fraction) {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "test_fraction",
                 format!("must lie in [0, 1), got {}", self.test_fraction),
             ));
         }
         if self.train_split == self.test_split {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "test_split",
                 format!("same name as train_split (`{}`)", self.test_split),
             ));
         }
-        self.sensor.validate("sensor")?;
-        self.scene.validate()?;
-        Ok(())
+        self.sensor.validate().map_err(|e| e.within("sensor"))?;
+        self.scene.validate().map_err(|e| e.within("scene"))
     }
 }

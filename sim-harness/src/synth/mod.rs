@@ -17,11 +17,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use densegrasp_core::config::{write_yaml, Validate};
+use densegrasp_core::{mix, write_atomic, DataError, FieldError, ObjectModel, RgbdFrame};
 use indicatif::ProgressBar;
 use perception::bop::{
     CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists, ImageRecord, InstanceMasks,
 };
-use perception::{ObjectModel, PerceptionError, RgbdFrame};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -40,10 +41,6 @@ pub const CONFIG_COPY: &str = "synth_config.yaml";
 
 #[derive(Debug, thiserror::Error)]
 pub enum SynthError {
-    #[error("{path}: {message}", path = path.display())]
-    Config { path: PathBuf, message: String },
-    #[error("synth config: field `{field}`: {message}")]
-    Field { field: String, message: String },
     #[error("{path}: {source}", path = path.display())]
     Io {
         path: PathBuf,
@@ -55,21 +52,12 @@ pub enum SynthError {
     #[error(transparent)]
     Scene(#[from] SceneError),
     #[error(transparent)]
-    Perception(#[from] PerceptionError),
+    Data(#[from] DataError),
 }
 
-impl SynthError {
-    /// The same error, said to come from the config file `path` where it is about a field.
-    pub fn in_file(self, path: &Path) -> Self {
-        let message = match &self {
-            Self::Field { .. } | Self::Scene(SceneError::Config { .. }) => self.to_string(),
-            Self::Perception(PerceptionError::Invalid { .. }) => self.to_string(),
-            _ => return self,
-        };
-        Self::Config {
-            path: path.to_path_buf(),
-            message,
-        }
+impl From<FieldError> for SynthError {
+    fn from(e: FieldError) -> Self {
+        Self::Data(e.into())
     }
 }
 
@@ -170,7 +158,7 @@ impl Synthesizer {
         let meshes = catalog
             .all()
             .map(|m| Ok((m.id, RenderMesh::new(&m.mesh, &m.name)?)))
-            .collect::<Result<_, PerceptionError>>()?;
+            .collect::<Result<_, DataError>>()?;
         Ok(Self {
             config,
             catalog,
@@ -240,13 +228,11 @@ impl Synthesizer {
                 .join(&split)
                 .join(perception::bop::scene_dir_name(scene_id))
                 .join(SCENE_OCCLUSION);
-            let json = serde_json::to_vec_pretty(&occlusion).map_err(|e| SynthError::Config {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            perception::atomic::write_atomic(&path, &json)?;
+            let json = serde_json::to_vec_pretty(&occlusion)
+                .map_err(|e| DataError::format(&path, "(document)", e.to_string()))?;
+            write_atomic(&path, &json)?;
         }
-        perception::atomic::write_atomic(root.join(CONFIG_COPY), config.to_yaml()?.as_bytes())?;
+        write_yaml(&root.join(CONFIG_COPY), config)?;
         Ok(SynthReport {
             root,
             frames: (n_train + n_test) * config.views_per_scene,
@@ -310,9 +296,11 @@ impl Synthesizer {
             id: 0,
         }));
         for (k, inst) in instances.iter_mut().enumerate() {
-            inst.id = u16::try_from(k + 1).map_err(|_| SynthError::Field {
-                field: "scene.distractors_per_scene".into(),
-                message: "more than 65535 instances in one view".into(),
+            inst.id = u16::try_from(k + 1).map_err(|_| {
+                FieldError::new(
+                    "scene.distractors_per_scene",
+                    "more than 65535 instances in one view",
+                )
             })?;
         }
         let light = scene.light_in(&world_from_camera);
@@ -368,16 +356,6 @@ impl Synthesizer {
 /// Seed of scene `scene_id` of split `split_index`: distinct streams per split.
 fn scene_seed(seed: u64, split_index: u64, scene_id: u32) -> u64 {
     mix(mix(seed, split_index), u64::from(scene_id))
-}
-
-/// SplitMix64 finaliser of `a` combined with `b`: well-spread, deterministic sub-seeds.
-fn mix(a: u64, b: u64) -> u64 {
-    let mut z = a ^ b
-        .wrapping_add(0x9E37_79B9_7F4A_7C15)
-        .wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 fn sibling(path: &Path, suffix: &str) -> PathBuf {

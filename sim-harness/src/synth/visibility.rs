@@ -1,7 +1,7 @@
 //! How much of an instance is seen: the paper's invisible surface percentage.
 
+use densegrasp_core::{CameraIntrinsics, ObjectModel};
 use nalgebra::Isometry3;
-use perception::{CameraIntrinsics, ObjectModel};
 
 /// A model point counts as invisible when its depth and the measured depth differ by more
 /// than this (DenseFusion's occlusion measure), metres.

@@ -2,18 +2,21 @@
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
-use crate::error::{PerceptionError, Result};
+use crate::error::{DataError, Result};
 
 /// The pose of an object's model frame in the camera frame (BOP's m2c), with a score.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObjectPose {
+    /// BOP object id.
     pub obj_id: u32,
+    /// model → camera.
     pub pose: Isometry3<f64>,
     /// Confidence in [0, 1] (1 for ground truth).
     pub score: f64,
 }
 
 impl ObjectPose {
+    /// A checked pose.
     pub fn new(obj_id: u32, pose: Isometry3<f64>, score: f64) -> Result<Self> {
         let p = Self {
             obj_id,
@@ -24,23 +27,31 @@ impl ObjectPose {
         Ok(p)
     }
 
+    /// Rejects non-finite entries and a non-finite score.
     pub fn validate(&self) -> Result<()> {
-        let finite = self.pose.translation.vector.iter().all(|v| v.is_finite())
-            && self.pose.rotation.coords.iter().all(|v| v.is_finite());
-        if !finite {
-            return Err(PerceptionError::invalid(
+        if !isometry_is_finite(&self.pose) {
+            return Err(DataError::invalid(
                 format!("pose[obj {}]", self.obj_id),
                 "pose contains NaN or infinity",
             ));
         }
         if !self.score.is_finite() {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("pose[obj {}].score", self.obj_id),
                 "score is not finite",
             ));
         }
         Ok(())
     }
+}
+
+/// Whether every entry of the pose (translation and quaternion) is finite.
+pub fn isometry_is_finite(pose: &Isometry3<f64>) -> bool {
+    pose.translation
+        .vector
+        .iter()
+        .chain(pose.rotation.coords.iter())
+        .all(|v| v.is_finite())
 }
 
 /// Quaternion (w, x, y, z) — the serialised order everywhere in the project.
@@ -52,7 +63,7 @@ pub fn quaternion_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
 pub fn quaternion_from_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
     let raw = Quaternion::new(q[0], q[1], q[2], q[3]);
     if !q.iter().all(|v| v.is_finite()) || raw.norm() < 1e-12 {
-        return Err(PerceptionError::invalid(
+        return Err(DataError::invalid(
             "quaternion",
             format!("{q:?} is not a rotation"),
         ));

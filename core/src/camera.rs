@@ -9,15 +9,23 @@
 use nalgebra::{Matrix3, Point2, Point3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PerceptionError, Result};
+use crate::config::Validate;
+use crate::error::FieldError;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Pinhole intrinsics of a registered colour and depth camera, pixels.
 pub struct CameraIntrinsics {
+    /// Image width.
     pub width: u32,
+    /// Image height.
     pub height: u32,
+    /// Focal length along x.
     pub fx: f64,
+    /// Focal length along y.
     pub fy: f64,
+    /// Principal point, column.
     pub cx: f64,
+    /// Principal point, row.
     pub cy: f64,
 }
 
@@ -36,37 +44,6 @@ impl CameraIntrinsics {
         }
     }
 
-    /// Checks that the values describe a usable camera.
-    pub fn validate(&self) -> Result<()> {
-        let finite_positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(PerceptionError::invalid(
-                    format!("camera.{name}"),
-                    format!("must be finite and > 0, got {v}"),
-                ))
-            }
-        };
-        finite_positive("fx", self.fx)?;
-        finite_positive("fy", self.fy)?;
-        if self.width == 0 || self.height == 0 {
-            return Err(PerceptionError::invalid(
-                "camera.width/height",
-                format!("image size {}x{} is empty", self.width, self.height),
-            ));
-        }
-        for (name, v, limit) in [("cx", self.cx, self.width), ("cy", self.cy, self.height)] {
-            if !v.is_finite() || v < 0.0 || v > f64::from(limit) {
-                return Err(PerceptionError::invalid(
-                    format!("camera.{name}"),
-                    format!("principal point {v} lies outside the image (0..{limit})"),
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// Builds intrinsics from a row-major 3×3 K matrix (BOP's `cam_K`).
     pub fn from_k_row_major(k: &[f64; 9], width: u32, height: u32) -> Self {
         Self {
@@ -79,10 +56,12 @@ impl CameraIntrinsics {
         }
     }
 
+    /// The K matrix, row-major (BOP's `cam_K`).
     pub fn k_row_major(&self) -> [f64; 9] {
         [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
     }
 
+    /// The K matrix.
     pub fn matrix(&self) -> Matrix3<f64> {
         Matrix3::from_row_slice(&self.k_row_major())
     }
@@ -118,8 +97,42 @@ impl CameraIntrinsics {
         }
     }
 
+    /// Pixels in one image.
     pub fn pixel_count(&self) -> usize {
         self.width as usize * self.height as usize
+    }
+}
+
+impl Validate for CameraIntrinsics {
+    /// Checks that the values describe a usable camera.
+    fn validate(&self) -> Result<(), FieldError> {
+        let finite_positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(FieldError::new(
+                    name,
+                    format!("must be finite and > 0, got {v}"),
+                ))
+            }
+        };
+        finite_positive("fx", self.fx)?;
+        finite_positive("fy", self.fy)?;
+        if self.width == 0 || self.height == 0 {
+            return Err(FieldError::new(
+                "width/height",
+                format!("image size {}x{} is empty", self.width, self.height),
+            ));
+        }
+        for (name, v, limit) in [("cx", self.cx, self.width), ("cy", self.cy, self.height)] {
+            if !v.is_finite() || v < 0.0 || v > f64::from(limit) {
+                return Err(FieldError::new(
+                    name,
+                    format!("principal point {v} lies outside the image (0..{limit})"),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

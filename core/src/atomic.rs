@@ -1,12 +1,12 @@
 //! Atomic file output: a reader sees either the old file or the complete new one, never a
-//! half-written file (DESIGN.md §2). Every writer in the workspace goes through here.
+//! half-written file. Every writer in the workspace goes through here.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::error::{PerceptionError, Result};
+use crate::error::{DataError, Result};
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename (a rename
 /// within one file system is atomic). The folder must exist. The data is not fsync'ed: this
@@ -21,7 +21,7 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
     written.map_err(|e| {
         // Best effort: the temporary file is ours, and useless after a failure.
         let _ = fs::remove_file(&tmp);
-        PerceptionError::io(path, e)
+        DataError::io(path, e)
     })
 }
 
@@ -30,7 +30,7 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
 fn temporary_sibling(path: &Path) -> Result<PathBuf> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = path.file_name().ok_or_else(|| {
-        PerceptionError::io(
+        DataError::io(
             path,
             std::io::Error::new(std::io::ErrorKind::InvalidInput, "path has no file name"),
         )

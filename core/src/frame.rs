@@ -1,14 +1,18 @@
 //! An RGB-D frame: 8-bit RGB and metric depth on the same pixel grid.
 
 use crate::camera::CameraIntrinsics;
-use crate::error::{PerceptionError, Result};
+use crate::config::Validate;
+use crate::error::{DataError, Result};
 
 /// Row-major images; `rgb` holds 3 bytes per pixel, `depth` metres per pixel with 0 meaning
 /// "no measurement".
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbdFrame {
+    /// The camera both images come from.
     pub intrinsics: CameraIntrinsics,
+    /// Colour, 3 bytes per pixel.
     pub rgb: Vec<u8>,
+    /// Depth, metres (0: no measurement).
     pub depth: Vec<f32>,
 }
 
@@ -24,19 +28,22 @@ impl RgbdFrame {
         Ok(frame)
     }
 
+    /// Image width, pixels.
     pub fn width(&self) -> u32 {
         self.intrinsics.width
     }
 
+    /// Image height, pixels.
     pub fn height(&self) -> u32 {
         self.intrinsics.height
     }
 
+    /// Checks the sizes against the intrinsics and every depth value.
     pub fn validate(&self) -> Result<()> {
-        self.intrinsics.validate()?;
+        self.intrinsics.validate().map_err(|e| e.within("camera"))?;
         let n = self.intrinsics.pixel_count();
         if self.rgb.len() != 3 * n {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "frame.rgb",
                 format!(
                     "{} bytes do not match the {}x{} intrinsics ({} expected)",
@@ -48,7 +55,7 @@ impl RgbdFrame {
             ));
         }
         if self.depth.len() != n {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "frame.depth",
                 format!(
                     "{} values do not match the {}x{} intrinsics",
@@ -59,7 +66,7 @@ impl RgbdFrame {
             ));
         }
         if let Some(i) = self.depth.iter().position(|d| !d.is_finite() || *d < 0.0) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 "frame.depth",
                 format!(
                     "pixel ({}, {}) holds {} (depth must be finite and >= 0)",
@@ -72,18 +79,15 @@ impl RgbdFrame {
         Ok(())
     }
 
+    /// Depth at pixel (u, v), metres.
     pub fn depth_at(&self, u: u32, v: u32) -> f32 {
         self.depth[v as usize * self.intrinsics.width as usize + u as usize]
     }
 
+    /// Colour at pixel (u, v).
     pub fn rgb_at(&self, u: u32, v: u32) -> [u8; 3] {
         let i = 3 * (v as usize * self.intrinsics.width as usize + u as usize);
         [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
-    }
-
-    /// Share of pixels with a depth measurement.
-    pub fn valid_depth_fraction(&self) -> f64 {
-        self.depth.iter().filter(|d| **d > 0.0).count() as f64 / self.depth.len().max(1) as f64
     }
 }
 

@@ -7,14 +7,17 @@ use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{PerceptionError, Result};
-use crate::object::Aabb;
+use crate::aabb::Aabb;
+use crate::error::{DataError, Result};
 
 /// An RGB texture, row-major, row 0 at the top (image convention; UV v = 0 is the bottom row).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
+    /// Row-major texels, 3 bytes each.
     pub rgb: Vec<u8>,
 }
 
@@ -33,12 +36,15 @@ impl Texture {
 /// A triangle mesh in metres. Triangles are counter-clockwise seen from outside.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions, metres.
     pub positions: Vec<Point3<f64>>,
+    /// Vertex indices, counter-clockwise seen from outside.
     pub triangles: Vec<[u32; 3]>,
     /// Per-vertex colour, if the mesh has one.
     pub colors: Option<Vec<[u8; 3]>>,
     /// Per-vertex texture coordinates; meaningful together with `texture`.
     pub uvs: Option<Vec<[f32; 2]>>,
+    /// Texture the UVs sample, shared between meshes.
     pub texture: Option<Arc<Texture>>,
 }
 
@@ -85,7 +91,7 @@ impl Mesh {
     /// Checks indices, finiteness and attribute lengths; `name` prefixes the field in errors.
     pub fn validate(&self, name: &str) -> Result<()> {
         if self.triangles.is_empty() {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.triangles"),
                 "mesh has no triangles",
             ));
@@ -95,7 +101,7 @@ impl Mesh {
             .iter()
             .position(|p| !p.coords.iter().all(|c| c.is_finite()))
         {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.positions[{i}]"),
                 "vertex is not finite",
             ));
@@ -106,13 +112,13 @@ impl Mesh {
             .iter()
             .position(|t| t.iter().any(|&i| i >= n))
         {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.triangles[{t}]"),
                 format!("index out of range (mesh has {n} vertices)"),
             ));
         }
         let check_len = |field: &str, len: Option<usize>| match len {
-            Some(l) if l != self.positions.len() => Err(PerceptionError::invalid(
+            Some(l) if l != self.positions.len() => Err(DataError::invalid(
                 format!("{name}.{field}"),
                 format!("{l} entries for {} vertices", self.positions.len()),
             )),
@@ -121,7 +127,7 @@ impl Mesh {
         check_len("colors", self.colors.as_ref().map(Vec::len))?;
         check_len("uvs", self.uvs.as_ref().map(Vec::len))?;
         if self.texture.is_some() && self.uvs.is_none() {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.uvs"),
                 "a texture needs texture coordinates",
             ));
@@ -152,7 +158,7 @@ impl Mesh {
             let reverse = directed.get(&(b, a)).copied().unwrap_or(0);
             if count != 1 || reverse != 1 {
                 let p = self.positions[a as usize];
-                return Err(PerceptionError::invalid(
+                return Err(DataError::invalid(
                     format!("{name}.triangles"),
                     format!(
                         "not watertight: edge at ({:.4}, {:.4}, {:.4}) is used {count}× forward and {reverse}× backward",
@@ -177,10 +183,12 @@ impl Mesh {
             .collect()
     }
 
+    /// The vertices' bounding box.
     pub fn aabb(&self) -> Aabb {
         Aabb::from_points(&self.positions)
     }
 
+    /// The corners of triangle `t`.
     pub fn triangle(&self, t: usize) -> [Point3<f64>; 3] {
         let [a, b, c] = self.triangles[t];
         [
@@ -199,6 +207,7 @@ impl Mesh {
             .unwrap_or_else(Vector3::zeros)
     }
 
+    /// Total triangle area, m².
     pub fn surface_area(&self) -> f64 {
         (0..self.triangles.len())
             .map(|t| {
@@ -267,26 +276,6 @@ impl Mesh {
             (Some(tex), Some(uv), _) => tex.sample(uv[i][0], uv[i][1]),
             (_, _, Some(c)) => c[i],
             _ => [128, 128, 128],
-        }
-    }
-
-    /// Appends another mesh (its attributes must be of the same kind).
-    pub fn append(&mut self, other: &Mesh) {
-        let offset = self.positions.len() as u32;
-        self.positions.extend_from_slice(&other.positions);
-        self.triangles.extend(
-            other
-                .triangles
-                .iter()
-                .map(|t| [t[0] + offset, t[1] + offset, t[2] + offset]),
-        );
-        match (&mut self.colors, &other.colors) {
-            (Some(a), Some(b)) => a.extend_from_slice(b),
-            (a, _) => *a = None,
-        }
-        match (&mut self.uvs, &other.uvs) {
-            (Some(a), Some(b)) => a.extend_from_slice(b),
-            (a, _) => *a = None,
         }
     }
 

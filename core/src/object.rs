@@ -3,58 +3,35 @@
 use nalgebra::{Isometry3, Point3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PerceptionError, Result};
-use crate::mesh::{farthest_pair_distance, Mesh};
-
-/// Axis-aligned box in the object frame.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Aabb {
-    pub min: Point3<f64>,
-    pub max: Point3<f64>,
-}
-
-impl Aabb {
-    pub fn from_points(points: &[Point3<f64>]) -> Self {
-        let mut min = Point3::from([f64::INFINITY; 3]);
-        let mut max = Point3::from([f64::NEG_INFINITY; 3]);
-        for p in points {
-            for k in 0..3 {
-                min[k] = min[k].min(p[k]);
-                max[k] = max[k].max(p[k]);
-            }
-        }
-        Self { min, max }
-    }
-
-    pub fn size(&self) -> Vector3<f64> {
-        self.max - self.min
-    }
-
-    pub fn center(&self) -> Point3<f64> {
-        nalgebra::center(&self.min, &self.max)
-    }
-}
+use crate::aabb::Aabb;
+use crate::error::{DataError, Result};
+use crate::mesh::Mesh;
 
 /// Rotation symmetry about an axis through `offset` (object frame, metres).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContinuousSymmetry {
+    /// Direction of the axis.
     pub axis: Unit<Vector3<f64>>,
+    /// A point on the axis.
     pub offset: Point3<f64>,
 }
 
 /// The object's symmetries, as BOP declares them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Symmetry {
+    /// Rotations about an axis by any angle.
     pub continuous: Vec<ContinuousSymmetry>,
     /// Transforms T with model(T·x) = model(x), identity excluded.
     pub discrete: Vec<Isometry3<f64>>,
 }
 
 impl Symmetry {
+    /// No symmetry.
     pub fn none() -> Self {
         Self::default()
     }
 
+    /// Rotation symmetry about `axis` through the origin.
     pub fn about_axis(axis: Vector3<f64>) -> Self {
         Self {
             continuous: vec![ContinuousSymmetry {
@@ -76,13 +53,17 @@ impl Symmetry {
 pub struct ObjectModel {
     /// BOP object id (1-based).
     pub id: u32,
+    /// Name, e.g. `011_banana`.
     pub name: String,
+    /// The surface, object frame, metres.
     pub mesh: Mesh,
     /// Surface sample points used by the losses and the metrics.
     pub points: Vec<Point3<f64>>,
     /// Largest distance between two surface points, metres.
     pub diameter: f64,
+    /// Bounding box of the mesh.
     pub bbox: Aabb,
+    /// Symmetries, as BOP declares them.
     pub symmetry: Symmetry,
     /// Mass in kilograms (grasp force checks).
     pub mass: f64,
@@ -102,7 +83,7 @@ impl ObjectModel {
         let name = name.into();
         mesh.validate(&name)?;
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.mass"),
                 format!("must be finite and > 0 kg, got {mass}"),
             ));
@@ -110,7 +91,7 @@ impl ObjectModel {
         let points = mesh.sample_surface(n_points, seed);
         let diameter = mesh.diameter();
         if diameter <= 0.0 {
-            return Err(PerceptionError::invalid(
+            return Err(DataError::invalid(
                 format!("{name}.positions"),
                 "mesh is degenerate (zero extent)",
             ));
@@ -125,11 +106,6 @@ impl ObjectModel {
             symmetry,
             mass,
         })
-    }
-
-    /// Diameter of the evaluation points (BOP computes it this way).
-    pub fn points_diameter(&self) -> f64 {
-        farthest_pair_distance(&self.points)
     }
 }
 

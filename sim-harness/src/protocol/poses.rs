@@ -1,0 +1,43 @@
+//! Where the estimated poses of a run come from: the truth, the truth with noise, or
+//! DenseFusion on the rendered frame.
+
+use std::path::Path;
+
+use densegrasp_core::FieldError;
+use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
+
+use super::config::PoseNoise;
+use super::error::ProtocolError;
+
+/// Where the estimated poses come from during a run.
+pub enum Poses<'a> {
+    Oracle,
+    Noisy(PoseNoise),
+    DenseFusion(&'a mut PoseEstimator),
+}
+
+/// Loads the DenseFusion model folder, with a clear error when it is missing; `depth_fit`
+/// turns on the fit of its poses to the observed depth.
+pub fn load_estimator(
+    dir: &Path,
+    depth_fit: Option<DepthFitConfig>,
+) -> Result<PoseEstimator, ProtocolError> {
+    if !dir.join("manifest.yaml").is_file() {
+        return Err(FieldError::new(
+            "models",
+            format!(
+                "no DenseFusion model in {} (manifest.yaml missing): train and export one, or \
+                 pass `--poses oracle` to run with the true poses",
+                dir.display()
+            ),
+        )
+        .into());
+    }
+    Ok(PoseEstimator::load(
+        dir,
+        RuntimeConfig {
+            depth_fit,
+            ..RuntimeConfig::default()
+        },
+    )?)
+}
