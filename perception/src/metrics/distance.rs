@@ -68,10 +68,12 @@ impl ModelPoints {
         sum / self.points.len() as f64
     }
 
-    /// ADD-S: mean distance from each estimated-posed point to the closest true-posed point.
-    /// Queries run in the model frame: ‖E·x − T·y‖ = ‖T⁻¹E·x − y‖, so one tree serves all poses.
+    /// ADD-S as the YCB-Video toolbox and bop_toolkit (`adi`) compute it: for each model point
+    /// in the true pose, the distance to the nearest model point in the estimated pose,
+    /// averaged. (DenseFusion's training loss runs the other way; it is not this metric.)
+    /// Queries run in the model frame: ‖T·x − E·y‖ = ‖E⁻¹T·x − y‖, so one tree serves all poses.
     pub fn adds(&self, estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> f64 {
-        let relative = truth.inverse() * estimate;
+        let relative = estimate.inverse() * truth;
         let sum: f64 = self
             .points
             .iter()
@@ -128,18 +130,19 @@ mod tests {
             .collect()
     }
 
-    fn adds_brute_force(
+    /// Mean over the points posed by `from` of the distance to the nearest point posed by `to`.
+    fn nearest_mean_brute_force(
         points: &[Point3<f64>],
-        estimate: &Isometry3<f64>,
-        truth: &Isometry3<f64>,
+        from: &Isometry3<f64>,
+        to: &Isometry3<f64>,
     ) -> f64 {
         let sum: f64 = points
             .iter()
             .map(|p| {
-                let e = estimate * p;
+                let a = from * p;
                 points
                     .iter()
-                    .map(|q| (e - truth * q).norm())
+                    .map(|q| (a - to * q).norm())
                     .fold(f64::INFINITY, f64::min)
             })
             .sum();
@@ -174,7 +177,7 @@ mod tests {
     }
 
     #[test]
-    fn kd_tree_adds_equals_brute_force() {
+    fn kd_tree_adds_equals_brute_force_from_the_true_points() {
         let points = random_points(400, 7);
         let model = ModelPoints::new("obj", points.clone()).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -192,9 +195,13 @@ mod tests {
                 Vector3::new(0.2, -0.1, 0.3),
             ) * truth;
             let fast = model.adds(&estimate, &truth);
-            let slow = adds_brute_force(&points, &estimate, &truth);
+            // The toolbox's direction: from each true point to the nearest estimated one.
+            let slow = nearest_mean_brute_force(&points, &truth, &estimate);
             assert!((fast - slow).abs() < 1e-12, "{fast} vs {slow}");
             assert!(fast > 0.0);
+            // The loss's direction gives another value for these poses.
+            let reverse = nearest_mean_brute_force(&points, &estimate, &truth);
+            assert!((fast - reverse).abs() > 1e-6, "{fast} vs {reverse}");
         }
     }
 
