@@ -1,4 +1,4 @@
-//! Issue 4's cross-check: the Rust `densegrasp eval --score` and the trainer's
+//! The evaluators cross-checked: the Rust `densegrasp eval --score` and the trainer's
 //! `densegrasp-train eval --results` score the same BOP results CSV to the same figures
 //! (1e-6), on a small simulator dataset of the built-in objects and the shipped model's points.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps

@@ -123,7 +123,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let record = ImageRecord {
         frame: &f,
         depth_scale: 0.1,
-        world_to_camera: None,
+        camera_from_world: None,
         instances: &gt,
         infos: &infos,
         masks: &masks,
@@ -176,7 +176,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     // One instance below 0.1 m scores AUC 100 in the toolbox's formula, so only the count is
     // checked for the per-pixel column.
     assert_eq!(report["per_pixel"]["all"]["count"].as_u64(), Some(2));
-    for key in ["segmentation", "estimation", "refinement", "total"] {
+    for key in ["segmentation_s", "estimation_s", "refinement_s", "total_s"] {
         assert!(report["timing_s"][key].as_f64().is_some(), "timing_s.{key}");
     }
     let csv = std::fs::read_to_string(&csv_path).unwrap();

@@ -56,8 +56,8 @@ fn oracle_poses_clear_the_tables() {
 #[test]
 fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     // The YCB scans sit at arbitrary angles in their mesh frames: the narrow dimension comes
-    // from their oriented box, not the frame's axes (the mustard bottle lying on its side had
-    // no plan in any configuration when it came from the frame's axes).
+    // from their oriented box, not the frame's axes (from the frame's axes the mustard bottle
+    // lying on its side has no plan in any configuration).
     let dir = Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../shared/assets/ycbv/models"
@@ -122,12 +122,12 @@ fn densefusion_without_a_model_is_a_clear_error() {
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);
-    let mut estimator = load_estimator(
+    let estimator = load_estimator(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models),
         config.depth_fit.clone(),
     )
     .unwrap();
-    let report = run(&config, Poses::DenseFusion(&mut estimator));
+    let report = run(&config, Poses::DenseFusion(Box::new(estimator)));
     assert_eq!(report.attempts, 20);
     let not_found = report.failures[FailureReason::ObjectNotFound.as_str()];
     eprintln!("{}", report.to_markdown());

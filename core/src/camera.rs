@@ -165,14 +165,11 @@ mod tests {
     fn invalid_intrinsics_name_the_field() {
         let mut cam = xtion();
         cam.fx = f64::NAN;
-        let err = cam.validate().unwrap_err().to_string();
-        assert!(err.contains("camera.fx"), "{err}");
+        let err = cam.validate().unwrap_err();
+        assert_eq!(err.field, "fx");
+        assert!(err.within("camera").to_string().contains("camera.fx"));
         let mut cam = xtion();
         cam.cx = 900.0;
-        assert!(cam
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .contains("camera.cx"));
+        assert_eq!(cam.validate().unwrap_err().field, "cx");
     }
 }

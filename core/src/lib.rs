@@ -21,6 +21,7 @@ mod placed;
 mod pose;
 mod seed;
 mod table;
+pub mod testing;
 
 pub use aabb::Aabb;
 pub use atomic::write_atomic;

@@ -5,7 +5,8 @@ use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::closing::{any_perpendicular, ClosingTier};
 use crate::config::CandidateConfig;
-use crate::model::{range, PreparedModel};
+use crate::model::PreparedModel;
+use crate::obb::range;
 
 /// One grasp to check: where the pads' midpoint goes and how the hand is turned.
 #[derive(Clone, Copy, Debug, PartialEq)]

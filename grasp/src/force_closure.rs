@@ -43,7 +43,19 @@ pub enum ClosureFailure {
     #[error("no contact forces within the friction cones hold the load")]
     Infeasible,
     #[error("the cone solver stopped with status {0}")]
-    Solver(String),
+    Solver(SolverFailure),
+}
+
+/// Why the cone solver gave no answer; displayed as the solver's own words.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolverFailure {
+    /// The solver refused the problem's data or settings (its message: clarabel's error
+    /// holds an `io::Error`, so it is neither `Clone` nor `PartialEq`).
+    #[error("{0}")]
+    Setup(String),
+    /// The solver stopped with neither an optimum nor proof of infeasibility.
+    #[error("{0:?}")]
+    Stopped(SolverStatus),
 }
 
 const VARS_PER_CONTACT: usize = 4;
@@ -58,89 +70,147 @@ pub fn min_grip_wrench(
     moment: &Vector3<f64>,
     friction: Friction,
 ) -> Result<ClosureForces, ClosureFailure> {
-    let n_contacts = contacts.len();
-    let n_vars = VARS_PER_CONTACT * n_contacts + 1;
-    let bound = n_vars - 1;
     let tangents: Vec<(Vector3<f64>, Vector3<f64>)> =
         contacts.iter().map(|c| tangent_basis(&c.normal)).collect();
+    let mut program = ConeProgram::new(contacts.len());
+    program.add_equilibrium(contacts, &tangents, centre_of_mass, load, moment);
+    program.add_friction_cones(friction.mu);
+    program.add_force_bounds(friction.torsional);
+    let x = program.solve()?;
+    Ok(read_forces(contacts, &tangents, &x))
+}
 
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    let mut b = Vec::new();
-    // Equilibrium: force rows then moment rows, A·x = −load / 0.
-    for k in 0..6 {
-        let mut row = vec![0.0; n_vars];
-        for (i, c) in contacts.iter().enumerate() {
-            let (ta, tb) = tangents[i];
-            let r = c.point - centre_of_mass;
-            let columns = [c.normal.into_inner(), ta, tb];
-            for (j, dir) in columns.iter().enumerate() {
-                let value = if k < 3 { dir[k] } else { r.cross(dir)[k - 3] };
-                row[VARS_PER_CONTACT * i + j] = value;
-            }
-            if k >= 3 {
-                row[VARS_PER_CONTACT * i + 3] = c.normal[k - 3];
-            }
+/// The cone program under construction: constraint rows `A`, right-hand side `b` and the
+/// cones the slacks `b − A·x` lie in, row blocks in the order of `cones`.
+struct ConeProgram {
+    n_contacts: usize,
+    n_vars: usize,
+    rows: Vec<Vec<f64>>,
+    b: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+impl ConeProgram {
+    /// An empty program over `VARS_PER_CONTACT` variables per contact plus the bound s.
+    fn new(n_contacts: usize) -> Self {
+        Self {
+            n_contacts,
+            n_vars: VARS_PER_CONTACT * n_contacts + 1,
+            rows: Vec::new(),
+            b: Vec::new(),
+            cones: Vec::new(),
         }
-        rows.push(row);
-        b.push(if k < 3 { -load[k] } else { -moment[k - 3] });
     }
-    let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(6)];
-    // Friction cones: s = (μλ, tₐ, tᵦ) ∈ SOC, written as s = b − A·x with b = 0.
-    for i in 0..n_contacts {
-        let base = VARS_PER_CONTACT * i;
-        for (j, scale) in [(0, friction.mu), (1, 1.0), (2, 1.0)] {
-            let mut row = vec![0.0; n_vars];
-            row[base + j] = -scale;
-            rows.push(row);
-            b.push(0.0);
-        }
-        cones.push(SecondOrderConeT(3));
+
+    /// Index of the bound s on every normal force (the last variable).
+    fn bound(&self) -> usize {
+        self.n_vars - 1
     }
-    // Linear inequalities, s = −A·x ≥ 0: λ ≥ 0, s − λ ≥ 0, γλ ∓ τ ≥ 0.
-    for i in 0..n_contacts {
-        let base = VARS_PER_CONTACT * i;
-        let mut push = |entries: &[(usize, f64)]| {
-            let mut row = vec![0.0; n_vars];
-            for &(col, v) in entries {
-                row[col] = -v;
+
+    /// Equilibrium: force rows then moment rows, A·x = −load / −moment (a zero cone of 6).
+    fn add_equilibrium(
+        &mut self,
+        contacts: &[Contact],
+        tangents: &[(Vector3<f64>, Vector3<f64>)],
+        centre_of_mass: &Point3<f64>,
+        load: &Vector3<f64>,
+        moment: &Vector3<f64>,
+    ) {
+        for k in 0..6 {
+            let mut row = vec![0.0; self.n_vars];
+            for (i, c) in contacts.iter().enumerate() {
+                let (ta, tb) = tangents[i];
+                let r = c.point - centre_of_mass;
+                let columns = [c.normal.into_inner(), ta, tb];
+                for (j, dir) in columns.iter().enumerate() {
+                    let value = if k < 3 { dir[k] } else { r.cross(dir)[k - 3] };
+                    row[VARS_PER_CONTACT * i + j] = value;
+                }
+                if k >= 3 {
+                    row[VARS_PER_CONTACT * i + 3] = c.normal[k - 3];
+                }
             }
-            rows.push(row);
-            b.push(0.0);
+            self.rows.push(row);
+            self.b.push(if k < 3 { -load[k] } else { -moment[k - 3] });
+        }
+        self.cones.push(ZeroConeT(6));
+    }
+
+    /// Friction cones: s = (μλ, tₐ, tᵦ) ∈ SOC, written as s = b − A·x with b = 0.
+    fn add_friction_cones(&mut self, mu: f64) {
+        for i in 0..self.n_contacts {
+            let base = VARS_PER_CONTACT * i;
+            for (j, scale) in [(0, mu), (1, 1.0), (2, 1.0)] {
+                let mut row = vec![0.0; self.n_vars];
+                row[base + j] = -scale;
+                self.rows.push(row);
+                self.b.push(0.0);
+            }
+            self.cones.push(SecondOrderConeT(3));
+        }
+    }
+
+    /// Linear inequalities, s = −A·x ≥ 0: λ ≥ 0, s − λ ≥ 0, γλ ∓ τ ≥ 0 (γ = `torsional`).
+    fn add_force_bounds(&mut self, torsional: f64) {
+        let bound = self.bound();
+        for i in 0..self.n_contacts {
+            let base = VARS_PER_CONTACT * i;
+            self.push_nonnegative(&[(base, 1.0)]);
+            self.push_nonnegative(&[(bound, 1.0), (base, -1.0)]);
+            self.push_nonnegative(&[(base, torsional), (base + 3, -1.0)]);
+            self.push_nonnegative(&[(base, torsional), (base + 3, 1.0)]);
+        }
+        self.cones.push(NonnegativeConeT(4 * self.n_contacts));
+    }
+
+    /// One row −Σ vₖ·x_colₖ of a nonnegative cone (b = 0).
+    fn push_nonnegative(&mut self, entries: &[(usize, f64)]) {
+        let mut row = vec![0.0; self.n_vars];
+        for &(col, v) in entries {
+            row[col] = -v;
+        }
+        self.rows.push(row);
+        self.b.push(0.0);
+    }
+
+    /// Minimises the bound s and returns the solution x, or why there is none.
+    fn solve(&self) -> Result<Vec<f64>, ClosureFailure> {
+        let a = CscMatrix::from(&self.rows);
+        let p = CscMatrix::zeros((self.n_vars, self.n_vars));
+        let mut q = vec![0.0; self.n_vars];
+        q[self.bound()] = 1.0;
+        let settings = DefaultSettings {
+            verbose: false,
+            ..DefaultSettings::default()
         };
-        push(&[(base, 1.0)]);
-        push(&[(bound, 1.0), (base, -1.0)]);
-        push(&[(base, friction.torsional), (base + 3, -1.0)]);
-        push(&[(base, friction.torsional), (base + 3, 1.0)]);
-    }
-    cones.push(NonnegativeConeT(4 * n_contacts));
-
-    let a = CscMatrix::from(&rows);
-    let p = CscMatrix::zeros((n_vars, n_vars));
-    let mut q = vec![0.0; n_vars];
-    q[bound] = 1.0;
-    let settings = DefaultSettings {
-        verbose: false,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| ClosureFailure::Solver(e.to_string()))?;
-    solver.solve();
-    let x = &solver.solution.x;
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(ClosureForces {
-            max_normal_force: x[bound],
-            forces: (0..n_contacts)
-                .map(|i| {
-                    let base = VARS_PER_CONTACT * i;
-                    let (ta, tb) = tangents[i];
-                    contacts[i].normal.into_inner() * x[base] + ta * x[base + 1] + tb * x[base + 2]
-                })
-                .collect(),
-        }),
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            Err(ClosureFailure::Infeasible)
+        let mut solver = DefaultSolver::new(&p, &q, &a, &self.b, &self.cones, settings)
+            .map_err(|e| ClosureFailure::Solver(SolverFailure::Setup(e.to_string())))?;
+        solver.solve();
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(solver.solution.x),
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                Err(ClosureFailure::Infeasible)
+            }
+            status => Err(ClosureFailure::Solver(SolverFailure::Stopped(status))),
         }
-        status => Err(ClosureFailure::Solver(format!("{status:?}"))),
+    }
+}
+
+/// The largest normal force (the bound s) and each contact's force, read off a solution.
+fn read_forces(
+    contacts: &[Contact],
+    tangents: &[(Vector3<f64>, Vector3<f64>)],
+    x: &[f64],
+) -> ClosureForces {
+    ClosureForces {
+        max_normal_force: x[VARS_PER_CONTACT * contacts.len()],
+        forces: (0..contacts.len())
+            .map(|i| {
+                let base = VARS_PER_CONTACT * i;
+                let (ta, tb) = tangents[i];
+                contacts[i].normal.into_inner() * x[base] + ta * x[base + 1] + tb * x[base + 2]
+            })
+            .collect(),
     }
 }
 
@@ -183,6 +253,18 @@ mod tests {
             contact([-half_width, 0.0, 0.0], [1.0, 0.0, 0.0]),
             contact([half_width, 0.0, 0.0], [-1.0, 0.0, 0.0]),
         ]
+    }
+
+    #[test]
+    fn solver_failures_read_as_the_solver_words() {
+        // The text ends up in `RejectReason::ClosureSolver`, which reports print.
+        let stopped = ClosureFailure::Solver(SolverFailure::Stopped(SolverStatus::MaxIterations));
+        assert_eq!(
+            stopped.to_string(),
+            "the cone solver stopped with status MaxIterations"
+        );
+        let setup = SolverFailure::Setup("Bad input data: P not square".to_owned());
+        assert_eq!(setup.to_string(), "Bad input data: P not square");
     }
 
     #[test]

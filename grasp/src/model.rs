@@ -5,6 +5,7 @@ use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use parry3d_f64::shape::{SharedShape, TriMesh};
 
 use crate::error::{GraspError, Result};
+use crate::obb::{box_axes, projection_range};
 
 /// Extents below this (metres) make a mesh flat or a point: nothing to grasp or collide with.
 const MIN_EXTENT: f64 = 1e-3;
@@ -57,7 +58,7 @@ impl PreparedModel {
         let symmetry_axis = model.symmetry.continuous.first().map(|s| s.axis);
         let box_axes = hull
             .as_convex_polyhedron()
-            .map_or(Rotation3::identity(), |h| crate::obb::box_axes(h.points()));
+            .map_or(Rotation3::identity(), |h| box_axes(h.points()));
         let centre_of_mass = model
             .mesh
             .volume_centroid()
@@ -87,18 +88,6 @@ impl PreparedModel {
     pub fn box_centre(&self) -> Point3<f64> {
         self.model.mesh.aabb().center()
     }
-}
-
-/// Range of `values` (INFINITY, NEG_INFINITY when empty).
-pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    })
-}
-
-/// (min, max) of the projections of `points` on `dir`.
-pub(crate) fn projection_range(points: &[Point3<f64>], dir: &Vector3<f64>) -> (f64, f64) {
-    range(points.iter().map(|p| p.coords.dot(dir)))
 }
 
 #[cfg(test)]

@@ -1,11 +1,12 @@
-//! The axes of a model's oriented bounding box: the paper's rule reads the narrow dimension
-//! off it. A model made for the catalog has its box along its frame's axes, but a scanned
-//! mesh (YCB, a user's object) sits in its frame at whatever angle the scanner left it, so the
-//! box is searched for: the smallest-volume box, by rotations about its own axes.
+//! Box geometry of point sets: projection ranges, and the axes of a model's oriented
+//! bounding box (the paper's rule reads the narrow dimension off it). Pure geometry on
+//! points, used by `model`; it depends on no other module of the crate.
+//!
+//! A model made for the catalog has its box along its frame's axes, but a scanned mesh (YCB,
+//! a user's object) sits in its frame at whatever angle the scanner left it, so the box is
+//! searched for: the smallest-volume box, by rotations about its own axes.
 
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
-
-use crate::model::projection_range;
 
 /// Search grid over a rotation about one axis (a box repeats every 90°), then refinement.
 const COARSE_STEP_DEG: f64 = 2.0;
@@ -15,6 +16,18 @@ const MAX_ROUNDS: usize = 8;
 /// The model's own frame is kept unless a box at least this much smaller (relative volume)
 /// is found, so catalog models keep their axes exactly.
 const KEEP_OWN_FRAME: f64 = 1e-3;
+
+/// Range of `values` (INFINITY, NEG_INFINITY when empty).
+pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    })
+}
+
+/// (min, max) of the projections of `points` on `dir`.
+pub(crate) fn projection_range(points: &[Point3<f64>], dir: &Vector3<f64>) -> (f64, f64) {
+    range(points.iter().map(|p| p.coords.dot(dir)))
+}
 
 /// Volume of the box along the columns of `axes` that holds `points`.
 fn box_volume(points: &[Point3<f64>], axes: &Rotation3<f64>) -> f64 {

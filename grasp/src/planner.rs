@@ -56,6 +56,9 @@ struct HandChecked {
     prelim_score: f64,
 }
 
+/// An object with its prepared model and world pose.
+type PlacedModel<'a> = (u32, &'a PreparedModel, Isometry3<f64>);
+
 /// Everything about one target that every candidate check reads.
 struct TargetContext<'a> {
     model: &'a PreparedModel,
@@ -104,6 +107,30 @@ impl<'m> GraspPlanner<'m> {
     ) -> Result<PlanReport> {
         scene.validate()?;
         let table = scene.require_table()?;
+        let poses = self.settle_poses(poses, table)?;
+        let model = self.model(target_id)?;
+        let target = target_pose(&poses, target_id)?;
+        let cloud = self.obstacle_points(scene, table, model, &target);
+        let others = self.other_objects(&poses, target_id)?;
+        let ctx = self.target_context(table, model, target, &others, &cloud);
+        let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
+        let mut report = PlanReport {
+            obj_id: target_id,
+            ..PlanReport::default()
+        };
+        self.plan_tiers(&ctx, scene, &reach_env, &mut report);
+        report
+            .plans
+            .sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
+        Ok(report)
+    }
+
+    /// Validates every pose and settles it onto the table top when it is close enough.
+    fn settle_poses(
+        &self,
+        poses: &[WorldObjectPose],
+        table: &Table,
+    ) -> Result<Vec<WorldObjectPose>> {
         let mut settled = Vec::with_capacity(poses.len());
         for p in poses {
             p.validate()?;
@@ -115,30 +142,39 @@ impl<'m> GraspPlanner<'m> {
             );
             settled.push(WorldObjectPose { pose, ..*p });
         }
-        let poses = &settled;
-        let model = self.model(target_id)?;
-        let target = poses
-            .iter()
-            .find(|p| p.obj_id == target_id)
-            .ok_or_else(|| {
-                GraspError::invalid(
-                    "poses",
-                    format!("no pose for the target object {target_id}"),
-                )
-            })?;
-        let cloud = self.obstacle_points(scene, table, model, &target.pose);
-        let others = poses
+        Ok(settled)
+    }
+
+    /// The objects other than the target, with their models and poses, in the poses' order.
+    fn other_objects<'s>(
+        &'s self,
+        poses: &[WorldObjectPose],
+        target_id: u32,
+    ) -> Result<Vec<PlacedModel<'s>>> {
+        poses
             .iter()
             .filter(|p| p.obj_id != target_id)
             .map(|p| Ok((p.obj_id, self.model(p.obj_id)?, p.pose)))
-            .collect::<Result<Vec<_>>>()?;
-        let near_cloud = self.near_target(&cloud, model, &target.pose);
-        let ctx = TargetContext {
+            .collect()
+    }
+
+    /// What the hand checks read: the target and the obstacles near it (table, other
+    /// objects' hulls, the observed points the hand can meet).
+    fn target_context<'s>(
+        &self,
+        table: &Table,
+        model: &'s PreparedModel,
+        pose: Isometry3<f64>,
+        others: &[PlacedModel<'s>],
+        cloud: &[Point3<f64>],
+    ) -> TargetContext<'s> {
+        let near_cloud = self.near_target(cloud, model, &pose);
+        TargetContext {
             model,
-            pose: target.pose,
+            pose,
             obstacles: SceneObstacles::new(
                 table.cuboid(),
-                (model.trimesh(), target.pose),
+                (model.trimesh(), pose),
                 others
                     .iter()
                     .map(|(id, m, pose)| (*id, m.hull.as_ref(), *pose))
@@ -146,32 +182,46 @@ impl<'m> GraspPlanner<'m> {
                 &near_cloud,
                 self.config.checks.cloud_point_radius,
             ),
-        };
-        let reach_env = ReachEnvironment {
+        }
+    }
+
+    /// What the whole-body checks read: the table, every object's hull and the obstacle cloud.
+    fn reach_environment<'e>(
+        &self,
+        table: &'e Table,
+        (target_id, model, pose): PlacedModel,
+        others: &[PlacedModel],
+        cloud: &'e [Point3<f64>],
+    ) -> ReachEnvironment<'e> {
+        ReachEnvironment {
             table,
             others: others
                 .iter()
                 .map(|(id, m, pose)| (*id, m.hull.clone(), *pose))
                 .collect(),
-            target: (target_id, model.hull.clone(), target.pose),
-            cloud: &cloud,
+            target: (target_id, model.hull.clone(), pose),
+            cloud,
             point_radius: self.config.checks.cloud_point_radius,
-        };
+        }
+    }
 
-        let mut report = PlanReport {
-            obj_id: target_id,
-            ..PlanReport::default()
-        };
+    /// The closing-axis tiers in order: a tier too wide for the hand is rejected whole,
+    /// the others planned until one yields a plan.
+    fn plan_tiers(
+        &self,
+        ctx: &TargetContext,
+        scene: &Scene,
+        reach_env: &ReachEnvironment,
+        report: &mut PlanReport,
+    ) {
         let (_, max_opening) = self.hand.opening_range();
         let clearance = self.config.candidates.opening_clearance;
-        for (index, tier) in closing_tiers(model, &target.pose, self.config.candidates.roll_steps)
-            .iter()
-            .enumerate()
-        {
+        let tiers = closing_tiers(ctx.model, &ctx.pose, self.config.candidates.roll_steps);
+        for (index, tier) in tiers.iter().enumerate() {
             let first_id = report.candidates();
             let candidates = tier_candidates(
-                model,
-                &target.pose,
+                ctx.model,
+                &ctx.pose,
                 index,
                 tier,
                 &self.config.candidates,
@@ -182,23 +232,14 @@ impl<'m> GraspPlanner<'m> {
                     extent: tier.extent,
                     max_opening,
                 };
-                report
-                    .rejected
-                    .extend(candidates.into_iter().map(|candidate| Rejection {
-                        candidate,
-                        reason: reason.clone(),
-                    }));
+                reject_all(report, candidates, &reason);
                 continue;
             }
-            self.plan_tier(&ctx, candidates, scene, &reach_env, &mut report);
+            self.plan_tier(ctx, candidates, scene, reach_env, report);
             if !report.plans.is_empty() {
                 break;
             }
         }
-        report
-            .plans
-            .sort_by(|a, b| b.score.total.total_cmp(&a.score.total));
-        Ok(report)
     }
 
     /// One tier's candidates: the cheap target-and-table screen for all, then the scene
@@ -216,6 +257,47 @@ impl<'m> GraspPlanner<'m> {
     ) {
         let checks = &self.config.checks;
         let hand_start = Instant::now();
+        let pending = self.screen_all(ctx, candidates, report);
+        let mut hand_time = hand_start.elapsed();
+        let mut verify_time = Duration::ZERO;
+        let mut checked: Vec<HandChecked> = Vec::new();
+        let mut next = 0;
+        let mut verified = 0;
+        while report.plans.len() < checks.max_plans && verified < checks.max_verified {
+            let bound_left = pending.get(next).map(|s| s.score_bound);
+            // One per thread, verified together.
+            let room = (checks.max_verified - verified).min(rayon::current_num_threads());
+            let ready = take_ready(&mut checked, bound_left, room);
+            if !ready.is_empty() {
+                let verify_start = Instant::now();
+                verified += ready.len();
+                self.verify_batch(ctx, &ready, scene, reach_env, report);
+                verify_time += verify_start.elapsed();
+                continue;
+            }
+            if next == pending.len() {
+                break;
+            }
+            let hand_start = Instant::now();
+            let end = (next + checks.scene_check_batch).min(pending.len());
+            self.check_scene_batch(ctx, &pending[next..end], &mut checked, report);
+            next = end;
+            hand_time += hand_start.elapsed();
+        }
+        report.not_examined += checked.len();
+        report.not_checked += pending.len() - next;
+        report.timing.hand_checks += hand_time.as_secs_f64();
+        report.timing.verification += verify_time.as_secs_f64();
+    }
+
+    /// Screens every candidate in parallel, records the rejected, and returns the rest by
+    /// score bound, highest first.
+    fn screen_all(
+        &self,
+        ctx: &TargetContext,
+        candidates: Vec<Candidate>,
+        report: &mut PlanReport,
+    ) -> Vec<Screened> {
         let screened: Vec<_> = candidates.par_iter().map(|c| self.screen(ctx, c)).collect();
         let mut pending = Vec::new();
         for (candidate, result) in candidates.into_iter().zip(screened) {
@@ -226,78 +308,56 @@ impl<'m> GraspPlanner<'m> {
         }
         // Stable: equal bounds keep the candidates' order.
         pending.sort_by(|a, b| b.score_bound.total_cmp(&a.score_bound));
-        let mut hand_time = hand_start.elapsed();
-        let mut verify_time = Duration::ZERO;
-        let mut checked: Vec<HandChecked> = Vec::new();
-        let mut next = 0;
-        let mut verified = 0;
-        while report.plans.len() < checks.max_plans && verified < checks.max_verified {
-            let bound_left = pending.get(next).map(|s| s.score_bound);
-            // The best checked candidates that no unchecked one can outscore, one per
-            // thread: verified together, taken in score order.
-            let room = (checks.max_verified - verified).min(rayon::current_num_threads());
-            let mut ready = Vec::new();
-            while ready.len() < room {
-                let best = (0..checked.len()).max_by(|&i, &j| {
-                    let (a, b) = (&checked[i], &checked[j]);
-                    // Ties go to the earlier candidate, as a stable sort would order them.
-                    a.prelim_score
-                        .total_cmp(&b.prelim_score)
-                        .then(b.candidate.id.cmp(&a.candidate.id))
-                });
-                match best {
-                    Some(i) if bound_left.is_none_or(|b| checked[i].prelim_score >= b) => {
-                        ready.push(checked.remove(i));
-                    }
-                    _ => break,
-                }
+        pending
+    }
+
+    /// Verifies `ready` in parallel and records, in order, each plan or rejection; plans
+    /// past `max_plans` count as not examined.
+    fn verify_batch(
+        &self,
+        ctx: &TargetContext,
+        ready: &[HandChecked],
+        scene: &Scene,
+        reach_env: &ReachEnvironment,
+        report: &mut PlanReport,
+    ) {
+        let max_plans = self.config.checks.max_plans;
+        let results: Vec<_> = ready
+            .par_iter()
+            .map(|h| self.verify(ctx, h, scene, reach_env))
+            .collect();
+        for (h, result) in ready.iter().zip(results) {
+            match result {
+                // Plans beyond the limit were verified only to keep the threads busy.
+                Ok(_) if report.plans.len() >= max_plans => report.not_examined += 1,
+                Ok(plan) => report.plans.push(plan),
+                Err(reason) => report.rejected.push(Rejection {
+                    candidate: h.candidate,
+                    reason,
+                }),
             }
-            if !ready.is_empty() {
-                let verify_start = Instant::now();
-                verified += ready.len();
-                let results: Vec<_> = ready
-                    .par_iter()
-                    .map(|h| self.verify(ctx, h, scene, reach_env))
-                    .collect();
-                for (h, result) in ready.iter().zip(results) {
-                    match result {
-                        // Plans beyond the limit were verified only to keep the threads busy.
-                        Ok(_) if report.plans.len() >= checks.max_plans => report.not_examined += 1,
-                        Ok(plan) => report.plans.push(plan),
-                        Err(reason) => report.rejected.push(Rejection {
-                            candidate: h.candidate,
-                            reason,
-                        }),
-                    }
-                }
-                verify_time += verify_start.elapsed();
-                continue;
-            }
-            if next == pending.len() {
-                break;
-            }
-            let hand_start = Instant::now();
-            let end = (next + checks.scene_check_batch).min(pending.len());
-            let results: Vec<_> = pending[next..end]
-                .par_iter()
-                .map(|s| self.check_scene(ctx, s))
-                .collect();
-            for (s, result) in pending[next..end].iter().zip(results) {
-                match result {
-                    Ok(h) => checked.push(h),
-                    Err(reason) => report.rejected.push(Rejection {
-                        candidate: s.candidate,
-                        reason,
-                    }),
-                }
-            }
-            next = end;
-            hand_time += hand_start.elapsed();
         }
-        report.not_examined += checked.len();
-        report.not_checked += pending.len() - next;
-        report.timing.hand_checks += hand_time.as_secs_f64();
-        report.timing.verification += verify_time.as_secs_f64();
+    }
+
+    /// Runs the scene checks on `batch` in parallel; the passed join `checked`, the
+    /// rejected the report, in the batch's order.
+    fn check_scene_batch(
+        &self,
+        ctx: &TargetContext,
+        batch: &[Screened],
+        checked: &mut Vec<HandChecked>,
+        report: &mut PlanReport,
+    ) {
+        let results: Vec<_> = batch.par_iter().map(|s| self.check_scene(ctx, s)).collect();
+        for (s, result) in batch.iter().zip(results) {
+            match result {
+                Ok(h) => checked.push(h),
+                Err(reason) => report.rejected.push(Rejection {
+                    candidate: s.candidate,
+                    reason,
+                }),
+            }
+        }
     }
 
     fn model(&self, obj_id: u32) -> Result<&PreparedModel> {
@@ -487,7 +547,7 @@ impl<'m> GraspPlanner<'m> {
         )
         .map_err(|(_, e)| match e {
             ClosureFailure::Infeasible => RejectReason::NoForceClosure,
-            ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s),
+            ClosureFailure::Solver(s) => RejectReason::ClosureSolver(s.to_string()),
         })?;
         let required = force * checks.grip_safety_factor;
         let limit = self.hand.max_grip_force();
@@ -545,4 +605,54 @@ impl<'m> GraspPlanner<'m> {
                 + w.force_margin * force_margin,
         }
     }
+}
+
+/// The settled pose of the target object.
+fn target_pose(poses: &[WorldObjectPose], target_id: u32) -> Result<Isometry3<f64>> {
+    poses
+        .iter()
+        .find(|p| p.obj_id == target_id)
+        .map(|p| p.pose)
+        .ok_or_else(|| {
+            GraspError::invalid(
+                "poses",
+                format!("no pose for the target object {target_id}"),
+            )
+        })
+}
+
+/// Rejects every candidate of `candidates` for the same `reason`.
+fn reject_all(report: &mut PlanReport, candidates: Vec<Candidate>, reason: &RejectReason) {
+    report
+        .rejected
+        .extend(candidates.into_iter().map(|candidate| Rejection {
+            candidate,
+            reason: reason.clone(),
+        }));
+}
+
+/// Takes out of `checked`, best first, up to `room` candidates that no unchecked one can
+/// outscore (`bound_left`: the best bound among the unchecked, if any).
+fn take_ready(
+    checked: &mut Vec<HandChecked>,
+    bound_left: Option<f64>,
+    room: usize,
+) -> Vec<HandChecked> {
+    let mut ready = Vec::new();
+    while ready.len() < room {
+        let best = (0..checked.len()).max_by(|&i, &j| {
+            let (a, b) = (&checked[i], &checked[j]);
+            // Ties go to the earlier candidate, as a stable sort would order them.
+            a.prelim_score
+                .total_cmp(&b.prelim_score)
+                .then(b.candidate.id.cmp(&a.candidate.id))
+        });
+        match best {
+            Some(i) if bound_left.is_none_or(|b| checked[i].prelim_score >= b) => {
+                ready.push(checked.remove(i));
+            }
+            _ => break,
+        }
+    }
+    ready
 }

@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 
 use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
-use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
+use perception::runtime::{DepthFitConfig, NotFound, PoseEstimator, RuntimeConfig};
 
 const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
@@ -158,8 +158,8 @@ fn pipeline_gives_the_analytic_poses_of_both_objects() {
         assert_eq!(det.mask_pixels, if name == "red_cube" { 120 } else { 144 });
     }
     let t = result.timings;
-    assert!(t.segmentation > 0.0 && t.estimation > 0.0 && t.refinement > 0.0);
-    assert!(t.total >= t.segmentation + t.estimation + t.refinement - 1e-9);
+    assert!(t.segmentation_s > 0.0 && t.estimation_s > 0.0 && t.refinement_s > 0.0);
+    assert!(t.total_s >= t.segmentation_s + t.estimation_s + t.refinement_s - 1e-9);
 }
 
 #[test]
@@ -186,7 +186,7 @@ fn given_masks_empty_masks_and_missing_depth_give_reasons() {
     assert!(result.detections[0].result.is_ok());
     assert_eq!(
         result.detections[1].result.as_ref().unwrap_err(),
-        "empty mask"
+        &NotFound::EmptyMask
     );
     for (p, d) in f.depth.iter_mut().enumerate() {
         if red_mask[p] {
@@ -194,11 +194,9 @@ fn given_masks_empty_masks_and_missing_depth_give_reasons() {
         }
     }
     let result = est.estimate_with_masks(&f, &[(1, red_mask)]).unwrap();
-    assert!(result.detections[0]
-        .result
-        .as_ref()
-        .unwrap_err()
-        .contains("no valid depth"));
+    let reason = result.detections[0].result.as_ref().unwrap_err();
+    assert_eq!(reason, &NotFound::NoValidDepth);
+    assert_eq!(reason.to_string(), "no valid depth inside the mask");
     // A mask of the wrong size or an unknown object is a typed error, not a panic.
     let err = est
         .estimate_with_masks(&f, &[(1, vec![true; 10])])
@@ -227,9 +225,17 @@ fn small_segments_are_not_found_with_the_reason() {
     let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
     let result = est.estimate(&frame()).unwrap();
     let reason = result.detections[0].result.as_ref().unwrap_err();
+    assert_eq!(
+        reason,
+        &NotFound::SegmentTooSmall {
+            pixels: 120,
+            min_pixels: 130
+        }
+    );
+    let text = reason.to_string();
     assert!(
-        reason.contains("120 px") && reason.contains("min_mask_pixels 130"),
-        "{reason}"
+        text.contains("120 px") && text.contains("min_mask_pixels 130"),
+        "{text}"
     );
     assert!(result.detections[1].result.is_ok());
 }
@@ -268,7 +274,7 @@ fn the_depth_fit_keeps_the_network_stages_and_scores_every_pose() {
     };
     let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
     let fitted = est.estimate(&frame()).unwrap();
-    assert!(fitted.timings.depth_fit > 0.0);
+    assert!(fitted.timings.depth_fit_s > 0.0);
     for (a, b) in plain.detections.iter().zip(&fitted.detections) {
         let (a, b) = (a.result.as_ref().unwrap(), b.result.as_ref().unwrap());
         assert_eq!(a.depth_fit_score, None);
@@ -291,7 +297,11 @@ fn a_fit_worse_than_the_limit_is_not_found_and_bad_settings_are_refused() {
     let mut est = PoseEstimator::load(&model_dir("ok"), config(strict)).unwrap();
     for det in est.estimate(&frame()).unwrap().detections {
         let reason = det.result.unwrap_err();
-        assert!(reason.contains("depth does not confirm"), "{reason}");
+        assert!(
+            matches!(reason, NotFound::RejectedByDepthFit { .. }),
+            "{reason}"
+        );
+        assert!(reason.to_string().contains("depth does not confirm"));
     }
     let bad = DepthFitConfig {
         max_correspondence: -0.01,

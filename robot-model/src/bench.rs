@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::collision::{CollisionModel, Environment};
 use crate::ik::{IkOptions, WholeBodyIk};
-use crate::model::{RobotModel, HAND_LINK};
+use crate::model::{JointConfig, RobotModel, HAND_LINK};
 
 /// What the benchmark runs; written into its report.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -53,11 +53,48 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
     let ik = WholeBodyIk::new(&robot)
         .unwrap_or_else(|e| unreachable!("the built-in HSR-B has the IK joints (tested): {e}"));
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut times = Vec::with_capacity(config.targets);
-    let mut solutions = Vec::new();
-    let (mut position_max, mut orientation_max) = (0.0_f64, 0.0_f64);
+    let mut solves = solve_random_targets(&robot, &ik, config, &mut rng, &mut progress);
+    let total: f64 = solves.times.iter().sum();
+    solves.times.sort_by(f64::total_cmp);
+    let environment = bench_environment(config.cloud_points, &mut rng);
+    let (checks, check_time) = time_collision_checks(&robot, &solves.solutions, &environment);
+    IkBenchReport {
+        success_rate: solves.solutions.len() as f64 / config.targets.max(1) as f64,
+        solves_per_s: solves.times.len() as f64 / total,
+        median_ms: quantile(&solves.times, 0.5) * 1e3,
+        p99_ms: quantile(&solves.times, 0.99) * 1e3,
+        position_error_mm_max: solves.position_max * 1e3,
+        orientation_error_deg_max: solves.orientation_max.to_degrees(),
+        collision_checks_per_s: checks as f64 / check_time,
+        config: config.clone(),
+    }
+}
+
+/// What the IK runs gave: solve times (seconds, in run order), the solutions, worst errors.
+struct IkSolves {
+    times: Vec<f64>,
+    solutions: Vec<JointConfig>,
+    position_max: f64,
+    orientation_max: f64,
+}
+
+/// Solves IK for the palm pose of `config.targets` random configurations (base within
+/// ±2 m), timing each solve; targets whose FK fails are skipped.
+fn solve_random_targets(
+    robot: &RobotModel,
+    ik: &WholeBodyIk,
+    config: &IkBenchConfig,
+    rng: &mut ChaCha8Rng,
+    progress: &mut impl FnMut(),
+) -> IkSolves {
+    let mut solves = IkSolves {
+        times: Vec::with_capacity(config.targets),
+        solutions: Vec::new(),
+        position_max: 0.0,
+        orientation_max: 0.0,
+    };
     for _ in 0..config.targets {
-        let mut q = robot.random_config(&mut rng);
+        let mut q = robot.random_config(rng);
         q.set("base_x_joint", rng.random_range(-2.0..=2.0));
         q.set("base_y_joint", rng.random_range(-2.0..=2.0));
         let Ok(target) = robot.fk_link(&q, HAND_LINK) else {
@@ -65,25 +102,28 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
         };
         let started = Instant::now();
         let result = ik.solve(&target, &config.ik);
-        times.push(started.elapsed().as_secs_f64());
+        solves.times.push(started.elapsed().as_secs_f64());
         if let Ok(solution) = result {
-            position_max = position_max.max(solution.position_error);
-            orientation_max = orientation_max.max(solution.orientation_error);
-            solutions.push(solution.config);
+            solves.position_max = solves.position_max.max(solution.position_error);
+            solves.orientation_max = solves.orientation_max.max(solution.orientation_error);
+            solves.solutions.push(solution.config);
         }
         progress();
     }
-    let total: f64 = times.iter().sum();
-    times.sort_by(f64::total_cmp);
-    let quantile = |p: f64| {
-        times
-            .get(((times.len() as f64 - 1.0) * p).round() as usize)
-            .copied()
-            .unwrap_or(f64::NAN)
-    };
+    solves
+}
 
-    // Collision checks of the solutions against a table, two objects and a point cloud.
-    let environment = Environment {
+/// The `p` quantile of sorted values (nearest rank); NaN for none.
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    sorted
+        .get(((sorted.len() as f64 - 1.0) * p).round() as usize)
+        .copied()
+        .unwrap_or(f64::NAN)
+}
+
+/// The collision scene: a table, two objects on it and `cloud_points` random points above it.
+fn bench_environment(cloud_points: usize, rng: &mut ChaCha8Rng) -> Environment {
+    Environment {
         table: Some(Table {
             top: Translation3::new(0.9, 0.0, 0.72).into(),
             half_extents: Vector2::new(0.4, 0.8),
@@ -101,7 +141,7 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
                 pose: Translation3::new(0.9, -0.2, 0.82).into(),
             },
         ],
-        points: (0..config.cloud_points)
+        points: (0..cloud_points)
             .map(|_| {
                 Point3::new(
                     rng.random_range(0.5..1.3),
@@ -111,24 +151,23 @@ pub fn run_ik_bench(config: &IkBenchConfig, mut progress: impl FnMut()) -> IkBen
             })
             .collect(),
         point_radius: 0.005,
-    };
-    let collision = CollisionModel::hsrb(&robot);
+    }
+}
+
+/// Checks every solution against `environment`: the checks that ran, and their wall time
+/// in seconds.
+fn time_collision_checks(
+    robot: &RobotModel,
+    solutions: &[JointConfig],
+    environment: &Environment,
+) -> (usize, f64) {
+    let collision = CollisionModel::hsrb(robot);
     let started = Instant::now();
     let mut checks = 0;
-    for q in &solutions {
-        if collision.check(q, &environment).is_ok() {
+    for q in solutions {
+        if collision.check(q, environment).is_ok() {
             checks += 1;
         }
     }
-    let check_time = started.elapsed().as_secs_f64();
-    IkBenchReport {
-        success_rate: solutions.len() as f64 / config.targets.max(1) as f64,
-        solves_per_s: times.len() as f64 / total,
-        median_ms: quantile(0.5) * 1e3,
-        p99_ms: quantile(0.99) * 1e3,
-        position_error_mm_max: position_max * 1e3,
-        orientation_error_deg_max: orientation_max.to_degrees(),
-        collision_checks_per_s: checks as f64 / check_time,
-        config: config.clone(),
-    }
+    (checks, started.elapsed().as_secs_f64())
 }

@@ -32,18 +32,28 @@ impl PackageMap {
     }
 
     /// Resolves a URDF mesh file name; plain paths are relative to the URDF's folder.
-    fn resolve(&self, filename: &str, urdf_dir: &Path) -> Result<PathBuf, String> {
+    fn resolve(&self, filename: &str, urdf_dir: &Path) -> Result<PathBuf, ResolveError> {
         if let Some(rest) = filename.strip_prefix("package://") {
             let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
             let folder = self
                 .folders
                 .get(package)
-                .ok_or_else(|| format!("package `{package}` is not in the package map"))?;
+                .ok_or_else(|| ResolveError::UnknownPackage {
+                    package: package.to_owned(),
+                })?;
             return Ok(folder.join(inner));
         }
         let path = filename.strip_prefix("file://").unwrap_or(filename);
         Ok(urdf_dir.join(path))
     }
+}
+
+/// Why a mesh file name resolves to no path.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum ResolveError {
+    /// A `package://NAME/...` name whose package has no folder in the map.
+    #[error("package `{package}` is not in the package map")]
+    UnknownPackage { package: String },
 }
 
 /// How a joint moves its child.
@@ -199,6 +209,29 @@ fn check_tree(
     links: &HashMap<String, usize>,
     file: &Path,
 ) -> Result<(Vec<JointInfo>, usize), RobotModelError> {
+    let (unordered, parent_of) = read_joints(urdf, links, file)?;
+    let root = find_root(urdf, &parent_of, file)?;
+    let ordered_ids = order_from_root(&unordered, root, urdf, file)?;
+    let new_index: HashMap<usize, usize> = ordered_ids
+        .iter()
+        .enumerate()
+        .map(|(new, &old)| (old, new))
+        .collect();
+    let mut ordered: Vec<JointInfo> = ordered_ids
+        .iter()
+        .map(|&old| unordered[old].clone())
+        .collect();
+    resolve_mimics(&mut ordered, urdf, &new_index, file)?;
+    Ok((ordered, root))
+}
+
+/// Reads the joints in file order, checking unique names, known links and one parent per
+/// link; returns them with each child link's parent joint name.
+fn read_joints<'u>(
+    urdf: &'u urdf_rs::Robot,
+    links: &HashMap<String, usize>,
+    file: &Path,
+) -> Result<(Vec<JointInfo>, HashMap<usize, &'u str>), RobotModelError> {
     let mut names = HashSet::new();
     let mut parent_of: HashMap<usize, &str> = HashMap::new();
     let mut unordered = Vec::with_capacity(urdf.joints.len());
@@ -233,65 +266,69 @@ fn check_tree(
         }
         unordered.push(joint_info(joint, parent, child, file)?);
     }
+    Ok((unordered, parent_of))
+}
+
+/// The one link that is no joint's child; none means a cycle, several a forest.
+fn find_root(
+    urdf: &urdf_rs::Robot,
+    parent_of: &HashMap<usize, &str>,
+    file: &Path,
+) -> Result<usize, RobotModelError> {
     let roots: Vec<usize> = (0..urdf.links.len())
         .filter(|l| !parent_of.contains_key(l))
         .collect();
-    let root = match roots.as_slice() {
-        [root] => *root,
-        [] => {
-            return Err(RobotModelError::Cycle {
-                file: file.to_owned(),
-                link: urdf
-                    .links
-                    .first()
-                    .map(|l| l.name.clone())
-                    .unwrap_or_default(),
-            })
-        }
-        _ => {
-            return Err(RobotModelError::Roots {
-                file: file.to_owned(),
-                count: roots.len(),
-                roots: roots
-                    .iter()
-                    .map(|&l| urdf.links[l].name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })
-        }
-    };
-    // Breadth-first from the root; with one parent per link, whatever stays unreached is a cycle.
-    let mut ordered_ids = Vec::with_capacity(unordered.len());
+    match roots.as_slice() {
+        [root] => Ok(*root),
+        [] => Err(RobotModelError::Cycle {
+            file: file.to_owned(),
+            link: urdf
+                .links
+                .first()
+                .map(|l| l.name.clone())
+                .unwrap_or_default(),
+        }),
+        _ => Err(RobotModelError::Roots {
+            file: file.to_owned(),
+            count: roots.len(),
+            roots: roots
+                .iter()
+                .map(|&l| urdf.links[l].name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        }),
+    }
+}
+
+/// Indices into `joints` in the order a walk down from `root` meets them (a stack, so
+/// depth-first); with one parent per link, a joint left unreached lies on a cycle.
+fn order_from_root(
+    joints: &[JointInfo],
+    root: usize,
+    urdf: &urdf_rs::Robot,
+    file: &Path,
+) -> Result<Vec<usize>, RobotModelError> {
+    let mut ordered_ids = Vec::with_capacity(joints.len());
     let mut frontier = vec![root];
     while let Some(link) = frontier.pop() {
-        for (id, joint) in unordered.iter().enumerate() {
+        for (id, joint) in joints.iter().enumerate() {
             if joint.parent == link {
                 ordered_ids.push(id);
                 frontier.push(joint.child);
             }
         }
     }
-    if ordered_ids.len() != unordered.len() {
+    if ordered_ids.len() != joints.len() {
         let reached: HashSet<usize> = ordered_ids.iter().copied().collect();
-        let stray = (0..unordered.len())
+        let stray = (0..joints.len())
             .find(|id| !reached.contains(id))
             .unwrap_or(0);
         return Err(RobotModelError::Cycle {
             file: file.to_owned(),
-            link: urdf.links[unordered[stray].child].name.clone(),
+            link: urdf.links[joints[stray].child].name.clone(),
         });
     }
-    let new_index: HashMap<usize, usize> = ordered_ids
-        .iter()
-        .enumerate()
-        .map(|(new, &old)| (old, new))
-        .collect();
-    let mut ordered: Vec<JointInfo> = ordered_ids
-        .iter()
-        .map(|&old| unordered[old].clone())
-        .collect();
-    resolve_mimics(&mut ordered, urdf, &new_index, file)?;
-    Ok((ordered, root))
+    Ok(ordered_ids)
 }
 
 fn joint_info(
@@ -477,7 +514,9 @@ fn load_mesh_hull(
         mesh: filename.to_owned(),
         message,
     };
-    let path = packages.resolve(filename, dir).map_err(mesh_error)?;
+    let path = packages
+        .resolve(filename, dir)
+        .map_err(|e| mesh_error(e.to_string()))?;
     let is_stl = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("stl"));

@@ -1,4 +1,8 @@
-//! placeholder
+//! The simulated table of the paper's experiment: an object catalog (the five YCB grasp
+//! objects, user meshes, distractors), random table scenes with the HSR's head camera, a
+//! software RGB-D renderer and the Xtion's sensor model, BOP dataset synthesis for training,
+//! and the 60-grasp protocol that perceives, plans, executes and judges each attempt.
+
 pub mod catalog;
 pub mod protocol;
 pub mod render;

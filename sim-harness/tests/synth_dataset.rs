@@ -57,7 +57,7 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
     let catalog = synth.catalog();
     let dataset = BopDataset::open(&root).unwrap();
 
-    // Layout: every file of DESIGN.md §3, plus the occlusion files and the config copy.
+    // Layout: every file of the BOP layout, plus the occlusion files and the config copy.
     let all = files(&root);
     for name in [
         "camera.json",
@@ -112,7 +112,7 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
                     assert!(d.translation.vector.norm() < 1e-6 && d.rotation.angle() < 1e-6);
                 }
 
-                let camera_from_world = cam.world_to_camera.expect("cam_R_w2c written");
+                let camera_from_world = cam.camera_from_world.expect("cam_R_w2c written");
                 for (k, ((g, m), i)) in gt.iter().zip(&masks).zip(info).enumerate() {
                     let model = catalog.by_id(g.obj_id).unwrap();
                     // visib_fract agrees with the mask files.

@@ -109,9 +109,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if i >= 2 {
             rows.push([
                 segmentation,
-                estimate.timings.estimation,
-                estimate.timings.refinement,
-                estimate.timings.depth_fit,
+                estimate.timings.estimation_s,
+                estimate.timings.refinement_s,
+                estimate.timings.depth_fit_s,
                 total,
             ]);
         }

@@ -166,7 +166,7 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
             "depth_fit_score": found.depth_fit_score,
         }),
         Err(reason) => {
-            json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason })
+            json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason.to_string() })
         }
     }
 }

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use densegrasp_core::write_atomic;
+use densegrasp_core::{write_atomic, ObjectPose, RgbdFrame};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use perception::bop::{BopDataset, GtInstance, Scene as BopScene, MIN_VISIB_FRACT};
@@ -17,7 +17,7 @@ use perception::metrics::{
     invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator,
 };
 use perception::metrics::{parse_bop_results, write_bop_results, BopResult};
-use perception::runtime::{Detection, Manifest, StageTimings};
+use perception::runtime::{Detection, FrameEstimate, Manifest, StageTimings};
 use serde_json::json;
 
 use super::estimate::RuntimeArgs;
@@ -76,11 +76,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let dataset = BopDataset::open(&args.data)?;
     let mut estimator = args.runtime.load()?;
     let objects = eval_objects(&estimator.model().manifest, &estimator.model().points)?;
-    let mut per_pixel = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
-    let mut iterative = PoseEvaluator::new(objects.clone(), args.occlusion_bin)?;
-    let mut fitted = (args.runtime.depth_fit)
-        .then(|| PoseEvaluator::new(objects, args.occlusion_bin))
-        .transpose()?;
+    let mut scores = NetworkScores::new(objects, args.occlusion_bin, args.runtime.depth_fit)?;
     let images = image_list(&dataset, &args)?;
     let bar = progress_bar(images.len());
     let mut timing_sum = StageTimings::default();
@@ -97,66 +93,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         excluded += left_out;
         let estimate = match args.masks {
             MaskSource::Gt => {
-                let masks = scene.load_masks(im_id)?;
-                // The first instance of each object id (the pipeline estimates one per id).
-                let mut given: Vec<(u32, Vec<bool>)> = Vec::new();
-                for (k, g) in &gt {
-                    if let (false, Some(m)) =
-                        (given.iter().any(|(id, _)| *id == g.obj_id), masks.get(*k))
-                    {
-                        given.push((g.obj_id, m.visible.clone()));
-                    }
-                }
-                estimator.estimate_with_masks(&frame, &given)?
+                estimator.estimate_with_masks(&frame, &gt_masks(scene, im_id, &gt)?)?
             }
             MaskSource::Net => estimator.estimate(&frame)?,
         };
         add_timings(&mut timing_sum, &estimate.timings);
-        // One estimate per object id and frame: a second instance of the same object is missed.
-        let mut used = Vec::new();
-        for (_, g) in &gt {
-            let found = estimate
-                .detections
-                .iter()
-                .find(|d| d.obj_id == g.obj_id && !used.contains(&g.obj_id))
-                .and_then(|d: &Detection| d.result.as_ref().ok());
-            used.push(g.obj_id);
-            let points = per_pixel
-                .object(g.obj_id)
-                .map(|o| o.points.points().to_vec())
-                .unwrap_or_default();
-            let occlusion =
-                invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
-            per_pixel.process(g.obj_id, &g.pose, found.map(|f| &f.per_pixel), occlusion)?;
-            let network = found.map(|f| f.network_pose());
-            iterative.process(g.obj_id, &g.pose, network.as_ref(), occlusion)?;
-            if let Some(fitted) = &mut fitted {
-                fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
-            }
-            if let Some(f) = found {
-                results.push(BopResult {
-                    scene_id,
-                    im_id,
-                    obj_id: g.obj_id,
-                    score: f.pose.score,
-                    pose: f.pose.pose,
-                    time_s: estimate.timings.total,
-                });
-            }
+        for (obj_id, found) in scores.process(&gt, &estimate, &frame)? {
+            results.push(BopResult {
+                scene_id,
+                im_id,
+                obj_id,
+                score: found.score,
+                pose: found.pose,
+                time_s: estimate.timings.total_s,
+            });
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let n = images.len().max(1) as f64;
-    let timing = StageTimings {
-        segmentation: timing_sum.segmentation / n,
-        estimation: timing_sum.estimation / n,
-        refinement: timing_sum.refinement / n,
-        depth_fit: timing_sum.depth_fit / n,
-        total: timing_sum.total / n,
-    };
-    let (pp, it) = (per_pixel.evaluate(), iterative.evaluate());
-    let fit = fitted.map(|f| f.evaluate());
+    let timing = mean_timings(&timing_sum, images.len());
+    let (pp, it) = (scores.per_pixel.evaluate(), scores.iterative.evaluate());
+    let fit = scores.fitted.map(|f| f.evaluate());
     let mut columns = vec![("pp", &pp), ("iter", &it)];
     columns.extend(fit.as_ref().map(|f| ("fit", f)));
     print_accuracy(
@@ -190,12 +147,99 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The ground-truth visible mask of the first instance of each object id among the targets
+/// (the pipeline estimates one instance per id).
+fn gt_masks(
+    scene: &BopScene,
+    im_id: u32,
+    targets: &[(usize, &GtInstance)],
+) -> anyhow::Result<Vec<(u32, Vec<bool>)>> {
+    let masks = scene.load_masks(im_id)?;
+    let mut given: Vec<(u32, Vec<bool>)> = Vec::new();
+    for (k, g) in targets {
+        if let (false, Some(m)) = (given.iter().any(|(id, _)| *id == g.obj_id), masks.get(*k)) {
+            given.push((g.obj_id, m.visible.clone()));
+        }
+    }
+    Ok(given)
+}
+
+/// The three columns of the paper's table for the networks: the per-pixel pose, the refined
+/// one, and (with `--depth-fit`) the fitted one.
+struct NetworkScores {
+    per_pixel: PoseEvaluator,
+    iterative: PoseEvaluator,
+    fitted: Option<PoseEvaluator>,
+}
+
+impl NetworkScores {
+    fn new(objects: Vec<EvalObject>, occlusion_bin: f64, depth_fit: bool) -> anyhow::Result<Self> {
+        Ok(Self {
+            per_pixel: PoseEvaluator::new(objects.clone(), occlusion_bin)?,
+            iterative: PoseEvaluator::new(objects.clone(), occlusion_bin)?,
+            fitted: depth_fit
+                .then(|| PoseEvaluator::new(objects, occlusion_bin))
+                .transpose()?,
+        })
+    }
+
+    /// Scores one frame's estimate against its targets; returns the final pose of each target
+    /// found. One estimate per object id and frame: a second instance of an object is missed.
+    fn process(
+        &mut self,
+        targets: &[(usize, &GtInstance)],
+        estimate: &FrameEstimate,
+        frame: &RgbdFrame,
+    ) -> anyhow::Result<Vec<(u32, ObjectPose)>> {
+        let mut used = Vec::new();
+        let mut found_poses = Vec::new();
+        for (_, g) in targets {
+            let found = estimate
+                .detections
+                .iter()
+                .find(|d| d.obj_id == g.obj_id && !used.contains(&g.obj_id))
+                .and_then(|d: &Detection| d.result.as_ref().ok());
+            used.push(g.obj_id);
+            let points = self
+                .per_pixel
+                .object(g.obj_id)
+                .map(|o| o.points.points().to_vec())
+                .unwrap_or_default();
+            let occlusion =
+                invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
+            let per_pixel = found.map(|f| &f.per_pixel);
+            self.per_pixel
+                .process(g.obj_id, &g.pose, per_pixel, occlusion)?;
+            let network = found.map(|f| f.network_pose());
+            self.iterative
+                .process(g.obj_id, &g.pose, network.as_ref(), occlusion)?;
+            if let Some(fitted) = &mut self.fitted {
+                fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
+            }
+            found_poses.extend(found.map(|f| (g.obj_id, f.pose)));
+        }
+        Ok(found_poses)
+    }
+}
+
+/// Seconds per stage and frame over `images` frames.
+fn mean_timings(sum: &StageTimings, images: usize) -> StageTimings {
+    let n = images.max(1) as f64;
+    StageTimings {
+        segmentation_s: sum.segmentation_s / n,
+        estimation_s: sum.estimation_s / n,
+        refinement_s: sum.refinement_s / n,
+        depth_fit_s: sum.depth_fit_s / n,
+        total_s: sum.total_s / n,
+    }
+}
+
 fn add_timings(sum: &mut StageTimings, t: &StageTimings) {
-    sum.segmentation += t.segmentation;
-    sum.estimation += t.estimation;
-    sum.refinement += t.refinement;
-    sum.depth_fit += t.depth_fit;
-    sum.total += t.total;
+    sum.segmentation_s += t.segmentation_s;
+    sum.estimation_s += t.estimation_s;
+    sum.refinement_s += t.refinement_s;
+    sum.depth_fit_s += t.depth_fit_s;
+    sum.total_s += t.total_s;
 }
 
 /// Scores the poses of a results CSV (`--score`) against the dataset's ground truth.
@@ -437,6 +481,6 @@ fn print_timing(t: &StageTimings) {
     );
     println!(
         "{:>13.4} {:>16.4} {:>11.4} {:>10.4} {:>9.4}",
-        t.segmentation, t.estimation, t.refinement, t.depth_fit, t.total
+        t.segmentation_s, t.estimation_s, t.refinement_s, t.depth_fit_s, t.total_s
     );
 }

@@ -7,9 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
-use sim_harness::protocol::{
-    load_estimator, run_protocol, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport,
-};
+use sim_harness::protocol::{run_protocol, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -107,19 +105,14 @@ pub fn run_and_write(
     out: &Path,
     name: &str,
 ) -> anyhow::Result<ProtocolReport> {
-    let mut estimator = match config.poses {
-        PoseSourceKind::Densefusion => {
-            Some(load_estimator(&config.models, config.depth_fit.clone())?)
-        }
-        _ => None,
-    };
+    let poses = Poses::from_kind(
+        config.poses,
+        config.noise,
+        &config.models,
+        config.depth_fit.clone(),
+    )?;
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let poses = match (&mut estimator, config.poses) {
-        (Some(e), _) => Poses::DenseFusion(e),
-        (None, PoseSourceKind::Noisy) => Poses::Noisy(config.noise),
-        (None, _) => Poses::Oracle,
-    };
     write_yaml(&out.join(format!("{name}.used.yaml")), config)?;
     let progress = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} attempts [{elapsed_precise} < {eta}]")

@@ -11,11 +11,8 @@
 use densegrasp_core::mix;
 use ros2_client::{Node, Publisher};
 use sim_harness::catalog::Catalog;
-use sim_harness::protocol::observe_posture;
-use sim_harness::protocol::Verdict;
 use sim_harness::protocol::{
-    load_estimator, FailureReason, Observation, PoseNoise, PoseSourceKind, Poses, ProtocolConfig,
-    SimTable,
+    observe_posture, FailureReason, Observation, Poses, ProtocolConfig, SimTable, Verdict,
 };
 
 use super::codes::{ErrorCode, Stage};
@@ -36,23 +33,6 @@ pub fn grasp_object_names(catalog: &Catalog) -> Vec<String> {
 /// Configurations skipped in a row before drawing gives up.
 const MAX_SKIPPED: usize = 8;
 
-/// The configured pose source, owned for the node's life.
-enum PoseSource {
-    Oracle,
-    Noisy(PoseNoise),
-    DenseFusion(Box<perception::runtime::PoseEstimator>),
-}
-
-impl PoseSource {
-    fn poses(&mut self) -> Poses<'_> {
-        match self {
-            PoseSource::Oracle => Poses::Oracle,
-            PoseSource::Noisy(noise) => Poses::Noisy(*noise),
-            PoseSource::DenseFusion(estimator) => Poses::DenseFusion(estimator),
-        }
-    }
-}
-
 /// What the last perceive saw of the target.
 struct Seen {
     obj_id: u32,
@@ -65,7 +45,7 @@ pub struct SimPipeline {
     table: SimTable<'static>,
     /// Where each look's estimated poses go, in `camera_frame`.
     poses_out: Option<(Publisher<PoseStamped>, String)>,
-    poses: PoseSource,
+    poses: Poses,
     object_names: Vec<String>,
     seed: u64,
     /// Configuration numbers tried so far; the one on the table is the last that fit.
@@ -100,14 +80,13 @@ impl SimPipeline {
             |what: &str, e: &dyn std::fmt::Display| WorldError(format!("sim mode: {what}: {e}"));
         let catalog = Catalog::from_config(&protocol.objects, base)
             .map_err(|e| error("the object catalog", &e))?;
-        let poses = match sim.poses {
-            PoseSourceKind::Oracle => PoseSource::Oracle,
-            PoseSourceKind::Noisy => PoseSource::Noisy(protocol.noise),
-            PoseSourceKind::Densefusion => PoseSource::DenseFusion(Box::new(
-                load_estimator(&base.join(&sim.models), protocol.depth_fit.clone())
-                    .map_err(|e| error("world.models", &e))?,
-            )),
-        };
+        let poses = Poses::from_kind(
+            sim.poses,
+            protocol.noise,
+            &base.join(&sim.models),
+            protocol.depth_fit.clone(),
+        )
+        .map_err(|e| error("world.models", &e))?;
         let hsr = hsr().map_err(|e| error("the HSR hand model", &e))?;
         let object_names = grasp_object_names(&catalog);
         let table = SimTable::new(protocol, catalog, hsr.robot, hsr.gripper, hsr.hand)
@@ -280,7 +259,7 @@ impl PickPipeline for SimPipeline {
         let seed = mix(mix(self.seed, self.drawn), self.looks);
         let observation = self
             .table
-            .observe(&mut self.poses.poses(), seed)
+            .observe(&mut self.poses, seed)
             .map_err(internal)?;
         self.publish(&observation)?;
         let estimate = match target {

@@ -1,4 +1,4 @@
-"""Reader of BOP datasets (DESIGN.md §3). Millimetres stop here: everything returned is in
+"""Reader of BOP datasets (the layout in ARCHITECTURE.md). Millimetres stop here: everything returned is in
 metres. Every problem raises DataError naming the file and the field."""
 
 from __future__ import annotations

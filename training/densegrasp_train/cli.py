@@ -6,6 +6,7 @@ import argparse
 import json
 import logging
 import math
+import shlex
 import sys
 from pathlib import Path
 
@@ -55,13 +56,22 @@ def parser() -> argparse.ArgumentParser:
         help="with --init-from: a new refiner instead of the checkpoint's (estimator trained on)",
     )
 
-    e = sub.add_parser("eval", help="ADD / ADD-S / AUC of a checkpoint or of a results CSV")
+    e = sub.add_parser(
+        "eval", help="ADD / ADD-S / AUC of a checkpoint, of a model folder or of a results CSV"
+    )
     e.add_argument("--checkpoint", type=Path, help="pose checkpoint (pose_*.pt)")
     e.add_argument("--seg-checkpoint", type=Path, help="segmentation checkpoint (--masks net)")
+    e.add_argument("--model", type=Path, help="model folder (manifest.yaml) instead of checkpoints")
+    e.add_argument(
+        "--update-manifest",
+        action="store_true",
+        help="with --model: measure with both masks as export does and replace the manifest's "
+        "metrics (nothing else)",
+    )
     e.add_argument("--results", type=Path, help="BOP results CSV to score instead")
-    e.add_argument("--data", help="BOP dataset root (default: the checkpoint's)")
+    e.add_argument("--data", help="BOP dataset root (default: the checkpoint's or model's)")
     e.add_argument("--split", default="test")
-    e.add_argument("--masks", choices=["gt", "net"], default="gt")
+    e.add_argument("--masks", choices=["gt", "net"], help="default gt")
     e.add_argument("--limit", type=int, help="first N frames only")
     e.add_argument("--write-results", type=Path, help="also write the poses as a BOP CSV")
     e.add_argument("--output", type=Path, help="write the metrics JSON here too")
@@ -144,8 +154,12 @@ def cmd_eval(args) -> dict:
         return evaluate_results(
             args.results, BopDataset(args.data), args.split, args.min_visib_fract
         )
+    if args.model:
+        return cmd_eval_model(args)
+    if args.update_manifest:
+        raise ConfigError("--update-manifest", "needs --model")
     if not args.checkpoint:
-        raise ConfigError("--checkpoint", "give a checkpoint or --results")
+        raise ConfigError("--checkpoint", "give a checkpoint, --model or --results")
     from .inference import load_pipeline
 
     pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
@@ -154,7 +168,44 @@ def cmd_eval(args) -> dict:
         pipeline,
         dataset,
         args.split,
-        args.masks,
+        args.masks or "gt",
+        args.limit,
+        args.write_results,
+        args.best_point,
+        args.min_visib_fract,
+    )
+
+
+def cmd_eval_model(args) -> dict:
+    """`eval --model`: the folder's figures; with --update-manifest, written into it."""
+    from .evaluate import evaluate_pipeline
+    from .model_eval import load_model_pipeline, remeasure_manifest
+
+    for flag, given in (
+        ("--checkpoint", args.checkpoint),
+        ("--seg-checkpoint", args.seg_checkpoint),
+        ("--results", args.results),
+    ):
+        if given:
+            raise ConfigError(flag, "give either --model or checkpoints / a results CSV")
+    if args.update_manifest:
+        # the manifest's metrics are what export measures: both masks, BOP's targets
+        for flag, given in (
+            ("--masks", args.masks),
+            ("--best-point", args.best_point),
+            ("--write-results", args.write_results),
+            ("--min-visib-fract", args.min_visib_fract != MIN_VISIB_FRACT),
+        ):
+            if given:
+                raise ConfigError(flag, "--update-manifest measures as export does, without it")
+    if args.update_manifest:
+        return remeasure_manifest(args.model, args.data, args.split, args.limit, args.command_line)
+    pipeline, dataset, _ = load_model_pipeline(args.model, args.data, args.split)
+    return evaluate_pipeline(
+        pipeline,
+        dataset,
+        args.split,
+        args.masks or "gt",
         args.limit,
         args.write_results,
         args.best_point,
@@ -164,7 +215,7 @@ def cmd_eval(args) -> dict:
 
 def cmd_export(args) -> None:
     from .bop import open_dataset
-    from .evaluate import evaluate_pipeline
+    from .evaluate import manifest_metrics
     from .export import check_includes, export_model
     from .inference import load_pipeline
 
@@ -173,16 +224,8 @@ def cmd_export(args) -> None:
     if args.eval_frames:
         pipeline, _ = load_pipeline(args.checkpoint, args.seg_checkpoint, args.data)
         dataset = open_dataset(pipeline.cfg.data)
-        metrics = {
-            m: evaluate_pipeline(
-                pipeline,
-                dataset,
-                args.golden_split or pipeline.cfg.data.test_split,
-                m,
-                args.eval_frames,
-            )
-            for m in ("gt", "net")
-        }
+        split = args.golden_split or pipeline.cfg.data.test_split
+        metrics = manifest_metrics(pipeline, dataset, split, args.eval_frames)
     manifest = export_model(
         args.checkpoint,
         args.seg_checkpoint,
@@ -236,6 +279,7 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(message)s")
     logging.getLogger("densegrasp_train").setLevel(logging.INFO)
     args = parser().parse_args(argv)
+    args.command_line = shlex.join(["densegrasp-train", *(sys.argv[1:] if argv is None else argv)])
     try:
         if args.command == "train":
             cmd_train(args)

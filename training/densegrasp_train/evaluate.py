@@ -121,6 +121,21 @@ def evaluate_pipeline(
     }
 
 
+MANIFEST_MASKS = ("gt", "net")
+
+
+def manifest_metrics(
+    pipeline, dataset: BopDataset, split: str, frames: int | None, min_visib_fract=MIN_VISIB_FRACT
+) -> dict:
+    """A model folder's `metrics`: the pipeline on the first `frames` frames of `split` with
+    ground-truth masks and with the segmentation network's (export --eval-frames, and eval
+    --model --update-manifest)."""
+    return {
+        m: evaluate_pipeline(pipeline, dataset, split, m, frames, min_visib_fract=min_visib_fract)
+        for m in MANIFEST_MASKS
+    }
+
+
 def _pose(q, t):
     import torch
 

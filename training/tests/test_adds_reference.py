@@ -34,9 +34,8 @@ def test_hand_made_poses_match_the_formula():
     assert adi(r_gt, t_gt, r_gt, t_gt, points) == 0.0
     for r_err, shift in perturbations():
         r_est, t_est = r_gt @ r_err, t_gt + shift
-        assert abs(adds(r_est, t_est, r_gt, t_gt, points) - adi(r_est, t_est, r_gt, t_gt, points)) < (
-            TOLERANCE_M
-        )
+        gap = adds(r_est, t_est, r_gt, t_gt, points) - adi(r_est, t_est, r_gt, t_gt, points)
+        assert abs(gap) < TOLERANCE_M
 
 
 def test_the_direction_is_true_to_estimated():

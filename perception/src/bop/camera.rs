@@ -88,7 +88,7 @@ pub struct SceneCamera {
     /// Millimetres per depth image unit.
     pub depth_scale: f64,
     /// World → camera transform in metres (`cam_R_w2c`, `cam_t_w2c`), when the file has it.
-    pub world_to_camera: Option<Isometry3<f64>>,
+    pub camera_from_world: Option<Isometry3<f64>>,
 }
 
 impl SceneCamera {
@@ -96,7 +96,7 @@ impl SceneCamera {
         Self {
             cam_k: intrinsics.k_row_major(),
             depth_scale,
-            world_to_camera: None,
+            camera_from_world: None,
         }
     }
 
@@ -125,7 +125,7 @@ pub(crate) fn read_scene_camera(path: &Path) -> Result<BTreeMap<u32, SceneCamera
             let fail = |name: &str, m: String| DataError::format(path, field(name), m);
             validate_depth_scale(&field("depth_scale"), r.depth_scale)
                 .map_err(|e| e.in_file(path))?;
-            let world_to_camera = match (r.cam_r_w2c, r.cam_t_w2c) {
+            let camera_from_world = match (r.cam_r_w2c, r.cam_t_w2c) {
                 (Some(rot), Some(t)) => {
                     Some(pose_from_mm(&rot, &t).map_err(|m| fail("cam_R_w2c", m))?)
                 }
@@ -142,7 +142,7 @@ pub(crate) fn read_scene_camera(path: &Path) -> Result<BTreeMap<u32, SceneCamera
                 SceneCamera {
                     cam_k: r.cam_k,
                     depth_scale: r.depth_scale,
-                    world_to_camera,
+                    camera_from_world,
                 },
             ))
         })
@@ -153,7 +153,7 @@ pub(crate) fn write_scene_camera(path: &Path, cameras: &BTreeMap<u32, SceneCamer
     let raw: BTreeMap<u32, RawSceneCamera> = cameras
         .iter()
         .map(|(&im_id, c)| {
-            let (r, t) = c.world_to_camera.as_ref().map(pose_to_mm).unzip();
+            let (r, t) = c.camera_from_world.as_ref().map(pose_to_mm).unzip();
             let raw = RawSceneCamera {
                 cam_k: c.cam_k,
                 depth_scale: c.depth_scale,

@@ -1,4 +1,4 @@
-//! File and folder names of the BOP layout (DESIGN.md §3).
+//! File and folder names of the BOP layout (ARCHITECTURE.md, Contracts).
 
 pub(crate) const SCENE_CAMERA: &str = "scene_camera.json";
 pub(crate) const SCENE_GT: &str = "scene_gt.json";

@@ -1,4 +1,4 @@
-//! The BOP dataset format (DESIGN.md §3; thodan/bop_toolkit `docs/bop_datasets_format.md`):
+//! The BOP dataset format (thodan/bop_toolkit `docs/bop_datasets_format.md`; ARCHITECTURE.md):
 //! millimetres in the files, metres in memory. Writers are atomic per file, and a dataset
 //! appears under its name only once complete.
 //!
@@ -7,9 +7,9 @@
 //!     write_models, BopDataset, CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists,
 //!     ImageRecord, InstanceMasks, ModelLoading,
 //! };
-//! # fn demo(frame: perception::RgbdFrame, pose: nalgebra::Isometry3<f64>,
-//! #         masks: InstanceMasks, models: Vec<perception::ObjectModel>)
-//! #         -> perception::error::Result<()> {
+//! # fn demo(frame: densegrasp_core::RgbdFrame, pose: nalgebra::Isometry3<f64>,
+//! #         masks: InstanceMasks, models: Vec<densegrasp_core::ObjectModel>)
+//! #         -> densegrasp_core::Result<()> {
 //! let camera = CameraInfo { intrinsics: frame.intrinsics, depth_scale: 0.1 };
 //! let writer = DatasetWriter::create("data/synth", &camera, IfExists::Refuse)?;
 //! writer.write_models(&models)?;
@@ -20,7 +20,7 @@
 //!     &ImageRecord {
 //!         frame: &frame,
 //!         depth_scale: 0.1,
-//!         world_to_camera: None,
+//!         camera_from_world: None,
 //!         instances: &[GtInstance { obj_id: 1, pose }],
 //!         infos: &[info],
 //!         masks: &[masks],

@@ -114,7 +114,7 @@ fn write_sample(root: &Path) -> (RgbdFrame, Vec<GtInstance>, Vec<GtInfo>, Vec<In
     let writer = DatasetWriter::create(root, &camera(), IfExists::Refuse).unwrap();
     writer.write_models(&models()).unwrap();
     let mut scene = writer.scene("train_synt", 2).unwrap();
-    let world_to_camera = Some(Isometry3::new(
+    let camera_from_world = Some(Isometry3::new(
         Vector3::new(0.1, 0.2, 1.5),
         Vector3::new(2.0, 0.0, 0.0),
     ));
@@ -124,7 +124,7 @@ fn write_sample(root: &Path) -> (RgbdFrame, Vec<GtInstance>, Vec<GtInfo>, Vec<In
             &ImageRecord {
                 frame: &frame,
                 depth_scale: 0.1,
-                world_to_camera,
+                camera_from_world,
                 instances: &instances,
                 infos: &infos,
                 masks: &masks,
@@ -169,7 +169,7 @@ fn dataset_round_trip() {
     assert_eq!(cam.cam_k, camera().intrinsics.k_row_major());
     assert_eq!(cam.depth_scale, 0.1);
     let w2c = Isometry3::new(Vector3::new(0.1, 0.2, 1.5), Vector3::new(2.0, 0.0, 0.0));
-    assert_isometry_close(&cam.world_to_camera.unwrap(), &w2c, 1e-12);
+    assert_isometry_close(&cam.camera_from_world.unwrap(), &w2c, 1e-12);
     for (got, want) in scene.gt[&4].iter().zip(&instances) {
         assert_eq!(got.obj_id, want.obj_id);
         assert_isometry_close(&got.pose, &want.pose, 1e-12);
@@ -264,7 +264,7 @@ fn bad_images_are_refused() {
     let record = ImageRecord {
         frame: &frame,
         depth_scale: 0.1,
-        world_to_camera: None,
+        camera_from_world: None,
         instances: &instances,
         infos: &infos,
         masks: &masks,

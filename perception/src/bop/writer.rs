@@ -41,7 +41,7 @@ pub struct ImageRecord<'a> {
     pub frame: &'a RgbdFrame,
     /// Millimetres per depth unit in the written PNG (0.1 keeps 0.05 mm precision up to 6.5 m).
     pub depth_scale: f64,
-    pub world_to_camera: Option<Isometry3<f64>>,
+    pub camera_from_world: Option<Isometry3<f64>>,
     pub instances: &'a [GtInstance],
     pub infos: &'a [GtInfo],
     pub masks: &'a [InstanceMasks],
@@ -251,7 +251,7 @@ impl SceneWriter {
         self.cameras.insert(
             im_id,
             SceneCamera {
-                world_to_camera: image.world_to_camera,
+                camera_from_world: image.camera_from_world,
                 ..SceneCamera::new(&frame.intrinsics, image.depth_scale)
             },
         );

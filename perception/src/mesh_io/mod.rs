@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! use perception::mesh_io::{load_mesh, load_mesh_with, write_ply, LengthUnit, MeshOptions};
-//! # fn main() -> perception::error::Result<()> {
+//! # fn main() -> densegrasp_core::Result<()> {
 //! let banana = load_mesh("models/011_banana/textured.obj", LengthUnit::Metres)?;
 //! // A mesh whose MTL names a texture that is not shipped: colour it instead.
 //! let can = load_mesh_with(

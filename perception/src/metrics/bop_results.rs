@@ -1,4 +1,4 @@
-//! The BOP results CSV (DESIGN.md §3): `scene_id,im_id,obj_id,score,R,t,time`, R nine numbers
+//! The BOP results CSV (ARCHITECTURE.md, Contracts): `scene_id,im_id,obj_id,score,R,t,time`, R nine numbers
 //! row-major, t in millimetres, both space-separated; `time` is seconds for the whole image.
 
 use std::fmt::Write as _;

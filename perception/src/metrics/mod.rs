@@ -1,4 +1,4 @@
-//! Pose-quality metrics as the paper reports them (DESIGN.md §4): ADD, ADD-S (k-d tree), the
+//! Pose-quality metrics as the paper reports them: ADD, ADD-S (k-d tree), the
 //! YCB-Video toolbox's AUC up to 0.1 m, shares below 2 cm and below 0.1 × diameter, accuracy
 //! per occlusion bin, and the BOP results CSV. Distances are metres, scores percentages.
 

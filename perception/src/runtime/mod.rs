@@ -7,6 +7,7 @@ mod library;
 mod manifest;
 mod masks;
 mod model;
+mod not_found;
 mod pipeline;
 mod preprocess;
 
@@ -14,4 +15,5 @@ pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel};
 pub use library::{find_onnxruntime, ORT_DYLIB_VAR};
 pub use manifest::Manifest;
 pub use model::{DenseFusionModel, RuntimeConfig};
+pub use not_found::NotFound;
 pub use pipeline::{Detection, FoundPose, FrameEstimate, PoseEstimator, StageTimings};

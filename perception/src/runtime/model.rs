@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
+use ort::environment::Environment;
 use ort::session::builder::GraphOptimizationLevel;
 use ort::session::{Session, SessionInputValue};
 use ort::value::{Outlet, Tensor, TensorElementType, ValueType};
@@ -117,6 +118,107 @@ fn check_outlets(path: &Path, role: &str, outlets: &[Outlet], specs: &[Spec]) ->
     Ok(())
 }
 
+/// A network's input and output tensors as the contract states them for one manifest.
+struct Contract {
+    inputs: Vec<Spec>,
+    outputs: Vec<Spec>,
+}
+
+/// A manifest size as a fixed axis.
+fn fixed(v: usize) -> Dim {
+    Dim::Fixed(v as i64)
+}
+
+/// The segmentation network's tensors: one image in, per-class logits out.
+fn segmentation_contract(manifest: &Manifest) -> Contract {
+    use Dim::{Fixed, OneOrDynamic};
+    use TensorElementType::Float32;
+    let (h, w) = (
+        fixed(manifest.segmentation.input_height),
+        fixed(manifest.segmentation.input_width),
+    );
+    let classes = fixed(manifest.objects.len() + 1);
+    Contract {
+        inputs: vec![spec("rgb", Float32, vec![OneOrDynamic, Fixed(3), h, w])],
+        outputs: vec![spec("logits", Float32, vec![OneOrDynamic, classes, h, w])],
+    }
+}
+
+/// The estimator's tensors: per object a crop, N points and `choose` in, per-pixel poses,
+/// confidences and the embedding out.
+fn estimator_contract(manifest: &Manifest) -> Contract {
+    use Dim::{Batch, Fixed};
+    use TensorElementType::{Float32, Int64};
+    let (n, s, e) = (
+        fixed(manifest.num_points),
+        fixed(manifest.crop_size),
+        fixed(manifest.embedding_dim),
+    );
+    Contract {
+        inputs: vec![
+            spec("rgb_crop", Float32, vec![Batch, Fixed(3), s, s]),
+            spec("points", Float32, vec![Batch, n, Fixed(3)]),
+            spec("choose", Int64, vec![Batch, n]),
+            spec("obj_index", Int64, vec![Batch]),
+        ],
+        outputs: vec![
+            spec("rotation", Float32, vec![Batch, n, Fixed(4)]),
+            spec("translation", Float32, vec![Batch, n, Fixed(3)]),
+            spec("confidence", Float32, vec![Batch, n]),
+            spec("embedding", Float32, vec![Batch, e, n]),
+        ],
+    }
+}
+
+/// The refiner's tensors: per object its points in the object frame and its embedding in,
+/// one pose step out.
+fn refiner_contract(manifest: &Manifest) -> Contract {
+    use Dim::{Batch, Fixed};
+    use TensorElementType::{Float32, Int64};
+    let (n, e) = (fixed(manifest.num_points), fixed(manifest.embedding_dim));
+    Contract {
+        inputs: vec![
+            spec("points", Float32, vec![Batch, n, Fixed(3)]),
+            spec("embedding", Float32, vec![Batch, e, n]),
+            spec("obj_index", Int64, vec![Batch]),
+        ],
+        outputs: vec![
+            spec("rotation", Float32, vec![Batch, Fixed(4)]),
+            spec("translation", Float32, vec![Batch, Fixed(3)]),
+        ],
+    }
+}
+
+/// Checks a session's inputs, then its outputs, against its contract, so that a model that
+/// breaks it is refused at load with the file and the tensor named.
+fn check_session(path: &Path, session: &Session, contract: &Contract) -> Result<()> {
+    check_outlets(path, "input", session.inputs(), &contract.inputs)?;
+    check_outlets(path, "output", session.outputs(), &contract.outputs)
+}
+
+/// Opens one ONNX file as a session with the runtime's threads; a missing file is an I/O
+/// error that names it.
+fn open_session(env: &Environment, path: &Path, threads: usize) -> Result<(PathBuf, Session)> {
+    if !path.is_file() {
+        return Err(DataError::io(
+            path,
+            std::io::Error::new(std::io::ErrorKind::NotFound, "ONNX file not found"),
+        ));
+    }
+    // The three sessions run one after another on the same cores: pool threads left
+    // spinning after one session's run would take the cores from the next one.
+    let session = Session::builder(env)
+        .and_then(|b| {
+            b.with_optimization_level(GraphOptimizationLevel::Level3)?
+                .with_intra_threads(threads.max(1))?
+                .with_intra_op_spinning(false)
+                .map_err(Into::into)
+        })
+        .and_then(|mut b| b.commit_from_file(path))
+        .map_err(|e| DataError::format(path, "onnx", e.to_string()))?;
+    Ok((path.to_path_buf(), session))
+}
+
 /// A model folder loaded into ONNX Runtime.
 pub struct DenseFusionModel {
     pub dir: PathBuf,
@@ -129,100 +231,18 @@ pub struct DenseFusionModel {
 }
 
 impl DenseFusionModel {
+    /// Loads a model folder: the manifest, the three sessions (each checked against the
+    /// contract before anything runs on it) and the model points.
     pub fn load(dir: &Path, config: &RuntimeConfig) -> Result<Self> {
         let manifest = Manifest::load(&dir.join("manifest.yaml"))?;
         let env = environment(config.onnxruntime_library.as_deref())?;
-        let open = |file: &Path| -> Result<(PathBuf, Session)> {
-            let path = dir.join(file);
-            if !path.is_file() {
-                return Err(DataError::io(
-                    &path,
-                    std::io::Error::new(std::io::ErrorKind::NotFound, "ONNX file not found"),
-                ));
-            }
-            // The three sessions run one after another on the same cores: pool threads left
-            // spinning after one session's run would take the cores from the next one
-            // (on 2 cores, 390 → 290 ms per five-object frame).
-            let session = Session::builder(env)
-                .and_then(|b| {
-                    b.with_optimization_level(GraphOptimizationLevel::Level3)?
-                        .with_intra_threads(config.threads.max(1))?
-                        .with_intra_op_spinning(false)
-                        .map_err(Into::into)
-                })
-                .and_then(|mut b| b.commit_from_file(&path))
-                .map_err(|e| DataError::format(&path, "onnx", e.to_string()))?;
-            Ok((path, session))
-        };
+        let open = |file: &Path| open_session(env, &dir.join(file), config.threads);
         let (seg_path, segmentation) = open(&manifest.segmentation.file)?;
         let (est_path, estimator) = open(&manifest.estimator.file)?;
         let (ref_path, refiner) = open(&manifest.refiner.file)?;
-        use Dim::{Batch, Fixed, OneOrDynamic};
-        use TensorElementType::{Float32, Int64};
-        let fixed = |v: usize| Fixed(v as i64);
-        let (h, w) = (
-            fixed(manifest.segmentation.input_height),
-            fixed(manifest.segmentation.input_width),
-        );
-        let (n, s, e) = (
-            fixed(manifest.num_points),
-            fixed(manifest.crop_size),
-            fixed(manifest.embedding_dim),
-        );
-        let classes = fixed(manifest.objects.len() + 1);
-        check_outlets(
-            &seg_path,
-            "input",
-            segmentation.inputs(),
-            &[spec("rgb", Float32, vec![OneOrDynamic, Fixed(3), h, w])],
-        )?;
-        check_outlets(
-            &seg_path,
-            "output",
-            segmentation.outputs(),
-            &[spec("logits", Float32, vec![OneOrDynamic, classes, h, w])],
-        )?;
-        check_outlets(
-            &est_path,
-            "input",
-            estimator.inputs(),
-            &[
-                spec("rgb_crop", Float32, vec![Batch, Fixed(3), s, s]),
-                spec("points", Float32, vec![Batch, n, Fixed(3)]),
-                spec("choose", Int64, vec![Batch, n]),
-                spec("obj_index", Int64, vec![Batch]),
-            ],
-        )?;
-        check_outlets(
-            &est_path,
-            "output",
-            estimator.outputs(),
-            &[
-                spec("rotation", Float32, vec![Batch, n, Fixed(4)]),
-                spec("translation", Float32, vec![Batch, n, Fixed(3)]),
-                spec("confidence", Float32, vec![Batch, n]),
-                spec("embedding", Float32, vec![Batch, e, n]),
-            ],
-        )?;
-        check_outlets(
-            &ref_path,
-            "input",
-            refiner.inputs(),
-            &[
-                spec("points", Float32, vec![Batch, n, Fixed(3)]),
-                spec("embedding", Float32, vec![Batch, e, n]),
-                spec("obj_index", Int64, vec![Batch]),
-            ],
-        )?;
-        check_outlets(
-            &ref_path,
-            "output",
-            refiner.outputs(),
-            &[
-                spec("rotation", Float32, vec![Batch, Fixed(4)]),
-                spec("translation", Float32, vec![Batch, Fixed(3)]),
-            ],
-        )?;
+        check_session(&seg_path, &segmentation, &segmentation_contract(&manifest))?;
+        check_session(&est_path, &estimator, &estimator_contract(&manifest))?;
+        check_session(&ref_path, &refiner, &refiner_contract(&manifest))?;
         let points = manifest.load_points(dir)?;
         Ok(Self {
             dir: dir.to_path_buf(),

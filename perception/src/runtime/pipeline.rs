@@ -2,6 +2,7 @@
 //! points → one batched estimator call → the most confident per-pixel pose → K refiner
 //! iterations, each batched over the frame's objects → optionally a fit to the observed depth.
 
+use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
 
@@ -12,6 +13,7 @@ use crate::metrics::ModelPoints;
 use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
+use crate::runtime::not_found::NotFound;
 use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
@@ -23,12 +25,12 @@ use densegrasp_core::{DataError, Result};
 /// Seconds spent per stage of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct StageTimings {
-    pub segmentation: f64,
-    pub estimation: f64,
-    pub refinement: f64,
+    pub segmentation_s: f64,
+    pub estimation_s: f64,
+    pub refinement_s: f64,
     /// The depth fit (0 when it is off).
-    pub depth_fit: f64,
-    pub total: f64,
+    pub depth_fit_s: f64,
+    pub total_s: f64,
 }
 
 /// A found object: the refined pose and what led to it.
@@ -61,7 +63,7 @@ pub struct Detection {
     /// Pixels of the object's mask.
     pub mask_pixels: usize,
     /// The pose, or why the object was not found.
-    pub result: std::result::Result<FoundPose, String>,
+    pub result: std::result::Result<FoundPose, NotFound>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -70,6 +72,45 @@ pub struct FrameEstimate {
     pub detections: Vec<Detection>,
     pub timings: StageTimings,
 }
+
+/// One object's mask on the frame's grid (or why it has none) and the mask's pixel count.
+struct ObjectMask {
+    obj_id: u32,
+    mask: std::result::Result<Vec<bool>, NotFound>,
+    pixels: usize,
+}
+
+/// A detection on its way through the stages.
+struct Candidate {
+    obj_id: u32,
+    name: String,
+    mask_pixels: usize,
+    /// The estimator's inputs, or why the object cannot be estimated.
+    prepared: std::result::Result<Prepared, NotFound>,
+}
+
+/// An object the networks run on: its manifest class and its estimator inputs.
+struct Prepared {
+    class: usize,
+    input: ObjectInput,
+}
+
+/// One batched object's poses through the network stages and the depth fit.
+#[derive(Default)]
+struct Track {
+    /// The most confident per-pixel pose and its confidence; `None` when it is not a pose.
+    per_pixel: Option<(Isometry3<f64>, f64)>,
+    /// After the refinement iterations so far (the confidence kept); `None` once a step is
+    /// not a pose.
+    current: Option<(Isometry3<f64>, f64)>,
+    /// The pose after each refinement iteration.
+    iterations: Vec<Isometry3<f64>>,
+    /// The depth fit of `current`, when the fit is on and `current` is a pose.
+    fit: Option<DepthFit>,
+}
+
+/// A session's named f32 outputs, flat row-major.
+type Outputs = HashMap<String, Vec<f32>>;
 
 pub struct PoseEstimator {
     model: DenseFusionModel,
@@ -142,33 +183,18 @@ impl PoseEstimator {
         let start = Instant::now();
         let labels = self.segment(frame)?;
         let width = frame.width() as usize;
-        let masks: Vec<(u32, std::result::Result<Vec<bool>, String>, usize)> = self
+        let masks: Vec<ObjectMask> = self
             .model
             .manifest
             .objects
             .iter()
             .enumerate()
-            .map(|(c, o)| {
-                let class = (c + 1) as u8;
-                let mask: Vec<bool> = labels.iter().map(|&l| l == class).collect();
-                match largest_component(&mask, width) {
-                    None => (o.id, Err("not segmented".to_string()), 0),
-                    Some((_, size)) if size < self.config.min_mask_pixels => (
-                        o.id,
-                        Err(format!(
-                            "largest segment has {size} px, fewer than min_mask_pixels {}",
-                            self.config.min_mask_pixels
-                        )),
-                        size,
-                    ),
-                    Some((component, size)) => (o.id, Ok(component), size),
-                }
-            })
+            .map(|(c, o)| self.segment_mask(&labels, (c + 1) as u8, o.id, width))
             .collect();
         let segmentation = start.elapsed().as_secs_f64();
         let mut estimate = self.estimate_masks(frame, masks)?;
-        estimate.timings.segmentation = segmentation;
-        estimate.timings.total = start.elapsed().as_secs_f64();
+        estimate.timings.segmentation_s = segmentation;
+        estimate.timings.total_s = start.elapsed().as_secs_f64();
         Ok(estimate)
     }
 
@@ -199,67 +225,123 @@ impl PoseEstimator {
                     ),
                 ));
             }
-            let size = mask.iter().filter(|m| **m).count();
-            list.push((*obj_id, Ok(mask.clone()), size));
+            list.push(ObjectMask {
+                obj_id: *obj_id,
+                mask: Ok(mask.clone()),
+                pixels: mask.iter().filter(|m| **m).count(),
+            });
         }
         let mut estimate = self.estimate_masks(frame, list)?;
-        estimate.timings.total = start.elapsed().as_secs_f64();
+        estimate.timings.total_s = start.elapsed().as_secs_f64();
         Ok(estimate)
     }
 
+    /// The largest connected segment of `class` as the object's mask, or why there is none:
+    /// stray pixels of the class elsewhere would pull the crop and the points off the object.
+    fn segment_mask(&self, labels: &[u8], class: u8, obj_id: u32, width: usize) -> ObjectMask {
+        let mask: Vec<bool> = labels.iter().map(|&l| l == class).collect();
+        let min_pixels = self.config.min_mask_pixels;
+        let (mask, pixels) = match largest_component(&mask, width) {
+            None => (Err(NotFound::NotSegmented), 0),
+            Some((_, size)) if size < min_pixels => (
+                Err(NotFound::SegmentTooSmall {
+                    pixels: size,
+                    min_pixels,
+                }),
+                size,
+            ),
+            Some((component, size)) => (Ok(component), size),
+        };
+        ObjectMask {
+            obj_id,
+            mask,
+            pixels,
+        }
+    }
+
+    /// The pose of each masked object: prepare → one batched estimator call → the most
+    /// confident pixel → the refinement iterations → the depth fit → the detections, timed.
     fn estimate_masks(
         &mut self,
         frame: &RgbdFrame,
-        masks: Vec<(u32, std::result::Result<Vec<bool>, String>, usize)>,
+        masks: Vec<ObjectMask>,
     ) -> Result<FrameEstimate> {
         let t0 = Instant::now();
-        let manifest = &self.model.manifest;
-        let mut detections: Vec<Detection> = Vec::with_capacity(masks.len());
-        let mut batch: Vec<(usize, usize, ObjectInput)> = Vec::new(); // (detection, class, input)
-        for (obj_id, mask, mask_pixels) in masks {
-            let class = manifest.class_index(obj_id).unwrap_or(0);
-            let name = manifest.objects[class].name.clone();
-            let prepared = mask.and_then(|m| prepare_object(frame, &m, manifest));
-            let result = match prepared {
-                Ok(input) => {
-                    batch.push((detections.len(), class, input));
-                    Err("pending".to_string())
-                }
-                Err(reason) => Err(reason),
-            };
-            detections.push(Detection {
-                obj_id,
-                name,
-                mask_pixels,
-                result,
-            });
-        }
+        let candidates = self.prepare_candidates(frame, masks);
+        // The objects the networks run on, in detection order; `tracks` follows this order.
+        let batch: Vec<&Prepared> = candidates
+            .iter()
+            .filter_map(|c| c.prepared.as_ref().ok())
+            .collect();
         let mut timings = StageTimings::default();
         if batch.is_empty() {
-            timings.estimation = t0.elapsed().as_secs_f64();
+            timings.estimation_s = t0.elapsed().as_secs_f64();
             return Ok(FrameEstimate {
-                detections,
+                detections: self.conclude(candidates, Vec::new()),
                 timings,
             });
         }
-        let (n, e) = (manifest.num_points, manifest.embedding_dim);
+        let out = self.estimate_batch(&batch)?;
+        let mut tracks = most_confident_poses(&out, batch.len(), self.model.manifest.num_points);
+        timings.estimation_s = t0.elapsed().as_secs_f64();
+
+        let t1 = Instant::now();
+        self.refine(&batch, &out["embedding"], &mut tracks)?;
+        timings.refinement_s = t1.elapsed().as_secs_f64();
+
+        let t2 = Instant::now();
+        self.fit_depth(frame, &batch, &mut tracks);
+        timings.depth_fit_s = t2.elapsed().as_secs_f64();
+        Ok(FrameEstimate {
+            detections: self.conclude(candidates, tracks),
+            timings,
+        })
+    }
+
+    /// Per mask, the object's name and class and the estimator's crop, points and `choose`,
+    /// or why it cannot be estimated: only prepared objects go into the batched calls.
+    fn prepare_candidates(&self, frame: &RgbdFrame, masks: Vec<ObjectMask>) -> Vec<Candidate> {
+        let manifest = &self.model.manifest;
+        masks
+            .into_iter()
+            .map(|m| {
+                let class = manifest.class_index(m.obj_id).unwrap_or(0);
+                let prepared = m
+                    .mask
+                    .and_then(|mask| prepare_object(frame, &mask, manifest))
+                    .map(|input| Prepared { class, input });
+                Candidate {
+                    obj_id: m.obj_id,
+                    name: manifest.objects[class].name.clone(),
+                    mask_pixels: m.pixels,
+                    prepared,
+                }
+            })
+            .collect()
+    }
+
+    /// One estimator call on the whole batch (its rows concatenated in batch order), with the
+    /// output lengths checked so that the stages after it can slice the rows unchecked.
+    fn estimate_batch(&mut self, batch: &[&Prepared]) -> Result<Outputs> {
+        let (n, e) = (
+            self.model.manifest.num_points,
+            self.model.manifest.embedding_dim,
+        );
         let b = batch.len();
-        let obj_index: Vec<i64> = batch.iter().map(|(_, c, _)| *c as i64).collect();
         let crops: Vec<f32> = batch
             .iter()
-            .flat_map(|(_, _, i)| i.crop.iter().copied())
+            .flat_map(|p| p.input.crop.iter().copied())
             .collect();
         let points: Vec<f32> = batch
             .iter()
-            .flat_map(|(_, _, i)| i.points.iter().flatten().copied())
+            .flat_map(|p| p.input.points.iter().flatten().copied())
             .collect();
         let choose: Vec<i64> = batch
             .iter()
-            .flat_map(|(_, _, i)| i.choose.iter().copied())
+            .flat_map(|p| p.input.choose.iter().copied())
             .collect();
-        let out = self
-            .model
-            .run_estimator(crops, points, choose, obj_index.clone())?;
+        let obj_index: Vec<i64> = batch.iter().map(|p| p.class as i64).collect();
+        let out = self.model.run_estimator(crops, points, choose, obj_index)?;
         for (name, len) in [
             ("rotation", b * n * 4),
             ("translation", b * n * 3),
@@ -274,126 +356,178 @@ impl PoseEstimator {
                 len,
             )?;
         }
-        let (rot, trans, conf) = (&out["rotation"], &out["translation"], &out["confidence"]);
-        let mut current: Vec<Option<(Isometry3<f64>, f64)>> = (0..b)
-            .map(|k| {
-                let c = &conf[k * n..(k + 1) * n];
-                let best = (0..n).fold(0, |best, i| if c[i] > c[best] { i } else { best });
-                let q = &rot[(k * n + best) * 4..(k * n + best) * 4 + 4];
-                let t = &trans[(k * n + best) * 3..(k * n + best) * 3 + 3];
-                pose_from(q, t).map(|p| (p, f64::from(c[best])))
-            })
-            .collect();
-        let per_pixel = current.clone();
-        timings.estimation = t0.elapsed().as_secs_f64();
+        Ok(out)
+    }
 
-        let t1 = Instant::now();
-        let mut iterations: Vec<Vec<Isometry3<f64>>> = vec![Vec::new(); b];
-        let embedding = &out["embedding"];
+    /// The refiner's iterations, each one call batched over the objects that still have a
+    /// pose; an object whose step is not a pose drops out with no pose.
+    fn refine(
+        &mut self,
+        batch: &[&Prepared],
+        embedding: &[f32],
+        tracks: &mut [Track],
+    ) -> Result<()> {
         for _ in 0..self.refine_iterations() {
             // Only objects with a valid pose take part; their rows are gathered in order.
-            let active: Vec<usize> = (0..b).filter(|&k| current[k].is_some()).collect();
+            let active: Vec<(usize, Isometry3<f64>)> = tracks
+                .iter()
+                .enumerate()
+                .filter_map(|(k, t)| t.current.map(|(pose, _)| (k, pose)))
+                .collect();
             if active.is_empty() {
                 break;
             }
-            let mut object_points = Vec::with_capacity(active.len() * n * 3);
-            let mut emb = Vec::with_capacity(active.len() * e * n);
-            for &k in &active {
-                let Some((pose, _)) = current[k] else {
-                    continue;
-                };
-                let inverse = pose.inverse();
-                for p in &batch[k].2.points {
-                    let q =
-                        inverse * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
-                    object_points.extend([q.x as f32, q.y as f32, q.z as f32]);
-                }
-                emb.extend_from_slice(&embedding[k * e * n..(k + 1) * e * n]);
-            }
-            let index: Vec<i64> = active.iter().map(|&k| obj_index[k]).collect();
-            let delta = self.model.run_refiner(object_points, emb, index)?;
-            let m = active.len();
-            expect_len(
-                &self.model,
-                "refiner",
-                "rotation",
-                delta.get("rotation").map_or(0, Vec::len),
-                m * 4,
-            )?;
-            expect_len(
-                &self.model,
-                "refiner",
-                "translation",
-                delta.get("translation").map_or(0, Vec::len),
-                m * 3,
-            )?;
-            for (row, &k) in active.iter().enumerate() {
-                let step = pose_from(
-                    &delta["rotation"][row * 4..row * 4 + 4],
-                    &delta["translation"][row * 3..row * 3 + 3],
-                );
-                current[k] = match (current[k], step) {
+            let steps = self.refine_step(batch, embedding, &active)?;
+            for (&(k, _), step) in active.iter().zip(steps) {
+                let track = &mut tracks[k];
+                track.current = match (track.current, step) {
                     // p ← p · Δp: R ← R·ΔR, t ← R·Δt + t.
                     (Some((pose, score)), Some(step)) => Some((pose * step, score)),
                     _ => None,
                 };
-                if let Some((pose, _)) = current[k] {
-                    iterations[k].push(pose);
+                if let Some((pose, _)) = track.current {
+                    track.iterations.push(pose);
                 }
             }
         }
-        timings.refinement = t1.elapsed().as_secs_f64();
-
-        let t2 = Instant::now();
-        let fits: Vec<Option<DepthFit>> = match &self.config.depth_fit {
-            None => vec![None; b],
-            // Objects are independent: one per core.
-            Some(fit) => batch
-                .par_iter()
-                .zip(&current)
-                .map(|((_, class, input), c)| {
-                    let observed: Vec<Point3<f64>> = input
-                        .points
-                        .iter()
-                        .map(|p| Point3::new(p[0], p[1], p[2]).cast::<f64>())
-                        .collect();
-                    c.map(|(pose, _)| {
-                        fit_to_depth(&self.fit_models[*class], &observed, frame, &pose, fit)
-                    })
-                })
-                .collect(),
-        };
-        timings.depth_fit = t2.elapsed().as_secs_f64();
-
-        let reject_above = self.config.depth_fit.as_ref().and_then(|f| f.reject_above);
-        for (k, (det_index, _, input)) in batch.into_iter().enumerate() {
-            let det = &mut detections[det_index];
-            let fit = fits[k];
-            let refused = fit.zip(reject_above).filter(|(f, limit)| f.score > *limit);
-            det.result = match (refused, per_pixel[k], current[k]) {
-                (Some((f, limit)), _, _) => Err(format!(
-                    "the depth does not confirm the pose: fit score {:.4} m above {limit:.4} m",
-                    f.score
-                )),
-                (None, Some((first, score)), Some((last, _))) => {
-                    ObjectPose::new(det.obj_id, fit.map_or(last, |f| f.pose), score)
-                        .map(|pose| FoundPose {
-                            pose,
-                            per_pixel: first,
-                            iterations: std::mem::take(&mut iterations[k]),
-                            depth_fit_score: fit.map(|f| f.score),
-                            input,
-                        })
-                        .map_err(|e| format!("network output is not a pose: {e}"))
-                }
-                _ => Err("network output is not a pose (NaN or zero quaternion)".to_string()),
-            };
-        }
-        Ok(FrameEstimate {
-            detections,
-            timings,
-        })
+        Ok(())
     }
+
+    /// One refiner call: each active object's points taken into its object frame by its
+    /// current pose, with its embedding; gives each one's step (`None` where it is not a pose).
+    fn refine_step(
+        &mut self,
+        batch: &[&Prepared],
+        embedding: &[f32],
+        active: &[(usize, Isometry3<f64>)],
+    ) -> Result<Vec<Option<Isometry3<f64>>>> {
+        let (n, e) = (
+            self.model.manifest.num_points,
+            self.model.manifest.embedding_dim,
+        );
+        let mut object_points = Vec::with_capacity(active.len() * n * 3);
+        let mut emb = Vec::with_capacity(active.len() * e * n);
+        for &(k, pose) in active {
+            let inverse = pose.inverse();
+            for p in &batch[k].input.points {
+                let q = inverse * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+                object_points.extend([q.x as f32, q.y as f32, q.z as f32]);
+            }
+            emb.extend_from_slice(&embedding[k * e * n..(k + 1) * e * n]);
+        }
+        let index: Vec<i64> = active.iter().map(|&(k, _)| batch[k].class as i64).collect();
+        let delta = self.model.run_refiner(object_points, emb, index)?;
+        let m = active.len();
+        for (name, len) in [("rotation", m * 4), ("translation", m * 3)] {
+            expect_len(
+                &self.model,
+                "refiner",
+                name,
+                delta.get(name).map_or(0, Vec::len),
+                len,
+            )?;
+        }
+        let (rot, trans) = (&delta["rotation"], &delta["translation"]);
+        Ok((0..m)
+            .map(|row| pose_from(&rot[row * 4..row * 4 + 4], &trans[row * 3..row * 3 + 3]))
+            .collect())
+    }
+
+    /// The fit of each refined pose to the object's observed points (when the fit is on),
+    /// which verifies the networks' pose against the depth and refines it.
+    fn fit_depth(&self, frame: &RgbdFrame, batch: &[&Prepared], tracks: &mut [Track]) {
+        let Some(fit) = &self.config.depth_fit else {
+            return;
+        };
+        let models = &self.fit_models;
+        // Objects are independent: one per core.
+        batch
+            .par_iter()
+            .zip(tracks.par_iter_mut())
+            .for_each(|(prepared, track)| {
+                let observed: Vec<Point3<f64>> = prepared
+                    .input
+                    .points
+                    .iter()
+                    .map(|p| Point3::new(p[0], p[1], p[2]).cast::<f64>())
+                    .collect();
+                track.fit = track.current.map(|(pose, _)| {
+                    fit_to_depth(&models[prepared.class], &observed, frame, &pose, fit)
+                });
+            });
+    }
+
+    /// The detections in mask order: each prepared candidate takes the next track (the batch
+    /// order), the others keep why they were not found; reasons become the public text here.
+    fn conclude(&self, candidates: Vec<Candidate>, mut tracks: Vec<Track>) -> Vec<Detection> {
+        let reject_above = self.config.depth_fit.as_ref().and_then(|f| f.reject_above);
+        let mut row = 0;
+        candidates
+            .into_iter()
+            .map(|c| {
+                let result = c.prepared.and_then(|prepared| {
+                    let track = std::mem::take(&mut tracks[row]);
+                    row += 1;
+                    found_pose(c.obj_id, prepared.input, track, reject_above)
+                });
+                Detection {
+                    obj_id: c.obj_id,
+                    name: c.name,
+                    mask_pixels: c.mask_pixels,
+                    result,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Per batched object, the pose at its most confident pixel (the first among equals), which
+/// is DenseFusion's choice among the per-pixel predictions and the refiner's starting pose.
+fn most_confident_poses(out: &Outputs, b: usize, n: usize) -> Vec<Track> {
+    let (rot, trans, conf) = (&out["rotation"], &out["translation"], &out["confidence"]);
+    (0..b)
+        .map(|k| {
+            let c = &conf[k * n..(k + 1) * n];
+            let best = (0..n).fold(0, |best, i| if c[i] > c[best] { i } else { best });
+            let q = &rot[(k * n + best) * 4..(k * n + best) * 4 + 4];
+            let t = &trans[(k * n + best) * 3..(k * n + best) * 3 + 3];
+            let per_pixel = pose_from(q, t).map(|p| (p, f64::from(c[best])));
+            Track {
+                per_pixel,
+                current: per_pixel,
+                ..Track::default()
+            }
+        })
+        .collect()
+}
+
+/// One batched object's outcome: the depth fit's rejection first, then a pose from every
+/// network stage, then `ObjectPose`'s checks of the final pose.
+fn found_pose(
+    obj_id: u32,
+    input: ObjectInput,
+    track: Track,
+    reject_above: Option<f64>,
+) -> std::result::Result<FoundPose, NotFound> {
+    let fit = track.fit;
+    if let Some((f, limit)) = fit.zip(reject_above).filter(|(f, limit)| f.score > *limit) {
+        return Err(NotFound::RejectedByDepthFit {
+            score: f.score,
+            limit,
+        });
+    }
+    let (Some((first, score)), Some((last, _))) = (track.per_pixel, track.current) else {
+        return Err(NotFound::NotAPose);
+    };
+    ObjectPose::new(obj_id, fit.map_or(last, |f| f.pose), score)
+        .map(|pose| FoundPose {
+            pose,
+            per_pixel: first,
+            iterations: track.iterations,
+            depth_fit_score: fit.map(|f| f.score),
+            input,
+        })
+        .map_err(|e| NotFound::InvalidPose(e.to_string()))
 }
 
 /// A pose from a (w, x, y, z) quaternion and a translation; `None` when not finite.

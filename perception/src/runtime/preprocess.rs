@@ -3,6 +3,7 @@
 //! Pixel u spans [u, u + 1) in the continuous coordinates of the crop rules below.
 
 use crate::runtime::manifest::{Manifest, Normalisation};
+use crate::runtime::not_found::NotFound;
 use densegrasp_core::RgbdFrame;
 
 /// `(rgb / 255 − mean) / std` per channel.
@@ -159,21 +160,21 @@ pub struct ObjectInput {
     pub valid_pixels: usize,
 }
 
-/// Crops and samples one object; `Err(reason)` when it cannot be estimated.
-pub fn prepare_object(
+/// Crops and samples one object, or says why it cannot be estimated.
+pub(crate) fn prepare_object(
     frame: &RgbdFrame,
     mask: &[bool],
     manifest: &Manifest,
-) -> Result<ObjectInput, String> {
+) -> Result<ObjectInput, NotFound> {
     let width = frame.width() as usize;
     let window = CropWindow::from_mask(mask, width, manifest.crop_margin, manifest.crop_size)
-        .ok_or_else(|| "empty mask".to_string())?;
+        .ok_or(NotFound::EmptyMask)?;
     // Row-major order (v, then u) falls out of the flat index order.
     let pixels: Vec<usize> = (0..mask.len())
         .filter(|&p| mask[p] && frame.depth[p] > 0.0)
         .collect();
     if pixels.is_empty() {
-        return Err("no valid depth inside the mask".into());
+        return Err(NotFound::NoValidDepth);
     }
     let cam = frame.intrinsics;
     let (points, choose) = sample_indices(pixels.len(), manifest.num_points)

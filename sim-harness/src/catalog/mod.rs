@@ -9,7 +9,7 @@
 
 mod distractors;
 mod loft;
-pub mod ycb;
+mod ycb;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -12,8 +12,8 @@
 use densegrasp_core::config::{non_negative, positive, Validate};
 use densegrasp_core::{FieldError, ObjectModel, PlacedShape, Table};
 use grasp::{
-    find_contacts, required_grip_force, shake_loads, Candidate, Contact, Friction, GraspPlan,
-    HandModel, HeldBody, Load, PreparedModel,
+    find_contacts, required_grip_force, shake_loads, Candidate, Contact, ContactPair, Friction,
+    GraspPlan, HandModel, HeldBody, Load, PreparedModel,
 };
 use nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use parry3d_f64::query::intersection_test;
@@ -120,6 +120,25 @@ pub struct Verdict {
     pub required_force: Option<f64>,
 }
 
+/// A failed stage of an execution, with what was known of the grip by then.
+struct Failed {
+    reason: FailureReason,
+    detail: String,
+    contacts: Option<[Contact; 2]>,
+    required_force: Option<f64>,
+}
+
+impl Failed {
+    fn new(reason: FailureReason, detail: String) -> Self {
+        Self {
+            reason,
+            detail,
+            contacts: None,
+            required_force: None,
+        }
+    }
+}
+
 pub struct Judge<'m> {
     config: JudgeConfig,
     hand: &'m HandModel<'m>,
@@ -137,119 +156,143 @@ impl<'m> Judge<'m> {
 
     /// Executes `plan` on object `target` of `world` (index into `world.objects`).
     pub fn judge(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Verdict {
-        let fail = |reason, detail: String, contacts, required_force| Verdict {
-            failure: Some((reason, detail)),
-            contacts,
-            required_force,
-        };
+        match self.execute(plan, world, target) {
+            Ok((contacts, required)) => Verdict {
+                failure: None,
+                contacts: Some(contacts),
+                required_force: Some(required),
+            },
+            Err(f) => Verdict {
+                failure: Some((f.reason, f.detail)),
+                contacts: f.contacts,
+                required_force: f.required_force,
+            },
+        }
+    }
+
+    /// The stages of one execution in order: approach, closing, hold and shake, lift. Success
+    /// gives the finger contacts and the largest force they needed.
+    fn execute(
+        &self,
+        plan: &GraspPlan,
+        world: &TrueWorld,
+        target: usize,
+    ) -> Result<([Contact; 2], f64), Box<Failed>> {
         let base = world.robot_base;
         let [pre, grasp, lift] = [plan.pre_grasp, plan.grasp, plan.lift].map(|p| base * p);
         let open = self.hand.place(plan.opening, &pre);
         if let Some(what) = self.sweep_hand(&open, &pre, &grasp, world, None) {
-            return fail(
+            return Err(Box::new(Failed::new(
                 FailureReason::CollisionOnApproach,
                 format!("hand meets {what}"),
-                None,
-                None,
-            );
+            )));
         }
         let env = self.environment(world, target);
         if let Some(what) = self.sweep_arm(&plan.bodies[0].joints, &plan.bodies[1].joints, &env) {
-            return fail(
+            return Err(Box::new(Failed::new(
                 FailureReason::CollisionOnApproach,
                 format!("arm meets {what}"),
-                None,
-                None,
-            );
+            )));
         }
-
         let body = &world.objects[target];
         let candidate = executed_candidate(self.hand, &grasp, plan.candidate);
+        let pair = self.close_fingers(body, &candidate, plan.opening)?;
+        let required = self.hold_and_shake(&pair.contacts, body, &candidate.centre)?;
+        let lifted = |reason, detail| Failed {
+            contacts: Some(pair.contacts),
+            required_force: Some(required),
+            ..Failed::new(reason, detail)
+        };
+        let closed = self.hand.place(pair.width, &grasp);
+        if let Some(what) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
+            return Err(Box::new(lifted(
+                FailureReason::CollisionOnLift,
+                format!("lifted object or hand meets {what}"),
+            )));
+        }
+        if let Some(what) = self.sweep_arm(&plan.bodies[1].joints, &plan.bodies[2].joints, &env) {
+            return Err(Box::new(lifted(
+                FailureReason::CollisionOnLift,
+                format!("arm meets {what}"),
+            )));
+        }
+        Ok((pair.contacts, required))
+    }
+
+    /// Where the fingers, closing from `opening`, touch the true object: both must land on
+    /// its surface at a width the hand can close to.
+    fn close_fingers(
+        &self,
+        body: &TrueBody,
+        candidate: &Candidate,
+        opening: f64,
+    ) -> Result<ContactPair, Box<Failed>> {
         let (min_opening, _) = self.hand.opening_range();
         let pair = find_contacts(
             body.prepared.trimesh(),
             &body.pose,
-            &candidate,
-            plan.opening,
+            candidate,
+            opening,
             &self.config.edge_probe_offsets,
             self.config.edge_normal_tolerance,
         );
-        let pair = match pair {
-            Some(p) if p.width >= min_opening => p,
-            Some(p) => {
-                let detail = format!(
+        match pair {
+            Some(p) if p.width >= min_opening => Ok(p),
+            Some(p) => Err(Box::new(Failed::new(
+                FailureReason::MissedContact,
+                format!(
                     "fingers close to {:.1} mm, below the hand's minimum",
                     1e3 * p.width
-                );
-                return fail(FailureReason::MissedContact, detail, None, None);
-            }
-            None => {
-                return fail(
-                    FailureReason::MissedContact,
-                    "a finger touches no surface of the target".into(),
-                    None,
-                    None,
-                )
-            }
-        };
-        let contacts = Some(pair.contacts);
+                ),
+            ))),
+            None => Err(Box::new(Failed::new(
+                FailureReason::MissedContact,
+                "a finger touches no surface of the target".into(),
+            ))),
+        }
+    }
 
-        let hold = self.required_force(&pair.contacts, body, &candidate.centre, &[Load::Still]);
-        let hold = match hold {
-            Ok(f) if f <= self.config.max_grip_force => f,
+    /// The grip force holding the object still and through the shake, within the hand's
+    /// limit: the larger of the two, newtons per finger.
+    fn hold_and_shake(
+        &self,
+        contacts: &[Contact; 2],
+        body: &TrueBody,
+        pivot: &Point3<f64>,
+    ) -> Result<f64, Box<Failed>> {
+        let failed = |reason, detail, force| Failed {
+            contacts: Some(*contacts),
+            required_force: force,
+            ..Failed::new(reason, detail)
+        };
+        let limit = self.config.max_grip_force;
+        let hold = match self.required_force(contacts, body, pivot, &[Load::Still]) {
+            Ok(f) if f <= limit => f,
             Ok(f) => {
-                return fail(
+                return Err(Box::new(failed(
                     FailureReason::Slipped,
                     format!("holding the weight needs {f:.1} N per finger"),
-                    contacts,
                     Some(f),
-                )
+                )))
             }
-            Err(e) => return fail(FailureReason::Slipped, e, contacts, None),
+            Err(e) => return Err(Box::new(failed(FailureReason::Slipped, e, None))),
         };
-        let shake = self.required_force(
-            &pair.contacts,
-            body,
-            &candidate.centre,
-            &shake_loads(
-                self.config.shake_linear_accel,
-                self.config.shake_angular_accel,
-            ),
+        let shake = shake_loads(
+            self.config.shake_linear_accel,
+            self.config.shake_angular_accel,
         );
-        let required = match shake {
-            Ok(f) if f <= self.config.max_grip_force => f.max(hold),
-            Ok(f) => {
-                return fail(
-                    FailureReason::DroppedInShake,
-                    format!("the shake needs {f:.1} N per finger"),
-                    contacts,
-                    Some(f),
-                )
-            }
-            Err(e) => return fail(FailureReason::DroppedInShake, e, contacts, Some(hold)),
-        };
-
-        let closed = self.hand.place(pair.width, &grasp);
-        if let Some(what) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
-            return fail(
-                FailureReason::CollisionOnLift,
-                format!("lifted object or hand meets {what}"),
-                contacts,
-                Some(required),
-            );
-        }
-        if let Some(what) = self.sweep_arm(&plan.bodies[1].joints, &plan.bodies[2].joints, &env) {
-            return fail(
-                FailureReason::CollisionOnLift,
-                format!("arm meets {what}"),
-                contacts,
-                Some(required),
-            );
-        }
-        Verdict {
-            failure: None,
-            contacts,
-            required_force: Some(required),
+        match self.required_force(contacts, body, pivot, &shake) {
+            Ok(f) if f <= limit => Ok(f.max(hold)),
+            Ok(f) => Err(Box::new(failed(
+                FailureReason::DroppedInShake,
+                format!("the shake needs {f:.1} N per finger"),
+                Some(f),
+            ))),
+            Err(e) => Err(Box::new(failed(
+                FailureReason::DroppedInShake,
+                e,
+                Some(hold),
+            ))),
         }
     }
 

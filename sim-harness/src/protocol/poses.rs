@@ -6,14 +6,42 @@ use std::path::Path;
 use densegrasp_core::FieldError;
 use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
 
-use super::config::PoseNoise;
+use super::config::{PoseNoise, PoseSourceKind};
 use super::error::ProtocolError;
 
 /// Where the estimated poses come from during a run.
-pub enum Poses<'a> {
+pub enum Poses {
     Oracle,
     Noisy(PoseNoise),
-    DenseFusion(&'a mut PoseEstimator),
+    DenseFusion(Box<PoseEstimator>),
+}
+
+impl Poses {
+    /// The source a config names; DenseFusion loads the model folder `models` (with the depth
+    /// fit when `depth_fit` is given).
+    pub fn from_kind(
+        kind: PoseSourceKind,
+        noise: PoseNoise,
+        models: &Path,
+        depth_fit: Option<DepthFitConfig>,
+    ) -> Result<Self, ProtocolError> {
+        Ok(match kind {
+            PoseSourceKind::Oracle => Self::Oracle,
+            PoseSourceKind::Noisy => Self::Noisy(noise),
+            PoseSourceKind::Densefusion => {
+                Self::DenseFusion(Box::new(load_estimator(models, depth_fit)?))
+            }
+        })
+    }
+
+    /// The config's name of this source.
+    pub fn kind(&self) -> PoseSourceKind {
+        match self {
+            Self::Oracle => PoseSourceKind::Oracle,
+            Self::Noisy(_) => PoseSourceKind::Noisy,
+            Self::DenseFusion(_) => PoseSourceKind::Densefusion,
+        }
+    }
 }
 
 /// Loads the DenseFusion model folder, with a clear error when it is missing; `depth_fit`

@@ -51,7 +51,7 @@ impl FailureReason {
 
 /// Seconds spent in each stage of one attempt.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct StageTimings {
+pub struct AttemptTimings {
     pub render_s: f64,
     pub perception_s: f64,
     pub planning_s: f64,
@@ -70,7 +70,7 @@ pub struct AttemptRecord {
     pub failure: Option<FailureReason>,
     /// ADD-S of the estimated pose against the true one (metres), when the object was found.
     pub pose_error_adds_m: Option<f64>,
-    pub timings: StageTimings,
+    pub timings: AttemptTimings,
     /// Picture of the attempt, relative to the report's folder.
     pub image: Option<String>,
     /// What the judge saw: why it failed, or how it succeeded.
@@ -287,7 +287,7 @@ mod tests {
             success,
             failure,
             pose_error_adds_m: Some(0.004),
-            timings: StageTimings::default(),
+            timings: AttemptTimings::default(),
             image: None,
             detail: String::new(),
         }

@@ -10,10 +10,10 @@ use grasp::HandModel;
 use indicatif::ProgressBar;
 use robot_model::{Gripper, RobotModel};
 
-use super::config::{PoseSourceKind, ProtocolConfig};
+use super::config::ProtocolConfig;
 use super::error::ProtocolError;
 use super::poses::Poses;
-use super::report::{AttemptRecord, FailureReason, ProtocolReport, StageTimings};
+use super::report::{AttemptRecord, AttemptTimings, FailureReason, ProtocolReport};
 use super::table::SimTable;
 use crate::catalog::Catalog;
 use crate::scene::Placement;
@@ -64,19 +64,11 @@ pub fn run_protocol(
         }
     }
     Ok(ProtocolReport::from_records(
-        pose_source_name(&poses),
+        poses.kind().as_str(),
         config.seed,
         records,
         start.elapsed().as_secs_f64(),
     ))
-}
-
-fn pose_source_name(poses: &Poses) -> &'static str {
-    match poses {
-        Poses::Oracle => PoseSourceKind::Oracle.as_str(),
-        Poses::Noisy(_) => PoseSourceKind::Noisy.as_str(),
-        Poses::DenseFusion(_) => PoseSourceKind::Densefusion.as_str(),
-    }
 }
 
 struct Attempt {
@@ -99,7 +91,7 @@ fn attempt_on(
             format!("scene object {} is not in the catalog", target.obj_id),
         )
     })?;
-    let mut timings = StageTimings::default();
+    let mut timings = AttemptTimings::default();
 
     let seen = table.observe(poses, attempt.seed)?;
     timings.render_s = seen.render_s;
@@ -131,18 +123,7 @@ fn attempt_on(
     };
     timings.judge_s = clock.elapsed().as_secs_f64();
 
-    let (success, failure, detail) = match outcome {
-        Ok(()) => (true, None, "lifted and held through the shake".to_string()),
-        Err((reason, detail)) => {
-            let too_far = pose_error.is_some_and(|e| e > table.config().pose_error_limit);
-            let reason = if too_far {
-                FailureReason::PoseTooFarOff
-            } else {
-                reason
-            };
-            (false, Some(reason), detail)
-        }
-    };
+    let (failure, detail) = classify(outcome, pose_error, table.config().pose_error_limit);
     let image = match images {
         Some(dir) => {
             let name = format!(
@@ -164,11 +145,33 @@ fn attempt_on(
         configuration: attempt.configuration,
         step: attempt.step,
         object: model.name.clone(),
-        success,
+        success: failure.is_none(),
         failure,
         pose_error_adds_m: pose_error,
         timings,
         image,
         detail,
     })
+}
+
+/// The attempt's failure reason (none on success) and its detail. A failure whose estimate
+/// was more than `pose_error_limit` off (ADD-S, metres) is the pose's fault, whatever stage
+/// it failed at.
+fn classify(
+    outcome: Result<(), (FailureReason, String)>,
+    pose_error: Option<f64>,
+    pose_error_limit: f64,
+) -> (Option<FailureReason>, String) {
+    match outcome {
+        Ok(()) => (None, "lifted and held through the shake".to_string()),
+        Err((reason, detail)) => {
+            let too_far = pose_error.is_some_and(|e| e > pose_error_limit);
+            let reason = if too_far {
+                FailureReason::PoseTooFarOff
+            } else {
+                reason
+            };
+            (Some(reason), detail)
+        }
+    }
 }

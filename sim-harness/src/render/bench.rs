@@ -31,7 +31,7 @@ impl Default for RenderBenchConfig {
     }
 }
 
-/// The figures (field names are the JSON contract).
+/// The figures (the field names are `bench render --json`'s output contract).
 #[derive(Clone, Debug, Serialize)]
 pub struct RenderBenchReport {
     pub ms_per_frame_1_thread: f64,

@@ -19,6 +19,7 @@
 //! to choose the threads.
 
 pub mod bench;
+mod lambert;
 mod mesh;
 mod raster;
 mod setup;
@@ -140,7 +141,7 @@ impl Renderer {
     ) -> Result<RenderOutput> {
         validate_instances(instances)?;
         light.validate()?;
-        let light = shade::ShadingLight::new(light);
+        let light = lambert::ShadingLight::new(light);
         let geometry = setup::build(instances, &self.camera, self.near, &light);
         let bins = raster::bin_by_band(&geometry.raster, self.camera.height);
         let width = self.camera.width as usize;
@@ -180,7 +181,7 @@ impl Renderer {
     /// The full silhouette of one instance, ignoring occlusion (BOP's `mask`).
     pub fn silhouette(&self, instance: &Instance) -> Result<Vec<bool>> {
         validate_instances(std::slice::from_ref(instance))?;
-        let light = shade::ShadingLight::new(&Light::default());
+        let light = lambert::ShadingLight::new(&Light::default());
         let geometry = setup::build(
             std::slice::from_ref(instance),
             &self.camera,
@@ -231,7 +232,7 @@ impl Band<'_> {
         self,
         owner: &[u32],
         tris: &[setup::ShadeTri],
-        light: &shade::ShadingLight,
+        light: &lambert::ShadingLight,
         background: [u8; 3],
     ) {
         let w = self.width;
@@ -332,7 +333,7 @@ mod tests {
             model_to_camera: Isometry3::identity(),
             id: 1,
         };
-        let light = shade::ShadingLight::new(&Light::default());
+        let light = lambert::ShadingLight::new(&Light::default());
         let geometry = setup::build(std::slice::from_ref(&instance), &cam, 0.1, &light);
         assert_eq!(geometry.raster.len(), 6);
         let mut visits = vec![0u32; cam.pixel_count()];

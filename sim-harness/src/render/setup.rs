@@ -7,8 +7,8 @@ use densegrasp_core::{CameraIntrinsics, Texture};
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
+use super::lambert::ShadingLight;
 use super::mesh::Albedo;
-use super::shade::ShadingLight;
 use super::Instance;
 
 /// Sub-pixel precision of vertex positions: 1/256 px.

@@ -14,7 +14,7 @@
 mod camera;
 mod config;
 mod layout;
-pub mod resting;
+mod resting;
 
 use densegrasp_core::config::Validate;
 use densegrasp_core::{CameraIntrinsics, DataError, FieldError, Mesh};

@@ -11,7 +11,7 @@
 //! count; the test split draws from a seed stream of its own.
 
 mod config;
-pub mod visibility;
+mod visibility;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -256,7 +256,7 @@ impl Synthesizer {
             let record = ImageRecord {
                 frame: &frame.rgbd,
                 depth_scale: self.config.depth_scale,
-                world_to_camera: Some(frame.world_from_camera.inverse()),
+                camera_from_world: Some(frame.world_from_camera.inverse()),
                 instances: &frame.instances,
                 infos: &frame.infos,
                 masks: &frame.masks,

@@ -1,5 +1,5 @@
 # Sized for 2 CPU cores: half the encoder channels, 500 points, heads 704 → 256 → 128,
-# 100 model points per loss evaluation (DESIGN.md §8 calibration).
+# 100 model points per loss evaluation (the loss, not the network, dominates a CPU step).
 preset: compact
 data:
   num_points: 500
