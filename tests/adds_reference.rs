@@ -4,10 +4,11 @@
 //! Rust must agree with it within 1e-9 m.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use densegrasp_core::rotation_row_major;
+use densegrasp_core::testing::shared_asset;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception::bop::BopDataset;
 use perception::metrics::ModelPoints;
@@ -17,10 +18,6 @@ const TOLERANCE_M: f64 = 1e-9;
 
 fn workspace() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn shared_assets() -> PathBuf {
-    workspace().join("../shared/assets")
 }
 
 /// Deterministic estimate errors: a turn in the model frame and a shift in the camera frame.
@@ -132,27 +129,21 @@ fn hand_made_poses_agree_with_the_toolbox_formula() {
 
 #[test]
 fn real_frames_with_perturbed_poses_agree_with_the_toolbox_formula() {
-    let assets = shared_assets();
-    if !assets.join("ycbv_real").is_dir() {
-        eprintln!(
-            "skipped: {} is not present (the shared assets)",
-            assets.join("ycbv_real").display()
-        );
+    let (Some(real), Some(ycbv)) = (shared_asset("ycbv_real"), shared_asset("ycbv")) else {
         return;
-    }
-    let classes = std::fs::read_to_string(assets.join("ycbv/classes.txt")).unwrap();
+    };
+    let classes = std::fs::read_to_string(ycbv.join("classes.txt")).unwrap();
     let classes: Vec<&str> = classes.split_whitespace().collect();
-    let dataset = BopDataset::open(assets.join("ycbv_real")).unwrap();
+    let dataset = BopDataset::open(&real).unwrap();
     let mut checked = 0;
     for &scene_id in dataset.scene_ids("test").unwrap() {
         let scene = dataset.scene("test", scene_id).unwrap();
         for instances in scene.gt.values() {
             for gt in instances {
                 let name = classes[gt.obj_id as usize - 1];
-                let text = std::fs::read_to_string(
-                    assets.join("ycbv/models").join(name).join("points.xyz"),
-                )
-                .unwrap();
+                let text =
+                    std::fs::read_to_string(ycbv.join("models").join(name).join("points.xyz"))
+                        .unwrap();
                 let points = text
                     .lines()
                     .map(|line| {

@@ -4,6 +4,8 @@
 use densegrasp_core::config::load_yaml;
 use std::path::Path;
 
+use densegrasp_core::testing::shared_asset;
+
 use indicatif::ProgressBar;
 use perception::mesh_io::LengthUnit;
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
@@ -58,10 +60,9 @@ fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     // The YCB scans sit at arbitrary angles in their mesh frames: the narrow dimension comes
     // from their oriented box, not the frame's axes (from the frame's axes the mustard bottle
     // lying on its side has no plan in any configuration).
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/assets/ycbv/models"
-    ));
+    let Some(dir) = shared_asset("ycbv/models") else {
+        return;
+    };
     let mut config = config(1, 1, PoseSourceKind::Oracle);
     config.objects = CatalogConfig::Dir(DirCatalog {
         dir: dir.to_path_buf(),

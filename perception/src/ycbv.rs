@@ -206,21 +206,23 @@ pub fn points_path(root: &Path, class_name: &str) -> PathBuf {
 mod tests {
     use super::*;
     use crate::metrics::ModelPoints;
+    use densegrasp_core::testing::shared_asset;
     use nalgebra::Translation3;
 
-    const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/ycbv");
-
-    fn sample() -> YcbvFrame {
-        read_frame(&Path::new(ROOT).join("frames/sample"), "000002").unwrap()
+    fn sample(root: &Path) -> YcbvFrame {
+        read_frame(&root.join("frames/sample"), "000002").unwrap()
     }
 
     /// The sample frame is from the UW Asus camera: its `fu fv u0 v0` in asus-uw.json
     /// (the first, colour camera) must be the meta file's intrinsics.
     #[test]
     fn intrinsics_and_depth_scale_match_the_files() {
-        let f = sample();
+        let Some(root) = shared_asset("ycbv") else {
+            return;
+        };
+        let f = sample(&root);
         let rig: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(Path::new(ROOT).join("asus-uw.json")).unwrap(),
+            &std::fs::read_to_string(root.as_path().join("asus-uw.json")).unwrap(),
         )
         .unwrap();
         let params = &rig["rig"]["camera"][0]["camera_model"]["params"];
@@ -237,8 +239,7 @@ mod tests {
         );
         assert_eq!(f.factor_depth, 10000.0);
         // Depth PNG units are 0.1 mm: the stored u16 divided by 10000 is the metric depth.
-        let raw =
-            raster::read_u16(&Path::new(ROOT).join("frames/sample/000002-depth.png")).unwrap();
+        let raw = raster::read_u16(&root.as_path().join("frames/sample/000002-depth.png")).unwrap();
         let i = raw.pixels.iter().position(|&d| d > 0).unwrap();
         assert!((f64::from(f.frame.depth[i]) - f64::from(raw.pixels[i]) / 10000.0).abs() < 1e-6);
         // A table-top scene lies between 0.3 and 3 m.
@@ -249,11 +250,14 @@ mod tests {
 
     #[test]
     fn ground_truth_gives_adds_zero_and_a_centimetre_shift_about_a_centimetre() {
-        let f = sample();
-        let classes = read_classes(&Path::new(ROOT).join("classes.txt")).unwrap();
+        let Some(root) = shared_asset("ycbv") else {
+            return;
+        };
+        let f = sample(&root);
+        let classes = read_classes(&root.as_path().join("classes.txt")).unwrap();
         // The box file lists the same objects as the meta file's classes.
         let boxes =
-            std::fs::read_to_string(Path::new(ROOT).join("frames/sample/000002-box.txt")).unwrap();
+            std::fs::read_to_string(root.as_path().join("frames/sample/000002-box.txt")).unwrap();
         let names: Vec<&str> = boxes
             .lines()
             .filter_map(|l| l.split_whitespace().next())
@@ -267,7 +271,7 @@ mod tests {
         for gt in &f.poses {
             let name = &classes[gt.obj_id as usize - 1];
             let model =
-                ModelPoints::new(name, read_xyz(&points_path(Path::new(ROOT), name)).unwrap())
+                ModelPoints::new(name, read_xyz(&points_path(root.as_path(), name)).unwrap())
                     .unwrap();
             assert!(model.adds(&gt.pose, &gt.pose) < 1e-6);
             // A 1 cm shift: ADD is exactly 1 cm; ADD-S is at most that, and less because the
@@ -312,7 +316,10 @@ mod tests {
 
     #[test]
     fn missing_and_corrupt_files_are_named() {
-        let err = read_frame(&Path::new(ROOT).join("frames/sample"), "999999")
+        let Some(root) = shared_asset("ycbv") else {
+            return;
+        };
+        let err = read_frame(&root.as_path().join("frames/sample"), "999999")
             .unwrap_err()
             .to_string();
         assert!(err.contains("999999-meta.mat"), "{err}");

@@ -1,20 +1,20 @@
-//! The depth fit on the real YCB-Video sample frame (../shared): from each annotated
+//! The depth fit on the real YCB-Video sample frame (the shared assets): from each annotated
 //! object's true pose turned by 25° and moved by 1.5 cm, the fit to the frame's measured depth
 //! inside the object's label comes back to the annotation.
 
-use std::path::Path;
-
+use densegrasp_core::testing::shared_asset;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception::metrics::ModelPoints;
 use perception::runtime::DepthFitConfig;
 use perception::runtime::{fit_to_depth, FitModel};
 use perception::ycbv::{points_path, read_classes, read_frame, read_xyz};
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/assets/ycbv");
-
 #[test]
 fn perturbed_true_poses_come_back_to_the_annotation() {
-    let root = Path::new(ROOT);
+    let Some(root) = shared_asset("ycbv") else {
+        return;
+    };
+    let root = root.as_path();
     let sample = read_frame(&root.join("frames/sample"), "000002").unwrap();
     let classes = read_classes(&root.join("classes.txt")).unwrap();
     let frame = &sample.frame;

@@ -29,7 +29,9 @@ fn official_config(q: &JointConfig) -> JointConfig {
 #[test]
 fn hand_and_camera_match_the_official_urdf_on_1000_configurations() {
     let ours = RobotModel::hsrb();
-    let theirs = official();
+    let Some(theirs) = official() else {
+        return;
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut worst_t, mut worst_r) = (0.0_f64, 0.0_f64);
     for _ in 0..1000 {
@@ -53,7 +55,9 @@ fn hand_and_camera_match_the_official_urdf_on_1000_configurations() {
 #[test]
 fn fingertips_match_the_official_urdf() {
     let ours = RobotModel::hsrb();
-    let theirs = official();
+    let Some(theirs) = official() else {
+        return;
+    };
     for motor in [0.0, 0.4, 1.0] {
         let q = JointConfig::new()
             .with("hand_motor_joint", motor)
@@ -74,7 +78,7 @@ fn fingertips_match_the_official_urdf() {
 #[test]
 fn internal_tree_equals_k_for_every_link() {
     let ours = RobotModel::hsrb();
-    for model in [RobotModel::hsrb(), official()] {
+    for model in std::iter::once(RobotModel::hsrb()).chain(official()) {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         for _ in 0..50 {
             let mut q = random_config(&ours, &mut rng);

@@ -4,14 +4,10 @@
 
 use std::path::Path;
 
+use densegrasp_core::testing::shared_asset;
 use densegrasp_core::{Aabb, ObjectModel};
 use perception::mesh_io::LengthUnit;
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
-
-const YCB_MODELS: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/assets/ycbv/models"
-);
 
 /// (name, bounding box x × y × z in mm, mass kg) of the paper's objects, in BOP id order.
 const TARGETS: [(&str, [f64; 3], f64); 5] = [
@@ -133,9 +129,12 @@ fn assert_can_colours_are_rotation_invariant(model: &ObjectModel) {
 
 #[test]
 fn builtin_extents_match_the_real_ycb_scans() {
+    let Some(ycb_models) = shared_asset("ycbv/models") else {
+        return;
+    };
     let catalog = Catalog::builtin().unwrap();
     for (name, _, _) in TARGETS {
-        let path = Path::new(YCB_MODELS).join(name).join("points.xyz");
+        let path = ycb_models.as_path().join(name).join("points.xyz");
         let text = std::fs::read_to_string(&path).unwrap();
         let points: Vec<nalgebra::Point3<f64>> = text
             .lines()
@@ -157,7 +156,13 @@ fn builtin_extents_match_the_real_ycb_scans() {
 
 #[test]
 fn real_meshes_load_from_a_folder_by_config() {
-    let yaml = format!("dir: {YCB_MODELS}\nunit: m\nnames: [005_tomato_soup_can, 011_banana]\n");
+    let Some(ycb_models) = shared_asset("ycbv/models") else {
+        return;
+    };
+    let yaml = format!(
+        "dir: {}\nunit: m\nnames: [005_tomato_soup_can, 011_banana]\n",
+        ycb_models.display()
+    );
     let config: CatalogConfig = serde_saphyr::from_str(&yaml).unwrap();
     let catalog = Catalog::from_config(&config, Path::new("/")).unwrap();
     assert_eq!(catalog.objects.len(), 2);
@@ -180,8 +185,11 @@ fn real_meshes_load_from_a_folder_by_config() {
 
 #[test]
 fn unknown_objects_and_masses_are_named() {
+    let Some(ycb_models) = shared_asset("ycbv/models") else {
+        return;
+    };
     let missing = DirCatalog {
-        dir: YCB_MODELS.into(),
+        dir: ycb_models.clone(),
         unit: LengthUnit::Metres,
         names: vec!["005_tomato_soup_can".into(), "999_nothing".into()],
         masses: Default::default(),

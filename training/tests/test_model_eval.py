@@ -11,7 +11,7 @@ import torch
 import yaml
 from conftest import TINY
 
-from densegrasp_train.cli import main
+from densegrasp_train.cli import main, strict_json
 from densegrasp_train.config import load_config
 from densegrasp_train.errors import DataError
 from densegrasp_train.evaluate import manifest_metrics
@@ -77,7 +77,7 @@ def test_update_manifest_replaces_only_the_metrics(exported, tiny_dataset, tmp_p
     after = yaml.safe_load(manifest_path.read_text())
     assert {p.name for p in folder.iterdir()} == entries  # no temporary file left
     metrics = after.pop("metrics")
-    assert list(metrics) == ["gt", "net"] and printed == json.loads(json.dumps(metrics))
+    assert list(metrics) == ["gt", "net"] and printed == strict_json(metrics)
     for masks, result in metrics.items():
         assert result["masks"] == masks and result["split"] == "test" and result["frames"] == 3
         assert result["min_visib_fract"] == 0.1 and list(result)[-3:] == list(STAGES)
@@ -127,7 +127,9 @@ def test_bad_input_is_a_data_error_naming_the_file(exported, tiny_dataset, tmp_p
         remeasure_manifest(folder, str(other), "test", 1, "eval")
     del info["3"]
     info_path.write_text(json.dumps(info))
-    with pytest.raises(DataError, match=r"models_info.json: objects: data.objects names 3"):
+    with pytest.raises(
+        DataError, match=rf"{other / 'models'}: objects: \[1, 2\] differ from \[1, 2, 3\]"
+    ):
         load_model_pipeline(folder, str(other))
     with pytest.raises(DataError, match=rf"{tiny_dataset / 'val'}: split"):
         remeasure_manifest(folder, None, "val", 1, "eval")

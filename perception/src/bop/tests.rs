@@ -1,17 +1,12 @@
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use densegrasp_core::testing::shared_asset;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::*;
 use densegrasp_core::CameraIntrinsics;
 use densegrasp_core::RgbdFrame;
 use densegrasp_core::{ObjectModel, Symmetry};
-
-fn lmo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/assets/lmo")
-        .join(rel)
-}
 
 const W: u32 = 8;
 const H: u32 = 6;
@@ -289,7 +284,10 @@ fn bad_images_are_refused() {
 
 #[test]
 fn reads_lmo_camera_scene_and_models_info() {
-    let dataset = BopDataset::open(lmo("")).unwrap();
+    let Some(lmo_root) = shared_asset("lmo") else {
+        return;
+    };
+    let dataset = BopDataset::open(&lmo_root).unwrap();
     let camera = dataset.camera().unwrap();
     assert_eq!(
         (camera.intrinsics.width, camera.intrinsics.height),
@@ -356,9 +354,15 @@ fn reads_lmo_camera_scene_and_models_info() {
 
 #[test]
 fn targets_follow_the_visibility_floor_and_need_the_gt_info() {
+    let Some(lmo_root) = shared_asset("lmo") else {
+        return;
+    };
     // The LM-O sample: 1,517 annotated instances, 43 of them under 10 % visible (3 fully
     // hidden), counted from its scene_gt_info.json with Python.
-    let scene = BopDataset::open(lmo("")).unwrap().scene("test", 2).unwrap();
+    let scene = BopDataset::open(&lmo_root)
+        .unwrap()
+        .scene("test", 2)
+        .unwrap();
     let count = |floor: f64| -> usize {
         scene
             .gt
@@ -395,15 +399,18 @@ fn targets_follow_the_visibility_floor_and_need_the_gt_info() {
 
 #[test]
 fn lmo_model_loads_into_an_object_model() {
+    let Some(lmo_root) = shared_asset("lmo") else {
+        return;
+    };
     // All eight LM-O models take seconds in the dev profile (exact O(n²) diameters): load the
     // ape alone, from a folder that links its PLY and keeps only its models_info entry.
     let dir = tempfile::tempdir().unwrap();
     std::os::unix::fs::symlink(
-        lmo("models/obj_000001.ply"),
+        lmo_root.join("models/obj_000001.ply"),
         dir.path().join("obj_000001.ply"),
     )
     .unwrap();
-    let mut info = ModelsInfo::read(&lmo("models/models_info.json")).unwrap();
+    let mut info = ModelsInfo::read(&lmo_root.join("models/models_info.json")).unwrap();
     info.objects.retain(|id, _| *id == 1);
     info.write(&dir.path().join("models_info.json")).unwrap();
     let loading = ModelLoading {
@@ -432,6 +439,9 @@ fn lmo_model_loads_into_an_object_model() {
 
 #[test]
 fn missing_files_and_corrupt_fields_are_named() {
+    let Some(lmo_root) = shared_asset("lmo") else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let scene_dir = dir.path().join("000012");
     std::fs::create_dir(&scene_dir).unwrap();
@@ -470,7 +480,7 @@ fn missing_files_and_corrupt_fields_are_named() {
     assert!(err.contains("rgb/000012.png"), "{err}");
 
     // The LM-O copy ships colour images but no depth.
-    let lmo_scene = Scene::open(lmo("test/000002")).unwrap();
+    let lmo_scene = Scene::open(lmo_root.join("test/000002")).unwrap();
     let err = lmo_scene.load_frame(3).unwrap_err().to_string();
     assert!(err.contains("depth/000003.png"), "{err}");
 

@@ -1,14 +1,9 @@
 use std::path::{Path, PathBuf};
 
+use densegrasp_core::testing::shared_asset;
 use nalgebra::Point3;
 
 use super::*;
-
-fn shared(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/assets")
-        .join(rel)
-}
 
 /// Extents of a mesh in mm, sorted ascending.
 fn sorted_extents_mm(mesh: &Mesh) -> [f64; 3] {
@@ -20,8 +15,11 @@ fn sorted_extents_mm(mesh: &Mesh) -> [f64; 3] {
 
 #[test]
 fn ycb_banana_is_textured_and_banana_sized() {
+    let Some(assets) = shared_asset("") else {
+        return;
+    };
     let mesh = load_mesh(
-        shared("ycbv/models/011_banana/textured.obj"),
+        assets.join("ycbv/models/011_banana/textured.obj"),
         LengthUnit::Metres,
     )
     .unwrap();
@@ -52,7 +50,10 @@ fn ycb_banana_is_textured_and_banana_sized() {
 
 #[test]
 fn untextured_ycb_can_needs_a_fallback_colour() {
-    let path = shared("ycbv/models/005_tomato_soup_can/textured.obj");
+    let Some(assets) = shared_asset("") else {
+        return;
+    };
+    let path = assets.join("ycbv/models/005_tomato_soup_can/textured.obj");
     // Its MTL names texture_map.png, which this copy of the model does not ship.
     let err = load_mesh(&path, LengthUnit::Metres)
         .unwrap_err()
@@ -92,9 +93,12 @@ struct InfoRecord {
 }
 
 fn check_against_models_info(ply: &str, info: &str, with_colors: bool) {
-    let mesh = load_mesh(shared(ply), LengthUnit::Millimetres).unwrap();
+    let (Some(ply_path), Some(info_path)) = (shared_asset(ply), shared_asset(info)) else {
+        return;
+    };
+    let mesh = load_mesh(ply_path, LengthUnit::Millimetres).unwrap();
     assert_eq!(mesh.colors.is_some(), with_colors);
-    let text = std::fs::read_to_string(shared(info)).unwrap();
+    let text = std::fs::read_to_string(info_path).unwrap();
     let infos: std::collections::HashMap<String, InfoRecord> = serde_json::from_str(&text).unwrap();
     let want = &infos["1"];
     let bbox = mesh.aabb();
@@ -119,12 +123,19 @@ fn check_against_models_info(ply: &str, info: &str, with_colors: bool) {
 
 #[test]
 fn lmo_ascii_ply_matches_models_info() {
+    let Some(assets) = shared_asset("") else {
+        return;
+    };
     check_against_models_info(
         "lmo/models/obj_000001.ply",
         "lmo/models/models_info.json",
         true,
     );
-    let mesh = load_mesh(shared("lmo/models/obj_000001.ply"), LengthUnit::Millimetres).unwrap();
+    let mesh = load_mesh(
+        assets.join("lmo/models/obj_000001.ply"),
+        LengthUnit::Millimetres,
+    )
+    .unwrap();
     assert_eq!((mesh.positions.len(), mesh.triangles.len()), (5841, 11678));
     // First vertex of the file: -23.0565 17.4191 -6.756, colour 148 57 57.
     assert!((mesh.positions[0] - Point3::new(-0.0230565, 0.0174191, -0.006756)).norm() < 1e-9);
@@ -142,12 +153,15 @@ fn lmo_binary_ply_matches_models_info() {
 
 #[test]
 fn truncated_ply_names_the_file_and_the_element() {
+    let Some(assets) = shared_asset("") else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     for source in [
         "lmo/models/obj_000001.ply",
         "lmo/models_eval/obj_000001.ply",
     ] {
-        let bytes = std::fs::read(shared(source)).unwrap();
+        let bytes = std::fs::read(assets.join(source)).unwrap();
         let cut = dir.path().join("cut.ply");
         std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
         let err = load_mesh(&cut, LengthUnit::Millimetres)

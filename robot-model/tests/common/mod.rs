@@ -1,24 +1,22 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use densegrasp_core::testing::shared_asset;
 use nalgebra::Isometry3;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use robot_model::{JointConfig, PackageMap, RobotModel};
 
-pub const OFFICIAL_URDF: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/assets/hsr/hsrb4s.urdf"
-);
 pub const OFFICIAL_MESHES: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../shared/assets/hsr/hsrb_meshes"
 );
 
-pub fn official() -> RobotModel {
+/// The official HSR-B URDF of the shared assets, or `None` (the test skips) without them.
+pub fn official() -> Option<RobotModel> {
+    let urdf = shared_asset("hsr/hsrb4s.urdf")?;
     let packages = PackageMap::new().with("hsrb_meshes", OFFICIAL_MESHES);
-    RobotModel::from_urdf(std::path::Path::new(OFFICIAL_URDF), &packages)
-        .expect("official URDF loads")
+    Some(RobotModel::from_urdf(&urdf, &packages).expect("official URDF loads"))
 }
 
 /// A random configuration of the built-in HSR-B within its limits, with the base within
