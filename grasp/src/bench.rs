@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::planner::GraspPlanner;
-use crate::scene::Scene;
+use crate::scene::PlanningScene;
 use crate::world_pose::WorldObjectPose;
 use densegrasp_core::Table;
 
@@ -214,7 +214,7 @@ pub fn run_grasp_bench(
     let mut rejections = BTreeMap::new();
     for _ in 0..config.scenes {
         let poses = random_scene(models, config.table_height, &mut rng);
-        let scene = Scene {
+        let scene = PlanningScene {
             table: Some(table),
             cloud: observed_cloud(models, &poses, &table, config.cloud_points_per_object),
             robot_base: Isometry3::identity(),

@@ -39,5 +39,5 @@ pub use plan::{
 };
 pub use planner::GraspPlanner;
 pub use reach::{HsrReach, ReachEnvironment, ReachRequest};
-pub use scene::Scene;
+pub use scene::PlanningScene;
 pub use world_pose::WorldObjectPose;

@@ -23,7 +23,7 @@ use crate::model::PreparedModel;
 use crate::obstacles::{HandPart, Include, ObstacleKind, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
-use crate::scene::Scene;
+use crate::scene::PlanningScene;
 use crate::support::settle_on_table;
 use crate::world_pose::WorldObjectPose;
 
@@ -103,7 +103,7 @@ impl<'m> GraspPlanner<'m> {
         &self,
         target_id: u32,
         poses: &[WorldObjectPose],
-        scene: &Scene,
+        scene: &PlanningScene,
     ) -> Result<PlanReport> {
         scene.validate()?;
         let table = scene.require_table()?;
@@ -210,7 +210,7 @@ impl<'m> GraspPlanner<'m> {
     fn plan_tiers(
         &self,
         ctx: &TargetContext,
-        scene: &Scene,
+        scene: &PlanningScene,
         reach_env: &ReachEnvironment,
         report: &mut PlanReport,
     ) {
@@ -251,7 +251,7 @@ impl<'m> GraspPlanner<'m> {
         &self,
         ctx: &TargetContext,
         candidates: Vec<Candidate>,
-        scene: &Scene,
+        scene: &PlanningScene,
         reach_env: &ReachEnvironment,
         report: &mut PlanReport,
     ) {
@@ -317,7 +317,7 @@ impl<'m> GraspPlanner<'m> {
         &self,
         ctx: &TargetContext,
         ready: &[HandChecked],
-        scene: &Scene,
+        scene: &PlanningScene,
         reach_env: &ReachEnvironment,
         report: &mut PlanReport,
     ) {
@@ -372,7 +372,7 @@ impl<'m> GraspPlanner<'m> {
     /// Observed points that are obstacles: not on the table top, not on the target.
     fn obstacle_points(
         &self,
-        scene: &Scene,
+        scene: &PlanningScene,
         table: &Table,
         model: &PreparedModel,
         pose: &Isometry3<f64>,
@@ -524,7 +524,7 @@ impl<'m> GraspPlanner<'m> {
         &self,
         ctx: &TargetContext,
         h: &HandChecked,
-        scene: &Scene,
+        scene: &PlanningScene,
         env: &ReachEnvironment,
     ) -> std::result::Result<GraspPlan, RejectReason> {
         let checks = &self.config.checks;

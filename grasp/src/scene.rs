@@ -7,7 +7,7 @@ use crate::error::{GraspError, Result};
 
 /// What the planner knows of the world besides the object poses.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Scene {
+pub struct PlanningScene {
     pub table: Option<Table>,
     /// Observed points in the world frame (they include the table and the objects; the
     /// planner drops those of the table top and of the target).
@@ -17,7 +17,7 @@ pub struct Scene {
     pub robot_base: Isometry3<f64>,
 }
 
-impl Scene {
+impl PlanningScene {
     /// The table, or the typed error that the planner cannot work without one.
     pub fn require_table(&self) -> Result<&Table> {
         let table = self.table.as_ref().ok_or(GraspError::NoTable)?;

@@ -5,7 +5,7 @@
 use densegrasp_core::Table;
 use densegrasp_core::{Mesh, ObjectModel, Symmetry};
 use grasp::PreparedModel;
-use grasp::{GraspPlan, GraspPlanner, HandModel, PlannerConfig, Scene, WorldObjectPose};
+use grasp::{GraspPlan, GraspPlanner, HandModel, PlannerConfig, PlanningScene, WorldObjectPose};
 use nalgebra::{Isometry3, Point3, Vector2, Vector3};
 use parry3d_f64::shape::ConvexPolyhedron;
 use robot_model::{Gripper, RobotModel};
@@ -85,7 +85,7 @@ impl Fixture {
             pose: box_pose(),
             score: 1.0,
         }];
-        let scene = Scene {
+        let scene = PlanningScene {
             table: Some(table()),
             cloud: Vec::new(),
             robot_base: Isometry3::identity(),

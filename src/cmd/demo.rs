@@ -1,7 +1,7 @@
 //! `densegrasp demo`: one table configuration cleared with the full pipeline (rendered view →
 //! DenseFusion → plan → IK → execution → judge); an HTML page of the steps and a summary.
 
-use densegrasp_core::config::load_yaml;
+use densegrasp_core::config::{load_yaml, Validate};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -12,9 +12,15 @@ use super::protocol::{run_and_write, summary, PoseArg};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Demo config (the protocol's format).
-    #[arg(long, default_value = "configs/demo.yaml")]
+    /// The protocol's config; the demo clears `--locations` × `--orientations` of its tables.
+    #[arg(long, default_value = "configs/protocol.yaml")]
     pub config: PathBuf,
+    /// Random table locations of every object (the protocol's 4 would be 12 tables).
+    #[arg(long, default_value_t = 1)]
+    pub locations: usize,
+    /// Random orientations at each location.
+    #[arg(long, default_value_t = 1)]
+    pub orientations: usize,
     /// Pose source; DenseFusion from the config's `models` folder unless given.
     #[arg(long, value_enum)]
     pub poses: Option<PoseArg>,
@@ -27,6 +33,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut config = load_yaml::<ProtocolConfig>(&args.config)?;
+    config.locations = args.locations;
+    config.orientations = args.orientations;
+    config.validate()?;
     if let Some(p) = args.poses {
         config.poses = p.into();
     }

@@ -11,7 +11,7 @@ use anyhow::Context;
 use densegrasp_core::{write_atomic, ObjectPose, RgbdFrame};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
-use perception::bop::{BopDataset, GtInstance, Scene as BopScene, MIN_VISIB_FRACT};
+use perception::bop::{BopDataset, BopScene, GtInstance, MIN_VISIB_FRACT};
 use perception::metrics::write_occlusion_chart;
 use perception::metrics::{
     invisible_surface_percentage, EvalObject, EvaluationSummary, ModelPoints, PoseEvaluator,

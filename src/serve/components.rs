@@ -103,7 +103,7 @@ impl MotionPlanner for HsrPlanner {
             pose: self.world_from_camera * perception.object_pose,
             score: perception.confidence,
         }];
-        let scene = grasp::Scene {
+        let scene = grasp::PlanningScene {
             table: Some(self.table),
             // The other objects are in the cloud: the planner keeps clear of them.
             cloud: world_cloud(frame, &self.world_from_camera, self.cloud_stride),

@@ -1,5 +1,5 @@
-"""Reader of BOP datasets (the layout in ARCHITECTURE.md). Millimetres stop here: everything returned is in
-metres. Every problem raises DataError naming the file and the field."""
+"""Reader of BOP datasets (the layout in ARCHITECTURE.md). Millimetres stop here: everything
+returned is in metres. Every problem raises DataError naming the file and the field."""
 
 from __future__ import annotations
 

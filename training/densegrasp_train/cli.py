@@ -148,16 +148,16 @@ def cmd_eval(args) -> dict:
     from .bop import BopDataset, open_dataset
     from .evaluate import evaluate_pipeline, evaluate_results
 
+    if args.model:
+        return cmd_eval_model(args)
+    if args.update_manifest:
+        raise ConfigError("--update-manifest", "needs --model")
     if args.results:
         if not args.data:
             raise ConfigError("--data", "scoring a results CSV needs the dataset")
         return evaluate_results(
             args.results, BopDataset(args.data), args.split, args.min_visib_fract
         )
-    if args.model:
-        return cmd_eval_model(args)
-    if args.update_manifest:
-        raise ConfigError("--update-manifest", "needs --model")
     if not args.checkpoint:
         raise ConfigError("--checkpoint", "give a checkpoint, --model or --results")
     from .inference import load_pipeline
@@ -198,7 +198,6 @@ def cmd_eval_model(args) -> dict:
         ):
             if given:
                 raise ConfigError(flag, "--update-manifest measures as export does, without it")
-    if args.update_manifest:
         return remeasure_manifest(args.model, args.data, args.split, args.limit, args.command_line)
     pipeline, dataset, _ = load_model_pipeline(args.model, args.data, args.split)
     return evaluate_pipeline(

@@ -104,6 +104,8 @@ def test_update_manifest_refuses_what_export_does_not_measure(exported, capsys):
         assert extra[0] in capsys.readouterr().err
     assert main(["eval", "--checkpoint", str(exported[1]), "--update-manifest"]) == 2
     assert main(["eval", "--model", folder, "--checkpoint", str(exported[1])]) == 2
+    assert main(["eval", "--model", folder, "--results", "r.csv", "--data", folder]) == 2
+    assert main(["eval", "--results", "r.csv", "--data", folder, "--update-manifest"]) == 2
     assert (exported[0] / "manifest.yaml").read_text() == text
 
 

@@ -5,7 +5,7 @@ use std::f64::consts::{PI, TAU};
 
 use densegrasp_core::Table;
 use densegrasp_core::{Mesh, ObjectModel, Symmetry};
-use grasp::{GraspPlanner, PlannerConfig, Scene, WorldObjectPose};
+use grasp::{GraspPlanner, PlannerConfig, PlanningScene, WorldObjectPose};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -131,8 +131,8 @@ pub fn table() -> Table {
     grasp::bench::bench_table(TABLE_HEIGHT)
 }
 
-pub fn scene(cloud: Vec<Point3<f64>>) -> Scene {
-    Scene {
+pub fn scene(cloud: Vec<Point3<f64>>) -> PlanningScene {
+    PlanningScene {
         table: Some(table()),
         cloud,
         robot_base: Isometry3::identity(),

@@ -58,7 +58,7 @@ pub use camera::{CameraInfo, SceneCamera};
 pub use gt::{GtInfo, GtInstance, MIN_VISIB_FRACT};
 pub use layout::{image_file_name, mask_file_name, scene_dir_name};
 pub use models::{load_models, model_file_name, write_models, ModelInfo, ModelLoading, ModelsInfo};
-pub use reader::{BopDataset, Scene};
+pub use reader::{BopDataset, BopScene};
 pub use writer::{DatasetWriter, IfExists, ImageRecord, InstanceMasks, SceneWriter};
 
 #[cfg(test)]

@@ -79,8 +79,8 @@ impl BopDataset {
     }
 
     /// Reads a scene's JSON files.
-    pub fn scene(&self, split: &str, scene_id: u32) -> Result<Scene> {
-        Scene::open(self.root.join(split).join(layout::scene_dir_name(scene_id)))
+    pub fn scene(&self, split: &str, scene_id: u32) -> Result<BopScene> {
+        BopScene::open(self.root.join(split).join(layout::scene_dir_name(scene_id)))
     }
 
     pub fn models_dir(&self) -> PathBuf {
@@ -98,7 +98,7 @@ impl BopDataset {
 
 /// One scene folder's annotations; images are loaded on demand.
 #[derive(Clone, Debug)]
-pub struct Scene {
+pub struct BopScene {
     dir: PathBuf,
     /// `scene_camera.json`, per image id.
     pub cameras: BTreeMap<u32, SceneCamera>,
@@ -108,7 +108,7 @@ pub struct Scene {
     pub gt_info: BTreeMap<u32, Vec<GtInfo>>,
 }
 
-impl Scene {
+impl BopScene {
     /// Reads `scene_camera.json` (required) and `scene_gt.json` / `scene_gt_info.json` (when
     /// present; test splits without public ground truth lack them).
     pub fn open(dir: impl AsRef<Path>) -> Result<Self> {

@@ -388,7 +388,7 @@ fn targets_follow_the_visibility_floor_and_need_the_gt_info() {
     write_sample(&root);
     let scene_dir = root.join("train_synt/000002");
     std::fs::remove_file(scene_dir.join("scene_gt_info.json")).unwrap();
-    let scene = Scene::open(&scene_dir).unwrap();
+    let scene = BopScene::open(&scene_dir).unwrap();
     let err = scene.targets(4, MIN_VISIB_FRACT).unwrap_err().to_string();
     assert!(
         err.contains("scene_gt_info.json") && err.contains("4[0].visib_fract"),
@@ -445,7 +445,7 @@ fn missing_files_and_corrupt_fields_are_named() {
     let dir = tempfile::tempdir().unwrap();
     let scene_dir = dir.path().join("000012");
     std::fs::create_dir(&scene_dir).unwrap();
-    let err = Scene::open(&scene_dir).unwrap_err().to_string();
+    let err = BopScene::open(&scene_dir).unwrap_err().to_string();
     assert!(err.contains("000012/scene_camera.json"), "{err}");
 
     std::fs::write(
@@ -458,7 +458,7 @@ fn missing_files_and_corrupt_fields_are_named() {
         format!(r#"{{"12": [{{"cam_R_m2c": {r}, "cam_t_m2c": {t}, "obj_id": 3}}]}}"#)
     };
     std::fs::write(scene_dir.join("scene_gt.json"), gt(rotation, "[1, 2]")).unwrap();
-    let err = Scene::open(&scene_dir).unwrap_err().to_string();
+    let err = BopScene::open(&scene_dir).unwrap_err().to_string();
     assert!(
         err.contains("scene_gt.json: field `12[0].cam_t_m2c`"),
         "{err}"
@@ -468,19 +468,19 @@ fn missing_files_and_corrupt_fields_are_named() {
         gt("[2, 0, 0, 0, 1, 0, 0, 0, 1]", "[1, 2, 3]"),
     )
     .unwrap();
-    let err = Scene::open(&scene_dir).unwrap_err().to_string();
+    let err = BopScene::open(&scene_dir).unwrap_err().to_string();
     assert!(
         err.contains("scene_gt.json: field `12[0].cam_R_m2c`"),
         "{err}"
     );
     std::fs::write(scene_dir.join("scene_gt.json"), gt(rotation, "[1, 2, 3]")).unwrap();
-    let scene = Scene::open(&scene_dir).unwrap();
+    let scene = BopScene::open(&scene_dir).unwrap();
     assert!((scene.gt[&12][0].pose.translation.z - 0.003).abs() < 1e-15);
     let err = scene.load_frame(12).unwrap_err().to_string();
     assert!(err.contains("rgb/000012.png"), "{err}");
 
     // The LM-O copy ships colour images but no depth.
-    let lmo_scene = Scene::open(lmo_root.join("test/000002")).unwrap();
+    let lmo_scene = BopScene::open(lmo_root.join("test/000002")).unwrap();
     let err = lmo_scene.load_frame(3).unwrap_err().to_string();
     assert!(err.contains("depth/000003.png"), "{err}");
 

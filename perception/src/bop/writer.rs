@@ -99,7 +99,7 @@ impl DatasetWriter {
     }
 
     /// Opens scene `scene_id` of `split` (e.g. `"train_pbr"`, `"test"`); each scene once.
-    /// Scene writers may run on other threads.
+    /// BopScene writers may run on other threads.
     pub fn scene(&self, split: &str, scene_id: u32) -> Result<SceneWriter> {
         if split.is_empty()
             || split.contains(['/', '\\'])

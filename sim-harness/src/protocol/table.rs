@@ -215,7 +215,7 @@ impl<'m> SimTable<'m> {
         target: u32,
         observation: &Observation,
     ) -> Result<GraspPlan, (FailureReason, String)> {
-        let scene = grasp::Scene {
+        let scene = grasp::PlanningScene {
             table: Some(self.table),
             cloud: world_cloud(
                 &observation.frame,
@@ -405,7 +405,7 @@ pub fn best_plan(
     planner: &GraspPlanner,
     target: u32,
     estimates: &[WorldObjectPose],
-    scene: &grasp::Scene,
+    scene: &grasp::PlanningScene,
 ) -> Result<GraspPlan, (FailureReason, String)> {
     let report = planner
         .plan(target, estimates, scene)
