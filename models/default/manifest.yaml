@@ -204,6 +204,12 @@ provenance:
     estimator: 2.86102294921875e-06
     segmentation: 1.1444091796875e-05
     refiner: 1.862645149230957e-09
+  metrics_measured:
+    command: densegrasp-train eval --model models/default --data data/synth1000 --split
+      test --limit 100 --update-manifest
+    date: '2026-12-17T20:00:52Z'
+    data: data/synth1000
+    commit: 9e197bf89fdff1d0c883623ece1691f9e0aff955
 metrics:
   gt:
     masks: gt
@@ -214,39 +220,39 @@ metrics:
     per_pixel:
       pooled:
         instances: 384
-        adds_auc: 92.53510088102229
+        adds_auc: 92.25146211535446
         adds_below_2cm: 94.01041666666666
-        addx_auc: 81.26356740807546
+        addx_auc: 81.23306846100957
         add_auc: 61.537384287218636
         addx_below_0.1d: 75.52083333333334
         rotation_error_median_deg: 44.816039986922135
       obj_000001:
         instances: 75
-        adds_auc: 96.37392027953996
+        adds_auc: 96.36959027142255
         adds_below_2cm: 100.0
-        addx_auc: 96.37392027953996
+        addx_auc: 96.36959027142255
         add_auc: 43.17015752992807
         addx_below_0.1d: 98.66666666666667
         rotation_error_median_deg: 138.36415947173944
       obj_000002:
         instances: 82
-        adds_auc: 91.82159508756322
-        adds_below_2cm: 95.1219512195122
+        adds_auc: 91.33918475338285
+        adds_below_2cm: 92.6829268292683
         addx_auc: 75.92403097583525
         add_auc: 75.92403097583525
         addx_below_0.1d: 60.97560975609756
         rotation_error_median_deg: 14.495153359477944
       obj_000003:
         instances: 75
-        adds_auc: 96.35626796910397
+        adds_auc: 96.31631969354389
         adds_below_2cm: 100.0
-        addx_auc: 96.35626796910397
+        addx_auc: 96.31631969354389
         add_auc: 50.23993123221988
         addx_below_0.1d: 94.66666666666667
         rotation_error_median_deg: 136.19554157237485
       obj_000004:
         instances: 73
-        adds_auc: 93.4873505439164
+        adds_auc: 93.27636549403917
         adds_below_2cm: 93.15068493150685
         addx_auc: 84.344185411904
         add_auc: 84.344185411904
@@ -254,8 +260,8 @@ metrics:
         rotation_error_median_deg: 8.651331398095287
       obj_000005:
         instances: 79
-        adds_auc: 86.26876208179314
-        adds_below_2cm: 82.27848101265823
+        adds_auc: 85.97554417098382
+        adds_below_2cm: 84.81012658227847
         addx_auc: 58.09813240025281
         add_auc: 58.09813240025281
         addx_below_0.1d: 41.77215189873418
@@ -263,48 +269,48 @@ metrics:
     iteration_1:
       pooled:
         instances: 384
-        adds_auc: 93.03458986971933
-        adds_below_2cm: 95.3125
-        addx_auc: 82.29848284935629
+        adds_auc: 92.75849897514851
+        adds_below_2cm: 94.79166666666666
+        addx_auc: 82.26922721936548
         add_auc: 62.565949427892406
         addx_below_0.1d: 77.86458333333334
         rotation_error_median_deg: 42.68067705262923
       obj_000001:
         instances: 75
-        adds_auc: 96.4537312024466
+        adds_auc: 96.4440587708714
         adds_below_2cm: 100.0
-        addx_auc: 96.4537312024466
+        addx_auc: 96.4440587708714
         add_auc: 43.26853337745129
         addx_below_0.1d: 98.66666666666667
         rotation_error_median_deg: 138.77990780862737
       obj_000002:
         instances: 82
-        adds_auc: 92.19794793151245
-        adds_below_2cm: 93.90243902439023
+        adds_auc: 91.75091687780923
+        adds_below_2cm: 92.6829268292683
         addx_auc: 76.6528131367163
         add_auc: 76.6528131367163
         addx_below_0.1d: 63.41463414634146
         rotation_error_median_deg: 14.251013562776915
       obj_000003:
         instances: 75
-        adds_auc: 96.43931839738713
+        adds_auc: 96.39628501945587
         adds_below_2cm: 100.0
-        addx_auc: 96.43931839738713
+        addx_auc: 96.39628501945587
         add_auc: 50.27742312717018
         addx_below_0.1d: 94.66666666666667
         rotation_error_median_deg: 135.5547535967768
       obj_000004:
         instances: 73
-        adds_auc: 93.785764831413
-        adds_below_2cm: 91.78082191780823
+        adds_auc: 93.60506054138258
+        adds_below_2cm: 93.15068493150685
         addx_auc: 84.89718438890111
         add_auc: 84.89718438890111
         addx_below_0.1d: 84.93150684931507
         rotation_error_median_deg: 8.688418125166887
       obj_000005:
         instances: 79
-        adds_auc: 87.80513699498822
-        adds_below_2cm: 91.13924050632912
+        adds_auc: 87.54897975816594
+        adds_below_2cm: 88.60759493670885
         addx_auc: 61.57870740790248
         add_auc: 61.57870740790248
         addx_below_0.1d: 50.63291139240506
@@ -312,48 +318,48 @@ metrics:
     iteration_2:
       pooled:
         instances: 384
-        adds_auc: 92.95788089646534
-        adds_below_2cm: 95.3125
-        addx_auc: 82.13702889940843
+        adds_auc: 92.69580046470516
+        adds_below_2cm: 95.05208333333334
+        addx_auc: 82.10975443582265
         add_auc: 62.432752439960936
         addx_below_0.1d: 78.38541666666666
         rotation_error_median_deg: 43.06640202957453
       obj_000001:
         instances: 75
-        adds_auc: 96.4206837098383
+        adds_auc: 96.40490322119477
         adds_below_2cm: 100.0
-        addx_auc: 96.4206837098383
+        addx_auc: 96.40490322119477
         add_auc: 43.32405403093829
         addx_below_0.1d: 98.66666666666667
         rotation_error_median_deg: 139.19918067428256
       obj_000002:
         instances: 82
-        adds_auc: 92.07725369195488
-        adds_below_2cm: 93.90243902439023
+        adds_auc: 91.62720996732823
+        adds_below_2cm: 92.6829268292683
         addx_auc: 76.58485798002074
         add_auc: 76.58485798002074
         addx_below_0.1d: 64.63414634146342
         rotation_error_median_deg: 13.891708703339518
       obj_000003:
         instances: 75
-        adds_auc: 96.342557143975
+        adds_auc: 96.29279323679077
         adds_below_2cm: 100.0
-        addx_auc: 96.342557143975
+        addx_auc: 96.29279323679077
         add_auc: 50.23045251389324
         addx_below_0.1d: 94.66666666666667
         rotation_error_median_deg: 135.9139291240045
       obj_000004:
         instances: 73
-        adds_auc: 93.77689539312654
-        adds_below_2cm: 91.78082191780823
+        adds_auc: 93.63018651676298
+        adds_below_2cm: 93.15068493150685
         addx_auc: 84.82640855776705
         add_auc: 84.82640855776705
         addx_below_0.1d: 86.3013698630137
         rotation_error_median_deg: 9.314489495817979
       obj_000005:
         instances: 79
-        adds_auc: 87.66460183586217
-        adds_below_2cm: 91.13924050632912
+        adds_auc: 87.47394326753147
+        adds_below_2cm: 89.87341772151899
         addx_auc: 61.112469542230954
         add_auc: 61.112469542230954
         addx_below_0.1d: 50.63291139240506
@@ -367,48 +373,48 @@ metrics:
     per_pixel:
       pooled:
         instances: 384
-        adds_auc: 90.41785987892405
-        adds_below_2cm: 90.88541666666666
-        addx_auc: 79.49395682218055
+        adds_auc: 90.14793508421302
+        adds_below_2cm: 91.92708333333334
+        addx_auc: 79.48284228929361
         add_auc: 60.371420011700664
         addx_below_0.1d: 72.91666666666666
         rotation_error_median_deg: 43.56935934055596
       obj_000001:
         instances: 75
-        adds_auc: 95.0251608655335
+        adds_auc: 95.02946609020951
         adds_below_2cm: 98.66666666666667
-        addx_auc: 95.0251608655335
+        addx_auc: 95.02946609020951
         add_auc: 43.009565855495154
         addx_below_0.1d: 96.0
         rotation_error_median_deg: 138.24062554354765
       obj_000002:
         instances: 82
-        adds_auc: 89.8128667049642
-        adds_below_2cm: 89.02439024390245
+        adds_auc: 89.62844707439096
+        adds_below_2cm: 90.2439024390244
         addx_auc: 74.46244862297341
         add_auc: 74.46244862297341
         addx_below_0.1d: 58.536585365853654
         rotation_error_median_deg: 16.93253807009239
       obj_000003:
         instances: 75
-        adds_auc: 92.71577583332818
+        adds_auc: 92.68343936100842
         adds_below_2cm: 96.0
-        addx_auc: 92.71577583332818
+        addx_auc: 92.68343936100842
         add_auc: 48.37780564862126
         addx_below_0.1d: 93.33333333333333
         rotation_error_median_deg: 138.29822791783562
       obj_000004:
         instances: 73
-        adds_auc: 90.7736946940294
-        adds_below_2cm: 89.04109589041096
+        adds_auc: 90.14974824540325
+        adds_below_2cm: 87.67123287671232
         addx_auc: 80.8175464438407
         add_auc: 80.8175464438407
         addx_below_0.1d: 76.71232876712328
         rotation_error_median_deg: 8.543178923327238
       obj_000005:
         instances: 79
-        adds_auc: 85.4554248664688
-        adds_below_2cm: 82.27848101265823
+        adds_auc: 85.07763514641266
+        adds_below_2cm: 87.34177215189874
         addx_auc: 59.108186930561246
         add_auc: 59.108186930561246
         addx_below_0.1d: 43.037974683544306
@@ -416,47 +422,47 @@ metrics:
     iteration_1:
       pooled:
         instances: 384
-        adds_auc: 91.0082547537633
+        adds_auc: 90.77063633688721
         adds_below_2cm: 92.44791666666666
-        addx_auc: 80.62788052873401
+        addx_auc: 80.61735655311954
         add_auc: 61.496644254730285
         addx_below_0.1d: 75.0
         rotation_error_median_deg: 38.149281433216224
       obj_000001:
         instances: 75
-        adds_auc: 95.092634342761
+        adds_auc: 95.09366057794585
         adds_below_2cm: 98.66666666666667
-        addx_auc: 95.092634342761
+        addx_auc: 95.09366057794585
         add_auc: 43.094603845960975
         addx_below_0.1d: 96.0
         rotation_error_median_deg: 138.08732958983308
       obj_000002:
         instances: 82
-        adds_auc: 90.29549599152446
-        adds_below_2cm: 89.02439024390245
+        adds_auc: 90.12382076353211
+        adds_below_2cm: 90.2439024390244
         addx_auc: 75.37414626891005
         add_auc: 75.37414626891005
         addx_below_0.1d: 59.756097560975604
         rotation_error_median_deg: 16.665292182527832
       obj_000003:
         instances: 75
-        adds_auc: 92.7895426261692
+        adds_auc: 92.76581936762742
         adds_below_2cm: 96.0
-        addx_auc: 92.7895426261692
+        addx_auc: 92.76581936762742
         add_auc: 48.39601236425046
         addx_below_0.1d: 93.33333333333333
         rotation_error_median_deg: 137.6480508489724
       obj_000004:
         instances: 73
-        adds_auc: 91.40590041132562
-        adds_below_2cm: 89.04109589041096
+        adds_auc: 90.79295972707277
+        adds_below_2cm: 87.67123287671232
         addx_auc: 81.779365292126
         add_auc: 81.779365292126
         addx_below_0.1d: 76.71232876712328
         rotation_error_median_deg: 8.832224935949775
       obj_000005:
         instances: 79
-        adds_auc: 87.00819999739967
+        adds_auc: 86.84973602217111
         adds_below_2cm: 89.87341772151899
         addx_auc: 62.57792724211709
         add_auc: 62.57792724211709
@@ -465,23 +471,23 @@ metrics:
     iteration_2:
       pooled:
         instances: 384
-        adds_auc: 90.98344633244851
-        adds_below_2cm: 93.22916666666666
-        addx_auc: 80.51940905136676
+        adds_auc: 90.76756566611029
+        adds_below_2cm: 92.70833333333334
+        addx_auc: 80.50873868673162
         add_auc: 61.41481700516558
         addx_below_0.1d: 74.21875
         rotation_error_median_deg: 37.460242167681336
       obj_000001:
         instances: 75
-        adds_auc: 95.05302668104943
+        adds_auc: 95.05091468389523
         adds_below_2cm: 98.66666666666667
-        addx_auc: 95.05302668104943
+        addx_auc: 95.05091468389523
         add_auc: 43.13700921846834
         addx_below_0.1d: 96.0
         rotation_error_median_deg: 137.9339976955571
       obj_000002:
         instances: 82
-        adds_auc: 90.25627478187774
+        adds_auc: 90.04640484957336
         adds_below_2cm: 90.2439024390244
         addx_auc: 75.37218426972237
         add_auc: 75.37218426972237
@@ -489,23 +495,23 @@ metrics:
         rotation_error_median_deg: 16.44505364539504
       obj_000003:
         instances: 75
-        adds_auc: 92.66968852326113
+        adds_auc: 92.65105175588747
         adds_below_2cm: 96.0
-        addx_auc: 92.66968852326113
+        addx_auc: 92.65105175588747
         add_auc: 48.33767059006273
         addx_below_0.1d: 93.33333333333333
         rotation_error_median_deg: 137.804720324722
       obj_000004:
         instances: 73
-        adds_auc: 91.65222910029193
-        adds_below_2cm: 91.78082191780823
+        adds_auc: 91.06382206539827
+        adds_below_2cm: 89.04109589041096
         addx_auc: 82.13593252025336
         add_auc: 82.13593252025336
         addx_below_0.1d: 75.34246575342466
         rotation_error_median_deg: 9.129174372557133
       obj_000005:
         instances: 79
-        adds_auc: 86.84212077886546
+        adds_auc: 86.811871548023
         adds_below_2cm: 89.87341772151899
         addx_auc: 61.935803878591855
         add_auc: 61.935803878591855
