@@ -138,7 +138,7 @@ fn a_grasp_the_judge_fails_is_reported_with_its_code_where_it_happened() {
     // object or run into it.
     let mut protocol = protocol_config();
     protocol.noise = PoseNoise {
-        translation_sigma: 0.03,
+        translation_sigma: 0.05,
         rotation_sigma_deg: 0.0,
     };
     let mut rig = rig_with(
