@@ -51,7 +51,7 @@ fn oracle_poses_clear_the_tables() {
     for r in report.records.iter().filter(|r| !r.success) {
         assert!(planning.contains(&r.failure.unwrap()), "{r:?}");
     }
-    // Measured: 60/60 on the full protocol (seed 7), 10/10 on these two tables.
+    // Measured: 59/60 on the full protocol (seed 7; one tuna can without a plan).
     assert!(report.successes >= 9, "{}", report.to_markdown());
 }
 
@@ -75,7 +75,7 @@ fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     assert_eq!(report.attempts, 5);
     let mustard = &report.objects["006_mustard_bottle"];
     assert_eq!(mustard.successes, 1, "{}", report.to_markdown());
-    // Measured: 52/60 on the full protocol (the banana lying flat: 4/12), 4/5 here.
+    // Measured: 52/60 on the full protocol (seed 7; the banana 5/12).
     assert!(report.successes >= 4, "{}", report.to_markdown());
 }
 
@@ -118,7 +118,7 @@ fn densefusion_without_a_model_is_a_clear_error() {
 
 /// The built-in model end to end on four of the twelve table configurations, with the depth
 /// fit of `configs/protocol.yaml`. The floors sit below the shipped model's measured level
-/// (`models/default`, measured 2026-12-17: 19/20 here, 60/60 on the full protocol; without the
+/// (`models/default`, measured 2026-12-17: 20/20 here, 58/60 on the full protocol; without the
 /// depth fit 21/60) so that a regression in perception, planning or judging shows.
 #[test]
 fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
