@@ -15,19 +15,19 @@ pub fn isometry_from_k(pose: &na30::Isometry3<f64>) -> na::Isometry3<f64> {
     )
 }
 
-/// A workspace pose as a `k` pose.
-pub fn isometry_to_k(pose: &na::Isometry3<f64>) -> na30::Isometry3<f64> {
-    let t = pose.translation.vector;
-    let q = pose.rotation.quaternion().coords;
-    na30::Isometry3::from_parts(
-        na30::Translation3::new(t.x, t.y, t.z),
-        na30::UnitQuaternion::new_unchecked(na30::Quaternion::new(q.w, q.x, q.y, q.z)),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A workspace pose as a `k` pose: the way back, for the round trip.
+    fn isometry_to_k(pose: &na::Isometry3<f64>) -> na30::Isometry3<f64> {
+        let t = pose.translation.vector;
+        let q = pose.rotation.quaternion().coords;
+        na30::Isometry3::from_parts(
+            na30::Translation3::new(t.x, t.y, t.z),
+            na30::UnitQuaternion::new_unchecked(na30::Quaternion::new(q.w, q.x, q.y, q.z)),
+        )
+    }
 
     #[test]
     fn round_trip_is_exact_and_means_the_same_transform() {

@@ -32,13 +32,13 @@
 //! ```
 
 pub mod bench;
-pub mod collision;
-pub mod description;
-pub mod error;
-pub mod gripper;
-pub mod ik;
-pub mod k_convert;
-pub mod model;
+mod collision;
+mod description;
+mod error;
+mod gripper;
+mod ik;
+mod k_convert;
+mod model;
 mod stl;
 
 pub use collision::{
