@@ -15,11 +15,11 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use anyhow::{bail, Context};
-use densegrasp::serve::client::{PickClient, PickOutcome};
-use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::ServerConfig;
 use densegrasp::serve::msgs::PickGoal;
-use densegrasp::serve::node::{new_node, spin};
+use densegrasp::serve::ServerConfig;
+use densegrasp::serve::{new_node, spin};
+use densegrasp::serve::{ErrorCode, Stage};
+use densegrasp::serve::{PickClient, PickOutcome};
 
 struct Args {
     config: PathBuf,

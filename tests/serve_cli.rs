@@ -7,10 +7,10 @@ mod serve_support;
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
-use densegrasp::serve::client::PickOutcome;
-use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::BusyPolicy;
 use densegrasp::serve::msgs::PickGoal;
+use densegrasp::serve::BusyPolicy;
+use densegrasp::serve::PickOutcome;
+use densegrasp::serve::{ErrorCode, Stage};
 use ros2_client::action::GoalStatusEnum;
 use serve_support::*;
 

@@ -8,10 +8,10 @@ mod serve_support;
 
 use std::time::Duration;
 
-use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::{BusyPolicy, WorldConfig};
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult, PoseStamped};
-use densegrasp::serve::node::until_matched;
+use densegrasp::serve::until_matched;
+use densegrasp::serve::{BusyPolicy, WorldConfig};
+use densegrasp::serve::{ErrorCode, Stage};
 use nalgebra::Isometry3;
 use robot_model::{JointConfig, RobotModel};
 use ros2_client::action::GoalStatusEnum;

@@ -4,8 +4,8 @@
 
 mod serve_support;
 
-use densegrasp::serve::codes::Stage;
-use densegrasp::serve::config::BusyPolicy;
+use densegrasp::serve::BusyPolicy;
+use densegrasp::serve::Stage;
 use ros2_client::action::GoalStatusEnum;
 use serve_support::*;
 

@@ -9,16 +9,16 @@ mod serve_support;
 
 use std::time::Duration;
 
-use densegrasp::serve::codes::ErrorCode;
-use densegrasp::serve::components::topics_components;
-use densegrasp::serve::config::{BusyPolicy, TopicsConfig, WorldConfig};
-use densegrasp::serve::hsr::hsr;
+use densegrasp::serve::hsr;
 use densegrasp::serve::msgs::{
     CameraInfo, Header, Image, JointTrajectory, PickGoal, PoseStamped, RegionOfInterest,
 };
-use densegrasp::serve::node::until_matched;
-use densegrasp::serve::pipeline::{GraspPlan, JointMotion, Perception, StageResult, Target};
-use densegrasp::serve::topics::{FrameEstimator, MotionPlanner, TopicsPipeline};
+use densegrasp::serve::topics_components;
+use densegrasp::serve::until_matched;
+use densegrasp::serve::ErrorCode;
+use densegrasp::serve::{BusyPolicy, TopicsConfig, WorldConfig};
+use densegrasp::serve::{FrameEstimator, MotionPlanner, TopicsPipeline};
+use densegrasp::serve::{GraspPlan, JointMotion, Perception, StageResult, Target};
 use densegrasp_core::mix;
 use densegrasp_core::RgbdFrame;
 use nalgebra::{Isometry3, Translation3};

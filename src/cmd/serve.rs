@@ -1,13 +1,13 @@
 use densegrasp_core::config::{load_yaml, to_yaml, Validate};
 use std::path::{Path, PathBuf};
 
-use densegrasp::serve::components::topics_components;
-use densegrasp::serve::config::{ServerConfig, WorldConfig};
-use densegrasp::serve::node::{run_node, MakePipeline};
-use densegrasp::serve::pipeline::PickPipeline;
-use densegrasp::serve::server::ServeError;
-use densegrasp::serve::sim::{SimPipeline, WorldError};
-use densegrasp::serve::topics::TopicsPipeline;
+use densegrasp::serve::topics_components;
+use densegrasp::serve::PickPipeline;
+use densegrasp::serve::ServeError;
+use densegrasp::serve::TopicsPipeline;
+use densegrasp::serve::{run_node, MakePipeline};
+use densegrasp::serve::{ServerConfig, WorldConfig};
+use densegrasp::serve::{SimPipeline, WorldError};
 use sim_harness::protocol::ProtocolConfig;
 
 #[derive(clap::Args)]

@@ -4,18 +4,31 @@
 //! thread ([`worker`], [`run`]); world sources implement the pipeline: [`sim`] (the simulated
 //! table) and [`topics`] (a real camera's topics in, planned motion out).
 
-pub mod admission;
-pub mod camera;
-pub mod client;
-pub mod codes;
-pub mod components;
-pub mod config;
-pub mod hsr;
+mod admission;
+mod camera;
+mod client;
+mod codes;
+mod components;
+mod config;
+mod hsr;
 pub mod msgs;
-pub mod node;
-pub mod pipeline;
-pub mod run;
-pub mod server;
-pub mod sim;
-pub mod topics;
-pub mod worker;
+mod node;
+mod pipeline;
+mod run;
+mod server;
+mod sim;
+mod topics;
+mod worker;
+
+pub use client::{PickClient, PickOutcome};
+pub use codes::{ErrorCode, Stage};
+pub use components::topics_components;
+pub use config::{BusyPolicy, ServerConfig, SimConfig, TopicsConfig, WorldConfig};
+pub use hsr::hsr;
+pub use node::{new_node, run_node, spin, until_matched, MakePipeline, NodeThread};
+pub use pipeline::{
+    GraspPlan, JointMotion, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+};
+pub use server::ServeError;
+pub use sim::{SimPipeline, WorldError};
+pub use topics::{FrameEstimator, MotionPlanner, TopicsPipeline};

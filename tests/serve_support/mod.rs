@@ -10,15 +10,15 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use densegrasp::serve::client::{PickClient, PickOutcome};
-use densegrasp::serve::codes::{ErrorCode, Stage};
-use densegrasp::serve::config::{BusyPolicy, ServerConfig, WorldConfig};
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
-use densegrasp::serve::node::{new_node, spin, MakePipeline, NodeThread};
-use densegrasp::serve::pipeline::{
+use densegrasp::serve::SimPipeline;
+use densegrasp::serve::{new_node, spin, MakePipeline, NodeThread};
+use densegrasp::serve::{BusyPolicy, ServerConfig, WorldConfig};
+use densegrasp::serve::{ErrorCode, Stage};
+use densegrasp::serve::{
     GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
 };
-use densegrasp::serve::sim::SimPipeline;
+use densegrasp::serve::{PickClient, PickOutcome};
 use nalgebra::{Isometry3, Vector3};
 use ros2_client::action::GoalStatusEnum;
 use ros2_client::Node;
