@@ -23,8 +23,6 @@ impl Stage {
         Stage::Lifting,
         Stage::Verifying,
     ];
-    /// The stages of a plan-only attempt.
-    pub const PLAN_ONLY: [Stage; 2] = [Stage::Perceiving, Stage::Planning];
 
     pub fn from_u8(value: u8) -> Option<Stage> {
         Stage::FULL_ATTEMPT.into_iter().find(|s| *s as u8 == value)
