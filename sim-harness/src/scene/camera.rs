@@ -73,10 +73,6 @@ pub fn check_camera_sees_table(
 mod tests {
     use super::*;
 
-    fn xtion() -> CameraIntrinsics {
-        CameraIntrinsics::hsr_xtion()
-    }
-
     #[test]
     fn camera_looks_at_its_target_from_its_distance_and_tilt() {
         let target = Point3::new(0.9, 0.1, 0.72);
@@ -104,9 +100,9 @@ mod tests {
     fn a_head_turned_away_is_rejected_naming_the_field() {
         let mut config = crate::scene::SceneConfig::default().camera;
         let centre = Point3::new(0.9, 0.0, 0.72);
-        check_camera_sees_table(&config, &xtion(), centre).unwrap();
+        check_camera_sees_table(&config, &CameraIntrinsics::hsr_xtion(), centre).unwrap();
         config.pan_offset_deg = [-5.0, 90.0];
-        let err = check_camera_sees_table(&config, &xtion(), centre)
+        let err = check_camera_sees_table(&config, &CameraIntrinsics::hsr_xtion(), centre)
             .unwrap_err()
             .to_string();
         assert!(err.contains("camera.pan_offset_deg"), "{err}");
