@@ -19,11 +19,15 @@ use crate::scene::PlanningScene;
 use crate::world_pose::WorldObjectPose;
 use densegrasp_core::Table;
 
+/// What the planning benchmark runs (see [`run_grasp_bench`]); written into its report.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GraspBenchConfig {
+    /// Random scenes to plan, each with all the given models on the table at once.
     pub scenes: usize,
+    /// Seed of the scenes' random faces, spots and yaws (ChaCha8): a run repeats exactly.
     pub seed: u64,
+    /// Height of the table top above the floor (world z = 0, where the robot stands), metres.
     pub table_height: f64,
     /// Observed surface points per object in the cloud.
     pub cloud_points_per_object: usize,
@@ -40,13 +44,21 @@ impl Default for GraspBenchConfig {
     }
 }
 
+/// Outcome of [`run_grasp_bench`]: times per object in milliseconds, rates as fractions
+/// in [0, 1].
 #[derive(Clone, Debug, Serialize)]
 pub struct GraspBenchReport {
+    /// Planner calls over all scenes, one per object placed (an object that found no free
+    /// spot in its scene is left out).
     pub objects_planned: usize,
+    /// Median wall time of one [`GraspPlanner::plan`] call, milliseconds.
     pub median_ms_per_object: f64,
+    /// 90th percentile (nearest rank) of the same wall times, milliseconds.
     pub p90_ms_per_object: f64,
     /// Medians of the stage times per object: hand-only checks, then force closure and reach.
     pub median_hand_check_ms: f64,
+    /// Median per object of the verification stage (force closure and whole-body reach),
+    /// milliseconds.
     pub median_verification_ms: f64,
     /// Share of objects with at least one plan.
     pub plans_found_rate: f64,
@@ -55,9 +67,11 @@ pub struct GraspBenchReport {
     pub candidate_pass_rate: f64,
     /// Share of the candidates whose scene checks ran.
     pub candidate_checked_rate: f64,
+    /// Mean number of candidates generated per object, checked or not.
     pub candidates_per_object: f64,
     /// Rejections by kind, over all objects.
     pub rejections: BTreeMap<String, usize>,
+    /// The configuration the benchmark ran with.
     pub config: GraspBenchConfig,
 }
 

@@ -11,6 +11,8 @@ use crate::obb::range;
 /// One grasp to check: where the pads' midpoint goes and how the hand is turned.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Candidate {
+    /// Number of the candidate within its object's [`PlanReport`](crate::PlanReport), in
+    /// generation order across the tiers; equal scores rank the lower id first.
     pub id: usize,
     /// Index of the closing tier (0 = the paper's narrowest axis).
     pub tier: usize,

@@ -5,12 +5,18 @@ use densegrasp_core::config::{all_finite, non_empty, non_negative, positive, Val
 use densegrasp_core::FieldError;
 use serde::{Deserialize, Serialize};
 
+/// Everything the grasp planner is tuned by, as `configs/planner.yaml` spells it out;
+/// [`Validate`] checks the ranges the planner relies on.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlannerConfig {
+    /// Candidate sampling: approaches, rolls, offsets, depths, standoff and lift.
     pub candidates: CandidateConfig,
+    /// Friction, transport loads, cloud and edge tolerances, and the search's limits.
     pub checks: CheckConfig,
+    /// Whole-body IK and arm collision settings for the pre-grasp, approach and lift.
     pub reach: ReachConfig,
+    /// Weights and caps of the score that ranks the plans.
     pub score: ScoreConfig,
 }
 
@@ -112,10 +118,14 @@ pub struct ScoreConfig {
     pub antipodality: f64,
     /// Distance from the contacts to the face edges, relative to `edge_margin_cap`.
     pub edge_margin: f64,
+    /// Edge distance at which the edge-margin term reaches 1, metres (the default is the
+    /// largest of `CheckConfig::edge_probe_offsets`).
     pub edge_margin_cap: f64,
     /// Clearance of the hand at the grasp to the table, other objects and points, relative
     /// to `collision_margin_cap`.
     pub collision_margin: f64,
+    /// Hand clearance at which the collision-margin term reaches 1, metres; clearances are
+    /// not measured beyond it.
     pub collision_margin_cap: f64,
     /// 1 − required grip force / the hand's limit.
     pub force_margin: f64,

@@ -11,6 +11,7 @@ use crate::force_closure::Contact;
 /// Where both fingers touch, and their distance to the edges of the faces they touch.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactPair {
+    /// The first finger's contact, then the second's (see [`Candidate::closing`]), world frame.
     pub contacts: [Contact; 2],
     /// Distance between the contacts along the closing axis: the closed opening, metres.
     pub width: f64,

@@ -16,7 +16,11 @@ use nalgebra::{Point3, Unit, Vector3};
 /// A finger contact: where it touches and the direction it pushes into the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
+    /// Where the pad touches the surface, metres, in the frame of the centre of mass and
+    /// loads it is solved with (the world frame in the planner).
     pub point: Point3<f64>,
+    /// Unit surface normal pointing into the object (the direction the finger pushes), same
+    /// frame as `point`.
     pub normal: Unit<Vector3<f64>>,
 }
 

@@ -19,6 +19,8 @@ struct HandSample {
     tip_depth: f64,
 }
 
+/// robot-model's [`Gripper`] sampled every 1 mm of opening: the hand's shapes placed for
+/// collision checks, the palm pose for a grasp frame, the opening range and force limit.
 pub struct HandModel<'g> {
     gripper: &'g Gripper,
     samples: Vec<HandSample>,
@@ -26,6 +28,8 @@ pub struct HandModel<'g> {
 }
 
 impl<'g> HandModel<'g> {
+    /// Samples `gripper` over its opening range; an error when the range is not a finite,
+    /// non-empty interval of non-negative openings or the gripper cannot evaluate a sample.
     pub fn new(gripper: &'g Gripper) -> Result<Self> {
         let range = gripper.opening_range();
         let (lo, hi) = range;
@@ -56,6 +60,7 @@ impl<'g> HandModel<'g> {
         })
     }
 
+    /// The sampled gripper, for exact queries between the samples (e.g. motor angles).
     pub fn gripper(&self) -> &Gripper {
         self.gripper
     }

@@ -6,6 +6,8 @@
 //! scene); plans give `hand_palm_link` poses in the robot's base frame. Units: metres,
 //! radians, kilograms, newtons. It depends on `densegrasp_core` and `robot_model` only.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 mod candidates;
 mod closing;

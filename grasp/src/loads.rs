@@ -13,6 +13,7 @@ pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 /// One load case: the object held still, or the hand accelerating.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Load {
+    /// The object held at rest: its weight only.
     Still,
     /// Hand acceleration, world frame, m/s².
     Linear(Vector3<f64>),
@@ -23,7 +24,9 @@ pub enum Load {
 /// The held object's mass properties, world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeldBody {
+    /// Mass of the object, kilograms.
     pub mass: f64,
+    /// Where gravity acts, world frame, metres.
     pub centre_of_mass: Point3<f64>,
     /// Inertia about the centre of mass.
     pub inertia: Matrix3<f64>,

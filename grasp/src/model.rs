@@ -10,7 +10,11 @@ use crate::obb::{box_axes, projection_range};
 /// Extents below this (metres) make a mesh flat or a point: nothing to grasp or collide with.
 const MIN_EXTENT: f64 = 1e-3;
 
+/// An object model checked for planning (a valid mesh at least 1 mm thick along every
+/// axis, a positive mass), with its collision shapes, symmetry axis, centre of mass and
+/// box axes computed once.
 pub struct PreparedModel {
+    /// The model as given: id, mesh in metres (model frame), mass in kilograms, symmetries.
     pub model: ObjectModel,
     /// The model's surface (a `TriMesh`) in its own frame, for ray casts and collisions.
     pub shape: SharedShape,
@@ -27,6 +31,9 @@ pub struct PreparedModel {
 }
 
 impl PreparedModel {
+    /// Checks `model` and builds its shapes; [`GraspError::DegenerateModel`] when the mesh is
+    /// invalid or thinner than 1 mm, the mass is not positive and finite, or parry cannot
+    /// build the surface's collision mesh or convex hull.
     pub fn new(model: ObjectModel) -> Result<Self> {
         let degenerate = |message: String| GraspError::DegenerateModel {
             obj_id: model.id,
@@ -73,6 +80,7 @@ impl PreparedModel {
         })
     }
 
+    /// The surface as a `TriMesh` in the model frame, for the finger contacts' ray casts.
     pub fn trimesh(&self) -> &TriMesh {
         self.shape
             .as_trimesh()

@@ -9,6 +9,7 @@ use serde::Serialize;
 /// What a hand part ran into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum ObstacleKind {
+    /// The support table's box.
     Table,
     /// The object to be grasped (e.g. the palm reaching too deep).
     Target,

@@ -11,9 +11,13 @@ use crate::obstacles::ObstacleKind;
 /// The moments of a grasp a check is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Stage {
+    /// The hand at the pre-grasp pose, `standoff` back along the approach from the grasp.
     PreGrasp,
+    /// The straight move from the pre-grasp to the grasp, fingers open.
     Approach,
+    /// The hand at the grasp pose, fingers around the object.
     Grasp,
+    /// The straight lift of `lift_height` up from the grasp, the object held.
     Lift,
 }
 
@@ -21,23 +25,54 @@ pub enum Stage {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum RejectReason {
     /// The object is wider along this closing axis (plus the clearance) than the hand opens.
-    TooWide { extent: f64, max_opening: f64 },
+    TooWide {
+        /// The object's width along the closing axis, metres.
+        extent: f64,
+        /// The hand's widest opening, metres.
+        max_opening: f64,
+    },
     /// Palm or a finger meets an obstacle.
-    HandCollision { stage: Stage, with: ObstacleKind },
+    HandCollision {
+        /// The stage at which the palm or a finger meets it.
+        stage: Stage,
+        /// The obstacle met first.
+        with: ObstacleKind,
+    },
     /// A finger's ray along the closing axis finds no surface of the object.
     NoContact,
     /// The contacts close narrower than the hand can.
-    BelowMinOpening { width: f64, min_opening: f64 },
+    BelowMinOpening {
+        /// Distance between the contacts along the closing axis, metres.
+        width: f64,
+        /// The narrowest the fingertips close, metres.
+        min_opening: f64,
+    },
     /// No forces inside the friction cones hold the object's weight.
     NoForceClosure,
     /// Holding the weight needs more normal force than the hand has (safety factor applied).
-    ForceLimit { required: f64, limit: f64 },
+    ForceLimit {
+        /// The largest normal force over the load cases times the grip safety factor,
+        /// newtons.
+        required: f64,
+        /// The hand's maximum grip force, newtons.
+        limit: f64,
+    },
     /// The cone solver failed (numerics), so closure is unproven.
     ClosureSolver(String),
     /// Whole-body IK found no configuration for this stage's hand pose.
-    Unreachable { stage: Stage, reason: String },
+    Unreachable {
+        /// The stage whose hand pose, or a sample of whose motion, IK could not reach.
+        stage: Stage,
+        /// The IK's or the sweep's failure, in words.
+        reason: String,
+    },
     /// The arm or body collides at this stage.
-    ArmCollision { stage: Stage, detail: String },
+    ArmCollision {
+        /// The stage at which the body collides.
+        stage: Stage,
+        /// The contacts found (robot link and what it touches), or the checker's error.
+        detail: String,
+    },
 }
 
 impl RejectReason {
@@ -57,44 +92,68 @@ impl RejectReason {
     }
 }
 
+/// A candidate the planner dropped, and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rejection {
+    /// The candidate as generated (world frame).
     pub candidate: Candidate,
+    /// The first check it failed.
     pub reason: RejectReason,
 }
 
 /// The score's terms, each in [0, 1], and their weighted sum.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ScoreTerms {
+    /// Alignment of the contact normals with the closing axis: the cosine of the worse
+    /// contact's angle, clamped to [0, 1].
     pub antipodality: f64,
+    /// The contacts' distance to the face edges over `ScoreConfig::edge_margin_cap`, at most 1.
     pub edge_margin: f64,
+    /// The open hand's clearance at the grasp to the table, other objects and observed points,
+    /// over `ScoreConfig::collision_margin_cap`.
     pub collision_margin: f64,
+    /// 1 − the required grip force (safety factor applied) / the hand's limit.
     pub force_margin: f64,
+    /// Σ weight × term with the weights of `ScoreConfig`: plans rank by it, highest first.
     pub total: f64,
 }
 
 /// A whole-body configuration and the base pose it puts the robot at (world frame).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyPose {
+    /// Joint values of the whole robot: the IK's base and arm joints, the hand motor (open
+    /// at the pre-grasp, closed at grasp and lift), the others from
+    /// `ReachConfig::initial_joints`.
     pub joints: JointConfig,
+    /// world_from_base of the moved base: the scene's
+    /// [`robot_base`](crate::PlanningScene::robot_base) composed with the planar base
+    /// joints' x, y and yaw.
     pub base_in_world: Isometry3<f64>,
 }
 
 /// A checked grasp. Hand poses are `hand_palm_link` in the robot's base frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GraspPlan {
+    /// BOP id of the object grasped.
     pub obj_id: u32,
+    /// The candidate the plan was made from (world frame).
     pub candidate: Candidate,
+    /// base_from_palm before the approach: the grasp pose moved `standoff` back along the
+    /// approach.
     pub pre_grasp: Isometry3<f64>,
+    /// base_from_palm at the grasp, the pads' midpoint on the candidate's centre.
     pub grasp: Isometry3<f64>,
+    /// base_from_palm after the lift: the grasp pose raised `lift_height` along world z.
     pub lift: Isometry3<f64>,
     /// Pad distance when the hand arrives, metres.
     pub opening: f64,
     /// Pad distance once closed on the object, metres.
     pub closed_width: f64,
+    /// Where the fingers touch the object, the first finger's first, world frame.
     pub contacts: [Contact; 2],
     /// Smallest normal force per finger that holds the weight, newtons.
     pub required_force: f64,
+    /// The ranking score and its terms.
     pub score: ScoreTerms,
     /// Whole-body configurations at pre-grasp, grasp and lift.
     pub bodies: [BodyPose; 3],
@@ -103,9 +162,11 @@ pub struct GraspPlan {
 /// The planner's answer for one object.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanReport {
+    /// BOP id of the target object.
     pub obj_id: u32,
     /// Best first.
     pub plans: Vec<GraspPlan>,
+    /// Every candidate dropped, with the first check it failed, in the order checked.
     pub rejected: Vec<Rejection>,
     /// Candidates that passed the hand checks but are not among the plans: not verified once
     /// enough plans were found, or verified alongside the last plan, beyond the limit.
@@ -113,6 +174,7 @@ pub struct PlanReport {
     /// Candidates whose scene checks never ran: enough plans were found among candidates
     /// that bound them in score.
     pub not_checked: usize,
+    /// Time spent in the planner's stages.
     pub timing: PlanTiming,
 }
 
@@ -126,6 +188,8 @@ pub struct PlanTiming {
 }
 
 impl PlanReport {
+    /// All candidates generated for the object: the plans, the rejected, the not examined
+    /// and the not checked.
     pub fn candidates(&self) -> usize {
         self.plans.len() + self.rejected.len() + self.not_examined + self.not_checked
     }

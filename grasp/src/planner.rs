@@ -27,6 +27,8 @@ use crate::scene::PlanningScene;
 use crate::support::settle_on_table;
 use crate::world_pose::WorldObjectPose;
 
+/// Plans grasps of known objects for the HSR-B: the models prepared by id, the hand
+/// sampled and whole-body reach set up once, borrowing the robot model and gripper.
 pub struct GraspPlanner<'m> {
     config: PlannerConfig,
     models: BTreeMap<u32, PreparedModel>,
@@ -67,6 +69,9 @@ struct TargetContext<'a> {
 }
 
 impl<'m> GraspPlanner<'m> {
+    /// Validates `config`, samples the gripper and prepares every model; an error for an
+    /// invalid config, gripper or `reach.initial_joints`, a degenerate model, or an object id
+    /// given twice.
     pub fn new(
         config: PlannerConfig,
         models: Vec<ObjectModel>,
@@ -94,6 +99,7 @@ impl<'m> GraspPlanner<'m> {
         })
     }
 
+    /// The configuration the planner was built with (validated).
     pub fn config(&self) -> &PlannerConfig {
         &self.config
     }

@@ -18,12 +18,16 @@ const MOTOR_JOINT: &str = "hand_motor_joint";
 
 /// The world as the body sees it (world frame).
 pub struct ReachEnvironment<'a> {
+    /// The support table (moved into the robot's frame for the checks).
     pub table: &'a Table,
     /// The other objects with their collision shapes (convex hulls) and poses.
     pub others: Vec<(u32, SharedShape, Isometry3<f64>)>,
+    /// The object grasped: id, convex hull and model-to-world pose. An obstacle at the
+    /// pre-grasp only: the approach and the lift touch it.
     pub target: (u32, SharedShape, Isometry3<f64>),
     /// Observed points of neither the table nor the target.
     pub cloud: &'a [Point3<f64>],
+    /// Radius of the ball each cloud point stands for, metres.
     pub point_radius: f64,
 }
 
@@ -31,10 +35,15 @@ pub struct ReachEnvironment<'a> {
 pub struct ReachRequest {
     /// `hand_palm_link` in the world at pre-grasp, grasp and lift.
     pub palms: [Isometry3<f64>; 3],
+    /// Pad distance at the pre-grasp and along the approach, metres.
     pub opening: f64,
+    /// Pad distance once closed on the object, along the lift, metres.
     pub closed_width: f64,
 }
 
+/// Whole-body reach of the HSR-B for the planner: IK warm-started from the configured
+/// initial joints, and the body's collision checks at the pre-grasp and along the
+/// approach and lift.
 pub struct HsrReach<'m> {
     robot: &'m RobotModel,
     ik: WholeBodyIk<'m>,
@@ -44,6 +53,9 @@ pub struct HsrReach<'m> {
 }
 
 impl<'m> HsrReach<'m> {
+    /// Sets up IK and collision checks for `robot`; an error when it lacks the IK's joints or
+    /// `config.initial_joints` names an unknown joint or gives a value that is not finite
+    /// or is outside the joint's limits.
     pub fn new(robot: &'m RobotModel, config: &ReachConfig) -> Result<Self> {
         let ik =
             WholeBodyIk::new(robot).map_err(|e| GraspError::invalid("robot", e.to_string()))?;
@@ -164,6 +176,7 @@ impl<'m> HsrReach<'m> {
         }
     }
 
+    /// The robot model the IK and the collision checks evaluate.
     pub fn robot(&self) -> &RobotModel {
         self.robot
     }

@@ -8,6 +8,7 @@ use crate::error::{GraspError, Result};
 /// What the planner knows of the world besides the object poses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanningScene {
+    /// The support table, world frame; planning needs one ([`GraspError::NoTable`] without).
     pub table: Option<Table>,
     /// Observed points in the world frame (they include the table and the objects; the
     /// planner drops those of the table top and of the target).
@@ -25,6 +26,8 @@ impl PlanningScene {
         Ok(table)
     }
 
+    /// Checks the table as [`PlanningScene::require_table`] does, and that every cloud point
+    /// and the base pose are finite.
     pub fn validate(&self) -> Result<()> {
         self.require_table()?;
         if let Some(i) = self

@@ -7,9 +7,11 @@ use crate::error::{GraspError, Result};
 /// An object's model frame in the world frame (z up), with the estimator's confidence.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorldObjectPose {
+    /// BOP id of the object; the planner must have its model.
     pub obj_id: u32,
     /// model → world.
     pub pose: Isometry3<f64>,
+    /// The estimator's confidence (1 for ground truth); the planner only checks it is finite.
     pub score: f64,
 }
 

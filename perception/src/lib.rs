@@ -5,6 +5,8 @@
 //!
 //! The value types it works on (camera, frame, object model, pose) are `densegrasp_core`'s.
 
+#![warn(missing_docs)]
+
 pub mod bop;
 pub mod mesh_io;
 pub mod metrics;

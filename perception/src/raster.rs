@@ -9,8 +9,11 @@ use densegrasp_core::{DataError, Result};
 /// A decoded single-channel image, row-major.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gray<T> {
+    /// Image width, pixels (the row length of `pixels`).
     pub width: u32,
+    /// Image height, pixels (the number of rows).
     pub height: u32,
+    /// `width × height` samples, row by row from the top-left pixel.
     pub pixels: Vec<T>,
 }
 

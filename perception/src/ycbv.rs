@@ -21,6 +21,8 @@ pub use mat5::{parse_mat, read_mat_file, MatArray};
 /// One YCB-Video frame with its ground truth.
 #[derive(Clone, Debug)]
 pub struct YcbvFrame {
+    /// Colour, depth (metres, from `-depth.png` divided by `factor_depth`) and the intrinsics of
+    /// `intrinsic_matrix`.
     pub frame: RgbdFrame,
     /// Per pixel the 1-based class index (0 = background), row-major.
     pub labels: Vec<u8>,

@@ -18,9 +18,11 @@ use crate::model::{JointConfig, RobotModel, HAND_LINK};
 pub struct IkBenchConfig {
     /// Targets: the palm pose of random valid configurations, base within ±2 m.
     pub targets: usize,
+    /// Seed of the random targets and of the obstacle cloud (ChaCha8): a run repeats exactly.
     pub seed: u64,
     /// Points of the synthetic obstacle cloud in the collision checks.
     pub cloud_points: usize,
+    /// The settings of every IK solve.
     pub ik: IkOptions,
 }
 
@@ -35,15 +37,25 @@ impl Default for IkBenchConfig {
     }
 }
 
+/// Outcome of [`run_ik_bench`]: IK success, speed and accuracy, and collision-check speed.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct IkBenchReport {
+    /// Share of the targets solved within the IK tolerances, in [0, 1].
     pub success_rate: f64,
+    /// IK solves per second of solve time on one core, failed solves included.
     pub solves_per_s: f64,
+    /// Median time of one IK solve, failed ones included, milliseconds.
     pub median_ms: f64,
+    /// 99th percentile (nearest rank) of the same solve times, milliseconds.
     pub p99_ms: f64,
+    /// Worst palm position residual of the successful solves, millimetres.
     pub position_error_mm_max: f64,
+    /// Worst palm rotation residual of the successful solves, degrees.
     pub orientation_error_deg_max: f64,
+    /// Collision checks of the solutions per second, against a table, two objects and the
+    /// obstacle cloud.
     pub collision_checks_per_s: f64,
+    /// The configuration the benchmark ran with.
     pub config: IkBenchConfig,
 }
 

@@ -21,6 +21,7 @@ pub struct PackageMap {
 }
 
 impl PackageMap {
+    /// An empty map: every `package://` mesh path fails to resolve.
     pub fn new() -> Self {
         Self::default()
     }

@@ -18,7 +18,8 @@ use crate::description::JointKind;
 use crate::error::RobotModelError;
 use crate::model::{JointConfig, RobotModel, HAND_LINK};
 
-/// The IK's joints, in the order of [`WholeBody`]'s fields.
+/// The joints the whole-body IK moves, in the order of its solution vector: the base's planar
+/// joints, then the arm's.
 pub const WHOLE_BODY_JOINTS: [&str; 8] = [
     "base_x_joint",
     "base_y_joint",
@@ -38,8 +39,11 @@ type Jacobian = SMatrix<f64, 6, 8>;
 /// A planar base pose in the world.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BasePose {
+    /// Position along world x, metres (`base_x_joint`).
     pub x: f64,
+    /// Position along world y, metres (`base_y_joint`).
     pub y: f64,
+    /// Heading about world z, radians (`base_yaw_joint`).
     pub yaw: f64,
 }
 
@@ -50,6 +54,7 @@ pub struct IkOptions {
     pub position_tolerance: f64,
     /// ... and this close in rotation (rad).
     pub orientation_tolerance: f64,
+    /// Damped least-squares steps from each seed before the next seed is tried.
     pub max_iterations: usize,
     /// Seeds tried after the first before giving up.
     pub max_restarts: usize,
@@ -83,29 +88,52 @@ impl Default for IkOptions {
 pub struct IkSolution {
     /// All joints: the solved eight plus the others from `IkOptions::initial`.
     pub config: JointConfig,
+    /// Distance left between the palm and the target, metres.
     pub position_error: f64,
+    /// Angle of the rotation left between the palm and the target, radians.
     pub orientation_error: f64,
+    /// Descent steps over all the seeds tried.
     pub iterations: usize,
+    /// Seeds tried before the one that converged (0: the first).
     pub restarts: usize,
 }
 
 /// Why no configuration reaches the target.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IkFailure {
+    /// The target has a NaN or infinite entry or a non-unit quaternion, or
+    /// `IkOptions::initial` is not a valid configuration (the reason).
     #[error("invalid target: {0}")]
     InvalidTarget(String),
+    /// The target is higher or lower than the palm can get with the arm lift's travel.
     #[error("target height {height:.3} m is outside the hand's reach [{min:.3}, {max:.3}] m")]
-    OutOfReach { height: f64, min: f64, max: f64 },
+    OutOfReach {
+        /// The target's world z, metres.
+        height: f64,
+        /// Lowest palm height the arm lift and the arm's length can give, metres.
+        min: f64,
+        /// Highest palm height the arm lift and the arm's length can give, metres.
+        max: f64,
+    },
+    /// No seed converged, and the best one ends with an arm or wrist joint at a limit.
     #[error("joint `{joint}` stops at its limit; best residual {position_error:.4} m, {orientation_error:.4} rad")]
     JointLimits {
+        /// The first of the arm and wrist joints at its limit.
         joint: String,
+        /// The best seed's position residual, metres.
         position_error: f64,
+        /// The best seed's rotation residual, radians.
         orientation_error: f64,
     },
+    /// No seed converged within `max_iterations` steps, and the best one is not stopped by
+    /// an arm or wrist joint's limit.
     #[error("no convergence after {restarts} restarts; best residual {position_error:.4} m, {orientation_error:.4} rad")]
     NoConvergence {
+        /// Seeds tried after the first (`IkOptions::max_restarts`).
         restarts: usize,
+        /// The best seed's position residual, metres.
         position_error: f64,
+        /// The best seed's rotation residual, radians.
         orientation_error: f64,
     },
 }
@@ -143,6 +171,8 @@ pub struct WholeBodyIk<'m> {
 }
 
 impl<'m> WholeBodyIk<'m> {
+    /// Finds the [`WHOLE_BODY_JOINTS`] and `hand_palm_link` in `model`; an error when a joint
+    /// is missing or fixed, the hand link is missing, or a joint does not move the hand.
     pub fn new(model: &'m RobotModel) -> Result<Self, RobotModelError> {
         let description = model.description();
         let mut joint_ids = [0; 8];

@@ -31,6 +31,8 @@
 //! assert!(gripper.shapes(0.08).unwrap().len() >= 5);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod bench;
 mod collision;
 mod description;

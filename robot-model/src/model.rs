@@ -26,23 +26,29 @@ pub const HAND_LINK: &str = "hand_palm_link";
 /// ignored: they follow their leader.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointConfig {
+    /// Value per joint name: radians for revolute joints, metres for prismatic ones.
     pub values: BTreeMap<String, f64>,
 }
 
 impl JointConfig {
+    /// An empty configuration: every joint at 0.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// [`JointConfig::set`], returning the configuration for chaining.
     pub fn with(mut self, joint: &str, value: f64) -> Self {
         self.set(joint, value);
         self
     }
 
+    /// Sets `joint` to `value` (radians or metres), replacing an earlier value; the name is
+    /// checked only when a model evaluates the configuration.
     pub fn set(&mut self, joint: &str, value: f64) {
         self.values.insert(joint.to_owned(), value);
     }
 
+    /// The value of `joint`; 0 when it is not set.
     pub fn get(&self, joint: &str) -> f64 {
         self.values.get(joint).copied().unwrap_or(0.0)
     }
@@ -105,10 +111,12 @@ impl RobotModel {
         })
     }
 
+    /// The checked description: links, joints in parent-before-child order, collision shapes.
     pub fn description(&self) -> &Description {
         &self.description
     }
 
+    /// Names of all links in URDF order, which [`RobotModel::link_poses`] indexes by.
     pub fn link_names(&self) -> impl Iterator<Item = &str> {
         self.description.links.iter().map(|l| l.name.as_str())
     }

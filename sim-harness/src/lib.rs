@@ -3,6 +3,8 @@
 //! software RGB-D renderer and the Xtion's sensor model, BOP dataset synthesis for training,
 //! and the 60-grasp protocol that perceives, plans, executes and judges each attempt.
 
+#![warn(missing_docs)]
+
 pub mod catalog;
 pub mod protocol;
 pub mod render;

@@ -22,14 +22,18 @@ use crate::render::RenderOutput;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Quantisation {
+    /// Depth kept as computed (after the noise), unrounded.
     None,
     /// Round to whole millimetres (what a 1 mm depth PNG stores anyway).
     Millimetre,
     /// Structured light: depth comes from a disparity d = baseline·focal/z rounded to
     /// 1/`subpixel_steps` px, so the depth step grows as z².
     Disparity {
+        /// Projector–camera baseline, metres (the Xtion's: 0.075).
         baseline: f64,
+        /// Focal length of the IR camera, pixels (the Xtion's: 570).
         focal_px: f64,
+        /// Disparity resolution: steps per pixel (8: 1/8 px).
         subpixel_steps: f64,
     },
 }
@@ -40,14 +44,18 @@ pub enum Quantisation {
 pub struct XtionConfig {
     /// Depth noise σ(z) = `sigma_base` + `sigma_per_z2`·z², metres.
     pub sigma_base: f64,
+    /// Growth of the depth noise σ with the square of the depth, per metre (σ in metres).
     pub sigma_per_z2: f64,
+    /// How the noisy depth is rounded.
     pub quantisation: Quantisation,
     /// Depth outside [min_range, max_range] is not measured.
     pub min_range: f64,
+    /// Farthest measured depth, metres; greater than `min_range` (infinite: no limit).
     pub max_range: f64,
     /// A pixel loses its depth when the depth within `edge_radius` pixels spans more than
     /// `edge_threshold` metres or reaches an empty pixel (the projector's shadow at edges).
     pub edge_threshold: f64,
+    /// Radius of the edge test's neighbourhood, pixels (0: edges keep their depth).
     pub edge_radius: u32,
     /// A pixel loses its depth when the surface is seen at more than this angle from its
     /// normal (from the clean depth's local plane).
@@ -209,7 +217,9 @@ impl XtionConfig {
 /// What the sensor delivers: RGB (3 bytes per pixel) and depth in metres (0: no measurement).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SensorImage {
+    /// 8-bit RGB, 3 bytes per pixel, row-major, with the colour noise added.
     pub rgb: Vec<u8>,
+    /// Measured depth per pixel, row-major, metres; 0 where the sensor gives none.
     pub depth: Vec<f32>,
 }
 
@@ -221,12 +231,15 @@ pub struct Xtion {
 }
 
 impl Xtion {
+    /// The sensor model for `camera` with `config`'s effects; errors name the invalid
+    /// `sensor.` field or camera value.
     pub fn new(config: XtionConfig, camera: CameraIntrinsics) -> Result<Self> {
         config.validate().map_err(|e| e.within("sensor"))?;
         camera.validate()?;
         Ok(Self { config, camera })
     }
 
+    /// The settings the sensor was made with.
     pub fn config(&self) -> &XtionConfig {
         &self.config
     }

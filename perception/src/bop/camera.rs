@@ -15,7 +15,9 @@ use densegrasp_core::{DataError, Result};
 /// `camera.json`: the intrinsics shared by the dataset and its depth scale (mm per unit).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraInfo {
+    /// Intrinsics of every image of the dataset (`fx`, `fy`, `cx`, `cy`, `width`, `height`).
     pub intrinsics: CameraIntrinsics,
+    /// Millimetres per depth image unit (BOP's `depth_scale`); finite and > 0.
     pub depth_scale: f64,
 }
 
@@ -31,6 +33,7 @@ struct RawCameraInfo {
 }
 
 impl CameraInfo {
+    /// Reads and validates `camera.json`; errors name the file and the field.
     pub fn read(path: &Path) -> Result<Self> {
         let raw: RawCameraInfo = read_json(path)?;
         let info = Self {
@@ -48,6 +51,7 @@ impl CameraInfo {
         Ok(info)
     }
 
+    /// Validates and writes `camera.json` atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         self.validate()?;
         let c = &self.intrinsics;
@@ -63,6 +67,8 @@ impl CameraInfo {
         write_json(path, &raw)
     }
 
+    /// Checks the intrinsics (error fields prefixed `camera.`) and that `depth_scale` is finite
+    /// and > 0.
     pub fn validate(&self) -> Result<()> {
         self.intrinsics.validate().map_err(|e| e.within("camera"))?;
         validate_depth_scale("depth_scale", self.depth_scale)
@@ -92,6 +98,7 @@ pub struct SceneCamera {
 }
 
 impl SceneCamera {
+    /// An entry for images taken with `intrinsics`, without a world → camera transform.
     pub fn new(intrinsics: &CameraIntrinsics, depth_scale: f64) -> Self {
         Self {
             cam_k: intrinsics.k_row_major(),

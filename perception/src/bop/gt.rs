@@ -18,11 +18,14 @@ pub const MIN_VISIB_FRACT: f64 = 0.1;
 /// One annotated object instance of an image: model → camera, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GtInstance {
+    /// The object's BOP id (`obj_id`), as in `models_info.json`.
     pub obj_id: u32,
+    /// Model frame → camera frame (BOP's `cam_R_m2c`, `cam_t_m2c`), translation in metres.
     pub pose: Isometry3<f64>,
 }
 
 impl GtInstance {
+    /// The instance as an [`ObjectPose`] with score 1.
     pub fn object_pose(&self) -> ObjectPose {
         ObjectPose {
             obj_id: self.obj_id,
@@ -36,7 +39,9 @@ impl GtInstance {
 /// `[-1, -1, -1, -1]` when empty.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GtInfo {
+    /// Box of the full silhouette, clipped to the image.
     pub bbox_obj: [i32; 4],
+    /// Box of the visible part of the silhouette.
     pub bbox_visib: [i32; 4],
     /// Pixels of the full silhouette (inside the image).
     pub px_count_all: u64,

@@ -15,12 +15,16 @@ use densegrasp_core::{DataError, Result};
 /// One object's entry of `models_info.json`, in metres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelInfo {
+    /// Largest distance between two surface points, metres (the file's `diameter`, mm).
     pub diameter: f64,
+    /// Model-frame bounding box, metres (the file's `min_*` and `size_*`, mm).
     pub bbox: Aabb,
+    /// Declared symmetries (`symmetries_discrete`, `symmetries_continuous`); empty when none.
     pub symmetry: Symmetry,
 }
 
 impl ModelInfo {
+    /// The entry of `model`: its diameter, box and symmetries.
     pub fn of_model(model: &ObjectModel) -> Self {
         Self {
             diameter: model.diameter,
@@ -33,6 +37,7 @@ impl ModelInfo {
 /// `models_info.json`: object id → info.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelsInfo {
+    /// BOP object id → its entry, ascending by id.
     pub objects: BTreeMap<u32, ModelInfo>,
 }
 
@@ -58,6 +63,7 @@ struct RawContinuousSymmetry {
 }
 
 impl ModelsInfo {
+    /// The entries of `models`, keyed by their ids.
     pub fn from_models(models: &[ObjectModel]) -> Self {
         Self {
             objects: models
@@ -67,6 +73,8 @@ impl ModelsInfo {
         }
     }
 
+    /// Reads `models_info.json`, converting mm to metres. Refuses a diameter that is not > 0, a
+    /// negative size, a discrete symmetry that is not a rigid transform and a zero-length axis.
     pub fn read(path: &Path) -> Result<Self> {
         let raw: BTreeMap<u32, RawModelInfo> = read_json(path)?;
         let objects = raw
@@ -76,6 +84,7 @@ impl ModelsInfo {
         Ok(Self { objects })
     }
 
+    /// Writes `models_info.json` atomically, in millimetres.
     pub fn write(&self, path: &Path) -> Result<()> {
         let raw: BTreeMap<u32, RawModelInfo> = self
             .objects

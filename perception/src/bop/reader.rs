@@ -56,6 +56,7 @@ impl BopDataset {
         })
     }
 
+    /// The dataset folder given to [`BopDataset::open`].
     pub fn root(&self) -> &Path {
         &self.root
     }
@@ -65,10 +66,12 @@ impl BopDataset {
         self.camera.as_ref()
     }
 
+    /// The split names (folders holding at least one scene), in ascending order.
     pub fn splits(&self) -> impl Iterator<Item = &str> {
         self.splits.keys().map(String::as_str)
     }
 
+    /// The scene ids of `split`, ascending; an error when the dataset has no such split.
     pub fn scene_ids(&self, split: &str) -> Result<&[u32]> {
         self.splits.get(split).map(Vec::as_slice).ok_or_else(|| {
             DataError::invalid(
@@ -83,14 +86,17 @@ impl BopDataset {
         BopScene::open(self.root.join(split).join(layout::scene_dir_name(scene_id)))
     }
 
+    /// `ROOT/models`, where `models_info.json` and the PLY files live.
     pub fn models_dir(&self) -> PathBuf {
         self.root.join("models")
     }
 
+    /// Reads `models/models_info.json` (metres).
     pub fn models_info(&self) -> Result<ModelsInfo> {
         ModelsInfo::read(&self.models_dir().join("models_info.json"))
     }
 
+    /// Loads every model `models/models_info.json` lists (see [`load_models`]).
     pub fn load_models(&self, loading: &ModelLoading) -> Result<Vec<ObjectModel>> {
         load_models(self.models_dir(), loading)
     }
@@ -134,10 +140,12 @@ impl BopScene {
         })
     }
 
+    /// The scene folder (`ROOT/SPLIT/SCENEID`).
     pub fn dir(&self) -> &Path {
         &self.dir
     }
 
+    /// The image ids of `scene_camera.json`, ascending.
     pub fn image_ids(&self) -> impl Iterator<Item = u32> + '_ {
         self.cameras.keys().copied()
     }

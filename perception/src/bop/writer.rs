@@ -20,6 +20,7 @@ use densegrasp_core::{DataError, Result};
 /// What to do when the dataset folder already exists and is not empty.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IfExists {
+    /// Fail at [`DatasetWriter::create`] when the folder exists and is not empty.
     Refuse,
     /// Replace it (at `finish`, after the new dataset is complete).
     Overwrite,
@@ -38,18 +39,26 @@ pub struct InstanceMasks {
 /// BOP's GT id).
 #[derive(Clone, Copy, Debug)]
 pub struct ImageRecord<'a> {
+    /// Colour, depth (metres, 0 = no measurement) and intrinsics of the image.
     pub frame: &'a RgbdFrame,
     /// Millimetres per depth unit in the written PNG (0.1 keeps 0.05 mm precision up to 6.5 m).
     pub depth_scale: f64,
+    /// World → camera transform, metres, written as `cam_R_w2c` / `cam_t_w2c`; `None` leaves
+    /// them out of `scene_camera.json`.
     pub camera_from_world: Option<Isometry3<f64>>,
+    /// Each annotated instance's object id and model → camera pose (`scene_gt.json`).
     pub instances: &'a [GtInstance],
+    /// Each instance's boxes and pixel counts (`scene_gt_info.json`).
     pub infos: &'a [GtInfo],
+    /// Each instance's silhouettes (`mask/`, `mask_visib/`), image-sized.
     pub masks: &'a [InstanceMasks],
 }
 
 /// Scenes opened and not yet finished, shared by the dataset writer and its scene writers.
 type OpenScenes = Arc<Mutex<BTreeSet<(String, u32)>>>;
 
+/// Writes a BOP dataset into `ROOT.partial`: `camera.json` at creation, then models and
+/// scenes; [`DatasetWriter::finish`] renames it to `ROOT`.
 pub struct DatasetWriter {
     root: PathBuf,
     partial: PathBuf,

@@ -10,8 +10,10 @@ use densegrasp_core::{DataError, Result};
 /// Unit of the coordinates in a file. Config strings: `"m"` and `"mm"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum LengthUnit {
+    /// Coordinates in metres (`"m"`), as in the YCB-Video meshes.
     #[serde(rename = "m")]
     Metres,
+    /// Coordinates in millimetres (`"mm"`), as in BOP model files.
     #[serde(rename = "mm")]
     Millimetres,
 }
@@ -31,6 +33,7 @@ impl LengthUnit {
             .map_err(|message: String| DataError::invalid(field, message))
     }
 
+    /// The config string of the unit: `"m"` or `"mm"`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Metres => "m",

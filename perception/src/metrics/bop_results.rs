@@ -12,14 +12,20 @@ use densegrasp_core::{DataError, Result};
 
 pub const HEADER: &str = "scene_id,im_id,obj_id,score,R,t,time";
 
+/// One row of the BOP results CSV: an estimated pose of one object in one image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BopResult {
+    /// BOP scene id (the six-digit scene folder's number).
     pub scene_id: u32,
+    /// Image id within the scene.
     pub im_id: u32,
+    /// BOP object id of the estimated object.
     pub obj_id: u32,
+    /// Confidence of the estimate; higher is more confident.
     pub score: f64,
     /// Metres inside; millimetres in the file.
     pub pose: Isometry3<f64>,
+    /// Seconds spent on the whole image (the `time` column; BOP expects one value per image).
     pub time_s: f64,
 }
 
@@ -52,6 +58,7 @@ pub fn format_bop_results(rows: &[BopResult]) -> String {
     out
 }
 
+/// Writes `rows` as a results CSV (header, then one line per row; t in mm) atomically.
 pub fn write_bop_results(path: &Path, rows: &[BopResult]) -> Result<()> {
     write_atomic(path, format_bop_results(rows).as_bytes())
 }

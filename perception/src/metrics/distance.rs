@@ -36,6 +36,7 @@ impl ModelPoints {
         Ok(Self { points, tree })
     }
 
+    /// The model points, object frame, metres, in the order given to [`ModelPoints::new`].
     pub fn points(&self) -> &[Point3<f64>] {
         &self.points
     }

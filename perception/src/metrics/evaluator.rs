@@ -16,11 +16,15 @@ pub const SUCCESS_DISTANCE: f64 = 0.02;
 /// What the evaluator knows of one object.
 #[derive(Clone, Debug)]
 pub struct EvalObject {
+    /// BOP object id that [`PoseEvaluator::process`] is called with.
     pub obj_id: u32,
+    /// Object name, the key of [`EvaluationSummary::objects`].
     pub name: String,
+    /// Model points (object frame, metres) that ADD and ADD-S average over.
     pub points: ModelPoints,
     /// Metres.
     pub diameter: f64,
+    /// Whether the object has a symmetry, so that ADD(-S) uses ADD-S rather than ADD.
     pub symmetric: bool,
 }
 
@@ -40,10 +44,15 @@ pub struct InstanceRecord {
 /// Scores over a set of instances (percentages 0–100).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MetricSummary {
+    /// Instances scored.
     pub count: usize,
+    /// Instances the pipeline did not find (their distances are infinite).
     pub missed: usize,
+    /// AUC of ADD-S up to 0.1 m, YCB-Video toolbox style.
     pub adds_auc: f64,
+    /// Share with ADD-S below 2 cm (`SUCCESS_DISTANCE`), percent.
     pub adds_lt_2cm: f64,
+    /// AUC of plain ADD up to 0.1 m, for symmetric objects too.
     pub add_auc: f64,
     /// AUC of ADD(-S): ADD for objects without symmetry, ADD-S for symmetric ones.
     pub add_s_auc: f64,
@@ -76,20 +85,29 @@ impl MetricSummary {
 /// `[lower, upper)` (the last bin includes 100).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct OcclusionBin {
+    /// Lower bound of the bin, invisible surface percent (inclusive).
     pub lower: f64,
+    /// Upper bound of the bin, invisible surface percent (exclusive, except for the last bin).
     pub upper: f64,
+    /// Instances in the bin (those without a known occlusion are in none).
     pub count: usize,
+    /// Share of the bin's instances with ADD-S below 2 cm, percent; 0 for an empty bin.
     pub adds_lt_2cm: f64,
 }
 
+/// What [`PoseEvaluator::evaluate`] returns: the pooled, per-object and per-occlusion scores.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EvaluationSummary {
+    /// Every processed instance, pooled over objects.
     pub all: MetricSummary,
     /// Keyed by object name.
     pub objects: BTreeMap<String, MetricSummary>,
+    /// Bins of the invisible surface percentage from 0 to 100, `bin_width` wide, ascending.
     pub occlusion_bins: Vec<OcclusionBin>,
 }
 
+/// Scores pose estimates against ground truth one instance at a time and sums them up as
+/// the paper's tables do.
 pub struct PoseEvaluator {
     objects: BTreeMap<u32, EvalObject>,
     records: Vec<InstanceRecord>,
@@ -112,10 +130,12 @@ impl PoseEvaluator {
         })
     }
 
+    /// Forgets every processed instance; the objects and the bin width stay.
     pub fn reset(&mut self) {
         self.records.clear();
     }
 
+    /// The evaluated object with BOP id `obj_id`; `None` when it is not among them.
     pub fn object(&self, obj_id: u32) -> Option<&EvalObject> {
         self.objects.get(&obj_id)
     }
@@ -150,10 +170,13 @@ impl PoseEvaluator {
         Ok(record)
     }
 
+    /// The instances processed since creation or the last [`PoseEvaluator::reset`], in order.
     pub fn records(&self) -> &[InstanceRecord] {
         &self.records
     }
 
+    /// Summarises the processed instances; an object without instances is left out of
+    /// `objects`.
     pub fn evaluate(&self) -> EvaluationSummary {
         let all: Vec<&InstanceRecord> = self.records.iter().collect();
         let objects = self

@@ -22,7 +22,10 @@ pub struct DepthFitConfig {
     /// Coarse ICP iterations from each start, on `coarse_points` observed points, pairing
     /// points up to `coarse_correspondence` metres apart.
     pub coarse_iterations: usize,
+    /// Observed points the coarse pass runs on: every k-th point, k chosen so that at most
+    /// this many remain (at least 1).
     pub coarse_points: usize,
+    /// Pairing radius of the coarse ICP steps, metres.
     pub coarse_correspondence: f64,
     /// The network's start and the best-scoring coarse fits of the others, refined on all
     /// points (this many in all).

@@ -39,27 +39,46 @@ pub struct NetworkEntry {
     pub file: PathBuf,
 }
 
+/// A model folder's `manifest.yaml`: the objects the networks know, their tensor sizes,
+/// the pre-processing constants and the three ONNX files (docs/model-contract.md).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 pub struct Manifest {
+    /// Version of the manifest layout; only `FORMAT_VERSION` (1) is read.
     pub format_version: u32,
     /// Order = class index of the networks; segmentation class c + 1 is `objects[c]`.
     pub objects: Vec<ManifestObject>,
+    /// N, the points sampled per object for the estimator and the refiner; > 0.
     pub num_points: usize,
+    /// S, the side of the square colour crop fed to the estimator, pixels; > 0.
     pub crop_size: usize,
+    /// Crop side as a multiple of the mask box's longer side; ≥ 1.
     pub crop_margin: f64,
+    /// E, the channels of the estimator's colour embedding; > 0.
     pub embedding_dim: usize,
+    /// Per-channel RGB mean and standard deviation: inputs are `(rgb / 255 − mean) / std`.
     pub image_normalisation: Normalisation,
+    /// The segmentation network's file and input size (the image is resized to it).
     pub segmentation: SegmentationEntry,
+    /// The estimator network's ONNX file, relative to the model folder.
     pub estimator: NetworkEntry,
+    /// The refiner network's ONNX file, relative to the model folder.
     pub refiner: NetworkEntry,
+    /// Refiner iterations K the model was trained for (`RuntimeConfig::refine_iterations`
+    /// overrides it).
     pub refine_iterations: usize,
+    /// Where the model came from (data, config, seed, commit, steps): free-form, not
+    /// interpreted; `Null` when absent.
     #[serde(default)]
     pub provenance: serde_json::Value,
+    /// The trainer's held-out metrics of the model: free-form, not interpreted; `Null` when
+    /// absent.
     #[serde(default)]
     pub metrics: serde_json::Value,
 }
 
 impl Manifest {
+    /// Reads and checks `manifest.yaml` (format version, at least one object, positive
+    /// diameters and sizes, `crop_margin` ≥ 1, positive `std`); errors name the file and field.
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
         // The free-form `metrics` may hold `.inf` (e.g. a median of missed instances).

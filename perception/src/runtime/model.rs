@@ -221,7 +221,9 @@ fn open_session(env: &Environment, path: &Path, threads: usize) -> Result<(PathB
 
 /// A model folder loaded into ONNX Runtime.
 pub struct DenseFusionModel {
+    /// The model folder the files were loaded from.
     pub dir: PathBuf,
+    /// The folder's `manifest.yaml`.
     pub manifest: Manifest,
     /// Model points per manifest object (same order), metres.
     pub points: Vec<Vec<Point3<f64>>>,

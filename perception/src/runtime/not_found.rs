@@ -8,7 +8,12 @@ pub enum NotFound {
     /// The segmentation gives no pixel the object's class.
     NotSegmented,
     /// The largest connected segment is under `min_mask_pixels`.
-    SegmentTooSmall { pixels: usize, min_pixels: usize },
+    SegmentTooSmall {
+        /// Pixels of the largest connected segment of the class.
+        pixels: usize,
+        /// `RuntimeConfig::min_mask_pixels`, the smallest segment accepted.
+        min_pixels: usize,
+    },
     /// The mask has no pixel.
     EmptyMask,
     /// No pixel of the mask has a depth.
@@ -18,7 +23,12 @@ pub enum NotFound {
     /// The final pose fails `ObjectPose`'s checks (the check's message).
     InvalidPose(String),
     /// The depth fit scores the pose above `reject_above` (metres).
-    RejectedByDepthFit { score: f64, limit: f64 },
+    RejectedByDepthFit {
+        /// The best fit's score: mean truncated distance plus the free-space term, metres.
+        score: f64,
+        /// `DepthFitConfig::reject_above`, metres.
+        limit: f64,
+    },
 }
 
 impl fmt::Display for NotFound {

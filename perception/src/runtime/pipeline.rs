@@ -25,11 +25,16 @@ use densegrasp_core::{DataError, Result};
 /// Seconds spent per stage of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct StageTimings {
+    /// Running segmentation and extracting the per-class masks; 0 when masks are given.
     pub segmentation_s: f64,
+    /// Preparing the crops and points, the batched estimator call and picking each object's
+    /// most confident pixel.
     pub estimation_s: f64,
+    /// The refiner iterations.
     pub refinement_s: f64,
     /// The depth fit (0 when it is off).
     pub depth_fit_s: f64,
+    /// The whole frame, from the call to its result.
     pub total_s: f64,
 }
 
@@ -56,9 +61,12 @@ impl FoundPose {
     }
 }
 
+/// The outcome for one object of a frame: its pose, or why it was not found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Detection {
+    /// BOP object id (as in the manifest).
     pub obj_id: u32,
+    /// The object's name in the manifest.
     pub name: String,
     /// Pixels of the object's mask.
     pub mask_pixels: usize,
@@ -66,10 +74,12 @@ pub struct Detection {
     pub result: std::result::Result<FoundPose, NotFound>,
 }
 
+/// What [`PoseEstimator`] makes of one frame: one detection per object and the stage times.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameEstimate {
     /// One per manifest object (segmentation) or per given mask, in that order.
     pub detections: Vec<Detection>,
+    /// Seconds per stage for this frame.
     pub timings: StageTimings,
 }
 
@@ -112,6 +122,8 @@ struct Track {
 /// A session's named f32 outputs, flat row-major.
 type Outputs = HashMap<String, Vec<f32>>;
 
+/// DenseFusion on one frame at a time: a loaded model folder and the runtime settings,
+/// with the model points the depth fit needs when it is on.
 pub struct PoseEstimator {
     model: DenseFusionModel,
     config: RuntimeConfig,
@@ -120,6 +132,8 @@ pub struct PoseEstimator {
 }
 
 impl PoseEstimator {
+    /// Loads the model folder (see [`DenseFusionModel::load`]) and checks the depth fit's
+    /// settings; errors name the file or the `runtime.depth_fit.` field.
     pub fn load(model_dir: &Path, config: RuntimeConfig) -> Result<Self> {
         let model = DenseFusionModel::load(model_dir, &config)?;
         let fit_models = match &config.depth_fit {
@@ -143,10 +157,13 @@ impl PoseEstimator {
         })
     }
 
+    /// The loaded model folder.
     pub fn model(&self) -> &DenseFusionModel {
         &self.model
     }
 
+    /// Refiner iterations per object: `RuntimeConfig::refine_iterations` when set, else the
+    /// manifest's.
     pub fn refine_iterations(&self) -> usize {
         self.config
             .refine_iterations

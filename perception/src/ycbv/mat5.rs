@@ -17,7 +17,10 @@ const NUMERIC_CLASSES: std::ops::RangeInclusive<u8> = 6..=15;
 /// A numeric array: `dims` as MATLAB gives them, `data` in column-major order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MatArray {
+    /// Size along each axis as the file gives it (MATLAB stores at least two; a 3×4×N pose
+    /// stack is `[3, 4, N]`).
     pub dims: Vec<usize>,
+    /// The elements converted to f64, column-major (first index fastest).
     pub data: Vec<f64>,
 }
 
@@ -44,6 +47,8 @@ pub fn read_mat_file(path: &Path) -> Result<BTreeMap<String, MatArray>> {
     parse_mat(path, &bytes)
 }
 
+/// Parses the bytes of a little-endian MAT-file (v5, optionally zlib-compressed elements)
+/// into its top-level numeric matrices by name; `path` names the file in errors.
 pub fn parse_mat(path: &Path, bytes: &[u8]) -> Result<BTreeMap<String, MatArray>> {
     let err = |field: &str, msg: String| DataError::format(path, field, msg);
     if bytes.len() < HEADER_LEN || !bytes.starts_with(b"MATLAB 5.0 MAT-file") {

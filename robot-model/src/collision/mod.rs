@@ -29,31 +29,44 @@ pub const HSRB_ALLOWED_PAIRS: [(&str, &str); 3] = [
 /// a ball of `point_radius`.
 #[derive(Clone, Default)]
 pub struct Environment {
+    /// The table as a solid box, world frame; `None` for no table.
     pub table: Option<Table>,
+    /// Object shapes at their world poses; a contact names an object by its `name`.
     pub objects: Vec<PlacedShape>,
+    /// Observed surface points, world frame; a contact names a point by its index here.
     pub points: Vec<Point3<f64>>,
+    /// Radius of the ball each point stands for, metres.
     pub point_radius: f64,
 }
 
 /// What a link touched.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Collider {
+    /// Another link of the robot (self-collision), by name.
     Link(String),
+    /// The environment's table, as its solid box.
     Table,
+    /// An environment object, by its `PlacedShape::name`.
     Object(String),
     /// Index into `Environment::points`.
     Point(usize),
 }
 
+/// One robot link touching something, or closer to the environment than the check's
+/// margin.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contact {
+    /// The robot link, by name.
     pub link: String,
+    /// What it touches.
     pub other: Collider,
 }
 
 /// Every contact found in one configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CollisionReport {
+    /// Never empty: the self-collisions first, then per link its contacts with the table,
+    /// each object and the first point it touches.
     pub contacts: Vec<Contact>,
 }
 
@@ -128,6 +141,7 @@ impl<'m> CollisionModel<'m> {
         Self::new(model, &HSRB_ALLOWED_PAIRS)
     }
 
+    /// The robot model whose links are checked.
     pub fn model(&self) -> &RobotModel {
         self.model
     }

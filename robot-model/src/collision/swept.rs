@@ -15,6 +15,7 @@ use crate::error::RobotModelError;
 use crate::ik::{IkFailure, IkOptions, WholeBodyIk};
 use crate::model::{JointConfig, HAND_LINK};
 
+/// How finely [`swept_hand_motion`] samples a motion and the clearance it keeps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOptions {
     /// Distance kept from the environment along the whole motion (m).
@@ -45,22 +46,39 @@ impl Default for SweepOptions {
 /// The checked motion: configurations along the line, start first.
 #[derive(Debug, Clone)]
 pub struct SweptMotion {
+    /// Whole-robot configurations along the line, the start first and the end last.
     pub configs: Vec<JointConfig>,
     /// The largest displacement bound between consecutive samples (m).
     pub max_displacement: f64,
 }
 
+/// Why [`swept_hand_motion`] finds no collision-free straight motion.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepFailure {
+    /// The model rejects the start configuration (unknown joint, value not finite or out of
+    /// limits) or a solved one, or cannot place the hand at the start.
     #[error("the start configuration: {0}")]
     Model(#[from] RobotModelError),
+    /// The IK, warm-started from the previous sample, does not reach the hand pose of a
+    /// sample.
     #[error("no IK solution at {fraction:.3} of the motion: {failure}")]
-    Ik { fraction: f64, failure: IkFailure },
+    Ik {
+        /// How far along the motion the sample lies, 0 (start) to 1 (end).
+        fraction: f64,
+        /// Why the IK failed there.
+        failure: IkFailure,
+    },
+    /// A sample touches itself, or comes within `clearance + max_displacement / 2` of the
+    /// environment.
     #[error("collision at {fraction:.3} of the motion: {report:?}")]
     Collision {
+        /// How far along the motion the sample lies, 0 (start) to 1 (end).
         fraction: f64,
+        /// Everything the sample touches.
         report: CollisionReport,
     },
+    /// Keeping the displacement between samples within `max_displacement` needs more than
+    /// `max_samples` samples, the number it holds.
     #[error("the motion needs more than {0} samples (the IK jumps between branches)")]
     TooManySamples(usize),
 }

@@ -11,7 +11,9 @@ use nalgebra::{Point3, Vector3};
 /// One cross-section: a closed loop of points with a colour per point.
 #[derive(Clone, Debug)]
 pub struct Ring {
+    /// The loop's points in order, in the mesh's frame and unit.
     pub points: Vec<Point3<f64>>,
+    /// Colour of each point (same length as `points`), 8-bit RGB.
     pub colors: Vec<[u8; 3]>,
 }
 
@@ -103,19 +105,25 @@ pub fn loft(start: (Point3<f64>, [u8; 3]), rings: &[Ring], end: (Point3<f64>, [u
 /// A superellipse cross-section |x−cx|^e/a^e + |y|^e/b^e = 1 at height `z` (any length unit).
 #[derive(Clone, Copy, Debug)]
 pub struct Station {
+    /// Height of the section along z.
     pub z: f64,
+    /// x of the section's centre (its y centre is 0).
     pub cx: f64,
+    /// Half-width along x.
     pub a: f64,
+    /// Half-width along y.
     pub b: f64,
     /// 2 is an ellipse; larger values square the corners.
     pub exponent: f64,
 }
 
 impl Station {
+    /// A circle of radius `r` about the z axis at height `z`.
     pub fn circle(z: f64, r: f64) -> Self {
         Self::ellipse(z, r, r)
     }
 
+    /// An ellipse about the z axis at height `z`, half-widths `a` along x and `b` along y.
     pub fn ellipse(z: f64, a: f64, b: f64) -> Self {
         Self {
             z,

@@ -3,7 +3,7 @@
 //! [`Catalog::builtin`] holds the paper's five grasp objects (ids 1..5: 005_tomato_soup_can,
 //! 006_mustard_bottle, 007_tuna_fish_can, 011_banana, 021_bleach_cleanser) as procedural,
 //! watertight, vertex-coloured meshes with the real objects' bounding boxes and masses
-//! (frames: see [`ycb`]), followed by clutter distractors (ids 6..). [`Catalog::from_dir`]
+//! (frames: origin at the box centre, z the long axis, x the wider of the other two), followed by clutter distractors (ids 6..). [`Catalog::from_dir`]
 //! loads real meshes instead (e.g. the YCB-Video models, unit "m"), in their files' frames.
 //! [`CatalogConfig`] picks one from YAML: `objects: builtin` or `objects: {dir, unit, names}`.
 
@@ -28,11 +28,18 @@ pub const MODEL_POINTS: usize = 2000;
 
 /// A procedural object: its generator and real-world facts.
 pub struct ProceduralObject {
+    /// The model's name: the YCB name of a grasp object (e.g. `005_tomato_soup_can`) or
+    /// `distractor_*`.
     pub name: &'static str,
     /// Bounding box of the real object, x × y × z in millimetres (object frame).
     pub size_mm: [f64; 3],
+    /// Mass of the real object, kg (the grasp force checks).
     pub mass: f64,
+    /// The object's symmetries in its frame, as `models_info.json` declares them (e.g. the
+    /// cans' rotation about z).
     pub symmetry: fn() -> Symmetry,
+    /// Generates the watertight, vertex-coloured mesh at any scale; [`ProceduralObject::model`]
+    /// scales it to `size_mm` and centres it.
     pub build: fn() -> Mesh,
 }
 
@@ -67,7 +74,9 @@ pub const YCB_MASSES: [(&str, f64); 5] = [
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum CatalogConfig {
+    /// The built-in procedural objects and distractors ([`Catalog::builtin`]); YAML `builtin`.
     Builtin(BuiltinTag),
+    /// Meshes from a folder ([`Catalog::from_dir`]); YAML `{dir, unit, names, masses}`.
     Dir(DirCatalog),
 }
 
@@ -75,6 +84,7 @@ pub enum CatalogConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BuiltinTag {
+    /// The only value: the YAML word `builtin`.
     Builtin,
 }
 
@@ -82,7 +92,10 @@ pub enum BuiltinTag {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DirCatalog {
+    /// Folder holding the meshes; relative to the config's folder when read by
+    /// [`Catalog::from_config`].
     pub dir: PathBuf,
+    /// Unit of the mesh files' coordinates (`m` for the YCB-Video models, `mm` for BOP's).
     pub unit: LengthUnit,
     /// Objects in BOP id order (ids 1, 2, …).
     pub names: Vec<String>,
@@ -94,7 +107,10 @@ pub struct DirCatalog {
 /// The models of a world: annotated objects and unannotated clutter, ids unique across both.
 #[derive(Clone, Debug)]
 pub struct Catalog {
+    /// The annotated objects, ids 1, 2, …: the ones that get ground truth and that the
+    /// protocol grasps.
     pub objects: Vec<ObjectModel>,
+    /// Clutter without annotations, ids following the objects'.
     pub distractors: Vec<ObjectModel>,
 }
 
@@ -175,10 +191,12 @@ impl Catalog {
         self.objects.iter().chain(&self.distractors)
     }
 
+    /// The model with BOP id `id`, object or distractor; `None` when the catalog has none.
     pub fn by_id(&self, id: u32) -> Option<&ObjectModel> {
         self.all().find(|o| o.id == id)
     }
 
+    /// The model called `name`, object or distractor; `None` when the catalog has none.
     pub fn by_name(&self, name: &str) -> Option<&ObjectModel> {
         self.all().find(|o| o.name == name)
     }

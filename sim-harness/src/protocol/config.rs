@@ -28,6 +28,7 @@ pub enum PoseSourceKind {
 }
 
 impl PoseSourceKind {
+    /// The config word of the source: `densefusion`, `oracle` or `noisy`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Densefusion => "densefusion",
@@ -42,10 +43,13 @@ impl PoseSourceKind {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseNoise {
+    /// Standard deviation of each translation component, metres.
     pub translation_sigma: f64,
+    /// Standard deviation of the rotation angle, degrees.
     pub rotation_sigma_deg: f64,
 }
 
+/// The protocol's settings (`configs/protocol.yaml`; unknown fields are refused).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProtocolConfig {
@@ -56,7 +60,9 @@ pub struct ProtocolConfig {
     pub orientations: usize,
     /// Every random choice derives from it.
     pub seed: u64,
+    /// Where the planner's poses come from (`densefusion`, `oracle`, `noisy`).
     pub poses: PoseSourceKind,
+    /// Error of the `noisy` pose source (read, and validated, for every source).
     pub noise: PoseNoise,
     /// DenseFusion model folder (relative paths: from the working directory).
     pub models: PathBuf,
@@ -67,8 +73,12 @@ pub struct ProtocolConfig {
     pub camera: CameraIntrinsics,
     /// Nothing nearer the camera than this is drawn, metres.
     pub near: f64,
+    /// The objects on the table: `builtin` or a mesh folder.
     pub objects: CatalogConfig,
+    /// The table and the placement of objects on it (the protocol puts every catalog object
+    /// on the table, whatever `objects_per_scene` says).
     pub scene: SceneConfig,
+    /// The Xtion sensor model applied to each rendered frame.
     pub sensor: XtionConfig,
     /// Robot joints while it looks at the table (the head camera's pose comes from FK).
     pub observe_joints: BTreeMap<String, f64>,
@@ -76,7 +86,9 @@ pub struct ProtocolConfig {
     pub cloud_stride: usize,
     /// Write one picture per attempt.
     pub images: bool,
+    /// Physics of the judge that decides each attempt.
     pub judge: JudgeConfig,
+    /// The grasp planner's settings; the planner's defaults when absent.
     #[serde(default)]
     pub planner: PlannerConfig,
     /// DenseFusion's poses verified and refined against the observed depth before planning

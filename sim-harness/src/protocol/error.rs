@@ -8,12 +8,17 @@ use crate::scene::SceneError;
 /// `FailureReason`).
 #[derive(Debug, thiserror::Error)]
 pub enum ProtocolError {
+    /// A file or config value could not be read or is invalid; names the file and the field.
     #[error(transparent)]
     Data(#[from] DataError),
+    /// A table configuration could not be built.
     #[error(transparent)]
     Scene(#[from] SceneError),
+    /// The grasp planner refused its models or its input (not a failed plan, which is a
+    /// `FailureReason`).
     #[error(transparent)]
     Grasp(#[from] grasp::GraspError),
+    /// The robot model failed, e.g. forward kinematics of the observe posture.
     #[error("robot model: {0}")]
     Robot(#[from] robot_model::RobotModelError),
 }

@@ -41,6 +41,8 @@ pub struct JudgeConfig {
     pub sweep_step: f64,
     /// Probe offsets and normal tolerance of the finger contact search (as the planner's).
     pub edge_probe_offsets: Vec<f64>,
+    /// A probe whose surface normal turns further than this from the contact's is off the
+    /// face, radians.
     pub edge_normal_tolerance: f64,
 }
 
@@ -103,7 +105,9 @@ impl TrueBody<'_> {
 
 /// The world as it really is during one attempt.
 pub struct TrueWorld<'a> {
+    /// The table top, in the world frame.
     pub table: Table,
+    /// Every object on the table, the target included, at its true pose.
     pub objects: Vec<TrueBody<'a>>,
     /// The robot's odometry origin in the world (the plans' frame).
     pub robot_base: Isometry3<f64>,
@@ -139,6 +143,8 @@ impl Failed {
     }
 }
 
+/// Executes grasp plans against the true world: the HSR-B's collision model, its hand and
+/// the physics of a [`JudgeConfig`].
 pub struct Judge<'m> {
     config: JudgeConfig,
     hand: &'m HandModel<'m>,
@@ -146,6 +152,8 @@ pub struct Judge<'m> {
 }
 
 impl<'m> Judge<'m> {
+    /// A judge for `robot` (its HSR-B collision model) and `hand`, with `config`'s physics;
+    /// `config` is not checked here.
     pub fn new(config: JudgeConfig, robot: &'m RobotModel, hand: &'m HandModel<'m>) -> Self {
         Self {
             config,

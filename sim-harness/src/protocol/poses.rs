@@ -11,8 +11,12 @@ use super::error::ProtocolError;
 
 /// Where the estimated poses come from during a run.
 pub enum Poses {
+    /// The true poses, unchanged.
     Oracle,
+    /// The true poses with random error of this size, drawn from the observation's seed.
     Noisy(PoseNoise),
+    /// DenseFusion on the head camera's measured frame; the depth fit's score, when on, is the
+    /// pose's score.
     DenseFusion(Box<PoseEstimator>),
 }
 

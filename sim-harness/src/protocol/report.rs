@@ -10,18 +10,34 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FailureReason {
+    /// The pose source did not report the target (or the planned object is not on the
+    /// table).
     ObjectNotFound,
+    /// The attempt failed and the estimate was further off than `pose_error_limit` (ADD-S):
+    /// the pose's fault, whatever stage it failed at.
     PoseTooFarOff,
+    /// The planner found no grasp that passes its checks (or could not plan at all).
     NoPlan,
+    /// The candidates' most frequent rejection was that whole-body IK could not reach them.
     IkFailed,
+    /// The open hand on its way from pre-grasp to grasp, or the arm on its path there, met
+    /// something.
     CollisionOnApproach,
+    /// A finger touched no surface of the true target, or the fingers closed below the hand's
+    /// minimum width.
     MissedContact,
+    /// Holding the weight needs more grip force than the hand has, or is impossible within the
+    /// friction cones.
     Slipped,
+    /// The grip holds still but not through the shake.
     DroppedInShake,
+    /// The lifted object or the hand met another object, or the arm met something, on the way
+    /// up.
     CollisionOnLift,
 }
 
 impl FailureReason {
+    /// Every reason, in the order of the attempt's stages (detection first, lift last).
     pub const ALL: [FailureReason; 9] = [
         Self::ObjectNotFound,
         Self::PoseTooFarOff,
@@ -34,6 +50,7 @@ impl FailureReason {
         Self::CollisionOnLift,
     ];
 
+    /// The reason's `snake_case` name, as in the JSON report and the failure histogram.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::ObjectNotFound => "object_not_found",
@@ -65,11 +82,15 @@ pub struct AttemptRecord {
     pub configuration: usize,
     /// Order of this attempt within its configuration.
     pub step: usize,
+    /// Name of the target object (the catalog's).
     pub object: String,
+    /// Whether the judge passed every stage.
     pub success: bool,
+    /// Why the attempt failed; `None` on success.
     pub failure: Option<FailureReason>,
     /// ADD-S of the estimated pose against the true one (metres), when the object was found.
     pub pose_error_adds_m: Option<f64>,
+    /// Seconds spent per stage of the attempt.
     pub timings: AttemptTimings,
     /// Picture of the attempt, relative to the report's folder.
     pub image: Option<String>,
@@ -122,20 +143,33 @@ pub const PAPER_SUCCESSES: usize = 44;
 pub const PAPER_ATTEMPTS: usize = 60;
 pub const PAPER_BANANA_SUCCESSES: usize = 7;
 
+/// The result of a protocol run: totals, per-object tallies, the failure histogram and
+/// every attempt (serialised as the JSON report).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ProtocolReport {
+    /// The pose source's config word (`densefusion`, `oracle`, `noisy`).
     pub pose_source: String,
+    /// The config's seed, from which every random choice of the run derives.
     pub seed: u64,
+    /// Attempts made (one per object per table configuration).
     pub attempts: usize,
+    /// Attempts judged a success.
     pub successes: usize,
+    /// All attempts pooled, with the Wilson interval.
     pub total: Tally,
+    /// Object name → its tally.
     pub objects: BTreeMap<String, Tally>,
+    /// Failure reason name → count; every reason is listed, 0 when it never occurred.
     pub failures: BTreeMap<String, usize>,
+    /// Wall-clock seconds of the whole run.
     pub wall_s: f64,
+    /// Every attempt, in the order made.
     pub records: Vec<AttemptRecord>,
 }
 
 impl ProtocolReport {
+    /// Tallies `records` per object and per failure reason; `pose_source` and `seed` are
+    /// recorded as given, `wall_s` in seconds.
     pub fn from_records(
         pose_source: &str,
         seed: u64,
@@ -173,6 +207,7 @@ impl ProtocolReport {
         }
     }
 
+    /// The report as pretty-printed JSON (the fields of this struct).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("report serialises: plain data")
     }

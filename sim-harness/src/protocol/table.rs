@@ -64,7 +64,9 @@ pub struct Observation {
     pub frame: RgbdFrame,
     /// World poses of the objects the pose source reports.
     pub estimates: Vec<WorldObjectPose>,
+    /// Seconds spent rendering the frame and applying the sensor model.
     pub render_s: f64,
+    /// Seconds the pose source took on the frame.
     pub perception_s: f64,
 }
 
@@ -130,10 +132,12 @@ impl<'m> SimTable<'m> {
         &self.builder
     }
 
+    /// The config the table was prepared from.
     pub fn config(&self) -> &ProtocolConfig {
         &self.config
     }
 
+    /// The catalog whose objects the table holds.
     pub fn catalog(&self) -> &Catalog {
         &self.catalog
     }

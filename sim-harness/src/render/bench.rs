@@ -13,6 +13,7 @@ use crate::scene::{typical_scene, SceneError};
 /// What to measure.
 #[derive(Clone, Debug)]
 pub struct RenderBenchConfig {
+    /// The camera rendered with; its size sets the frame size.
     pub camera: CameraIntrinsics,
     /// Timed frames per thread count (after one warm-up frame); the median is reported.
     pub frames: usize,
@@ -34,15 +35,21 @@ impl Default for RenderBenchConfig {
 /// The figures (the field names are `bench render --json`'s output contract).
 #[derive(Clone, Debug, Serialize)]
 pub struct RenderBenchReport {
+    /// Median milliseconds per frame on a one-thread pool.
     pub ms_per_frame_1_thread: f64,
+    /// Median milliseconds per frame on a two-thread pool.
     pub ms_per_frame_2_threads: f64,
     /// Triangles of all instances (objects and fixtures) handed to the renderer.
     pub triangles: usize,
+    /// Instances rendered: the scene's objects and fixtures.
     pub instances: usize,
     /// Pixels showing an object or fixture.
     pub covered_pixels: usize,
+    /// Timed frames per thread count (the config's `frames`).
     pub frames: usize,
+    /// Frame width, pixels.
     pub width: u32,
+    /// Frame height, pixels.
     pub height: u32,
 }
 

@@ -58,6 +58,7 @@ impl RenderMesh {
         })
     }
 
+    /// Triangles of the mesh, the renderer's unit of work.
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()
     }

@@ -1,6 +1,6 @@
 //! A multi-threaded software rasterizer for the simulated RGB-D camera.
 //!
-//! Conventions (those of [`perception::camera`]): pixel (u, v) is column u, row v, and its
+//! Conventions (those of [`densegrasp_core::CameraIntrinsics`]): pixel (u, v) is column u, row v, and its
 //! centre lies at the continuous image coordinate (u, v). Triangle coverage is sampled at pixel
 //! centres with the top-left fill rule (vertex positions snapped to 1/256 px, exact integer
 //! edge functions), so two triangles sharing an edge cover each pixel on it exactly once, and
@@ -37,6 +37,7 @@ use raster::BAND_ROWS;
 /// One object in the frame.
 #[derive(Clone, Copy, Debug)]
 pub struct Instance<'a> {
+    /// The prepared mesh to draw (model frame, metres).
     pub mesh: &'a RenderMesh,
     /// Model frame → camera frame (OpenCV axes), metres.
     pub model_to_camera: Isometry3<f64>,
@@ -50,7 +51,10 @@ pub struct Instance<'a> {
 pub struct Light {
     /// Direction from the surface towards the light, camera frame (need not be unit).
     pub direction: Vector3<f64>,
+    /// Ambient share of the albedo, lit whatever the normal; finite and ≥ 0.
     pub ambient: f64,
+    /// Weight of the Lambert term `max(0, n·l)`; finite and ≥ 0 (ambient + diffuse = 1 keeps
+    /// a face turned to the light at its albedo).
     pub diffuse: f64,
 }
 
@@ -66,6 +70,8 @@ impl Default for Light {
 }
 
 impl Light {
+    /// Checks that the direction is finite and non-zero and both weights finite and ≥ 0;
+    /// errors name the `light.` field.
     pub fn validate(&self) -> Result<()> {
         if !self.direction.iter().all(|c| c.is_finite()) || self.direction.norm() == 0.0 {
             return Err(DataError::invalid(
@@ -91,7 +97,9 @@ impl Light {
 /// A rendered frame, row-major, `width × height` pixels.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOutput {
+    /// Image width, pixels (the camera's).
     pub width: u32,
+    /// Image height, pixels (the camera's).
     pub height: u32,
     /// 3 bytes per pixel; the background colour where nothing was drawn.
     pub rgb: Vec<u8>,
@@ -128,6 +136,7 @@ impl Renderer {
         Ok(Self { camera, near })
     }
 
+    /// The intrinsics the frames are rendered with.
     pub fn camera(&self) -> &CameraIntrinsics {
         &self.camera
     }

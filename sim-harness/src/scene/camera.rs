@@ -9,10 +9,17 @@ use super::SceneError;
 /// One choice of the camera's free parameters (angles in radians).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraChoice {
+    /// The point looked at, world frame, metres.
     pub target: Point3<f64>,
+    /// Distance from the camera to `target`, metres.
     pub distance: f64,
+    /// Angle of the optical axis below the horizontal, radians (0 < tilt < π/2 looks down).
     pub tilt: f64,
+    /// Horizontal direction the camera looks along, radians about world z (0: along +x,
+    /// from the robot's side).
     pub azimuth: f64,
+    /// Turn of the camera about the world vertical after aiming at `target`, radians
+    /// (0: `target` at the image centre).
     pub pan_offset: f64,
 }
 

@@ -12,13 +12,17 @@ pub type Interval = [f64; 2];
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneConfig {
+    /// The table's size, height, position and colour.
     pub table: TableConfig,
+    /// The ranges the head camera's pose is drawn from.
     pub camera: CameraConfig,
     /// How many annotated catalog objects per scene (distinct objects, drawn at random).
     pub objects_per_scene: [usize; 2],
     /// How many unannotated distractors per scene (repeats allowed).
     pub distractors_per_scene: [usize; 2],
+    /// The ranges the light is drawn from.
     pub lighting: LightingConfig,
+    /// How objects are placed on the table.
     pub placement: PlacementConfig,
     /// Floor and a wall behind the table, randomly coloured (background clutter).
     pub background: bool,
@@ -31,6 +35,7 @@ pub struct SceneConfig {
 pub struct TableConfig {
     /// Extent along x (depth, away from the robot) and y (width), metres.
     pub size: [f64; 2],
+    /// Height of the table top above the floor (world z = 0), metres.
     pub height: f64,
     /// Distance from the robot to the table's centre, metres.
     pub centre_x: f64,
@@ -45,9 +50,14 @@ pub struct TableConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraConfig {
+    /// Camera distance to the look-at point, metres; min > 0.
     pub distance: Interval,
+    /// Tilt of the optical axis below horizontal, degrees; strictly between 0 and 90.
     pub tilt_deg: Interval,
+    /// Direction the camera looks from, degrees about world z (0: from the robot's side, −x).
     pub azimuth_deg: Interval,
+    /// Head turn away from the look-at point, degrees; the table centre must stay in the image
+    /// at both ends.
     pub pan_offset_deg: Interval,
     /// Half width of the square around the table centre the look-at point is drawn from.
     pub target_jitter: f64,
@@ -57,8 +67,11 @@ pub struct CameraConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightingConfig {
+    /// Light elevation above the horizon, degrees.
     pub elevation_deg: Interval,
+    /// Ambient weight of the light (see [`Light`](crate::render::Light)); min ≥ 0.
     pub ambient: Interval,
+    /// Diffuse weight of the light (see [`Light`](crate::render::Light)); min ≥ 0.
     pub diffuse: Interval,
 }
 
@@ -74,10 +87,13 @@ pub struct PlacementConfig {
     pub max_attempts: usize,
 }
 
+/// Which of an object's stable faces it rests on (YAML `area` or `uniform`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FaceChoice {
+    /// A face with probability proportional to its area (large faces more often).
     Area,
+    /// Every stable face equally likely.
     Uniform,
 }
 

@@ -6,7 +6,7 @@
 //! world-from-camera with OpenCV optical axes; an object's pose in a view (BOP's m2c) is
 //! `camera.inverse() * object`.
 //!
-//! Objects rest on a stable face of their convex hull (see [`resting`]), at a random position
+//! Objects rest on a stable face of their convex hull (see [`RestingFace`]), at a random position
 //! and yaw, never intersecting another object's hull (so never on top of one); partial
 //! occlusion in the views is allowed. A crowded table is resampled a counted number of times
 //! (`placement.max_attempts` per object) and then refused with [`SceneError::TableTooSmall`].
@@ -33,19 +33,29 @@ pub use config::{
 };
 pub use resting::{RestingFace, RigidBody};
 
+/// Why a scene could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// An object found no free spot on the table in the allowed tries: the table is too small
+    /// or too crowded for the scene.
     #[error(
         "field `table.size`: the {size_x}×{size_y} m table is too small for {objects} objects: \
          object {obj_id} found no free place in {attempts} attempts"
     )]
     TableTooSmall {
+        /// Table extent along x, metres (`table.size[0]`).
         size_x: f64,
+        /// Table extent along y, metres (`table.size[1]`).
         size_y: f64,
+        /// Objects and distractors the scene was to hold.
         objects: usize,
+        /// BOP id of the object that found no place.
         obj_id: u32,
+        /// Positions tried (`placement.max_attempts`, times the whole-layout restarts of a
+        /// protocol layout).
         attempts: usize,
     },
+    /// A config or model is invalid (names the field), or a file could not be read.
     #[error(transparent)]
     Data(#[from] DataError),
 }
@@ -59,7 +69,9 @@ impl From<FieldError> for SceneError {
 /// One object on the table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Placement {
+    /// BOP id of the object, in the scene's catalog.
     pub obj_id: u32,
+    /// Object frame → world frame, metres; the object rests on the table top.
     pub world_from_object: Isometry3<f64>,
     /// Annotated (in the dataset's ground truth) or clutter.
     pub annotated: bool,
@@ -68,19 +80,27 @@ pub struct Placement {
 /// A static, uniformly coloured box of the world (table, floor, wall).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fixture {
+    /// `"table"`, `"floor"` or `"wall"`.
     pub name: &'static str,
+    /// The box in world coordinates, metres, vertex-coloured (its model frame is the world
+    /// frame).
     pub mesh: Mesh,
 }
 
 /// A table scene: the objects, the fixtures and the light (world frame).
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// Everything resting on the table: annotated objects and distractors.
     pub objects: Vec<Placement>,
+    /// The table top and, with `background`, the floor and the wall behind the table.
     pub fixtures: Vec<Fixture>,
     /// Direction from the surfaces towards the light, world frame.
     pub light_direction: Vector3<f64>,
+    /// Ambient light weight (see [`Light`]), drawn from `lighting.ambient`.
     pub ambient: f64,
+    /// Diffuse light weight (see [`Light`]), drawn from `lighting.diffuse`.
     pub diffuse: f64,
+    /// RGB where nothing is drawn.
     pub background_colour: [u8; 3],
 }
 
@@ -145,10 +165,12 @@ impl SceneBuilder {
         })
     }
 
+    /// The scene config the builder was made with (validated).
     pub fn config(&self) -> &SceneConfig {
         &self.config
     }
 
+    /// The camera intrinsics the builder checked the view of the table with.
     pub fn intrinsics(&self) -> &CameraIntrinsics {
         &self.intrinsics
     }

@@ -16,6 +16,8 @@ pub struct RestingFace {
     pub normal: Vector3<f64>,
     /// Distance of the face plane from the object origin along `normal`.
     pub support: f64,
+    /// Area of the hull face, square metres (the face's weight under
+    /// [`FaceChoice::Area`](super::FaceChoice::Area)).
     pub area: f64,
 }
 
@@ -32,13 +34,20 @@ impl RestingFace {
 /// What scene construction needs to know of a model: its hull and its stable faces.
 #[derive(Clone, Debug)]
 pub struct RigidBody {
+    /// BOP id of the model.
     pub obj_id: u32,
+    /// Convex hull of the mesh, object frame, metres: what rests on the table and what
+    /// collision tests between placed objects use.
     pub hull: ConvexPolyhedron,
+    /// Centre of mass, object frame (uniform density; the vertex mean of an open mesh).
     pub centre_of_mass: Point3<f64>,
+    /// The hull faces the object rests on stably (centre of mass strictly inside); never empty.
     pub stable_faces: Vec<RestingFace>,
 }
 
 impl RigidBody {
+    /// The hull and stable faces of `model`; an error when its mesh has no hull (flat) or no
+    /// stable face.
     pub fn of(model: &ObjectModel) -> Result<Self, SceneError> {
         let hull = ConvexPolyhedron::from_convex_hull(&model.mesh.positions).ok_or_else(|| {
             SceneError::from(FieldError::new(

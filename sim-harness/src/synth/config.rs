@@ -8,6 +8,8 @@ use crate::catalog::CatalogConfig;
 use crate::scene::SceneConfig;
 use crate::sensor::XtionConfig;
 
+/// Settings of `densegrasp synth` (`configs/synth.yaml`; unknown fields are refused), copied
+/// into the dataset as `synth_config.yaml`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthConfig {
@@ -17,17 +19,23 @@ pub struct SynthConfig {
     pub depth_scale: f64,
     /// Nothing closer to the camera than this is drawn, metres.
     pub near: f64,
+    /// The objects of the scenes: `builtin` or a mesh folder (relative to the config's folder).
     pub objects: CatalogConfig,
+    /// Table, camera, lighting and placement ranges of the scenes.
     pub scene: SceneConfig,
+    /// The Xtion sensor model applied to each rendered view.
     pub sensor: XtionConfig,
     /// Camera views rendered of each scene.
     pub views_per_scene: usize,
     /// Scenes in all; `test_fraction` of them (at least one) form the test split.
     pub scenes: usize,
+    /// Share of `scenes` in the test split, in [0, 1) (rounded, at least one scene).
     pub test_fraction: f64,
     /// Seed of every random choice; the test split draws from a stream of its own.
     pub seed: u64,
+    /// Folder name of the training split (e.g. `train`).
     pub train_split: String,
+    /// Folder name of the test split (e.g. `test`); differs from `train_split`.
     pub test_split: String,
 }
 

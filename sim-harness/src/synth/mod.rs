@@ -39,18 +39,29 @@ pub const SCENE_OCCLUSION: &str = "scene_occlusion.json";
 /// Name of the config copy written into the dataset.
 pub const CONFIG_COPY: &str = "synth_config.yaml";
 
+/// Why synthesis stopped; [`synthesize`] then leaves nothing at the output folder.
 #[derive(Debug, thiserror::Error)]
 pub enum SynthError {
+    /// A file or folder operation failed (checking the output folder, the final rename).
     #[error("{path}: {source}", path = path.display())]
     Io {
+        /// The path the operation was on.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
+    /// The output folder exists and is not empty; a run never writes into or over one.
     #[error("--out {path}: exists and is not empty; choose another folder", path = path.display())]
-    OutputExists { path: PathBuf },
+    OutputExists {
+        /// The output folder given (`--out`).
+        path: PathBuf,
+    },
+    /// A scene could not be built (e.g. the table is too small for its objects).
     #[error(transparent)]
     Scene(#[from] SceneError),
+    /// A config value, model or dataset file is invalid or could not be written; names the
+    /// file and the field.
     #[error(transparent)]
     Data(#[from] DataError),
 }
@@ -64,12 +75,16 @@ impl From<FieldError> for SynthError {
 /// What a run produced.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SynthReport {
+    /// The finished dataset's folder (`out`).
     pub root: PathBuf,
+    /// Images written, both splits together.
     pub frames: usize,
+    /// Wall-clock seconds of rendering and writing.
     pub seconds: f64,
 }
 
 impl SynthReport {
+    /// Images written per wall-clock second.
     pub fn frames_per_second(&self) -> f64 {
         self.frames as f64 / self.seconds.max(1e-9)
     }
@@ -78,14 +93,19 @@ impl SynthReport {
 /// One instance's occlusion entry in `scene_occlusion.json`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Occlusion {
+    /// BOP id of the instance's object (as in `scene_gt.json`).
     pub obj_id: u32,
+    /// Percentage (0–100) of the model's surface points the measured frame does not show
+    /// (see [`invisible_surface_percentage`]).
     pub invisible_surface_percentage: f64,
 }
 
 /// The dataset's splits, in the order of their seed streams.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Split {
+    /// The training split (`train_split`), seed stream 0.
     Train,
+    /// The test split (`test_split`), seed stream 1.
     Test,
 }
 
@@ -138,11 +158,18 @@ pub fn synthesize(
 
 /// One rendered, measured and annotated image.
 pub struct ViewFrame {
+    /// The view's camera pose, camera frame → world frame, metres (written inverted, as
+    /// `cam_R_w2c` / `cam_t_w2c`).
     pub world_from_camera: nalgebra::Isometry3<f64>,
+    /// The measured frame: the render after the sensor model, depth in metres.
     pub rgbd: RgbdFrame,
+    /// The annotated objects in ground-truth order, each with its model → camera pose.
     pub instances: Vec<GtInstance>,
+    /// Boxes and pixel counts of each instance, parallel to `instances`.
     pub infos: Vec<GtInfo>,
+    /// Full and visible silhouettes of each instance, parallel to `instances`.
     pub masks: Vec<InstanceMasks>,
+    /// Invisible surface percentage of each instance, parallel to `instances`.
     pub occlusion: Vec<Occlusion>,
 }
 
@@ -169,6 +196,7 @@ impl Synthesizer {
         })
     }
 
+    /// The catalog the scenes draw their objects from.
     pub fn catalog(&self) -> &Catalog {
         &self.catalog
     }
