@@ -133,8 +133,18 @@ def build_cache(cfg: Config, dataset: BopDataset, split: str) -> Path:
         np.save(tmp / f"{name}.npy", array)
     summary = {"frames": len(frames), "instances": len(crops), "skipped_small": skipped}
     (tmp / "done.json").write_text(json.dumps(summary))
-    shutil.rmtree(out, ignore_errors=True)
-    tmp.rename(out)
+    # Under torchrun every process finds the cache missing and builds it at once: the first
+    # complete folder wins and stays (another process may already be reading it), a later
+    # builder drops its own copy (a rename onto a non-empty folder fails atomically), and only
+    # an incomplete leftover is removed.
+    if out.exists() and not (out / "done.json").is_file():
+        shutil.rmtree(out, ignore_errors=True)
+    try:
+        tmp.rename(out)
+    except OSError:
+        if not (out / "done.json").is_file():
+            raise
+        shutil.rmtree(tmp, ignore_errors=True)
     return out
 
 

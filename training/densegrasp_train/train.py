@@ -41,7 +41,8 @@ def init_distributed() -> torch.device:
     if world == 1:
         return torch.device("cpu")
     backend = "nccl" if torch.cuda.is_available() else "gloo"
-    dist.init_process_group(backend)
+    if not dist.is_initialized():  # train() may run more than once in a process (tests)
+        dist.init_process_group(backend)
     if backend == "nccl":
         local = int(os.environ.get("LOCAL_RANK", 0))
         torch.cuda.set_device(local)
@@ -49,11 +50,15 @@ def init_distributed() -> torch.device:
     return torch.device("cpu")
 
 
-def wrap_ddp(module: nn.Module, device: torch.device) -> nn.Module:
+def wrap_ddp(module: nn.Module, device: torch.device, find_unused: bool = False) -> nn.Module:
+    """`find_unused`: the module has parameters its loss never uses (DDP fails at the second
+    step unless told)."""
     if dist_env()[1] == 1:
         return module
     ids = [device.index] if device.type == "cuda" else None
-    return nn.parallel.DistributedDataParallel(module.to(device), device_ids=ids)
+    return nn.parallel.DistributedDataParallel(
+        module.to(device), device_ids=ids, find_unused_parameters=find_unused
+    )
 
 
 # ---------------------------------------------------------------- helpers
@@ -111,7 +116,10 @@ class PoseStage:
         self.model = DenseFusion(cfg.model, len(self.objects)).to(device)
         if cfg.train.channels_last:
             self.model.estimator.cnn.to(memory_format=torch.channels_last)
-        self.estimator = wrap_ddp(self.model.estimator, device)
+        # pointfusion's estimator never runs the fusion's shared MLP (feat.conv5, conv6)
+        self.estimator = wrap_ddp(
+            self.model.estimator, device, find_unused=cfg.model.variant == "pointfusion"
+        )
         self.refiner = wrap_ddp(self.model.refiner, device) if self.model.refiner else None
         self.schedule = {"lr": cfg.train.lr, "w": cfg.train.w, "decayed": False, "refining": False}
         self.optimiser = self._optimiser()
@@ -416,7 +424,7 @@ def train(
     if state is not None:
         cfg = config_from_dict(state["config"])
     device = init_distributed()
-    rank = dist_env()[0]
+    rank, world = dist_env()
     run_dir.mkdir(parents=True, exist_ok=True)
     stage = (PoseStage if stage_name == "pose" else SegmentationStage)(cfg, device)
     position = {"epoch": 0, "batch": 0, "step": 0, "wall_time_s": 0.0, "best": None}
@@ -470,6 +478,13 @@ def train(
 
     def out_of_time() -> bool:
         over_budget = time_budget is not None and time.monotonic() - started >= time_budget
+        if time_budget is not None and world > 1:
+            # Under DDP all processes must stop at the same step: each reads its own clock,
+            # and one that stops alone leaves the others waiting in the gradient all-reduce
+            # (gloo: "Connection closed by peer"). Any process over the budget stops them all.
+            flag = torch.tensor([float(over_budget)], device=device)
+            dist.all_reduce(flag, op=dist.ReduceOp.MAX)
+            over_budget = bool(flag.item())
         return over_budget or (max_steps is not None and position["step"] >= max_steps)
 
     while position["epoch"] < stage.epochs:
