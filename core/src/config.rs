@@ -72,18 +72,6 @@ pub fn non_negative(field: &str, value: f64) -> Result<(), FieldError> {
     }
 }
 
-/// `Ok` when `value` is finite and inside `[lo, hi]`.
-pub fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), FieldError> {
-    if value.is_finite() && (lo..=hi).contains(&value) {
-        Ok(())
-    } else {
-        Err(FieldError::new(
-            field,
-            format!("must be in [{lo}, {hi}], got {value}"),
-        ))
-    }
-}
-
 /// `Ok` when a count is at least 1.
 pub fn at_least_one(field: &str, count: usize) -> Result<(), FieldError> {
     if count >= 1 {
@@ -192,8 +180,6 @@ mod tests {
 
     #[test]
     fn range_checks() {
-        assert!(in_range("f", 0.5, 0.0, 1.0).is_ok());
-        assert!(in_range("f", f64::NAN, 0.0, 1.0).is_err());
         assert!(non_negative("f", 0.0).is_ok());
         assert!(non_negative("f", -0.1).is_err());
         let err = all_finite("offsets", &[0.1, f64::INFINITY]).unwrap_err();

@@ -109,14 +109,6 @@ impl DataError {
             other => other,
         }
     }
-
-    /// The field error, if this is one.
-    pub fn field(&self) -> Option<&FieldError> {
-        match self {
-            Self::Field(e) => Some(e),
-            Self::Io { .. } => None,
-        }
-    }
 }
 
 /// Result of the core's fallible functions.

@@ -9,7 +9,9 @@ use robot_model::{PackageMap, RobotModel, RobotModelError};
 fn load(body: &str) -> Result<RobotModel, RobotModelError> {
     let text = format!("<?xml version=\"1.0\"?><robot name=\"t\">{body}</robot>");
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let packages = PackageMap::new().with("hsrb_meshes", common::OFFICIAL_MESHES);
+    // Without the shared meshes the package still resolves (to no file), so the errors stay.
+    let packages = common::official_packages()
+        .unwrap_or_else(|| PackageMap::new().with("hsrb_meshes", "/nonexistent/hsrb_meshes"));
     RobotModel::from_urdf_str(&text, Path::new("bad.urdf"), dir, &packages)
 }
 
@@ -121,7 +123,9 @@ fn meshes_that_do_not_load() {
     let m = message(load(&with_mesh("urdf/hsrb.urdf.stl")));
     assert!(m.contains("hsrb.urdf.stl"), "{m}");
     // A real mesh loads as its convex hull.
-    load(&with_mesh("package://hsrb_meshes/meshes/hand_v0/palm.stl")).unwrap();
+    if common::official_packages().is_some() {
+        load(&with_mesh("package://hsrb_meshes/meshes/hand_v0/palm.stl")).unwrap();
+    }
 }
 
 #[test]

@@ -2,16 +2,12 @@
 
 use std::path::PathBuf;
 
-use densegrasp_core::config::Validate;
+use densegrasp_core::config::{positive, Validate};
 use densegrasp_core::FieldError;
 
 use ros2_client::ServiceMapping;
 use serde::{Deserialize, Serialize};
 use sim_harness::protocol::PoseSourceKind;
-
-fn invalid(field: &str, message: impl Into<String>) -> FieldError {
-    FieldError::new(field, message)
-}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -156,7 +152,7 @@ pub struct TopicsConfig {
 impl Validate for ServerConfig {
     fn validate(&self) -> Result<(), FieldError> {
         if self.ros.distro != COMPILED_DISTRO {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "ros.distro",
                 format!(
                     "`{}`, but this binary speaks `{COMPILED_DISTRO}`; rebuild with \
@@ -170,45 +166,35 @@ impl Validate for ServerConfig {
         }
         let g = &self.goals;
         if g.default_attempts == 0 || g.default_attempts > g.max_attempts {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "goals.default_attempts",
                 "must be in 1..=goals.max_attempts",
             ));
         }
-        let positive = |field, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(
-                    field,
-                    format!("must be a positive number of seconds, got {v}"),
-                ))
-            }
-        };
         positive("goals.default_time_limit", g.default_time_limit)?;
         positive("goals.max_time_limit", g.max_time_limit)?;
         positive("goals.result_wait", g.result_wait)?;
         if g.default_time_limit > g.max_time_limit {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "goals.default_time_limit",
                 "must not exceed goals.max_time_limit",
             ));
         }
         if g.busy_policy == BusyPolicy::Queue && g.queue_capacity == 0 {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "goals.queue_capacity",
                 "must be ≥ 1 with busy_policy queue",
             ));
         }
         if !self.node.action.starts_with('/') {
-            return Err(invalid(
+            return Err(FieldError::new(
                 "node.action",
                 "must be a fully qualified name starting with /",
             ));
         }
         if let WorldConfig::Topics(t) = &self.world {
             if !(t.depth_unit_16uc1.is_finite() && t.depth_unit_16uc1 > 0.0) {
-                return Err(invalid(
+                return Err(FieldError::new(
                     "world.depth_unit_16uc1",
                     "must be a positive number of metres",
                 ));
@@ -241,7 +227,10 @@ fn check_domain_id(field: &str, id: u16) -> Result<u16, FieldError> {
     if id <= MAX_DOMAIN_ID {
         Ok(id)
     } else {
-        Err(invalid(field, format!("{id} is above {MAX_DOMAIN_ID}")))
+        Err(FieldError::new(
+            field,
+            format!("{id} is above {MAX_DOMAIN_ID}"),
+        ))
     }
 }
 
@@ -249,9 +238,9 @@ fn domain_id_from(configured: Option<u16>, env: Option<&str>) -> Result<u16, Fie
     match (configured, env.map(str::trim).filter(|s| !s.is_empty())) {
         (Some(id), _) => check_domain_id("ros.domain_id", id),
         (None, Some(text)) => {
-            let id = text
-                .parse()
-                .map_err(|_| invalid("ROS_DOMAIN_ID", format!("`{text}` is not a domain id")))?;
+            let id = text.parse().map_err(|_| {
+                FieldError::new("ROS_DOMAIN_ID", format!("`{text}` is not a domain id"))
+            })?;
             check_domain_id("ROS_DOMAIN_ID", id)
         }
         (None, None) => Ok(0),

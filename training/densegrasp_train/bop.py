@@ -152,14 +152,15 @@ class BopDataset:
         self.root = Path(root)
         if not self.root.is_dir():
             raise DataError(self.root, "dataset", "directory not found")
+        self.info_path = self.root / "models" / "models_info.json"
+        if not self.info_path.is_file() and (self.root / "models_info.json").is_file():
+            self.info_path = self.root / "models_info.json"  # some BOP copies keep it there
         self.model_ids, self.objects = self._read_objects(object_ids, names or {})
         self.class_of = {o.obj_id: k for k, o in enumerate(self.objects)}
 
     def _read_objects(self, object_ids, names_given) -> tuple[set[int], list[ObjectInfo]]:
         models = self.root / "models"
-        info_path = models / "models_info.json"
-        if not info_path.is_file() and (self.root / "models_info.json").is_file():
-            info_path = self.root / "models_info.json"  # some BOP copies keep it at the root
+        info_path = self.info_path
         info = read_json(info_path)
         names_path = models / "models_names.json"
         names = read_json(names_path) if names_path.is_file() else {}

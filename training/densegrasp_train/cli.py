@@ -199,7 +199,7 @@ def cmd_eval_model(args) -> dict:
             if given:
                 raise ConfigError(flag, "--update-manifest measures as export does, without it")
         return remeasure_manifest(args.model, args.data, args.split, args.limit, args.command_line)
-    pipeline, dataset, _ = load_model_pipeline(args.model, args.data, args.split)
+    pipeline, dataset = load_model_pipeline(args.model, args.data, args.split)
     return evaluate_pipeline(
         pipeline,
         dataset,

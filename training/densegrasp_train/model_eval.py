@@ -10,7 +10,6 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import torch
-import yaml
 
 from .bop import BopDataset, open_dataset
 from .config import config_from_dict
@@ -21,14 +20,6 @@ from .model_import import import_model, read_manifest
 from .runlog import git_commit, write_yaml
 
 DIAMETER_TOLERANCE = 1e-3  # relative; the manifest holds diameters rounded to 1 µm
-
-
-def models_info_path(root: Path) -> Path:
-    """The file BopDataset reads the objects' diameters and symmetries from."""
-    path = root / "models" / "models_info.json"
-    if not path.is_file() and (root / "models_info.json").is_file():
-        return root / "models_info.json"  # some BOP copies keep it at the root
-    return path
 
 
 def check_objects(dataset: BopDataset, manifest: dict, manifest_path: Path) -> None:
@@ -42,7 +33,7 @@ def check_objects(dataset: BopDataset, manifest: dict, manifest_path: Path) -> N
             "objects",
             f"{ids} differ from {[o['id'] for o in want]} of {manifest_path}",
         )
-    info = models_info_path(dataset.root)
+    info = dataset.info_path
     for obj, entry in zip(dataset.objects, want, strict=True):
         if abs(obj.diameter - entry["diameter"]) > DIAMETER_TOLERANCE * entry["diameter"]:
             raise DataError(
@@ -60,13 +51,17 @@ def check_objects(dataset: BopDataset, manifest: dict, manifest_path: Path) -> N
 
 
 def load_model_pipeline(
-    folder: Path, data_root: str | None = None, split: str | None = None
-) -> tuple[Pipeline, BopDataset, dict]:
-    """(pipeline holding the folder's weights, the dataset to score on, manifest). The dataset
-    is `data_root`, or the one the folder's config names; it (and `split`, if given) is checked
-    before the import's minute. Torch runs on the config's threads."""
+    folder: Path,
+    data_root: str | None = None,
+    split: str | None = None,
+    manifest: dict | None = None,
+) -> tuple[Pipeline, BopDataset]:
+    """(pipeline holding the folder's weights, the dataset to score on). The dataset is
+    `data_root`, or the one the folder's config names; it (and `split`, if given) is checked
+    before the import's minute. `manifest`: the folder's, when the caller has read it already.
+    Torch runs on the config's threads."""
     path = folder / "manifest.yaml"
-    manifest = read_manifest(folder)
+    manifest = manifest if manifest is not None else read_manifest(folder)
     cfg = config_from_dict(manifest["provenance"]["config"])
     torch.set_num_threads(cfg.threads)
     root = data_root or cfg.data.root
@@ -80,9 +75,9 @@ def load_model_pipeline(
     check_objects(dataset, manifest, path)
     if split is not None:
         dataset.frames(split)
-    cfg, _, model, segmentation, manifest = import_model(folder)
+    cfg, _, model, segmentation, _ = import_model(folder)
     cfg.data.root = root
-    return Pipeline(cfg, dataset.objects, model, segmentation, iterations), dataset, manifest
+    return Pipeline(cfg, dataset.objects, model, segmentation, iterations), dataset
 
 
 def measurement_record(command: str, data_root) -> dict:
@@ -104,15 +99,14 @@ def remeasure_manifest(
     """Measures the folder's metrics (both masks, as export does; `split` default: the test
     split of the folder's config) and writes them into its manifest.yaml, atomically. Returns
     the metrics."""
-    read_manifest(folder)
+    manifest = read_manifest(folder)
     path = folder / "manifest.yaml"
     text = path.read_text()
-    split = split or config_from_dict(yaml.safe_load(text)["provenance"]["config"]).data.test_split
-    pipeline, dataset, _ = load_model_pipeline(folder, data_root, split)
+    split = split or config_from_dict(manifest["provenance"]["config"]).data.test_split
+    pipeline, dataset = load_model_pipeline(folder, data_root, split, manifest)
     metrics = manifest_metrics(pipeline, dataset, split, frames)
     if path.read_text() != text:
         raise DataError(path, "file", "changed while its metrics were measured: measure again")
-    manifest = yaml.safe_load(text)
     manifest["metrics"] = metrics
     manifest["provenance"]["metrics_measured"] = measurement_record(command, pipeline.cfg.data.root)
     write_yaml(path, manifest)

@@ -43,7 +43,7 @@ def exported(tiny_dataset, tmp_path_factory):
 
 def test_a_model_folder_scores_as_the_checkpoints_it_was_exported_from(exported):
     folder, pose, seg = exported
-    from_folder, dataset, _ = load_model_pipeline(folder)
+    from_folder, dataset = load_model_pipeline(folder)
     from_checkpoints, _ = load_pipeline(pose, seg)
     assert from_folder.refine_iterations == from_checkpoints.refine_iterations == 2
     got = manifest_metrics(from_folder, dataset, "test", None)

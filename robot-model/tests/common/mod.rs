@@ -7,15 +7,16 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use robot_model::{JointConfig, PackageMap, RobotModel};
 
-pub const OFFICIAL_MESHES: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/assets/hsr/hsrb_meshes"
-);
+/// `package://hsrb_meshes` resolved to the shared assets' official collision meshes (`None`
+/// without them).
+pub fn official_packages() -> Option<PackageMap> {
+    Some(PackageMap::new().with("hsrb_meshes", shared_asset("hsr/hsrb_meshes")?))
+}
 
 /// The official HSR-B URDF of the shared assets, or `None` (the test skips) without them.
 pub fn official() -> Option<RobotModel> {
     let urdf = shared_asset("hsr/hsrb4s.urdf")?;
-    let packages = PackageMap::new().with("hsrb_meshes", OFFICIAL_MESHES);
+    let packages = official_packages()?;
     Some(RobotModel::from_urdf(&urdf, &packages).expect("official URDF loads"))
 }
 

@@ -26,7 +26,7 @@ mod setup;
 mod shade;
 
 use densegrasp_core::config::Validate;
-use densegrasp_core::{CameraIntrinsics, DataError, Result};
+use densegrasp_core::{isometry_is_finite, CameraIntrinsics, DataError, Result};
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -289,10 +289,7 @@ fn validate_instances(instances: &[Instance]) -> Result<()> {
                 "instance id 0 is reserved for the background",
             ));
         }
-        let iso = &inst.model_to_camera;
-        let finite = iso.translation.vector.iter().all(|c| c.is_finite())
-            && iso.rotation.coords.iter().all(|c| c.is_finite());
-        if !finite {
+        if !isometry_is_finite(&inst.model_to_camera) {
             return Err(DataError::invalid(
                 format!("instances[{k}].model_to_camera"),
                 "pose contains NaN or infinity",
