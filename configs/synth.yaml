@@ -14,10 +14,13 @@ camera:
 depth_scale: 0.1       # mm per unit of the depth PNGs (0.05 mm precision up to 6.5 m)
 near: 0.1              # nothing closer than this is drawn
 
-# `builtin`: the five procedural grasp objects (ids 1..5) and the distractors (ids 6..).
-# Real meshes instead (`dir` relative to this file's folder):
-# {dir: ../../shared/assets/ycbv/models, unit: m, names: [005_tomato_soup_can, ...]}
+# `builtin`: the five procedural grasp objects (ids 1..5). Real meshes instead (`dir` relative
+# to this file's folder; --objects DIR takes every mesh in DIR): {dir: DIR, unit: m, names:
+# [...], ids: [...]}; YCB-Video names get BOP YCB-V's ids, masses come from DIR/masses_kg.json.
 objects: builtin
+# The clutter: `builtin` (procedural shapes, ids after the objects') or a folder whose shapes
+# are used, every mesh there but the objects (--distractors DIR, e.g. the YCB-Video models).
+distractors: builtin
 
 scenes: 1000           # train and test together (--scenes overrides)
 test_fraction: 0.1     # share of the scenes in the test split (at least one)
@@ -65,3 +68,40 @@ sensor:                # Xtion model (see sim-harness/src/sensor.rs)
   max_incidence: 1.396   # 80° from the surface normal
   dropout: 0.005
   colour_sigma: 2.0
+
+# Domain randomization (sim-harness/src/randomize/): what makes renders-only training meet real
+# cameras. Every draw is seeded from the scene and view seeds; leave the section out (or pass
+# --no-randomization) for plain renders of the scene settings above.
+randomization:
+  surfaces:              # table, floor, wall
+    textured: 0.8        # share given a procedural texture (checker, stripes, noise, grain)
+    photos: null         # or a folder of photos (PNG/JPEG), relative to this file
+    photo_share: 0.0     # share of the textured surfaces that show a photo
+    tile: [0.05, 0.6]    # metres per texture repeat
+  distractors:
+    repainted: 0.7       # share repainted per scene (the rest keep their own look)
+    textured: 0.5        # of those, share with a procedural texture (else one random colour)
+    tile: [0.02, 0.2]
+  lights:
+    extra: [0, 2]        # lights added to the scene's white light
+    intensity: [0.1, 0.5]
+    elevation_deg: [10.0, 80.0]
+    tint: 0.25           # each light's (and the ambient's) channels × 1 ± up to this
+    specular: [0.0, 0.5] # Blinn–Phong highlight strength
+    shininess: [5.0, 80.0]
+  image:                 # the colour camera
+    exposure: [0.7, 1.4]
+    white_balance: 0.12
+    gamma: [0.8, 1.25]
+    saturation: [0.6, 1.5]
+    blur_sigma_px: [0.0, 1.0]
+    noise_sigma: [0.0, 5.0]
+  depth:                 # Xtion artefacts beyond the sensor model
+    dark_below: 25.0     # luminance (0–255) of surfaces that swallow the pattern
+    dark_dropout: 0.6
+    bright_above: 245.0  # highlights
+    bright_dropout: 0.6
+    misregistration_px: 3.0  # depth shifted against colour by up to this
+    scale_jitter: 0.05   # and scaled about the principal point by 1 ± up to this
+  cameras:               # besides `camera`: YCB-Video's Asus Xtion (`asus-uw`)
+  - {width: 640, height: 480, fx: 1066.778, fy: 1067.487, cx: 312.9869, cy: 241.3109}

@@ -7,8 +7,7 @@ use std::path::Path;
 use densegrasp_core::testing::shared_asset;
 
 use indicatif::ProgressBar;
-use perception::mesh_io::LengthUnit;
-use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
+use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 use sim_harness::protocol::{
     load_estimator, run_protocol, FailureReason, PoseSourceKind, Poses, ProtocolConfig,
     ProtocolReport,
@@ -60,16 +59,11 @@ fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     // The YCB scans sit at arbitrary angles in their mesh frames: the narrow dimension comes
     // from their oriented box, not the frame's axes (from the frame's axes the mustard bottle
     // lying on its side has no plan in any configuration).
-    let Some(dir) = shared_asset("ycbv/models") else {
+    let Some(dir) = shared_asset("ycb16k") else {
         return;
     };
     let mut config = config(1, 1, PoseSourceKind::Oracle);
-    config.objects = CatalogConfig::Dir(DirCatalog {
-        dir: dir.to_path_buf(),
-        unit: LengthUnit::Metres,
-        names: YCB_MASSES.iter().map(|(n, _)| n.to_string()).collect(),
-        masses: Default::default(),
-    });
+    config.objects = CatalogConfig::Dir(DirCatalog::all_in(&dir));
     let catalog = Catalog::from_config(&config.objects, Path::new(".")).unwrap();
     let report = run_on(&config, &catalog, Poses::Oracle);
     assert_eq!(report.attempts, 5);

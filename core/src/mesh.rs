@@ -22,14 +22,24 @@ pub struct Texture {
 }
 
 impl Texture {
-    /// Nearest-texel lookup with wrap-around, UV in [0, 1] with v pointing up.
-    pub fn sample(&self, u: f32, v: f32) -> [u8; 3] {
-        let fu = u - u.floor();
-        let fv = v - v.floor();
-        let x = ((fu * self.width as f32) as u32).min(self.width - 1);
-        let y = (((1.0 - fv) * self.height as f32) as u32).min(self.height - 1);
-        let i = 3 * (y as usize * self.width as usize + x as usize);
-        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    /// Bilinear lookup with wrap-around (tiling), UV with v pointing up: texel (x, y) has its
+    /// centre at u = (x + ½) / width, v = 1 − (y + ½) / height. Channels 0–255.
+    pub fn sample(&self, u: f32, v: f32) -> [f32; 3] {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let x = (u - u.floor()) * w as f32 - 0.5;
+        let y = (1.0 - (v - v.floor())) * h as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        // Wrap: -1 is the last column or row, `w` the first.
+        let wrap = |i: f32, n: usize| (i as isize).rem_euclid(n as isize) as usize;
+        let (xa, xb) = (wrap(x0, w), wrap(x0 + 1.0, w));
+        let (ya, yb) = (wrap(y0, h), wrap(y0 + 1.0, h));
+        let texel = |x: usize, y: usize, k: usize| f32::from(self.rgb[3 * (y * w + x) + k]);
+        std::array::from_fn(|k| {
+            let top = texel(xa, ya, k) * (1.0 - fx) + texel(xb, ya, k) * fx;
+            let bottom = texel(xa, yb, k) * (1.0 - fx) + texel(xb, yb, k) * fx;
+            top * (1.0 - fy) + bottom * fy
+        })
     }
 }
 
@@ -273,7 +283,9 @@ impl Mesh {
     /// Colour of vertex `i` (texture lookup, vertex colour, or mid grey).
     pub fn vertex_color(&self, i: usize) -> [u8; 3] {
         match (&self.texture, &self.uvs, &self.colors) {
-            (Some(tex), Some(uv), _) => tex.sample(uv[i][0], uv[i][1]),
+            (Some(tex), Some(uv), _) => tex
+                .sample(uv[i][0], uv[i][1])
+                .map(|c| c.round().clamp(0.0, 255.0) as u8),
             (_, _, Some(c)) => c[i],
             _ => [128, 128, 128],
         }
@@ -304,6 +316,36 @@ pub fn farthest_pair_distance(points: &[Point3<f64>]) -> f64 {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+
+    /// Bilinear sampling against hand-computed values: texel centres give the texels, the
+    /// point between four centres their mean, and the border wraps to the opposite side.
+    #[test]
+    fn texture_sampling_is_bilinear_and_wraps() {
+        // 2 × 2, row 0 at the top: (0,0) 0, (1,0) 100, (0,1) 200, (1,1) 40 (red channel).
+        let texture = Texture {
+            width: 2,
+            height: 2,
+            rgb: [0u8, 100, 200, 40]
+                .iter()
+                .flat_map(|&r| [r, 7, 9])
+                .collect(),
+        };
+        let red = |u: f32, v: f32| texture.sample(u, v)[0];
+        // Texel (x, y) has its centre at u = (x + ½)/2, v = 1 − (y + ½)/2.
+        assert_eq!(red(0.25, 0.75), 0.0);
+        assert_eq!(red(0.75, 0.75), 100.0);
+        assert_eq!(red(0.25, 0.25), 200.0);
+        assert_eq!(red(0.75, 0.25), 40.0);
+        assert!((red(0.5, 0.5) - 85.0).abs() < 1e-4);
+        // Halfway between (0,0) and (1,0) along the top row.
+        assert!((red(0.5, 0.75) - 50.0).abs() < 1e-4);
+        // u = 0 lies between the last column's centre and the first's: wraps.
+        assert!((red(0.0, 0.75) - 50.0).abs() < 1e-4);
+        assert!((red(1.0, 0.75) - 50.0).abs() < 1e-4);
+        // Tiling: u + 3 samples what u does.
+        assert!((red(3.3, 0.6) - red(0.3, 0.6)).abs() < 1e-3);
+        assert_eq!(texture.sample(0.3, 0.6)[1], 7.0);
+    }
 
     /// The unit cube [0, 1]³ with outward-facing triangles.
     pub fn unit_cube() -> Mesh {

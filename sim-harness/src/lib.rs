@@ -7,6 +7,7 @@
 
 pub mod catalog;
 pub mod protocol;
+pub mod randomize;
 pub mod render;
 pub mod scene;
 pub mod sensor;

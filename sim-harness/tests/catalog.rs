@@ -6,7 +6,7 @@ use std::path::Path;
 
 use densegrasp_core::testing::shared_asset;
 use densegrasp_core::{Aabb, ObjectModel};
-use perception::mesh_io::LengthUnit;
+
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 
 /// (name, bounding box x × y × z in mm, mass kg) of the paper's objects, in BOP id order.
@@ -156,18 +156,21 @@ fn builtin_extents_match_the_real_ycb_scans() {
 
 #[test]
 fn real_meshes_load_from_a_folder_by_config() {
-    let Some(ycb_models) = shared_asset("ycbv/models") else {
+    let Some(scans) = shared_asset("ycb16k") else {
         return;
     };
     let yaml = format!(
         "dir: {}\nunit: m\nnames: [005_tomato_soup_can, 011_banana]\n",
-        ycb_models.display()
+        scans.display()
     );
     let config: CatalogConfig = serde_saphyr::from_str(&yaml).unwrap();
     let catalog = Catalog::from_config(&config, Path::new("/")).unwrap();
     assert_eq!(catalog.objects.len(), 2);
+    // BOP YCB-V's ids; the mass from the folder's masses_kg.json.
     let banana = catalog.by_name("011_banana").unwrap();
-    assert_eq!((banana.id, banana.mass), (2, 0.066));
+    assert_eq!((banana.id, banana.mass), (10, 0.066));
+    assert!(banana.mesh.texture.is_some(), "the scan keeps its texture");
+    assert_eq!(catalog.by_name("005_tomato_soup_can").unwrap().id, 4);
     let ours = Catalog::builtin().unwrap();
     let real = sorted_extents(banana.bbox.size());
     let procedural = sorted_extents(ours.by_name("011_banana").unwrap().bbox.size());
@@ -177,10 +180,56 @@ fn real_meshes_load_from_a_folder_by_config() {
             "{real:?} vs {procedural:?}"
         );
     }
-    // Distractors follow the loaded objects.
-    assert_eq!(catalog.distractors[0].id, 3);
+    // Distractors follow the loaded objects' highest id.
+    assert_eq!(catalog.distractors[0].id, 11);
     let builtin: CatalogConfig = serde_saphyr::from_str("builtin").unwrap();
     assert!(matches!(builtin, CatalogConfig::Builtin(_)));
+}
+
+#[test]
+fn a_whole_folder_loads_with_ycbv_ids_and_folder_distractors_skip_the_objects() {
+    let (Some(scans), Some(models)) = (shared_asset("ycb16k"), shared_asset("ycbv/models")) else {
+        return;
+    };
+    let catalog = Catalog::from_dir(&DirCatalog::all_in(&scans)).unwrap();
+    let ids: Vec<(u32, &str)> = catalog
+        .objects
+        .iter()
+        .map(|o| (o.id, o.name.as_str()))
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            (4, "005_tomato_soup_can"),
+            (5, "006_mustard_bottle"),
+            (6, "007_tuna_fish_can"),
+            (10, "011_banana"),
+            (12, "021_bleach_cleanser")
+        ]
+    );
+    let catalog = catalog
+        .with_distractors(
+            &CatalogConfig::Dir(DirCatalog::all_in(&models)),
+            Path::new("/"),
+        )
+        .unwrap();
+    // The 21 YCB-Video models but the five objects, as shapes, ids after the objects'.
+    assert_eq!(catalog.distractors.len(), 16);
+    assert!(catalog
+        .distractors
+        .iter()
+        .all(|d| catalog.objects.iter().all(|o| o.name != d.name)));
+    assert_eq!(catalog.distractors[0].id, 13);
+    let drill = catalog.by_name("035_power_drill").unwrap();
+    assert!(drill.mesh.texture.is_none() && drill.mesh.colors.is_some());
+    // Explicit ids are checked.
+    let dup = DirCatalog {
+        names: vec!["011_banana".into(), "005_tomato_soup_can".into()],
+        ids: vec![3, 3],
+        ..DirCatalog::all_in(&scans)
+    };
+    let err = Catalog::from_dir(&dup).unwrap_err().to_string();
+    assert!(err.contains("objects.ids"), "{err}");
 }
 
 #[test]
@@ -189,10 +238,9 @@ fn unknown_objects_and_masses_are_named() {
         return;
     };
     let missing = DirCatalog {
-        dir: ycb_models.clone(),
-        unit: LengthUnit::Metres,
         names: vec!["005_tomato_soup_can".into(), "999_nothing".into()],
-        masses: Default::default(),
+        geometry_only: true,
+        ..DirCatalog::all_in(&ycb_models)
     };
     let err = Catalog::from_dir(&missing).unwrap_err().to_string();
     assert!(
@@ -201,8 +249,19 @@ fn unknown_objects_and_masses_are_named() {
     );
     let no_mass = DirCatalog {
         names: vec!["025_mug".into()],
-        ..missing
+        ..missing.clone()
     };
     let err = Catalog::from_dir(&no_mass).unwrap_err().to_string();
     assert!(err.contains("objects.masses.025_mug"), "{err}");
+    // Read with its materials, the YCB-Video copy's missing texture is an error naming it.
+    let strict = DirCatalog {
+        names: vec!["005_tomato_soup_can".into()],
+        geometry_only: false,
+        ..missing
+    };
+    let err = Catalog::from_dir(&strict).unwrap_err().to_string();
+    assert!(
+        err.contains("textured.mtl") && err.contains("texture_map.png"),
+        "{err}"
+    );
 }

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use densegrasp_core::{CameraIntrinsics, Mesh, Texture};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use sim_harness::render::{Instance, Light, RenderMesh, RenderOutput, Renderer};
+use sim_harness::render::{Instance, Light, Lighting, RenderMesh, RenderOutput, Renderer};
 
 fn xtion() -> CameraIntrinsics {
     CameraIntrinsics {
@@ -124,7 +124,7 @@ fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
 
 fn render(instances: &[Instance]) -> RenderOutput {
     renderer()
-        .render(instances, &Light::default(), [0, 0, 0])
+        .render(instances, &Lighting::default(), [0, 0, 0])
         .unwrap()
 }
 
@@ -358,10 +358,11 @@ fn top_left_fill_rule_at_pixel_centres() {
     }
 }
 
-/// A checkerboard texture on a tilted plane: each pixel shows the texel its ray hits
-/// (perspective-correct UVs), away from texel borders.
+/// A checkerboard texture on a tilted quad: each pixel shows the bilinear blend of the four
+/// texels around the point its ray hits (perspective-correct UVs), computed here from the ray
+/// and the plane.
 #[test]
-fn texture_lookup_is_perspective_correct() {
+fn textured_quad_shows_the_bilinear_texture_at_each_ray() {
     let cam = xtion();
     let texels = 8u32;
     let rgb = (0..texels * texels)
@@ -386,11 +387,8 @@ fn texture_lookup_is_perspective_correct() {
     let mesh = RenderMesh::new(&mesh, "checker").unwrap();
     let rotation = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI - 1.0);
     let pose = Isometry3::from_parts(Translation3::new(0.0, 0.0, 1.0), rotation);
-    let light = Light {
-        direction: Vector3::new(0.0, 0.0, -1.0),
-        ambient: 1.0,
-        diffuse: 0.0,
-    };
+    // Ambient light only: the pixel is the albedo.
+    let light = Lighting::single(Vector3::new(0.0, 0.0, -1.0), 1.0, 0.0);
     let out = renderer()
         .render(
             &[Instance {
@@ -403,6 +401,14 @@ fn texture_lookup_is_perspective_correct() {
         )
         .unwrap();
     let inverse = pose.inverse();
+    let texel = |x: i64, y: i64| {
+        let (x, y) = (x.rem_euclid(texels as i64), y.rem_euclid(texels as i64));
+        if (x + y) % 2 == 0 {
+            250.0
+        } else {
+            10.0
+        }
+    };
     let mut checked = 0;
     for v in 0..480 {
         for u in 0..640 {
@@ -411,18 +417,22 @@ fn texture_lookup_is_perspective_correct() {
             let t = normal.dot(&pose.translation.vector) / normal.dot(&r);
             let q = inverse * Point3::from(r * t);
             let (s, tt) = ((q.x + h) / (2.0 * h), (q.y + h) / (2.0 * h));
-            let (fs, ft) = (s * texels as f64, (1.0 - tt) * texels as f64);
-            let near_border = |f: f64| (f - f.round()).abs() < 0.02;
-            if !(0.0..1.0).contains(&s)
-                || !(0.0..1.0).contains(&tt)
-                || near_border(fs)
-                || near_border(ft)
-            {
+            // Keep off the quad's outline, where coverage decides, not the texture.
+            if !(0.01..0.99).contains(&s) || !(0.01..0.99).contains(&tt) {
                 continue;
             }
-            let on = (fs as u32 + ft as u32).is_multiple_of(2);
-            let got = out.rgb[3 * (v * 640 + u)];
-            assert_eq!(got, if on { 250 } else { 10 }, "pixel ({u}, {v})");
+            // Texel centres at (i + ½) / texels; row 0 at v = 1.
+            let (x, y) = (s * texels as f64 - 0.5, (1.0 - tt) * texels as f64 - 0.5);
+            let (x0, y0) = (x.floor(), y.floor());
+            let (fx, fy) = (x - x0, y - y0);
+            let (i, j) = (x0 as i64, y0 as i64);
+            let want = (1.0 - fy) * ((1.0 - fx) * texel(i, j) + fx * texel(i + 1, j))
+                + fy * ((1.0 - fx) * texel(i, j + 1) + fx * texel(i + 1, j + 1));
+            let got = f64::from(out.rgb[3 * (v * 640 + u)]);
+            assert!(
+                (got - want).abs() <= 2.0,
+                "pixel ({u}, {v}): {got} vs {want:.2}"
+            );
             checked += 1;
         }
     }
@@ -480,7 +490,7 @@ fn bad_input_names_the_field() {
         id: 0,
     };
     let err = renderer()
-        .render(&[inst], &Light::default(), [0; 3])
+        .render(&[inst], &Lighting::default(), [0; 3])
         .unwrap_err()
         .to_string();
     assert!(err.contains("instances[0].id"), "{err}");
@@ -488,16 +498,21 @@ fn bad_input_names_the_field() {
     inst.model_to_camera.translation.vector.x = f64::NAN;
     let err = renderer().silhouette(&inst).unwrap_err().to_string();
     assert!(err.contains("instances[0].model_to_camera"), "{err}");
-    let light = Light {
-        ambient: -1.0,
-        ..Light::default()
-    };
+    let mut light = Lighting::default();
+    light.ambient[1] = -1.0;
     inst.model_to_camera = at(0.0, 0.0, 1.0);
     let err = renderer()
         .render(&[inst], &light, [0; 3])
         .unwrap_err()
         .to_string();
-    assert!(err.contains("light.ambient"), "{err}");
+    assert!(err.contains("lighting.ambient[1]"), "{err}");
+    let mut light = Lighting::default();
+    light.lights[0].shininess = 0.5;
+    let err = renderer()
+        .render(&[inst], &light, [0; 3])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("lighting.lights[0].shininess"), "{err}");
     let err = Renderer::new(xtion(), 0.0).unwrap_err().to_string();
     assert!(err.contains("render.near"), "{err}");
 }
@@ -571,11 +586,7 @@ fn output_is_pinned_to_the_reference_renderer() {
             id: 4,
         },
     ];
-    let light = Light {
-        direction: Vector3::new(0.4, -1.0, -0.6),
-        ambient: 0.3,
-        diffuse: 0.7,
-    };
+    let light = Lighting::single(Vector3::new(0.4, -1.0, -0.6), 0.3, 0.7);
     let out = renderer().render(&instances, &light, [7, 8, 9]).unwrap();
     let silhouettes: Vec<Vec<bool>> = instances
         .iter()
@@ -585,5 +596,84 @@ fn output_is_pinned_to_the_reference_renderer() {
         assert!(out.instance.contains(&id), "instance {id} is visible");
     }
     assert!(out.instance.contains(&0), "some background is visible");
-    assert_eq!(digest(&out, &silhouettes), 0xb8ab_6097_792c_b70c, "digest");
+    // Textures are sampled bilinearly (Texture::sample).
+    assert_eq!(digest(&out, &silhouettes), 0xc41a_408b_5472_a4ee, "digest");
+}
+
+/// Two coloured lights with a highlight on a flat white quad facing the camera: every pixel is
+/// a · (ambient + Σ colour · n·l) + 255 · specular · colour · (n·h)^shininess, with the view
+/// direction of its own ray (Blinn–Phong), computed here.
+#[test]
+fn coloured_lights_and_highlights_follow_blinn_phong() {
+    let cam = xtion();
+    // Fills the image at 1 m.
+    let mut mesh = square(0.8);
+    mesh.colors = Some(vec![[200, 200, 200]; 4]);
+    let mesh = RenderMesh::new(&mesh, "quad").unwrap();
+    // Turned to face the camera: its normal is −z in the camera frame.
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, 1.0),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+    );
+    let lights = vec![
+        Light {
+            direction: Vector3::new(0.0, 0.0, -1.0),
+            colour: [0.5, 0.3, 0.1],
+            specular: 0.4,
+            shininess: 60.0,
+        },
+        Light {
+            direction: Vector3::new(0.5, 0.0, -1.0),
+            colour: [0.0, 0.2, 0.4],
+            specular: 0.0,
+            shininess: 1.0,
+        },
+    ];
+    let lighting = Lighting {
+        ambient: [0.1, 0.2, 0.3],
+        lights: lights.clone(),
+    };
+    let out = renderer()
+        .render(
+            &[Instance {
+                mesh: &mesh,
+                model_to_camera: pose,
+                id: 1,
+            }],
+            &lighting,
+            [0, 0, 0],
+        )
+        .unwrap();
+    let n = Vector3::new(0.0, 0.0, -1.0);
+    let mut checked = 0;
+    for v in (0..480).step_by(7) {
+        for u in (0..640).step_by(7) {
+            if out.instance[v * 640 + u] != 1 {
+                continue;
+            }
+            let view = -ray(&cam, u, v).normalize();
+            for k in 0..3 {
+                let mut value = 200.0 * lighting.ambient[k];
+                for l in &lights {
+                    let d = l.direction.normalize();
+                    value += 200.0 * l.colour[k] * n.dot(&d).max(0.0);
+                    let half = (d + view).normalize();
+                    value +=
+                        255.0 * l.specular * l.colour[k] * n.dot(&half).max(0.0).powf(l.shininess);
+                }
+                let want = value.round().clamp(0.0, 255.0);
+                let got = f64::from(out.rgb[3 * (v * 640 + u) + k]);
+                assert!(
+                    (got - want).abs() <= 1.0,
+                    "pixel ({u}, {v}) channel {k}: {got} vs {want}"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 500, "{checked}");
+    // The highlight sits where the view direction meets the light's mirror: the centre.
+    let centre = out.rgb[3 * (240 * 640 + 320)];
+    let edge = out.rgb[3 * (240 * 640 + 320 + 300)];
+    assert!(centre > edge + 20, "centre {centre}, edge {edge}");
 }

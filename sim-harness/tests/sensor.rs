@@ -3,7 +3,7 @@
 
 use densegrasp_core::{CameraIntrinsics, Mesh};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use sim_harness::render::{Instance, Light, RenderMesh, RenderOutput, Renderer};
+use sim_harness::render::{Instance, Lighting, RenderMesh, RenderOutput, Renderer};
 use sim_harness::sensor::{Quantisation, Xtion, XtionConfig};
 
 fn camera() -> CameraIntrinsics {
@@ -39,7 +39,7 @@ fn wall(depth: f64, tilt: f64) -> RenderOutput {
                 model_to_camera: pose,
                 id: 1,
             }],
-            &Light::default(),
+            &Lighting::default(),
             [0; 3],
         )
         .unwrap()
@@ -204,7 +204,7 @@ fn depth_edges_lose_their_depth_and_flat_surfaces_keep_it() {
                     id: 2,
                 },
             ],
-            &Light::default(),
+            &Lighting::default(),
             [0; 3],
         )
         .unwrap();

@@ -15,10 +15,13 @@ use sim_harness::synth::{synthesize, Occlusion, Split, SynthConfig, SynthError, 
 
 const CONFIG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/synth.yaml");
 
+/// configs/synth.yaml, small, without its randomization: plain renders, whose masks, depth
+/// and poses agree exactly.
 fn small_config() -> SynthConfig {
     let mut config = load_yaml::<SynthConfig>(Path::new(CONFIG)).unwrap();
     config.scenes = 2; // one train scene, one test scene
     config.views_per_scene = 2;
+    config.randomization = None;
     config
 }
 
@@ -172,6 +175,64 @@ fn written_dataset_is_complete_consistent_and_deterministic() {
             path.display()
         );
     }
+}
+
+/// configs/synth.yaml as it is, randomization on: the same seed gives the same bytes, another
+/// seed other images; the randomization changes what the plain config renders; every image
+/// records which of the config's cameras took it.
+#[test]
+fn randomized_synthesis_is_deterministic_in_its_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut config = load_yaml::<SynthConfig>(Path::new(CONFIG)).unwrap();
+    assert!(
+        config.randomization.is_some(),
+        "configs/synth.yaml randomizes"
+    );
+    config.scenes = 2;
+    config.views_per_scene = 4;
+    let a = files(&write(&config, &tmp.path().join("a")).unwrap());
+    let b = files(&write(&config, &tmp.path().join("b")).unwrap());
+    assert_eq!(a, b, "same config and seed, same bytes");
+    let rgb = |files: &BTreeMap<PathBuf, Vec<u8>>| -> Vec<Vec<u8>> {
+        files
+            .iter()
+            .filter(|(p, _)| p.to_string_lossy().contains("/rgb/"))
+            .map(|(_, bytes)| bytes.clone())
+            .collect()
+    };
+    let mut reseeded = config.clone();
+    reseeded.seed += 1;
+    let c = files(&write(&reseeded, &tmp.path().join("c")).unwrap());
+    assert!(rgb(&a).iter().zip(&rgb(&c)).all(|(x, y)| x != y));
+    let plain = SynthConfig {
+        randomization: None,
+        ..config.clone()
+    };
+    let plain = files(&write(&plain, &tmp.path().join("d")).unwrap());
+    assert!(rgb(&a).iter().zip(&rgb(&plain)).all(|(x, y)| x != y));
+
+    let dataset = BopDataset::open(&tmp.path().join("a")).unwrap();
+    let cameras = config.cameras();
+    assert_eq!(cameras.len(), 2);
+    let mut used = std::collections::BTreeSet::new();
+    for split in ["train", "test"] {
+        for &scene_id in dataset.scene_ids(split).unwrap() {
+            let scene = dataset.scene(split, scene_id).unwrap();
+            for im_id in scene.image_ids() {
+                let k = scene.cameras[&im_id].cam_k;
+                let which = cameras
+                    .iter()
+                    .position(|c| (c.fx - k[0]).abs() < 1e-6 && (c.cx - k[2]).abs() < 1e-6)
+                    .expect("an image's camera is one of the config's");
+                used.insert(which);
+                // Ground truth stays consistent: the visible mask lies inside the full one.
+                for m in scene.load_masks(im_id).unwrap() {
+                    assert!(m.visible.iter().zip(&m.full).all(|(v, f)| !v || *f));
+                }
+            }
+        }
+    }
+    assert_eq!(used.len(), 2, "8 views use both cameras");
 }
 
 /// Model points that the depth image shows (|projected z − depth| < 1 cm) fall into the

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog, YCB_MASSES};
+use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 use sim_harness::protocol::{run_protocol, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport};
 
 #[derive(clap::Args)]
@@ -74,12 +74,7 @@ pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
         config.orientations = n;
     }
     if let Some(dir) = &args.objects {
-        config.objects = CatalogConfig::Dir(DirCatalog {
-            dir: dir.clone(),
-            unit: perception::mesh_io::LengthUnit::Metres,
-            names: YCB_MASSES.iter().map(|(n, _)| n.to_string()).collect(),
-            masses: Default::default(),
-        });
+        config.objects = CatalogConfig::Dir(DirCatalog::all_in(dir));
     }
     if let Some(models) = &args.models {
         config.models = models.clone();

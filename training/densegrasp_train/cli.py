@@ -43,6 +43,12 @@ def parser() -> argparse.ArgumentParser:
         type=Path,
         help="start a fresh run from this checkpoint's weights (fine-tuning, a new schedule)",
     )
+    t.add_argument(
+        "--init-objects-in-order",
+        action="store_true",
+        help="with --init-from: the checkpoint's k-th object becomes the dataset's k-th "
+        "(a warm start for other objects or ids)",
+    )
     t.add_argument("--time-budget", type=float, help="seconds; stop cleanly and save")
     t.add_argument("--max-steps", type=int, help="stop after this many steps in total")
     t.add_argument(
@@ -140,6 +146,7 @@ def cmd_train(args) -> None:
         args.start_refiner,
         args.init_from,
         args.reset_refiner,
+        args.init_objects_in_order,
     )
     print(path)
 

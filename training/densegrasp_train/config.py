@@ -184,6 +184,29 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     return loaded
 
 
+def _read_user_config(path: Path, chain: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """A user config file; `extends: OTHER.yaml` (relative to it) takes OTHER's values first,
+    so a config for other objects restates only what differs."""
+    values = _read_yaml(path)
+    base = values.pop("extends", None)
+    if base is None:
+        return values
+    base_path = (path.parent / str(base)).resolve()
+    if base_path in chain or base_path == path.resolve():
+        raise ConfigError(f"{path}: extends", f"{base} extends itself (through {len(chain)} files)")
+    return _deep_merged(_read_user_config(base_path, (*chain, path.resolve())), values)
+
+
+def _deep_merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in top.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key != "object_names":
+            out[key] = _deep_merged(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
 def parse_override(text: str) -> dict[str, Any]:
     """`train.lr=3e-4` → {"train": {"lr": 0.0003}} (the value is parsed as YAML)."""
     if "=" not in text:
@@ -203,8 +226,9 @@ def load_config(
     path: str | Path | None = None,
     overrides: list[str] | None = None,
 ) -> Config:
-    """Preset, then the user file, then overrides. A user file may name its own preset."""
-    user = _read_yaml(Path(path)) if path else {}
+    """Preset, then the user file (and the files it extends), then overrides. A user file may
+    name its own preset."""
+    user = _read_user_config(Path(path)) if path else {}
     preset = user.get("preset", preset)
     preset_file = PRESET_DIR / f"{preset}.yaml"
     if not preset_file.is_file():

@@ -332,17 +332,23 @@ class SegmentationStage:
 
 
 # ---------------------------------------------------------------- the loop
-def load_weights(stage, path: Path, estimator_only: bool = False) -> list[dict]:
+def load_weights(
+    stage, path: Path, estimator_only: bool = False, objects_in_order: bool = False
+) -> list[dict]:
     """The network weights of checkpoint `path` into `stage` (only the pose estimator's with
-    `estimator_only`); its objects must be the same. Returns the lineage of the weights: the
-    runs they were trained in, the checkpoint's own last."""
+    `estimator_only`); its objects must be the same, or with `objects_in_order` as many, the
+    checkpoint's k-th object becoming the dataset's k-th (a warm start for other objects or
+    other ids). Returns the lineage of the weights: the runs they were trained in, the
+    checkpoint's own last (with the id mapping when there was one)."""
     state = torch.load(path, weights_only=False)
     if state.get("stage_name") not in (None, stage.name):
         raise ConfigError("init_from", f"{path} is a {state['stage_name']} checkpoint")
     theirs = state["stage"]["objects"]
     ours = [o.obj_id for o in stage.objects]
-    if theirs != ours:
-        raise ConfigError("init_from", f"{path} has objects {theirs}, the dataset {ours}")
+    mapped = theirs != ours
+    if mapped and not (objects_in_order and len(theirs) == len(ours)):
+        hint = "" if objects_in_order else " (--init-objects-in-order maps them by position)"
+        raise ConfigError("init_from", f"{path} has objects {theirs}, the dataset {ours}{hint}")
     target, weights = stage.model, state["stage"]["model"]
     if estimator_only:
         target = stage.model.estimator
@@ -356,12 +362,12 @@ def load_weights(stage, path: Path, estimator_only: bool = False) -> list[dict]:
     except RuntimeError as e:
         raise ConfigError("init_from", f"{path} does not fit this model: {e}") from None
     position = state.get("position", {})
-    return [
-        *state.get("lineage", []),
-        run_record(
-            path, position.get("step", 0), position.get("wall_time_s", 0.0), state.get("commit")
-        ),
-    ]
+    record = run_record(
+        path, position.get("step", 0), position.get("wall_time_s", 0.0), state.get("commit")
+    )
+    if mapped:
+        record["object_ids_mapped"] = dict(zip(theirs, ours))
+    return [*state.get("lineage", []), record]
 
 
 def run_record(checkpoint, steps: int, wall_time_s: float, commit: str | None) -> dict:
@@ -406,13 +412,15 @@ def train(
     start_refiner: bool = False,
     init_from: Path | None = None,
     reset_refiner: bool = False,
+    init_objects_in_order: bool = False,
 ) -> Path:
     """Runs (or resumes) one stage until its epochs, the time budget or max_steps run out;
     always leaves a complete checkpoint. Returns the checkpoint path. `start_refiner` starts
     the refiner stage now instead of waiting for the held-out threshold (short runs).
     `init_from` starts a fresh run (schedule, optimiser, position) from another checkpoint's
     weights: fine-tuning, or more training under a new schedule; with `reset_refiner` only its
-    estimator's, the refiner stays the new one (for an estimator trained further)."""
+    estimator's, the refiner stays the new one (for an estimator trained further);
+    `init_objects_in_order` maps other objects by position (see `load_weights`)."""
     if resume and init_from:
         raise ConfigError("init_from", "give either a checkpoint to resume or one to start from")
     if reset_refiner and init_from is None:
@@ -437,7 +445,12 @@ def train(
         lineage = state.get("lineage", [])
         torch.set_rng_state(state["torch_rng"])
     if init_from is not None:
-        lineage = load_weights(stage, init_from, reset_refiner and isinstance(stage, PoseStage))
+        lineage = load_weights(
+            stage,
+            init_from,
+            reset_refiner and isinstance(stage, PoseStage),
+            init_objects_in_order,
+        )
     if start_refiner and isinstance(stage, PoseStage):
         stage.start_refiner()
     if rank == 0:

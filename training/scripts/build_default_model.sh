@@ -13,7 +13,8 @@ run="${4:-$root/runs/default}"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target-train}"
 if [[ ! -f "$data/models/models_info.json" ]]; then
   echo "$(date -Is) synth: $scenes scenes into $data"
-  (cd "$root" && cargo run --release -p densegrasp -- synth --out "$data" --scenes "$scenes")
+  (cd "$root" && cargo run --release -p densegrasp -- synth --out "$data" --scenes "$scenes" \
+    --no-randomization)
 fi
 left=$(( deadline - $(date +%s) - 120 ))  # 2 min for the last evaluation and checkpoint
 if (( left < 600 )); then

@@ -5,10 +5,10 @@
 //! use perception::mesh_io::{load_mesh, load_mesh_with, write_ply, LengthUnit, MeshOptions};
 //! # fn main() -> densegrasp_core::Result<()> {
 //! let banana = load_mesh("models/011_banana/textured.obj", LengthUnit::Metres)?;
-//! // A mesh whose MTL names a texture that is not shipped: colour it instead.
+//! // The shape alone (materials and textures not read), one colour on every vertex.
 //! let can = load_mesh_with(
 //!     "models/005_tomato_soup_can/textured.obj",
-//!     &MeshOptions { unit: LengthUnit::Metres, fallback_color: Some([200, 30, 30]) },
+//!     &MeshOptions { fallback_color: Some([200, 30, 30]), ..MeshOptions::geometry_only(LengthUnit::Metres) },
 //! )?;
 //! write_ply("obj_000001.ply", &banana, LengthUnit::Millimetres)?;
 //! # Ok(()) }
@@ -35,10 +35,12 @@ pub struct MeshOptions {
     /// Unit of the coordinates in the file.
     pub unit: LengthUnit,
     /// Colour for a mesh without colour information (no texture, no `Kd`, no vertex
-    /// colours). When set, a texture or MTL file that the mesh names but that does not exist
-    /// is tolerated (with a warning) and this colour (or the material's `Kd`) is used instead;
-    /// when `None`, a missing texture is an error and an uncoloured mesh stays uncoloured.
+    /// colours); `None` leaves such a mesh uncoloured.
     pub fallback_color: Option<[u8; 3]>,
+    /// Read the shape only: MTL files, textures and vertex colours are not read (for meshes
+    /// that get their look elsewhere, such as randomly painted distractors). Otherwise every
+    /// file a mesh names must exist: a missing MTL or texture is an error naming it.
+    pub geometry_only: bool,
 }
 
 impl MeshOptions {
@@ -47,6 +49,15 @@ impl MeshOptions {
         Self {
             unit,
             fallback_color: None,
+            geometry_only: false,
+        }
+    }
+
+    /// The shape alone: materials, textures and colours skipped.
+    pub fn geometry_only(unit: LengthUnit) -> Self {
+        Self {
+            geometry_only: true,
+            ..Self::strict(unit)
         }
     }
 }

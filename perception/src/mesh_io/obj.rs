@@ -16,6 +16,10 @@ use super::MeshOptions;
 use densegrasp_core::{DataError, Result};
 use densegrasp_core::{Mesh, Texture};
 
+/// Texture coordinates beyond this magnitude are refused: wrapping tiles a texture, but no
+/// real mesh tiles it thousands of times; such values are corrupt.
+const UV_RANGE: f32 = 1000.0;
+
 /// One face corner: 0-based indices into the file's `v` and `vt` lists.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 struct Corner {
@@ -32,6 +36,8 @@ struct Face {
 #[derive(Default)]
 struct Material {
     name: String,
+    /// The MTL file that defines it (errors about its texture name this file).
+    library: std::path::PathBuf,
     kd: Option<[u8; 3]>,
     map_kd: Option<String>,
 }
@@ -49,7 +55,7 @@ struct ObjData {
 pub(super) fn load(path: &Path, options: &MeshOptions) -> Result<Mesh> {
     let text = std::fs::read_to_string(path).map_err(|e| DataError::io(path, e))?;
     let data = parse(path, &text, options)?;
-    let texture = data.texture(path, options)?;
+    let texture = data.texture(path)?;
     data.build(path, texture, options)
 }
 
@@ -88,10 +94,11 @@ fn parse(path: &Path, text: &str, options: &MeshOptions) -> Result<ObjData> {
                     line,
                 });
             }
+            Some("mtllib" | "usemtl") if options.geometry_only => {}
             Some("mtllib") => {
                 let file = rest_of_line(raw, "mtllib");
                 let mtl = path.parent().unwrap_or(Path::new(".")).join(file);
-                load_materials(&mtl, options, &mut data.materials)?;
+                load_materials(&mtl, &mut data.materials)?;
             }
             Some("usemtl") => {
                 let name = rest_of_line(raw, "usemtl");
@@ -141,7 +148,7 @@ impl ObjData {
     }
 
     /// The one texture the used materials name (loaded), or `None` for an untextured mesh.
-    fn texture(&self, path: &Path, options: &MeshOptions) -> Result<Option<Arc<Texture>>> {
+    fn texture(&self, path: &Path) -> Result<Option<Arc<Texture>>> {
         let mut named: Vec<&Material> = self
             .faces
             .iter()
@@ -163,24 +170,32 @@ impl ObjData {
             }
         };
         let file = material.map_kd.as_deref().unwrap_or_default();
-        let texture_path = path.parent().unwrap_or(Path::new(".")).join(file);
+        let library = &material.library;
+        let texture_path = library.parent().unwrap_or(Path::new(".")).join(file);
         let field = format!("material `{}`.map_Kd", material.name);
-        let texture = resolve_texture(&texture_path, path, &field, options)?;
-        if texture.is_some() {
-            if let Some(face) = self.faces.iter().find(|f| {
-                f.material
-                    .and_then(|m| self.materials[m].map_kd.as_ref())
-                    .is_none()
-                    || f.corners.iter().any(|c| c.vt.is_none())
-            }) {
-                return Err(DataError::format(
-                    path,
-                    format!("line {}", face.line),
-                    "in a textured mesh every face needs the texture and texture coordinates",
-                ));
-            }
+        let texture = resolve_texture(&texture_path, library, &field)?;
+        if let Some(face) = self.faces.iter().find(|f| {
+            f.material
+                .and_then(|m| self.materials[m].map_kd.as_ref())
+                .is_none()
+                || f.corners.iter().any(|c| c.vt.is_none())
+        }) {
+            return Err(DataError::format(
+                path,
+                format!("line {}", face.line),
+                "in a textured mesh every face needs the texture and texture coordinates",
+            ));
         }
-        Ok(texture)
+        if let Some((i, uv)) = self.uvs.iter().enumerate().find(|(_, uv)| {
+            !uv.iter().all(|c| c.is_finite() && (-UV_RANGE..=UV_RANGE).contains(c))
+        }) {
+            return Err(DataError::format(
+                path,
+                format!("vt {}", i + 1),
+                format!("texture coordinate {uv:?} lies outside ±{UV_RANGE} (tiling that far is a broken file)"),
+            ));
+        }
+        Ok(Some(texture))
     }
 
     /// Splits vertices per unique (v, vt) pair when textured, per (v, material) otherwise.
@@ -260,23 +275,16 @@ fn resolve(
     Ok(Some(resolved as u32))
 }
 
-/// Appends the materials of an MTL file. A missing MTL is an error unless the caller gave a
-/// fallback colour.
-fn load_materials(mtl: &Path, options: &MeshOptions, out: &mut Vec<Material>) -> Result<()> {
-    let text = match std::fs::read_to_string(mtl) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound && options.fallback_color.is_some() => {
-            tracing::warn!(mtl = %mtl.display(), "material library missing; using the fallback colour");
-            return Ok(());
-        }
-        Err(e) => return Err(DataError::io(mtl, e)),
-    };
+/// Appends the materials of an MTL file.
+fn load_materials(mtl: &Path, out: &mut Vec<Material>) -> Result<()> {
+    let text = std::fs::read_to_string(mtl).map_err(|e| DataError::io(mtl, e))?;
     for (i, raw) in text.lines().enumerate() {
         let fail = |m: String| DataError::format(mtl, format!("line {}", i + 1), m);
         let mut words = raw.split_ascii_whitespace();
         match words.next() {
             Some("newmtl") => out.push(Material {
                 name: rest_of_line(raw, "newmtl").to_string(),
+                library: mtl.to_path_buf(),
                 ..Material::default()
             }),
             Some(keyword @ ("Kd" | "map_Kd")) => {

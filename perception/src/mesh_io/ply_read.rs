@@ -246,12 +246,12 @@ impl Geometry {
             ));
         }
         let n = self.positions.len();
-        let mut colors = (!self.colors.is_empty()).then_some(self.colors);
+        let mut colors = (!self.colors.is_empty() && !options.geometry_only).then_some(self.colors);
         let uvs = (!self.uvs.is_empty()).then_some(self.uvs);
         let texture = match (texture_file, &uvs) {
-            (Some(file), Some(_)) => {
+            (Some(file), Some(_)) if !options.geometry_only => {
                 let dir = path.parent().unwrap_or(Path::new("."));
-                resolve_texture(&dir.join(file), path, "comment TextureFile", options)?
+                Some(resolve_texture(&dir.join(file), path, "comment TextureFile")?)
             }
             _ => None,
         };

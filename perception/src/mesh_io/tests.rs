@@ -49,7 +49,7 @@ fn ycb_banana_is_textured_and_banana_sized() {
 }
 
 #[test]
-fn untextured_ycb_can_needs_a_fallback_colour() {
+fn ycb_can_with_a_missing_texture_is_an_error_or_read_as_a_shape() {
     let Some(assets) = shared_asset("") else {
         return;
     };
@@ -59,15 +59,15 @@ fn untextured_ycb_can_needs_a_fallback_colour() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("textured.obj") && err.contains("texture_map.png"),
+        err.contains("textured.mtl") && err.contains("texture_map.png"),
         "{err}"
     );
     assert!(err.contains("map_Kd"), "{err}");
 
     let red = [190, 30, 30];
     let options = MeshOptions {
-        unit: LengthUnit::Metres,
         fallback_color: Some(red),
+        ..MeshOptions::geometry_only(LengthUnit::Metres)
     };
     let mesh = load_mesh_with(&path, &options).unwrap();
     assert!(mesh.texture.is_none() && mesh.uvs.is_none());
@@ -78,6 +78,21 @@ fn untextured_ycb_can_needs_a_fallback_colour() {
     let e = sorted_extents_mm(&mesh);
     for (got, want) in e.iter().zip([66.0, 66.0, 101.0]) {
         assert!((got - want).abs() < 3.0, "extents {e:?}");
+    }
+}
+
+#[test]
+fn ycb16k_scans_load_with_their_textures() {
+    let Some(dir) = shared_asset("ycb16k") else {
+        return;
+    };
+    for name in ["005_tomato_soup_can", "011_banana"] {
+        let mesh = load_mesh(dir.join(name).join("textured.obj"), LengthUnit::Metres).unwrap();
+        let texture = mesh.texture.as_ref().expect("the scans are textured");
+        assert_eq!((texture.width, texture.height), (1024, 1024), "{name}");
+        assert_eq!(mesh.triangles.len(), 16384, "{name}");
+        let uvs = mesh.uvs.as_ref().unwrap();
+        assert!(uvs.iter().flatten().all(|c| (0.0..=1.0).contains(c)), "{name}");
     }
 }
 
@@ -271,21 +286,47 @@ fn obj_polygon_with_texture_and_negative_indices() {
 }
 
 #[test]
-fn obj_missing_texture_is_an_error_unless_a_fallback_is_given() {
+fn obj_missing_texture_is_an_error_naming_the_mtl_and_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let obj = textured_square(dir.path(), "gone.png");
     let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
     assert!(
-        err.contains("square.obj") && err.contains("gone.png"),
+        err.contains("square.mtl") && err.contains("gone.png") && err.contains("map_Kd"),
         "{err}"
     );
+    // Read as a shape, the materials are not consulted: the caller's colour.
     let options = MeshOptions {
-        unit: LengthUnit::Metres,
         fallback_color: Some([1, 2, 3]),
+        ..MeshOptions::geometry_only(LengthUnit::Metres)
     };
-    // The material's Kd wins over the caller's fallback.
     let mesh = load_mesh_with(&obj, &options).unwrap();
-    assert_eq!(mesh.colors.unwrap(), vec![[128, 128, 128]; 4]);
+    assert_eq!(mesh.colors.unwrap(), vec![[1, 2, 3]; 4]);
+    // A missing MTL is an error too, naming it.
+    std::fs::remove_file(dir.path().join("square.mtl")).unwrap();
+    let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
+    assert!(err.contains("square.mtl"), "{err}");
+}
+
+#[test]
+fn obj_bad_texture_coordinates_are_errors_naming_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    textured_square(dir.path(), "tex.png");
+    let cases = [
+        // Not a number.
+        ("vt 0.25 nan", "line 6"),
+        // A face corner naming a texture coordinate that does not exist.
+        ("vt 0.25 0.25\nf 1/9 2/1 3/1", "vt index 9"),
+        // Corrupt: tiling a texture a million times.
+        ("vt 0.25 1e6", "vt 1"),
+    ];
+    for (extra, expected) in cases {
+        let text = format!(
+            "mtllib square.mtl\nusemtl skin\nv 0 0 0\nv 1 0 0\nv 1 1 0\n{extra}\nf 1/1 2/1 3/1\n"
+        );
+        let obj = write(dir.path(), "bad.obj", &text);
+        let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
+        assert!(err.contains("bad.obj") && err.contains(expected), "{extra}: {err}");
+    }
 }
 
 #[test]

@@ -3,7 +3,6 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use super::MeshOptions;
 use densegrasp_core::Texture;
 use densegrasp_core::{DataError, Result};
 
@@ -20,28 +19,15 @@ pub fn load_texture(path: &Path) -> Result<Texture> {
     })
 }
 
-/// The texture `file` that the mesh file `referrer` names in `field`. A missing file is an
-/// error unless the caller gave a fallback colour; then the mesh goes untextured.
-pub(super) fn resolve_texture(
-    file: &Path,
-    referrer: &Path,
-    field: &str,
-    options: &MeshOptions,
-) -> Result<Option<Arc<Texture>>> {
-    if file.exists() {
-        return load_texture(file).map(|t| Some(Arc::new(t)));
-    }
-    if options.fallback_color.is_none() {
+/// The texture `file` that `referrer` (an MTL or PLY file) names in `field`; a missing file is
+/// an error naming both.
+pub(super) fn resolve_texture(file: &Path, referrer: &Path, field: &str) -> Result<Arc<Texture>> {
+    if !file.is_file() {
         return Err(DataError::format(
             referrer,
             field,
             format!("texture file {} does not exist", file.display()),
         ));
     }
-    tracing::warn!(
-        texture = %file.display(),
-        mesh = %referrer.display(),
-        "texture file missing; using the fallback colour"
-    );
-    Ok(None)
+    load_texture(file).map(Arc::new)
 }

@@ -24,15 +24,29 @@ pub(crate) enum Albedo {
 }
 
 /// A [`Mesh`] with what the rasterizer needs precomputed. Build it once per object model and
-/// reuse it for every frame.
+/// reuse it for every frame; [`RenderMesh::repainted`] shares the geometry.
 #[derive(Clone, Debug)]
 pub struct RenderMesh {
-    pub(crate) positions: Vec<Point3<f64>>,
-    pub(crate) triangles: Vec<[u32; 3]>,
+    pub(crate) positions: Arc<Vec<Point3<f64>>>,
+    pub(crate) triangles: Arc<Vec<[u32; 3]>>,
     /// Unit shading normal of each triangle corner in the model frame: the area-weighted mean
     /// of the faces around the corner's position that lie within the crease angle.
-    pub(crate) corner_normals: Vec<[Vector3<f64>; 3]>,
+    pub(crate) corner_normals: Arc<Vec<[Vector3<f64>; 3]>>,
     pub(crate) albedo: Albedo,
+}
+
+/// A new look for a [`RenderMesh`].
+#[derive(Clone, Debug)]
+pub enum Paint {
+    /// One colour everywhere.
+    Colour([u8; 3]),
+    /// A texture, with one texture coordinate per vertex of the mesh.
+    Texture {
+        /// Per-vertex UVs (see [`Texture::sample`]).
+        uvs: Vec<[f32; 2]>,
+        /// The image.
+        texture: Arc<Texture>,
+    },
 }
 
 impl RenderMesh {
@@ -51,11 +65,36 @@ impl RenderMesh {
             ),
         };
         Ok(Self {
-            positions: mesh.positions.clone(),
-            triangles: mesh.triangles.clone(),
-            corner_normals: corner_normals(mesh),
+            positions: Arc::new(mesh.positions.clone()),
+            triangles: Arc::new(mesh.triangles.clone()),
+            corner_normals: Arc::new(corner_normals(mesh)),
             albedo,
         })
+    }
+
+    /// The same geometry with another look (no normals recomputed); `None` when a texture's
+    /// UVs do not match the vertex count.
+    pub fn repainted(&self, paint: Paint) -> Option<Self> {
+        let albedo = match paint {
+            Paint::Colour(rgb) => Albedo::Vertex(vec![rgb.map(f32::from); self.positions.len()]),
+            Paint::Texture { uvs, texture } => {
+                if uvs.len() != self.positions.len() {
+                    return None;
+                }
+                Albedo::Texture { uvs, texture }
+            }
+        };
+        Some(Self {
+            positions: Arc::clone(&self.positions),
+            triangles: Arc::clone(&self.triangles),
+            corner_normals: Arc::clone(&self.corner_normals),
+            albedo,
+        })
+    }
+
+    /// Vertex positions, model frame, metres.
+    pub fn positions(&self) -> &[Point3<f64>] {
+        &self.positions
     }
 
     /// Triangles of the mesh, the renderer's unit of work.

@@ -31,7 +31,7 @@ use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-pub use mesh::RenderMesh;
+pub use mesh::{Paint, RenderMesh};
 use raster::BAND_ROWS;
 
 /// One object in the frame.
@@ -45,52 +45,92 @@ pub struct Instance<'a> {
     pub id: u16,
 }
 
-/// A directional light with an ambient term: colour = albedo · (ambient + diffuse · max(0, n·l)).
+/// The light of a frame: an ambient term and directional lights. The colour of a surface of
+/// albedo `a` (per channel) is `a · (ambient + Σ colour · max(0, n·l)) + Σ highlight`, the
+/// highlight of a light being `255 · specular · colour · max(0, n·h)^shininess` (Blinn–Phong,
+/// `h` halfway between the light and the view direction) where the light reaches the surface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lighting {
+    /// Ambient share of the albedo per channel (R, G, B), lit whatever the normal; ≥ 0.
+    pub ambient: [f64; 3],
+    /// The directional lights.
+    pub lights: Vec<Light>,
+}
+
+/// A directional light.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Light {
     /// Direction from the surface towards the light, camera frame (need not be unit).
     pub direction: Vector3<f64>,
-    /// Ambient share of the albedo, lit whatever the normal; finite and ≥ 0.
-    pub ambient: f64,
-    /// Weight of the Lambert term `max(0, n·l)`; finite and ≥ 0 (ambient + diffuse = 1 keeps
-    /// a face turned to the light at its albedo).
-    pub diffuse: f64,
+    /// Weight of the Lambert term per channel (R, G, B): colour times intensity; ≥ 0.
+    pub colour: [f64; 3],
+    /// Strength of the highlight (0: none); ≥ 0.
+    pub specular: f64,
+    /// Blinn–Phong exponent of the highlight: larger is smaller and sharper; ≥ 1.
+    pub shininess: f64,
 }
 
-impl Default for Light {
-    /// Light from above and behind the camera (camera y points down).
-    fn default() -> Self {
+impl Lighting {
+    /// One white light of weight `diffuse` from `direction` and white ambient light.
+    pub fn single(direction: Vector3<f64>, ambient: f64, diffuse: f64) -> Self {
         Self {
-            direction: Vector3::new(0.3, -1.0, -1.0),
-            ambient: 0.35,
-            diffuse: 0.65,
+            ambient: [ambient; 3],
+            lights: vec![Light {
+                direction,
+                colour: [diffuse; 3],
+                specular: 0.0,
+                shininess: 1.0,
+            }],
         }
     }
-}
 
-impl Light {
-    /// Checks that the direction is finite and non-zero and both weights finite and ≥ 0;
-    /// errors name the `light.` field.
+    /// Checks every value; errors name the `lighting.` field.
     pub fn validate(&self) -> Result<()> {
-        if !self.direction.iter().all(|c| c.is_finite()) || self.direction.norm() == 0.0 {
-            return Err(DataError::invalid(
-                "light.direction",
-                format!(
-                    "must be a finite non-zero vector, got {:?}",
-                    self.direction.as_slice()
-                ),
-            ));
-        }
-        for (name, v) in [("ambient", self.ambient), ("diffuse", self.diffuse)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(DataError::invalid(
-                    format!("light.{name}"),
+        let non_negative = |field: String, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(DataError::invalid(
+                    field,
                     format!("must be finite and >= 0, got {v}"),
+                ))
+            }
+        };
+        for (k, &a) in self.ambient.iter().enumerate() {
+            non_negative(format!("lighting.ambient[{k}]"), a)?;
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            let field = |name: &str| format!("lighting.lights[{i}].{name}");
+            if !light.direction.iter().all(|c| c.is_finite()) || light.direction.norm() == 0.0 {
+                return Err(DataError::invalid(
+                    field("direction"),
+                    format!(
+                        "must be a finite non-zero vector, got {:?}",
+                        light.direction.as_slice()
+                    ),
+                ));
+            }
+            for (k, &c) in light.colour.iter().enumerate() {
+                non_negative(field(&format!("colour[{k}]")), c)?;
+            }
+            non_negative(field("specular"), light.specular)?;
+            if !(light.shininess.is_finite() && light.shininess >= 1.0) {
+                return Err(DataError::invalid(
+                    field("shininess"),
+                    format!("must be finite and >= 1, got {}", light.shininess),
                 ));
             }
         }
         Ok(())
+    }
+}
+
+impl Default for Lighting {
+    /// One white light from above and behind the camera (camera y points down).
+    fn default() -> Self {
+        Self::single(Vector3::new(0.3, -1.0, -1.0), 0.35, 0.65)
     }
 }
 
@@ -141,16 +181,16 @@ impl Renderer {
         &self.camera
     }
 
-    /// Colour, depth and instance ids of the instances, lit by `light`, over `background`.
+    /// Colour, depth and instance ids of the instances, lit by `lighting`, over `background`.
     pub fn render(
         &self,
         instances: &[Instance],
-        light: &Light,
+        lighting: &Lighting,
         background: [u8; 3],
     ) -> Result<RenderOutput> {
         validate_instances(instances)?;
-        light.validate()?;
-        let light = lambert::ShadingLight::new(light);
+        lighting.validate()?;
+        let light = lambert::ShadingLight::new(lighting, &self.camera);
         let geometry = setup::build(instances, &self.camera, self.near, &light);
         let bins = raster::bin_by_band(&geometry.raster, self.camera.height);
         let width = self.camera.width as usize;
@@ -190,7 +230,7 @@ impl Renderer {
     /// The full silhouette of one instance, ignoring occlusion (BOP's `mask`).
     pub fn silhouette(&self, instance: &Instance) -> Result<Vec<bool>> {
         validate_instances(std::slice::from_ref(instance))?;
-        let light = lambert::ShadingLight::new(&Light::default());
+        let light = lambert::ShadingLight::new(&Lighting::default(), &self.camera);
         let geometry = setup::build(
             std::slice::from_ref(instance),
             &self.camera,
@@ -339,7 +379,7 @@ mod tests {
             model_to_camera: Isometry3::identity(),
             id: 1,
         };
-        let light = lambert::ShadingLight::new(&Light::default());
+        let light = lambert::ShadingLight::new(&Lighting::default(), &cam);
         let geometry = setup::build(std::slice::from_ref(&instance), &cam, 0.1, &light);
         assert_eq!(geometry.raster.len(), 6);
         let mut visits = vec![0u32; cam.pixel_count()];

@@ -225,12 +225,13 @@ impl Frame<'_> {
         let albedo = match &inst.mesh.albedo {
             Albedo::Vertex(colours) => {
                 let c = corners.map(|i| colours[i]);
-                if c[0] == c[1]
+                if !self.light.view_dependent()
+                    && c[0] == c[1]
                     && c[1] == c[2]
                     && normals[0] == normals[1]
                     && normals[1] == normals[2]
                 {
-                    TriAlbedo::Flat(self.light.shade(c[0].into(), normals[0].into()))
+                    TriAlbedo::Flat(self.light.shade(c[0].into(), normals[0].into(), [0.0; 3]))
                 } else {
                     TriAlbedo::Vertex(c)
                 }

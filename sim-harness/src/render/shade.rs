@@ -1,5 +1,6 @@
 //! Deferred shading of one pixel: exact depth, perspective-correct barycentrics, albedo
-//! (vertex colours or a per-pixel texture lookup) and Lambert plus ambient light.
+//! (vertex colours or a per-pixel bilinear texture lookup) and the lighting of
+//! [`super::Lighting`].
 
 use nalgebra::Vector3;
 
@@ -75,8 +76,8 @@ pub(crate) fn colour(tri: &ShadeTri, u: f64, v: f64, z: f64, light: &ShadingLigh
             let b = b();
             let s = b[0] * uvs[0][0] + b[1] * uvs[1][0] + b[2] * uvs[2][0];
             let t = b[0] * uvs[0][1] + b[1] * uvs[1][1] + b[2] * uvs[2][1];
-            (b, Vector3::from(texture.sample(s, t).map(f32::from)))
+            (b, Vector3::from(texture.sample(s, t)))
         }
     };
-    light.shade(albedo, mix3(&b, &tri.normals))
+    light.shade(albedo, mix3(&b, &tri.normals), [u, v, z])
 }

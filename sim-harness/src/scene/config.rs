@@ -69,9 +69,9 @@ pub struct CameraConfig {
 pub struct LightingConfig {
     /// Light elevation above the horizon, degrees.
     pub elevation_deg: Interval,
-    /// Ambient weight of the light (see [`Light`](crate::render::Light)); min ≥ 0.
+    /// Ambient weight, white (see [`Lighting`](crate::render::Lighting)); min ≥ 0.
     pub ambient: Interval,
-    /// Diffuse weight of the light (see [`Light`](crate::render::Light)); min ≥ 0.
+    /// Diffuse weight of the white light (see [`Lighting`](crate::render::Lighting)); min ≥ 0.
     pub diffuse: Interval,
 }
 

@@ -25,7 +25,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::catalog::Catalog;
-use crate::render::Light;
+use crate::render::Lighting;
 
 pub use camera::{check_camera_sees_table, CameraChoice};
 pub use config::{
@@ -94,24 +94,21 @@ pub struct Scene {
     pub objects: Vec<Placement>,
     /// The table top and, with `background`, the floor and the wall behind the table.
     pub fixtures: Vec<Fixture>,
-    /// Direction from the surfaces towards the light, world frame.
-    pub light_direction: Vector3<f64>,
-    /// Ambient light weight (see [`Light`]), drawn from `lighting.ambient`.
-    pub ambient: f64,
-    /// Diffuse light weight (see [`Light`]), drawn from `lighting.diffuse`.
-    pub diffuse: f64,
+    /// The light, its directions (from the surfaces towards each light) in the world frame:
+    /// one white light drawn from `lighting` (domain randomization may add more).
+    pub lighting: Lighting,
     /// RGB where nothing is drawn.
     pub background_colour: [u8; 3],
 }
 
 impl Scene {
     /// The light as seen from a camera at `world_from_camera`.
-    pub fn light_in(&self, world_from_camera: &Isometry3<f64>) -> Light {
-        Light {
-            direction: world_from_camera.inverse_transform_vector(&self.light_direction),
-            ambient: self.ambient,
-            diffuse: self.diffuse,
+    pub fn light_in(&self, world_from_camera: &Isometry3<f64>) -> Lighting {
+        let mut lighting = self.lighting.clone();
+        for light in &mut lighting.lights {
+            light.direction = world_from_camera.inverse_transform_vector(&light.direction);
         }
+        lighting
     }
 }
 
@@ -219,9 +216,13 @@ impl SceneBuilder {
         Scene {
             objects,
             fixtures: self.fixtures(rng),
-            light_direction: light_direction(lighting, rng),
-            ambient: uniform(rng, lighting.ambient),
-            diffuse: uniform(rng, lighting.diffuse),
+            lighting: {
+                // Drawn in this order whatever else changes: the scenes' bytes depend on it.
+                let direction = light_direction(lighting, rng);
+                let ambient = uniform(rng, lighting.ambient);
+                let diffuse = uniform(rng, lighting.diffuse);
+                Lighting::single(direction, ambient, diffuse)
+            },
             background_colour: random_colour(rng, [[40, 40, 40], [200, 200, 200]]),
         }
     }

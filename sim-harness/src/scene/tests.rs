@@ -101,7 +101,7 @@ fn protocol_layouts_keep_locations_across_orientations() {
         }
         let (first, second) = (&layouts[0], &layouts[1]);
         assert_eq!(first.fixtures, second.fixtures);
-        assert_eq!(first.light_direction, second.light_direction);
+        assert_eq!(first.lighting, second.lighting);
         for (a, b) in first.objects.iter().zip(&second.objects) {
             assert_eq!(a.obj_id, b.obj_id);
             let (ta, tb) = (
@@ -210,9 +210,10 @@ fn light_is_expressed_in_the_camera_frame() {
     let scene = builder.scene(2).unwrap();
     let camera = builder.camera(2);
     let light = scene.light_in(&camera);
-    let back = camera.rotation * light.direction;
-    assert!((back - scene.light_direction).norm() < 1e-12);
-    assert!(scene.light_direction.z > 0.0, "the light comes from above");
+    let world = scene.lighting.lights[0].direction;
+    let back = camera.rotation * light.lights[0].direction;
+    assert!((back - world).norm() < 1e-12);
+    assert!(world.z > 0.0, "the light comes from above");
 }
 
 #[test]

@@ -4,7 +4,8 @@ use densegrasp_core::config::{at_least_one, positive, Validate};
 use densegrasp_core::{CameraIntrinsics, FieldError};
 use serde::{Deserialize, Serialize};
 
-use crate::catalog::CatalogConfig;
+use crate::catalog::{BuiltinTag, CatalogConfig};
+use crate::randomize::RandomizationConfig;
 use crate::scene::SceneConfig;
 use crate::sensor::XtionConfig;
 
@@ -13,7 +14,9 @@ use crate::sensor::XtionConfig;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthConfig {
-    /// The head camera's colour/depth intrinsics (registered: one pixel grid for both).
+    /// The head camera's colour/depth intrinsics (registered: one pixel grid for both); the
+    /// dataset's `camera.json`. Every image's own intrinsics are in its `scene_camera.json`
+    /// (randomization may add cameras).
     pub camera: CameraIntrinsics,
     /// Millimetres per unit of the depth PNGs (BOP's `depth_scale`).
     pub depth_scale: f64,
@@ -21,6 +24,13 @@ pub struct SynthConfig {
     pub near: f64,
     /// The objects of the scenes: `builtin` or a mesh folder (relative to the config's folder).
     pub objects: CatalogConfig,
+    /// The clutter: `builtin` (procedural shapes) or a mesh folder whose shapes are used (every
+    /// mesh there but the objects when `names` is empty).
+    #[serde(default = "builtin")]
+    pub distractors: CatalogConfig,
+    /// Domain randomization; left out, the frames are rendered as the scene config says.
+    #[serde(default)]
+    pub randomization: Option<RandomizationConfig>,
     /// Table, camera, lighting and placement ranges of the scenes.
     pub scene: SceneConfig,
     /// The Xtion sensor model applied to each rendered view.
@@ -40,6 +50,15 @@ pub struct SynthConfig {
 }
 
 impl SynthConfig {
+    /// The cameras a view may use: `camera`, then the randomization's.
+    pub fn cameras(&self) -> Vec<CameraIntrinsics> {
+        let extra = self
+            .randomization
+            .iter()
+            .flat_map(|r| r.cameras.iter().copied());
+        std::iter::once(self.camera).chain(extra).collect()
+    }
+
     /// Scenes of (train, test).
     pub fn split_sizes(&self) -> (usize, usize) {
         let test =
@@ -51,6 +70,9 @@ impl SynthConfig {
 impl Validate for SynthConfig {
     fn validate(&self) -> Result<(), FieldError> {
         self.camera.validate().map_err(|e| e.within("camera"))?;
+        if let Some(r) = &self.randomization {
+            r.validate().map_err(|e| e.within("randomization"))?;
+        }
         positive("depth_scale", self.depth_scale)?;
         positive("near", self.near)?;
         at_least_one("views_per_scene", self.views_per_scene)?;
@@ -78,4 +100,8 @@ impl Validate for SynthConfig {
         self.sensor.validate().map_err(|e| e.within("sensor"))?;
         self.scene.validate().map_err(|e| e.within("scene"))
     }
+}
+
+fn builtin() -> CatalogConfig {
+    CatalogConfig::Builtin(BuiltinTag::Builtin)
 }

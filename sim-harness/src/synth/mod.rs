@@ -26,9 +26,13 @@ use perception::bop::{
 use rayon::prelude::*;
 use serde::Serialize;
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
 use crate::catalog::Catalog;
+use crate::randomize::Randomizer;
 use crate::render::{Instance, RenderMesh, Renderer};
-use crate::scene::{Scene, SceneBuilder, SceneError};
+use crate::scene::{check_camera_sees_table, table_centre, Scene, SceneBuilder, SceneError};
 use crate::sensor::Xtion;
 
 pub use config::SynthConfig;
@@ -114,10 +118,16 @@ pub struct Synthesizer {
     config: SynthConfig,
     catalog: Catalog,
     builder: SceneBuilder,
-    renderer: Renderer,
-    sensor: Xtion,
+    /// One renderer and one sensor model per camera of `config.cameras()`.
+    cameras: Vec<(Renderer, Xtion)>,
+    randomizer: Option<Randomizer>,
     meshes: BTreeMap<u32, RenderMesh>,
 }
+
+/// Seed stream of a view's camera choice (drawn only when there are several cameras).
+const CAMERA_CHOICE: u64 = 0xCA3E;
+/// Seed stream of the distractors' paint of a scene.
+const DISTRACTOR_PAINT: u64 = 0xD157;
 
 /// Writes the dataset of `config` (catalog paths relative to `config_dir`) to `out`;
 /// `progress` counts frames. Nothing appears at `out` unless the whole dataset was written.
@@ -178,10 +188,25 @@ impl Synthesizer {
     /// paths relative to `config_dir`).
     pub fn new(config: SynthConfig, config_dir: &Path) -> Result<Self, SynthError> {
         config.validate()?;
-        let catalog = Catalog::from_config(&config.objects, config_dir)?;
+        let catalog = Catalog::from_config(&config.objects, config_dir)?
+            .with_distractors(&config.distractors, config_dir)?;
         let builder = SceneBuilder::new(config.scene.clone(), &catalog, config.camera)?;
-        let renderer = Renderer::new(config.camera, config.near)?;
-        let sensor = Xtion::new(config.sensor.clone(), config.camera)?;
+        let cameras = config
+            .cameras()
+            .iter()
+            .map(|&camera| {
+                let table = table_centre(&config.scene.table);
+                check_camera_sees_table(&config.scene.camera, &camera, table)?;
+                let renderer = Renderer::new(camera, config.near)?;
+                let sensor = Xtion::new(config.sensor.clone(), camera)?;
+                Ok((renderer, sensor))
+            })
+            .collect::<Result<_, SynthError>>()?;
+        let randomizer = config
+            .randomization
+            .clone()
+            .map(|r| Randomizer::new(r, config_dir))
+            .transpose()?;
         let meshes = catalog
             .all()
             .map(|m| Ok((m.id, RenderMesh::new(&m.mesh, &m.name)?)))
@@ -190,8 +215,8 @@ impl Synthesizer {
             config,
             catalog,
             builder,
-            renderer,
-            sensor,
+            cameras,
+            randomizer,
             meshes,
         })
     }
@@ -204,14 +229,30 @@ impl Synthesizer {
     /// The views of scene `scene_id` of `split`, exactly as [`synthesize`] writes them.
     pub fn scene_views(&self, split: Split, scene_id: u32) -> Result<Vec<ViewFrame>, SynthError> {
         let seed = scene_seed(self.config.seed, split as u64, scene_id);
-        let scene = self.builder.scene(seed)?;
+        let mut scene = self.builder.scene(seed)?;
+        if let Some(r) = &self.randomizer {
+            r.dress_scene(&mut scene, seed);
+        }
         let fixtures = scene
             .fixtures
             .iter()
             .map(|f| RenderMesh::new(&f.mesh, f.name))
             .collect::<Result<Vec<_>, _>>()?;
+        // Each distractor's look in this scene: repainted, or its own.
+        let paint: Vec<Option<RenderMesh>> = scene
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let r = self.randomizer.as_ref().filter(|_| !p.annotated)?;
+                r.paint(
+                    &self.meshes[&p.obj_id],
+                    mix(mix(seed, DISTRACTOR_PAINT), k as u64),
+                )
+            })
+            .collect();
         (0..self.config.views_per_scene as u64)
-            .map(|view| self.render_view(&scene, &fixtures, mix(seed, 1 + view)))
+            .map(|view| self.render_view(&scene, &fixtures, &paint, mix(seed, 1 + view)))
             .collect()
     }
 
@@ -298,22 +339,41 @@ impl Synthesizer {
     }
 
     /// Renders one view: annotated objects get render ids 1..=n in ground-truth order, then
-    /// clutter and fixtures.
+    /// clutter and fixtures. `paint` holds each scene object's repainted mesh, if any.
     fn render_view(
         &self,
         scene: &Scene,
         fixtures: &[RenderMesh],
+        paint: &[Option<RenderMesh>],
         seed: u64,
     ) -> Result<ViewFrame, SynthError> {
         let world_from_camera = self.builder.camera(seed);
         let camera_from_world = world_from_camera.inverse();
-        let mut placements: Vec<_> = scene.objects.iter().filter(|p| p.annotated).collect();
+        let (renderer, sensor) = match self.cameras.as_slice() {
+            [one] => one,
+            all => {
+                let mut rng = ChaCha8Rng::seed_from_u64(mix(seed, CAMERA_CHOICE));
+                &all[rng.random_range(0..all.len())]
+            }
+        };
+        let mut placements: Vec<_> = scene
+            .objects
+            .iter()
+            .zip(paint)
+            .filter(|(p, _)| p.annotated)
+            .collect();
         let annotated = placements.len();
-        placements.extend(scene.objects.iter().filter(|p| !p.annotated));
+        placements.extend(
+            scene
+                .objects
+                .iter()
+                .zip(paint)
+                .filter(|(p, _)| !p.annotated),
+        );
         let mut instances: Vec<Instance> = placements
             .iter()
-            .map(|p| Instance {
-                mesh: &self.meshes[&p.obj_id],
+            .map(|(p, painted)| Instance {
+                mesh: painted.as_ref().unwrap_or(&self.meshes[&p.obj_id]),
                 model_to_camera: camera_from_world * p.world_from_object,
                 id: 0,
             })
@@ -332,11 +392,18 @@ impl Synthesizer {
             })?;
         }
         let light = scene.light_in(&world_from_camera);
-        let clean = self
-            .renderer
-            .render(&instances, &light, scene.background_colour)?;
-        let measured = self.sensor.observe(&clean, mix(seed, 0x5E45))?;
-        let intrinsics = *self.renderer.camera();
+        let clean = renderer.render(&instances, &light, scene.background_colour)?;
+        let mut measured = sensor.observe(&clean, mix(seed, 0x5E45))?;
+        let intrinsics = *renderer.camera();
+        if let Some(r) = &self.randomizer {
+            r.camera_effects(
+                &intrinsics,
+                &clean.rgb,
+                &mut measured.rgb,
+                &mut measured.depth,
+                seed,
+            );
+        }
         let rgbd = RgbdFrame::new(intrinsics, measured.rgb, measured.depth)?;
 
         let mut frame = ViewFrame {
@@ -347,13 +414,13 @@ impl Synthesizer {
             occlusion: Vec::with_capacity(annotated),
             rgbd,
         };
-        for (placement, instance) in placements.iter().zip(&instances).take(annotated) {
+        for ((placement, _), instance) in placements.iter().zip(&instances).take(annotated) {
             let model: &ObjectModel = self
                 .catalog
                 .by_id(placement.obj_id)
                 .expect("placements name catalog objects");
             let masks = InstanceMasks {
-                full: self.renderer.silhouette(instance)?,
+                full: renderer.silhouette(instance)?,
                 visible: clean.visible_mask(instance.id),
             };
             frame.infos.push(GtInfo::from_masks(

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Trains models/ycb-scans' networks on a dataset of the real objects' scans, warm-started from
+# the built-in model's networks (the k-th object's weights start the k-th real object's), in
+# two processes of one thread each: the segmentation network, and the pose networks (the
+# estimator, then the refiner with the estimator frozen). Each phase resumes from its last
+# checkpoint when there is one, so rerunning continues the training.
+# Usage: train_ycb_scans.sh DATA RUN_DIR ESTIMATOR_S REFINER_S SEG_S
+#   e.g. train_ycb_scans.sh data/ycb-scans runs/ycb-scans 2400 1200 3600
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+train="$root/.venv/bin/densegrasp-train"
+data="$1" run="$2" estimator_s="$3" refiner_s="$4" seg_s="$5"
+config="$root/training/configs/ycb-scans.yaml"
+start="$run/default-import"
+mkdir -p "$run"
+if [[ ! -f "$start/pose.pt" || ! -f "$start/segmentation.pt" ]]; then
+  echo "$(date -Is) reading models/default back into checkpoints"
+  "$train" import-model --model "$root/models/default" --out "$start"
+fi
+
+phase() {  # STAGE BUDGET [EXTRA FLAGS]
+  local stage=$1 budget=$2
+  shift 2
+  if [[ -f "$run/${stage}_last.pt" ]]; then
+    "$train" train --stage "$stage" --resume "$run/${stage}_last.pt" --run-dir "$run" \
+      --time-budget "$budget" "$@"
+  else
+    "$train" train --stage "$stage" --config "$config" --data "$data" --run-dir "$run" \
+      --init-from "$start/$stage.pt" --init-objects-in-order --time-budget "$budget" \
+      --set threads=1 --set train.lr=1e-4 --set train.w=0.0045 "$@"
+  fi
+}
+echo "$(date -Is) segmentation (${seg_s} s) and estimator (${estimator_s} s)"
+phase segmentation "$seg_s" > "$run/segmentation.log" 2>&1 &
+seg=$!
+phase pose "$estimator_s"
+echo "$(date -Is) refiner (${refiner_s} s)"
+phase pose "$refiner_s" --start-refiner
+wait "$seg"
+echo "$(date -Is) done"
