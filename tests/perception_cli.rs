@@ -1,5 +1,7 @@
 //! `densegrasp eval` and `estimate` end to end on a one-image BOP dataset, with the analytic
-//! test networks of perception/tests/make_test_models.py (real ONNX Runtime).
+//! test networks of perception/tests/make_test_models.py (real ONNX Runtime). Their poses (an
+//! eight-corner cube model on flat patches) are ones the measured depth contradicts: the
+//! depth fit, on by default, refuses them; `--no-depth-fit` reports them.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::{Path, PathBuf};
@@ -134,29 +136,69 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
 
     let json_path = dir.path().join("eval.json");
     let csv_path = dir.path().join("results.csv");
-    let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-        .args(["eval", "--data"])
-        .arg(&data)
-        .arg("--models")
-        .arg(&model_dir)
-        .arg("--json")
-        .arg(&json_path)
-        .arg("--results")
-        .arg(&csv_path)
-        .output()
-        .unwrap();
+    let eval = |flags: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+            .args(["eval", "--data"])
+            .arg(&data)
+            .arg("--models")
+            .arg(&model_dir)
+            .arg("--json")
+            .arg(&json_path)
+            .arg("--results")
+            .arg(&csv_path)
+            .args(flags)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let report: Value =
+            serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+        let csv = std::fs::read_to_string(&csv_path).unwrap();
+        (
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            report,
+            csv,
+        )
+    };
+    const CSV_HEADER: &str = "scene_id,im_id,obj_id,score,R,t,time\n";
+
+    // By default the depth fit runs and refuses both poses: the fit column misses them and
+    // the results file holds none, while the networks' columns still score their poses.
+    let (stdout, report, csv) = eval(&[]);
+    assert!(stdout.contains("fit AUC"), "{stdout}");
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        stdout.contains("The depth fit refused 2 estimated objects"),
+        "{stdout}"
     );
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(report["depth_fit_rejected"].as_u64(), Some(2), "{report}");
+    let fit = &report["depth_fit"]["all"];
+    assert_eq!(
+        (fit["count"].as_u64(), fit["missed"].as_u64()),
+        (Some(2), Some(2)),
+        "{fit}"
+    );
+    assert_eq!(csv, CSV_HEADER);
+    let config: Value = serde_json::from_str(
+        &std::fs::read_to_string(json_path.with_extension("json.config.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        config["runtime"]["depth_fit"].as_bool(),
+        Some(true),
+        "{config}"
+    );
+
+    // `--no-depth-fit`: the networks' poses are the output.
+    let (stdout, report, csv) = eval(&["--no-depth-fit"]);
     assert!(
         stdout.contains("Table 1") && stdout.contains("Table 3") && stdout.contains("red_cube"),
         "{stdout}"
     );
-    let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert!(!stdout.contains("fit AUC"), "{stdout}");
+    assert!(report.get("depth_fit").is_none() && report.get("depth_fit_rejected").is_none());
     let it = &report["iterative"];
     let red = &it["objects"]["red_cube"];
     assert!(red["adds_auc"].as_f64().unwrap() > 99.99, "{red}");
@@ -179,12 +221,12 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     for key in ["segmentation_s", "estimation_s", "refinement_s", "total_s"] {
         assert!(report["timing_s"][key].as_f64().is_some(), "timing_s.{key}");
     }
-    let csv = std::fs::read_to_string(&csv_path).unwrap();
-    assert!(
-        csv.starts_with("scene_id,im_id,obj_id,score,R,t,time\n0,0,1,"),
-        "{csv}"
-    );
-    assert!(json_path.with_extension("json.config.json").is_file());
+    assert!(csv.starts_with(&format!("{CSV_HEADER}0,0,1,")), "{csv}");
+    // The networks' columns are the same with the fit on: the refused poses count there.
+    let (_, with_fit, _) = eval(&["--depth-fit"]);
+    for column in ["per_pixel", "iterative"] {
+        assert_eq!(with_fit[column], report[column], "{column}");
+    }
 
     // Every annotated instance scored: the hidden one counts as missed.
     let eval_all = |floor: &str| {
@@ -226,30 +268,60 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     // estimate on the dataset's own files, segmenting with the network.
     let out_dir = dir.path().join("estimate");
     let scene_dir = data.join("test/000000");
-    let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-        .arg("estimate")
-        .arg("--rgb")
-        .arg(scene_dir.join("rgb/000000.png"))
-        .arg("--depth")
-        .arg(scene_dir.join("depth/000000.png"))
-        .arg("--camera")
-        .arg(data.join("camera.json"))
-        .arg("--models")
-        .arg(&model_dir)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let poses: Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("poses.json")).unwrap())
+    let estimate = |flags: &[&str]| -> Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+            .arg("estimate")
+            .arg("--rgb")
+            .arg(scene_dir.join("rgb/000000.png"))
+            .arg("--depth")
+            .arg(scene_dir.join("depth/000000.png"))
+            .arg("--camera")
+            .arg(data.join("camera.json"))
+            .arg("--models")
+            .arg(&model_dir)
+            .arg("--out")
+            .arg(&out_dir)
+            .args(flags)
+            .output()
             .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("poses.json")).unwrap()).unwrap()
+    };
+    // By default (and with the old `--depth-fit`, now the default) both objects are refused,
+    // each with the reason, the networks' confidence and the fit's score.
+    let refused = estimate(&[]);
+    assert_eq!(estimate(&["--depth-fit"])["objects"], refused["objects"]);
+    let objects = refused["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), 2);
+    for object in objects {
+        assert_eq!(object["found"].as_bool(), Some(false), "{object}");
+        let reason = object["reason"].as_str().unwrap();
+        assert!(reason.contains("depth does not confirm"), "{reason}");
+        let confidence = object["score"].as_f64().unwrap();
+        assert!(confidence > 0.0 && confidence < 1.0, "{object}");
+        assert!(
+            object["depth_fit_score"].as_f64().unwrap() > 0.007,
+            "{object}"
+        );
+        assert!(object.get("translation").is_none(), "{object}");
+    }
+    // The overlay draws no refused object: the frame as it was.
+    let overlay = image::open(out_dir.join("overlay.png"))
+        .unwrap()
+        .into_rgb8();
+    assert!(overlay
+        .enumerate_pixels()
+        .all(|(u, _, p)| u >= 32 || p.0 != [0, 255, 0]));
+
+    let poses = estimate(&["--no-depth-fit"]);
     let first = &poses["objects"][0];
     assert_eq!(first["found"].as_bool(), Some(true), "{first}");
+    assert!(first["depth_fit_score"].is_null(), "{first}");
+    assert_eq!(first["score"], objects[0]["score"], "the same confidence");
     let t: Vec<f64> = first["translation"]
         .as_array()
         .unwrap()

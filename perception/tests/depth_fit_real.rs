@@ -1,13 +1,21 @@
-//! The depth fit on the real YCB-Video sample frame (the shared assets): from each annotated
-//! object's true pose turned by 25° and moved by 1.5 cm, the fit to the frame's measured depth
-//! inside the object's label comes back to the annotation.
+//! The depth fit on real data: on the real YCB-Video sample frame (the shared assets), from
+//! each annotated object's true pose turned by 25° and moved by 1.5 cm, the fit to the frame's
+//! measured depth inside the object's label comes back to the annotation; on the built-in
+//! model's rendered golden frame, through ONNX Runtime, the default settings keep the true
+//! detections and refuse masks moved off their objects onto the background or another object.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
+
+use std::path::Path;
 
 use densegrasp_core::testing::shared_asset;
+use densegrasp_core::{CameraIntrinsics, RgbdFrame};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception::metrics::ModelPoints;
-use perception::runtime::DepthFitConfig;
+use perception::raster;
 use perception::runtime::{fit_to_depth, FitModel};
+use perception::runtime::{DepthFitConfig, NotFound, PoseEstimator, RuntimeConfig};
 use perception::ycbv::{points_path, read_classes, read_frame, read_xyz};
+use serde_json::Value;
 
 #[test]
 fn perturbed_true_poses_come_back_to_the_annotation() {
@@ -62,5 +70,128 @@ fn perturbed_true_poses_come_back_to_the_annotation() {
         if name == "019_pitcher_base" {
             assert!(points.add(&fit.pose, &gt.pose) < 0.01, "{name}");
         }
+    }
+}
+
+/// The golden frame of `models/default` (a render of the five grasp objects on the table, its
+/// depth in mm) and its objects' true visible masks, by object id.
+fn golden_frame(golden: &Path) -> (RgbdFrame, Vec<(u32, Vec<bool>)>) {
+    let meta: Value =
+        serde_json::from_str(&std::fs::read_to_string(golden.join("golden.json")).unwrap())
+            .unwrap();
+    let camera: CameraIntrinsics = serde_json::from_value(meta["camera"].clone()).unwrap();
+    let rgb = raster::read_rgb(&golden.join("rgb.png")).unwrap();
+    let depth = raster::read_u16(&golden.join("depth.png")).unwrap();
+    let frame = RgbdFrame::new(
+        camera,
+        raster::rgb_bytes(&rgb.pixels),
+        raster::depth_metres(&depth.pixels, 1e-3),
+    )
+    .unwrap();
+    let masks = meta["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| {
+            let mask = raster::read_u8(&golden.join(o["mask"].as_str().unwrap())).unwrap();
+            let id = o["obj_id"].as_u64().unwrap() as u32;
+            (id, mask.pixels.iter().map(|&p| p > 0).collect())
+        })
+        .collect();
+    (frame, masks)
+}
+
+/// `mask` moved by (du, dv) pixels; what leaves the frame is dropped.
+fn shifted(mask: &[bool], width: usize, du: i64, dv: i64) -> Vec<bool> {
+    let height = mask.len() / width;
+    let mut out = vec![false; mask.len()];
+    for (p, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+        let (u, v) = ((p % width) as i64 + du, (p / width) as i64 + dv);
+        if (0..width as i64).contains(&u) && (0..height as i64).contains(&v) {
+            out[v as usize * width + u as usize] = true;
+        }
+    }
+    out
+}
+
+#[test]
+fn by_default_the_fit_keeps_true_detections_and_refuses_masks_moved_off_them() {
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/default");
+    let (frame, masks) = golden_frame(&models.join("golden"));
+    let width = frame.width() as usize;
+    let load = |depth_fit: DepthFitConfig| {
+        let config = RuntimeConfig {
+            depth_fit: Some(depth_fit),
+            ..RuntimeConfig::default()
+        };
+        PoseEstimator::load(&models, config).unwrap()
+    };
+    let mut estimator = load(DepthFitConfig::default());
+
+    // The true masks: every object found, its fit well inside the limit.
+    let truth = estimator.estimate_with_masks(&frame, &masks).unwrap();
+    for d in &truth.detections {
+        eprintln!(
+            "{} on its own mask: {:?}, confidence {:?}",
+            d.name,
+            d.depth_fit_score(),
+            d.confidence()
+        );
+        let found = d
+            .result
+            .as_ref()
+            .unwrap_or_else(|e| panic!("{}: {e}", d.name));
+        assert!(d.rejected.is_none());
+        assert!(found.depth_fit_score.unwrap() <= 0.007, "{}", d.name);
+    }
+
+    // Masks moved off their objects: the mustard's and the banana's onto the floor behind the
+    // table (measured 2.5–2.7 m away), the bleach's over the mustard bottle and the table
+    // beside it. The networks still give a pose, the depth contradicts it (each scores about
+    // 10 mm), and the default settings refuse it. (Not every false mask is refused: a
+    // silhouette moved onto the bare table top can fit the table plane within 7 mm;
+    // docs/depth-fit.md, Limits.)
+    let moves: [(u32, i64, i64); 3] = [(2, 0, -90), (4, -150, -120), (5, -150, -120)];
+    let moved: Vec<(u32, Vec<bool>)> = moves
+        .iter()
+        .map(|&(id, du, dv)| {
+            let (_, mask) = masks.iter().find(|(i, _)| *i == id).unwrap();
+            (id, shifted(mask, width, du, dv))
+        })
+        .collect();
+    let refused = estimator.estimate_with_masks(&frame, &moved).unwrap();
+    for d in &refused.detections {
+        eprintln!(
+            "{} moved off its object: {:?}, confidence {:?}",
+            d.name,
+            d.depth_fit_score(),
+            d.confidence()
+        );
+        let reason = d
+            .result
+            .as_ref()
+            .err()
+            .unwrap_or_else(|| panic!("{} found", d.name));
+        let NotFound::RejectedByDepthFit { score, limit } = reason else {
+            panic!("{}: {reason}", d.name);
+        };
+        assert_eq!(*limit, 0.007);
+        assert!(*score > *limit);
+        // What was refused stays visible: the networks' confidence and the fit's score.
+        let rejected = d.rejected.as_ref().unwrap();
+        assert_eq!(rejected.depth_fit_score, Some(*score));
+        assert_eq!(d.depth_fit_score(), Some(*score));
+        assert!(d.confidence().is_some_and(|c| c > 0.0 && c <= 1.0));
+    }
+
+    // With the rejection switched off the same poses are found: the limit is what refused them.
+    let mut lenient = load(DepthFitConfig {
+        reject_above: None,
+        ..DepthFitConfig::default()
+    });
+    let kept = lenient.estimate_with_masks(&frame, &moved).unwrap();
+    for (a, b) in refused.detections.iter().zip(&kept.detections) {
+        let kept = b.result.as_ref().unwrap();
+        assert_eq!(Some(kept), a.rejected.as_ref(), "{}", a.name);
     }
 }

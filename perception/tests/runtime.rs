@@ -188,6 +188,11 @@ fn given_masks_empty_masks_and_missing_depth_give_reasons() {
         result.detections[1].result.as_ref().unwrap_err(),
         &NotFound::EmptyMask
     );
+    // The networks did not run on it: no confidence, no fit score, nothing refused.
+    let empty = &result.detections[1];
+    assert_eq!((empty.confidence(), empty.depth_fit_score()), (None, None));
+    assert!(empty.rejected.is_none() && empty.estimated().is_none());
+    assert!(result.detections[0].confidence().is_some());
     for (p, d) in f.depth.iter_mut().enumerate() {
         if red_mask[p] {
             *d = 0.0;
@@ -268,14 +273,23 @@ fn models_that_break_the_contract_are_refused_at_load() {
 #[test]
 fn the_depth_fit_keeps_the_network_stages_and_scores_every_pose() {
     let plain = estimator().estimate(&frame()).unwrap();
+    // The rejection switched off: every fit stands, whatever it scores.
     let config = RuntimeConfig {
-        depth_fit: Some(DepthFitConfig::default()),
+        depth_fit: Some(DepthFitConfig {
+            reject_above: None,
+            ..DepthFitConfig::default()
+        }),
         ..RuntimeConfig::default()
     };
     let mut est = PoseEstimator::load(&model_dir("ok"), config).unwrap();
     let fitted = est.estimate(&frame()).unwrap();
     assert!(fitted.timings.depth_fit_s > 0.0);
     for (a, b) in plain.detections.iter().zip(&fitted.detections) {
+        assert!(a.rejected.is_none() && b.rejected.is_none());
+        assert_eq!(
+            b.depth_fit_score(),
+            b.result.as_ref().unwrap().depth_fit_score
+        );
         let (a, b) = (a.result.as_ref().unwrap(), b.result.as_ref().unwrap());
         assert_eq!(a.depth_fit_score, None);
         assert!(b.depth_fit_score.is_some_and(|s| s.is_finite() && s >= 0.0));
@@ -294,14 +308,24 @@ fn a_fit_worse_than_the_limit_is_not_found_and_bad_settings_are_refused() {
         reject_above: Some(1e-9),
         ..DepthFitConfig::default()
     };
+    let plain = estimator().estimate(&frame()).unwrap();
     let mut est = PoseEstimator::load(&model_dir("ok"), config(strict)).unwrap();
-    for det in est.estimate(&frame()).unwrap().detections {
-        let reason = det.result.unwrap_err();
-        assert!(
-            matches!(reason, NotFound::RejectedByDepthFit { .. }),
-            "{reason}"
-        );
+    let refused = est.estimate(&frame()).unwrap();
+    for (det, plain) in refused.detections.iter().zip(&plain.detections) {
+        let reason = det.result.as_ref().unwrap_err();
+        let NotFound::RejectedByDepthFit { score, limit } = reason else {
+            panic!("{reason}");
+        };
+        assert_eq!(*limit, 1e-9);
         assert!(reason.to_string().contains("depth does not confirm"));
+        // The refused pose is kept beside the reason, with the networks' confidence and poses.
+        let rejected = det.rejected.as_ref().unwrap();
+        let plain = plain.result.as_ref().unwrap();
+        assert_eq!(rejected.depth_fit_score, Some(*score));
+        assert_eq!(det.depth_fit_score(), Some(*score));
+        assert_eq!(det.confidence(), Some(plain.pose.score));
+        assert_eq!(rejected.network_pose(), plain.network_pose());
+        assert_eq!(det.estimated(), Some(rejected));
     }
     let bad = DepthFitConfig {
         max_correspondence: -0.01,

@@ -1,7 +1,9 @@
 //! `densegrasp bench perception`: latency per 640×480 frame with five objects, by stage.
 //! The frame is synthetic (five textured patches at 0.7–1.1 m on a table plane); the
 //! segmentation network runs on it, and the five objects' masks are given so that every run
-//! estimates exactly five objects whatever the network segments.
+//! estimates exactly five objects whatever the network segments. The depth fit (on unless
+//! `--no-depth-fit`) runs in full on each of them; the patches are flat, so it may refuse
+//! some, which costs the same time and is counted.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -90,23 +92,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .collect();
     let mut rows = Vec::new();
+    let mut refused = 0;
     for i in 0..args.frames + 2 {
         let start = Instant::now();
         estimator.segment(&frame)?;
         let segmentation = start.elapsed().as_secs_f64();
         let estimate = estimator.estimate_with_masks(&frame, &masks)?;
         let total = start.elapsed().as_secs_f64();
-        let found = estimate
+        // Estimated: found, or refused by the depth fit after it ran.
+        let estimated = estimate
             .detections
             .iter()
-            .filter(|d| d.result.is_ok())
+            .filter(|d| d.estimated().is_some())
             .count();
         anyhow::ensure!(
-            found == masks.len(),
-            "only {found} of {} objects estimated",
+            estimated == masks.len(),
+            "only {estimated} of {} objects estimated",
             masks.len()
         );
         if i >= 2 {
+            refused = estimate
+                .detections
+                .iter()
+                .filter(|d| d.rejected.is_some())
+                .count();
             rows.push([
                 segmentation,
                 estimate.timings.estimation_s,
@@ -126,7 +135,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.runtime.models.display()
     );
     let fit = if args.runtime.depth_fit {
-        format!(", depth fit {fit:.1} ms")
+        format!(
+            ", depth fit {fit:.1} ms ({refused} of {} refused)",
+            masks.len()
+        )
     } else {
         String::new()
     };

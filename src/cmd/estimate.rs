@@ -32,10 +32,20 @@ pub struct RuntimeArgs {
     /// Segments smaller than this many pixels are "not found".
     #[arg(long, default_value_t = 50)]
     pub min_mask_pixels: usize,
-    /// Verify and refine the networks' poses against the observed depth (ICP from the pose
-    /// and its 23 axis turns, scored by fit and free space; DepthFitConfig's defaults).
-    #[arg(long)]
+    /// Skip the depth fit: report the networks' poses as they are, none refused. Without
+    /// this flag the poses are verified and refined against the observed depth (ICP from the
+    /// pose and its 23 axis turns, scored by fit and free space; DepthFitConfig's defaults)
+    /// and an object whose best fit scores above 7 mm is "not found".
+    #[arg(
+        long = "no-depth-fit",
+        action = clap::ArgAction::SetFalse,
+        overrides_with = "depth_fit_flag"
+    )]
     pub depth_fit: bool,
+    /// Run the depth fit (the default; accepted so that older command lines keep working).
+    #[arg(long = "depth-fit", overrides_with = "depth_fit")]
+    #[serde(skip)]
+    pub depth_fit_flag: bool,
 }
 
 impl RuntimeArgs {
@@ -152,23 +162,29 @@ fn read_mask_folder(
     Ok(masks)
 }
 
+/// One object of `poses.json`. Every object, found or not, has `score` (the networks'
+/// confidence at the most confident pixel) and `depth_fit_score` (metres, lower is better),
+/// each `null` where that stage did not run on it (no mask, no depth; the fit off). A found
+/// object adds its pose and the per-pixel pose; one not found its `reason`, e.g. the depth
+/// fit's refusal of a pose the measured depth contradicts.
 pub fn detection_json(d: &Detection) -> serde_json::Value {
+    let mut object = json!({
+        "obj_id": d.obj_id, "name": d.name, "found": d.result.is_ok(),
+        "mask_pixels": d.mask_pixels, "score": d.confidence(),
+        "depth_fit_score": d.depth_fit_score(),
+    });
     match &d.result {
-        Ok(found) => json!({
-            "obj_id": d.obj_id, "name": d.name, "found": true, "mask_pixels": d.mask_pixels,
-            "score": found.pose.score,
-            "rotation_wxyz": quaternion_wxyz(&found.pose.pose.rotation),
-            "translation": found.pose.pose.translation.vector.as_slice(),
-            "per_pixel": {
+        Ok(found) => {
+            object["rotation_wxyz"] = json!(quaternion_wxyz(&found.pose.pose.rotation));
+            object["translation"] = json!(found.pose.pose.translation.vector.as_slice());
+            object["per_pixel"] = json!({
                 "rotation_wxyz": quaternion_wxyz(&found.per_pixel.rotation),
                 "translation": found.per_pixel.translation.vector.as_slice(),
-            },
-            "depth_fit_score": found.depth_fit_score,
-        }),
-        Err(reason) => {
-            json!({ "obj_id": d.obj_id, "name": d.name, "found": false, "mask_pixels": d.mask_pixels, "reason": reason.to_string() })
+            });
         }
+        Err(reason) => object["reason"] = json!(reason.to_string()),
     }
+    object
 }
 
 /// The frame with each found object's silhouette outline: model points projected at the

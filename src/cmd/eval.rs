@@ -1,6 +1,9 @@
 //! `densegrasp eval`: the paper's evaluation on a BOP dataset — Table 1 (ADD-S AUC and
-//! < 2 cm per object, per-pixel and iterative, and after the depth fit with `--depth-fit`)
-//! and Table 3 (seconds per frame per stage).
+//! < 2 cm per object, per-pixel and iterative, and after the depth fit unless
+//! `--no-depth-fit`) and Table 3 (seconds per frame per stage).
+//! The per-pixel and iterative columns score the networks' poses of every object they ran on,
+//! also those the depth fit then refuses; the fit column is the pipeline's output, in which a
+//! refused object is missed (as in the results CSV).
 //! With `--score CSV` it scores given poses (a BOP results file) instead of running the model.
 //! Both score BOP's targets: the instances at least 10 % visible (`--min-visib-fract`).
 
@@ -42,7 +45,8 @@ pub struct Args {
     /// Also write the figures as JSON (and the config used beside it, FILE.config.json).
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Also write the iterative poses as a BOP results CSV.
+    /// Also write the final poses as a BOP results CSV (after the depth fit unless
+    /// --no-depth-fit; objects it refuses are left out).
     #[arg(long)]
     pub results: Option<PathBuf>,
     /// Score the poses of this BOP results CSV instead of running the model (whose folder
@@ -52,7 +56,7 @@ pub struct Args {
     #[arg(long, conflicts_with_all = ["results", "masks"])]
     pub score: Option<PathBuf>,
     /// Also draw ADD-S < 2 cm per occlusion bin as a PNG bar chart: per-pixel, iterative and
-    /// (with --depth-fit) the depth fit, with labelled axes and a legend.
+    /// (unless --no-depth-fit) the depth fit, with labelled axes and a legend.
     #[arg(long)]
     pub chart: Option<PathBuf>,
     /// Width of the occlusion bins, percent of invisible surface.
@@ -83,6 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut results = Vec::new();
     let mut scenes = SceneCache::default();
     let mut excluded = 0;
+    let mut rejected = 0;
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
@@ -98,6 +103,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             MaskSource::Net => estimator.estimate(&frame)?,
         };
         add_timings(&mut timing_sum, &estimate.timings);
+        rejected += estimate
+            .detections
+            .iter()
+            .filter(|d| d.rejected.is_some())
+            .count();
         for (obj_id, found) in scores.process(&gt, &estimate, &frame)? {
             results.push(BopResult {
                 scene_id,
@@ -123,6 +133,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         excluded,
         &columns,
     );
+    if args.runtime.depth_fit {
+        println!("The depth fit refused {rejected} estimated objects (score above reject_above).");
+    }
     print_timing(&timing);
     let mut report = json!({
         "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
@@ -131,6 +144,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     });
     if let Some(f) = &fit {
         report["depth_fit"] = json!(f);
+        report["depth_fit_rejected"] = json!(rejected);
     }
     write_report(&args, report)?;
     if let Some(path) = &args.results {
@@ -165,7 +179,7 @@ fn gt_masks(
 }
 
 /// The three columns of the paper's table for the networks: the per-pixel pose, the refined
-/// one, and (with `--depth-fit`) the fitted one.
+/// one, and (unless `--no-depth-fit`) the fitted one.
 struct NetworkScores {
     per_pixel: PoseEvaluator,
     iterative: PoseEvaluator,
@@ -185,6 +199,8 @@ impl NetworkScores {
 
     /// Scores one frame's estimate against its targets; returns the final pose of each target
     /// found. One estimate per object id and frame: a second instance of an object is missed.
+    /// The networks' columns take the poses of objects the depth fit refused too: they score
+    /// the networks; the fit column and the returned poses only what the pipeline found.
     fn process(
         &mut self,
         targets: &[(usize, &GtInstance)],
@@ -194,11 +210,12 @@ impl NetworkScores {
         let mut used = Vec::new();
         let mut found_poses = Vec::new();
         for (_, g) in targets {
-            let found = estimate
+            let detection = estimate
                 .detections
                 .iter()
-                .find(|d| d.obj_id == g.obj_id && !used.contains(&g.obj_id))
-                .and_then(|d: &Detection| d.result.as_ref().ok());
+                .find(|d| d.obj_id == g.obj_id && !used.contains(&g.obj_id));
+            let found = detection.and_then(|d: &Detection| d.result.as_ref().ok());
+            let estimated = detection.and_then(Detection::estimated);
             used.push(g.obj_id);
             let points = self
                 .per_pixel
@@ -207,10 +224,10 @@ impl NetworkScores {
                 .unwrap_or_default();
             let occlusion =
                 invisible_surface_percentage(&points, &g.pose, &frame.intrinsics, &frame.depth);
-            let per_pixel = found.map(|f| &f.per_pixel);
+            let per_pixel = estimated.map(|f| &f.per_pixel);
             self.per_pixel
                 .process(g.obj_id, &g.pose, per_pixel, occlusion)?;
-            let network = found.map(|f| f.network_pose());
+            let network = estimated.map(|f| f.network_pose());
             self.iterative
                 .process(g.obj_id, &g.pose, network.as_ref(), occlusion)?;
             if let Some(fitted) = &mut self.fitted {

@@ -42,6 +42,26 @@ def test_values_are_checked_against_the_field_types(tmp_path):
             load_config("compact", overrides=[override])
 
 
+def test_a_config_extends_another_and_restates_only_what_differs(tmp_path):
+    (tmp_path / "base.yaml").write_text(
+        "preset: compact\ntrain:\n  lr: 2.0e-4\n  batch_size: 4\n"
+        "data:\n  objects: [1, 2]\n  object_names: {1: a, 2: b}\n"
+    )
+    (tmp_path / "mine.yaml").write_text(
+        "extends: base.yaml\ntrain:\n  batch_size: 2\n"
+        "data:\n  objects: [4, 5]\n  object_names: {4: c, 5: d}\n"
+    )
+    cfg = load_config("paper", tmp_path / "mine.yaml")
+    assert cfg.preset == "compact" and cfg.train.lr == 2.0e-4 and cfg.train.batch_size == 2
+    assert cfg.data.objects == [4, 5] and cfg.data.object_names == {4: "c", 5: "d"}
+    (tmp_path / "loop.yaml").write_text("extends: loop.yaml\n")
+    with pytest.raises(ConfigError, match="extends"):
+        load_config("compact", tmp_path / "loop.yaml")
+    (tmp_path / "gone.yaml").write_text("extends: nowhere.yaml\n")
+    with pytest.raises(ConfigError, match="nowhere.yaml"):
+        load_config("compact", tmp_path / "gone.yaml")
+
+
 def test_cli_reports_bad_data_without_a_traceback(tmp_path, capsys):
     code = main(["train", "--data", str(tmp_path / "nowhere"), "--run-dir", str(tmp_path / "r")])
     assert code == 2

@@ -117,6 +117,37 @@ def test_init_from_refuses_a_checkpoint_of_other_objects(tiny_config, tmp_path):
         train(tiny_config(), tmp_path / "c", resume=source, init_from=source)
 
 
+def test_init_objects_in_order_maps_other_ids_by_position(tiny_config, tmp_path):
+    source = train(tiny_config(), tmp_path / "a", max_steps=1)
+    state = torch.load(source, weights_only=False)
+    ours = list(state["stage"]["objects"])
+    theirs = [o + 100 for o in ours]
+    state["stage"]["objects"] = theirs
+    torch.save(state, tmp_path / "other.pt")
+    started = train(
+        tiny_config(),
+        tmp_path / "b",
+        max_steps=0,
+        init_from=tmp_path / "other.pt",
+        init_objects_in_order=True,
+    )
+    fresh = torch.load(started, weights_only=False)
+    for key, value in fresh["stage"]["model"].items():
+        assert torch.equal(value, state["stage"]["model"][key]), key
+    assert fresh["lineage"][-1]["object_ids_mapped"] == dict(zip(theirs, ours))
+    # A different number of objects cannot be mapped.
+    state["stage"]["objects"] = theirs[:-1]
+    torch.save(state, tmp_path / "fewer.pt")
+    with pytest.raises(ConfigError, match="objects"):
+        train(
+            tiny_config(),
+            tmp_path / "c",
+            max_steps=0,
+            init_from=tmp_path / "fewer.pt",
+            init_objects_in_order=True,
+        )
+
+
 def test_reset_refiner_keeps_the_estimator_and_starts_a_new_refiner(tiny_config, tmp_path):
     cfg = tiny_config("train.refine_threshold=10.0", "train.epochs=2")
     source_path = train(cfg, tmp_path / "a", max_steps=12)

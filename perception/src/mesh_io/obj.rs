@@ -187,7 +187,8 @@ impl ObjData {
             ));
         }
         if let Some((i, uv)) = self.uvs.iter().enumerate().find(|(_, uv)| {
-            !uv.iter().all(|c| c.is_finite() && (-UV_RANGE..=UV_RANGE).contains(c))
+            !uv.iter()
+                .all(|c| c.is_finite() && (-UV_RANGE..=UV_RANGE).contains(c))
         }) {
             return Err(DataError::format(
                 path,

@@ -251,7 +251,11 @@ impl Geometry {
         let texture = match (texture_file, &uvs) {
             (Some(file), Some(_)) if !options.geometry_only => {
                 let dir = path.parent().unwrap_or(Path::new("."));
-                Some(resolve_texture(&dir.join(file), path, "comment TextureFile")?)
+                Some(resolve_texture(
+                    &dir.join(file),
+                    path,
+                    "comment TextureFile",
+                )?)
             }
             _ => None,
         };

@@ -92,7 +92,10 @@ fn ycb16k_scans_load_with_their_textures() {
         assert_eq!((texture.width, texture.height), (1024, 1024), "{name}");
         assert_eq!(mesh.triangles.len(), 16384, "{name}");
         let uvs = mesh.uvs.as_ref().unwrap();
-        assert!(uvs.iter().flatten().all(|c| (0.0..=1.0).contains(c)), "{name}");
+        assert!(
+            uvs.iter().flatten().all(|c| (0.0..=1.0).contains(c)),
+            "{name}"
+        );
     }
 }
 
@@ -325,7 +328,10 @@ fn obj_bad_texture_coordinates_are_errors_naming_the_line() {
         );
         let obj = write(dir.path(), "bad.obj", &text);
         let err = load_mesh(&obj, LengthUnit::Metres).unwrap_err().to_string();
-        assert!(err.contains("bad.obj") && err.contains(expected), "{extra}: {err}");
+        assert!(
+            err.contains("bad.obj") && err.contains(expected),
+            "{extra}: {err}"
+        );
     }
 }
 

@@ -15,6 +15,11 @@ use crate::metrics::ModelPoints;
 use densegrasp_core::config::{at_least_one, non_negative, positive, Validate};
 use densegrasp_core::{FieldError, RgbdFrame};
 
+/// `DepthFitConfig::reject_above` by default, metres: above the 1.5–5 mm that correct
+/// detections of the five grasp objects score on renders, below most of the 4–60 mm of false
+/// ones.
+pub const DEFAULT_REJECT_ABOVE: f64 = 0.007;
+
 /// Settings of the depth fit (`RuntimeConfig::depth_fit`; absent: the network's pose stands).
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(default, deny_unknown_fields)]
@@ -52,7 +57,10 @@ pub struct DepthFitConfig {
     /// metres (0: always search).
     pub accept_below: f64,
     /// An object whose best score is above this is "not found": the depth does not confirm
-    /// it (a mask on another object, or on the background), metres; absent: every fit stands.
+    /// it (a mask on another object, or on the background), metres. On by default at 7 mm
+    /// (on renders correct detections score 1.5–5 mm, false ones 4–60 mm); `None` (YAML
+    /// `reject_above: null`) turns the rejection off and every fit stands. A config that
+    /// leaves the field out gets the default.
     pub reject_above: Option<f64>,
 }
 
@@ -71,7 +79,7 @@ impl Default for DepthFitConfig {
             axis_turns: true,
             turn_margin: 0.0005,
             accept_below: 0.0025,
-            reject_above: None,
+            reject_above: Some(DEFAULT_REJECT_ABOVE),
         }
     }
 }
@@ -486,6 +494,78 @@ mod tests {
         let stuck = fit_to_depth(&model, &seen, &frame, &estimate, &alone);
         assert!(angle(&stuck.pose, &truth) > 1.0);
         assert!(stuck.score > fit.score);
+    }
+
+    #[test]
+    fn rejection_is_on_by_default_and_a_config_can_turn_it_off() {
+        use densegrasp_core::config::{parse_yaml, to_yaml};
+        assert_eq!(
+            DepthFitConfig::default().reject_above,
+            Some(DEFAULT_REJECT_ABOVE)
+        );
+        assert_eq!(DEFAULT_REJECT_ABOVE, 0.007);
+        // A section without the field gets the default; an explicit null turns it off.
+        let parse = |text: &str| parse_yaml::<DepthFitConfig>(text).unwrap();
+        assert_eq!(parse("{}"), DepthFitConfig::default());
+        assert_eq!(parse("iterations: 10").reject_above, Some(0.007));
+        assert_eq!(parse("reject_above: 0.01").reject_above, Some(0.01));
+        for off in ["reject_above: null", "reject_above: ~"] {
+            let config = parse(off);
+            assert_eq!(config.reject_above, None, "{off}");
+            assert!(config.validate().is_ok());
+            // Written back (a run's `*.used.yaml`), it stays off.
+            let written = to_yaml(&config).unwrap();
+            assert_eq!(parse(&written).reject_above, None, "{written}");
+        }
+        for bad in ["reject_above: 0.0", "reject_above: -0.007"] {
+            let err = parse(bad).validate().unwrap_err();
+            assert_eq!(err.field, "reject_above", "{bad}");
+        }
+    }
+
+    /// The visible cap of a ball of `radius` centred at `centre` (camera frame), as the
+    /// camera would measure it: a depth image and (every third pixel's) points.
+    fn ball_view(centre: Point3<f64>, radius: f64) -> (RgbdFrame, Vec<Point3<f64>>) {
+        let intrinsics = CameraIntrinsics::hsr_xtion();
+        let (w, h) = (intrinsics.width as usize, intrinsics.height as usize);
+        let mut depth = vec![0.0f32; w * h];
+        let mut seen = Vec::new();
+        for v in 0..h {
+            for u in 0..w {
+                // The ray through the pixel meets the ball's near side at t·ray.
+                let ray = intrinsics.back_project(u as f64, v as f64, 1.0).coords;
+                let (a, b) = (ray.norm_squared(), ray.dot(&centre.coords));
+                let disc = b * b - a * (centre.coords.norm_squared() - radius * radius);
+                if disc < 0.0 {
+                    continue;
+                }
+                let t = (b - disc.sqrt()) / a;
+                depth[v * w + u] = t as f32;
+                // Every third pixel each way is plenty for the fit.
+                if u % 3 == 0 && v % 3 == 0 {
+                    seen.push(Point3::from(ray * t));
+                }
+            }
+        }
+        let frame = RgbdFrame::new(intrinsics, vec![128; w * h * 3], depth).unwrap();
+        (frame, seen)
+    }
+
+    #[test]
+    fn the_default_limit_passes_a_true_view_and_refuses_another_shape() {
+        let model = l_block();
+        let truth = truth();
+        let config = DepthFitConfig::default();
+        let limit = config.reject_above.unwrap();
+        let (frame, seen) = view(&model, &truth);
+        let own = fit_to_depth(&model, &seen, &frame, &truth, &config);
+        assert!(own.score < limit, "true view: {}", own.score);
+        // A segment of another object where the block is believed to be: a 6 cm ball at the
+        // block's position. No pose of the block explains its points.
+        let centre = Point3::from(truth.translation.vector);
+        let (frame, seen) = ball_view(centre, 0.06);
+        let other = fit_to_depth(&model, &seen, &frame, &truth, &config);
+        assert!(other.score > limit, "ball: {}", other.score);
     }
 
     #[test]

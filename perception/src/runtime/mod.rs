@@ -11,7 +11,7 @@ mod not_found;
 mod pipeline;
 mod preprocess;
 
-pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel};
+pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel, DEFAULT_REJECT_ABOVE};
 pub use library::{find_onnxruntime, ORT_DYLIB_VAR};
 pub use manifest::Manifest;
 pub use model::{DenseFusionModel, RuntimeConfig};

@@ -28,7 +28,10 @@ pub struct RuntimeConfig {
     pub min_mask_pixels: usize,
     /// Overrides the manifest's `refine_iterations`.
     pub refine_iterations: Option<usize>,
-    /// Verifies and refines the networks' poses against the observed depth (off: `None`).
+    /// Verifies and refines the networks' poses against the observed depth, and refuses
+    /// those it contradicts (`DepthFitConfig::reject_above`); `None`: the networks' poses
+    /// stand. `None` in `RuntimeConfig::default()`, the networks alone; the CLI's perception
+    /// commands and the shipped protocol config turn it on.
     pub depth_fit: Option<DepthFitConfig>,
 }
 

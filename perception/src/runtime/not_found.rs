@@ -22,7 +22,8 @@ pub enum NotFound {
     NotAPose,
     /// The final pose fails `ObjectPose`'s checks (the check's message).
     InvalidPose(String),
-    /// The depth fit scores the pose above `reject_above` (metres).
+    /// The depth fit scores the pose above `reject_above` (metres): the measured depth
+    /// contradicts it. `Detection::rejected` holds the refused pose and its confidence.
     RejectedByDepthFit {
         /// The best fit's score: mean truncated distance plus the free-space term, metres.
         score: f64,

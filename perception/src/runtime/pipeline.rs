@@ -72,6 +72,29 @@ pub struct Detection {
     pub mask_pixels: usize,
     /// The pose, or why the object was not found.
     pub result: std::result::Result<FoundPose, NotFound>,
+    /// When the depth fit refused the object (`result` is [`NotFound::RejectedByDepthFit`]):
+    /// what it refused, as it would have been found (the fitted pose with the networks'
+    /// confidence as its score, the networks' poses, the fit's score); `None` otherwise.
+    pub rejected: Option<FoundPose>,
+}
+
+impl Detection {
+    /// The networks' poses of a found object or of one the depth fit refused; `None` when the
+    /// networks gave no pose (no mask, no depth, not a pose).
+    pub fn estimated(&self) -> Option<&FoundPose> {
+        self.result.as_ref().ok().or(self.rejected.as_ref())
+    }
+
+    /// The networks' confidence (at the most confident pixel) of a found or refused object.
+    pub fn confidence(&self) -> Option<f64> {
+        self.estimated().map(|f| f.pose.score)
+    }
+
+    /// The depth fit's score (metres, lower is better) of a found or refused object, when the
+    /// fit is on.
+    pub fn depth_fit_score(&self) -> Option<f64> {
+        self.estimated().and_then(|f| f.depth_fit_score)
+    }
 }
 
 /// What [`PoseEstimator`] makes of one frame: one detection per object and the stage times.
@@ -482,16 +505,20 @@ impl PoseEstimator {
         candidates
             .into_iter()
             .map(|c| {
-                let result = c.prepared.and_then(|prepared| {
-                    let track = std::mem::take(&mut tracks[row]);
-                    row += 1;
-                    found_pose(c.obj_id, prepared.input, track, reject_above)
-                });
+                let (result, rejected) = match c.prepared {
+                    Ok(prepared) => {
+                        let track = std::mem::take(&mut tracks[row]);
+                        row += 1;
+                        found_pose(c.obj_id, prepared.input, track, reject_above)
+                    }
+                    Err(reason) => (Err(reason), None),
+                };
                 Detection {
                     obj_id: c.obj_id,
                     name: c.name,
                     mask_pixels: c.mask_pixels,
                     result,
+                    rejected,
                 }
             })
             .collect()
@@ -518,33 +545,39 @@ fn most_confident_poses(out: &Outputs, b: usize, n: usize) -> Vec<Track> {
         .collect()
 }
 
-/// One batched object's outcome: the depth fit's rejection first, then a pose from every
-/// network stage, then `ObjectPose`'s checks of the final pose.
+/// One batched object's outcome: a pose from every network stage, `ObjectPose`'s checks of
+/// the final pose, then the depth fit's verdict: a score above `reject_above` (or not a
+/// number) refuses the pose, which comes back beside the reason.
 fn found_pose(
     obj_id: u32,
     input: ObjectInput,
     track: Track,
     reject_above: Option<f64>,
-) -> std::result::Result<FoundPose, NotFound> {
+) -> (std::result::Result<FoundPose, NotFound>, Option<FoundPose>) {
     let fit = track.fit;
-    if let Some((f, limit)) = fit.zip(reject_above).filter(|(f, limit)| f.score > *limit) {
-        return Err(NotFound::RejectedByDepthFit {
-            score: f.score,
-            limit,
-        });
-    }
     let (Some((first, score)), Some((last, _))) = (track.per_pixel, track.current) else {
-        return Err(NotFound::NotAPose);
+        return (Err(NotFound::NotAPose), None);
     };
-    ObjectPose::new(obj_id, fit.map_or(last, |f| f.pose), score)
-        .map(|pose| FoundPose {
+    let found = match ObjectPose::new(obj_id, fit.map_or(last, |f| f.pose), score) {
+        Ok(pose) => FoundPose {
             pose,
             per_pixel: first,
             iterations: track.iterations,
             depth_fit_score: fit.map(|f| f.score),
             input,
-        })
-        .map_err(|e| NotFound::InvalidPose(e.to_string()))
+        },
+        Err(e) => return (Err(NotFound::InvalidPose(e.to_string())), None),
+    };
+    match fit.zip(reject_above) {
+        Some((f, limit)) if f.score.is_nan() || f.score > limit => (
+            Err(NotFound::RejectedByDepthFit {
+                score: f.score,
+                limit,
+            }),
+            Some(found),
+        ),
+        _ => (Ok(found), None),
+    }
 }
 
 /// A pose from a (w, x, y, z) quaternion and a translation; `None` when not finite.

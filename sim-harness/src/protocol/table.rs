@@ -329,7 +329,8 @@ impl<'m> SimTable<'m> {
                 .map(|found| WorldObjectPose {
                     obj_id: found.pose.obj_id,
                     pose: self.world_from_camera * found.pose.pose,
-                    score: found.depth_fit_score.unwrap_or(found.pose.score),
+                    // The networks' confidence: what a pick's feedback reports.
+                    score: found.pose.score,
                 })
                 .collect(),
         })
