@@ -11,7 +11,9 @@ use image::{Rgb, RgbImage};
 use nalgebra::Point3;
 use perception::bop::CameraInfo;
 use perception::raster;
-use perception::runtime::{DepthFitConfig, Detection, PoseEstimator, RuntimeConfig};
+use perception::runtime::{
+    DepthFitConfig, Detection, PoseEstimator, RegionConfig, RuntimeConfig,
+};
 use serde_json::json;
 
 /// Flags shared by the perception subcommands.
@@ -46,6 +48,10 @@ pub struct RuntimeArgs {
     #[arg(long = "depth-fit", overrides_with = "depth_fit")]
     #[serde(skip)]
     pub depth_fit_flag: bool,
+    /// Masks from the depth's regions: the large planes removed, depth-continuous regions,
+    /// each given to the object whose network labels it holds (RegionConfig's defaults).
+    #[arg(long)]
+    pub regions: bool,
 }
 
 impl RuntimeArgs {
@@ -56,6 +62,7 @@ impl RuntimeArgs {
             min_mask_pixels: self.min_mask_pixels,
             refine_iterations: self.refine_iterations,
             depth_fit: self.depth_fit.then(DepthFitConfig::default),
+            regions: self.regions.then(RegionConfig::default),
         }
     }
 

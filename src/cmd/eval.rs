@@ -88,6 +88,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scenes = SceneCache::default();
     let mut excluded = 0;
     let mut rejected = 0;
+    // Objects reported found that the image does not show at all (no annotated instance).
+    let mut false_detections = 0;
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
@@ -107,6 +109,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .detections
             .iter()
             .filter(|d| d.rejected.is_some())
+            .count();
+        let shown = |id: u32| scene.gt.get(&im_id).is_some_and(|g| g.iter().any(|g| g.obj_id == id));
+        false_detections += estimate
+            .detections
+            .iter()
+            .filter(|d| d.result.is_ok() && !shown(d.obj_id))
             .count();
         for (obj_id, found) in scores.process(&gt, &estimate, &frame)? {
             results.push(BopResult {
@@ -136,11 +144,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.runtime.depth_fit {
         println!("The depth fit refused {rejected} estimated objects (score above reject_above).");
     }
+    println!(
+        "False detections (found, not in the image): {false_detections} in {} images, {:.2} per image.",
+        images.len(),
+        false_detections as f64 / images.len().max(1) as f64
+    );
     print_timing(&timing);
     let mut report = json!({
         "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
         "min_visib_fract": args.min_visib_fract, "excluded": excluded,
         "per_pixel": pp, "iterative": it, "timing_s": timing,
+        "false_detections": false_detections,
     });
     if let Some(f) = &fit {
         report["depth_fit"] = json!(f);

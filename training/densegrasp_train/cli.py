@@ -114,6 +114,10 @@ def parser() -> argparse.ArgumentParser:
         default=[],
         help="extra file to copy into the folder (learning curves)",
     )
+    x.add_argument(
+        "--meshes-licence",
+        help="licence of the meshes the data was rendered from, for the manifest's provenance",
+    )
 
     i = sub.add_parser("import-reference", help="reference DenseFusion .pth → checkpoint")
     i.add_argument("--pose", type=Path, required=True, help="pose_model_*.pth")
@@ -240,6 +244,7 @@ def cmd_export(args) -> None:
         args.golden_split,
         metrics,
         args.include,
+        args.meshes_licence,
     )
     print(json.dumps(manifest["provenance"]["parity_max_abs"]))
 

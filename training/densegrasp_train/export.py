@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import onnxruntime as ort
 import torch
+import yaml
 from PIL import Image
 
 from .bop import BopDataset, open_dataset
@@ -151,6 +152,23 @@ def check_includes(extra_files: list[Path]) -> None:
             raise DataError(extra, "include", f"{Path(extra).name} is a file of the model folder")
 
 
+def synthesis_sources(root: Path, licence: str | None) -> dict:
+    """The object and distractor meshes a `densegrasp synth` dataset was rendered from, whether
+    it was randomized, and the meshes' licence."""
+    out: dict = {}
+    config = root / "synth_config.yaml"
+    if config.is_file():
+        synth = yaml.safe_load(config.read_text()) or {}
+        out["source_meshes"] = {
+            "objects": synth.get("objects"),
+            "distractors": synth.get("distractors", "builtin"),
+            "randomized": synth.get("randomization") is not None,
+        }
+    if licence:
+        out["meshes_licence"] = licence
+    return out
+
+
 def export_model(
     pose_checkpoint: Path,
     seg_checkpoint: Path | None,
@@ -159,8 +177,11 @@ def export_model(
     golden_split: str | None = None,
     metrics: dict | None = None,
     extra_files: list[Path] = (),
+    meshes_licence: str | None = None,
 ) -> dict:
-    """Writes the folder to OUT.tmp and renames it over OUT once complete and checked."""
+    """Writes the folder to OUT.tmp and renames it over OUT once complete and checked. The
+    provenance names the meshes the data was rendered from (the dataset's `synth_config.yaml`,
+    when it has one) and `meshes_licence`."""
     check_includes(extra_files)
     pipeline, state = load_pipeline(pose_checkpoint, seg_checkpoint, data_root)
     if pipeline.segmentation is None:
@@ -222,6 +243,7 @@ def export_model(
         "refine_iterations": pipeline.refine_iterations,
         "provenance": {
             "data": str(cfg.data.root),
+            **synthesis_sources(Path(str(cfg.data.root)), meshes_licence),
             "config": cfg.to_dict(),
             "preset": cfg.preset,
             "variant": cfg.model.variant,

@@ -366,7 +366,7 @@ def load_weights(
         path, position.get("step", 0), position.get("wall_time_s", 0.0), state.get("commit")
     )
     if mapped:
-        record["object_ids_mapped"] = dict(zip(theirs, ours))
+        record["object_ids_mapped"] = dict(zip(theirs, ours, strict=True))
     return [*state.get("lineage", []), record]
 
 

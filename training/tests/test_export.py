@@ -11,7 +11,12 @@ import yaml
 from PIL import Image
 
 from densegrasp_train.errors import DataError
-from densegrasp_train.export import MODEL_FOLDER_ENTRIES, check_includes, export_model
+from densegrasp_train.export import (
+    MODEL_FOLDER_ENTRIES,
+    check_includes,
+    export_model,
+    synthesis_sources,
+)
 from densegrasp_train.train import train
 
 
@@ -133,3 +138,16 @@ def test_export_refuses_a_missing_include_before_writing(tmp_path):
     with pytest.raises(DataError, match=r"curves\.csv.*include"):
         export_model(tmp_path / "pose.pt", None, out, extra_files=[tmp_path / "curves.csv"])
     assert not out.exists() and not (tmp_path / "model.tmp").exists()
+
+
+def test_provenance_names_the_meshes_a_synthesized_dataset_came_from(tmp_path):
+    assert synthesis_sources(tmp_path, None) == {}
+    (tmp_path / "synth_config.yaml").write_text(
+        "objects: {dir: /assets/ycb16k, unit: m, names: [], ids: [], masses: {}, "
+        "geometry_only: false}\ndistractors: builtin\nrandomization: {surfaces: {textured: 0.8}}\n"
+    )
+    sources = synthesis_sources(tmp_path, "CC BY 4.0")
+    assert sources["source_meshes"]["objects"]["dir"] == "/assets/ycb16k"
+    assert sources["source_meshes"]["distractors"] == "builtin"
+    assert sources["source_meshes"]["randomized"] is True
+    assert sources["meshes_licence"] == "CC BY 4.0"

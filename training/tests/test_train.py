@@ -134,7 +134,7 @@ def test_init_objects_in_order_maps_other_ids_by_position(tiny_config, tmp_path)
     fresh = torch.load(started, weights_only=False)
     for key, value in fresh["stage"]["model"].items():
         assert torch.equal(value, state["stage"]["model"][key]), key
-    assert fresh["lineage"][-1]["object_ids_mapped"] == dict(zip(theirs, ours))
+    assert fresh["lineage"][-1]["object_ids_mapped"] == dict(zip(theirs, ours, strict=True))
     # A different number of objects cannot be mapped.
     state["stage"]["objects"] = theirs[:-1]
     torch.save(state, tmp_path / "fewer.pt")

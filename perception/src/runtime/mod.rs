@@ -1,6 +1,7 @@
 //! DenseFusion on ONNX Runtime: load a model folder (docs/model-contract.md), check its
 //! tensors against the manifest, and run segmentation → per-object crops and points → one
-//! batched estimator call → K refinement iterations → optionally a fit to the observed depth.
+//! batched estimator call → K refinement iterations → optionally a fit to the observed depth;
+//! optionally the depth's regions in place of the network's masks (`regions`).
 
 mod depth_fit;
 mod library;
@@ -10,6 +11,7 @@ mod model;
 mod not_found;
 mod pipeline;
 mod preprocess;
+mod regions;
 
 pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel, DEFAULT_REJECT_ABOVE};
 pub use library::{find_onnxruntime, ORT_DYLIB_VAR};
@@ -17,3 +19,4 @@ pub use manifest::Manifest;
 pub use model::{DenseFusionModel, RuntimeConfig};
 pub use not_found::NotFound;
 pub use pipeline::{Detection, FoundPose, FrameEstimate, PoseEstimator, StageTimings};
+pub use regions::{refine_labels, RegionConfig};

@@ -12,6 +12,7 @@ use ort::value::{Outlet, Tensor, TensorElementType, ValueType};
 use serde::Deserialize;
 
 use crate::runtime::depth_fit::DepthFitConfig;
+use crate::runtime::regions::RegionConfig;
 use crate::runtime::library::environment;
 use crate::runtime::manifest::Manifest;
 use densegrasp_core::{DataError, Result};
@@ -33,6 +34,9 @@ pub struct RuntimeConfig {
     /// stand. `None` in `RuntimeConfig::default()`, the networks alone; the CLI's perception
     /// commands and the shipped protocol config turn it on.
     pub depth_fit: Option<DepthFitConfig>,
+    /// Replaces each segmented object's mask by the depth region its labels vote for (planes
+    /// removed, depth-continuous regions; `RegionConfig`); `None`: the network's masks.
+    pub regions: Option<RegionConfig>,
 }
 
 impl Default for RuntimeConfig {
@@ -43,6 +47,7 @@ impl Default for RuntimeConfig {
             min_mask_pixels: 50,
             refine_iterations: None,
             depth_fit: None,
+            regions: None,
         }
     }
 }

@@ -14,6 +14,7 @@ use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
 use crate::runtime::not_found::NotFound;
+use crate::runtime::regions::refine_labels;
 use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
@@ -221,7 +222,11 @@ impl PoseEstimator {
     /// Segments the frame and estimates the pose of every manifest object it finds.
     pub fn estimate(&mut self, frame: &RgbdFrame) -> Result<FrameEstimate> {
         let start = Instant::now();
-        let labels = self.segment(frame)?;
+        let mut labels = self.segment(frame)?;
+        if let Some(regions) = &self.config.regions {
+            let classes = self.model.manifest.objects.len();
+            labels = refine_labels(frame, &labels, classes, regions);
+        }
         let width = frame.width() as usize;
         let masks: Vec<ObjectMask> = self
             .model
