@@ -17,6 +17,16 @@ candidates:
   lift_height: 0.1
   # Free space per side between finger and object on arrival.
   opening_clearance: 0.01
+  # Closing axes across the body's local direction at the grasp positions above, tried only
+  # after every whole-object tier fails: a curved object's box measures its arc, not its body.
+  local_sections:
+    enabled: true
+    # Slab of surface around each position, fraction of the object's length (half-thickness).
+    slab_half_width: 0.1
+    # Only where the object is this many times longer than the section is wide.
+    min_elongation: 2.0
+    # Spacing of the area-weighted surface grid the sections are cut from, metres.
+    sample_spacing: 0.002
 checks:
   friction_mu: 0.5
   # Soft-finger torsional friction: moment per newton of normal force (m).

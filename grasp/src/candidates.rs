@@ -1,5 +1,6 @@
 //! Grasp candidates around the closing axes: approach directions across each closing
-//! axis (side to top-down to side), offsets along the long axis, depths, hand flips.
+//! axis (side to top-down to side), offsets along the long axis, depths, hand flips; for a
+//! local section's closing axis the same around the section's centroid.
 
 use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector3};
 
@@ -7,6 +8,7 @@ use crate::closing::{any_perpendicular, ClosingTier};
 use crate::config::CandidateConfig;
 use crate::model::PreparedModel;
 use crate::obb::range;
+use crate::sections::{Section, SectionAxis};
 
 /// One grasp to check: where the pads' midpoint goes and how the hand is turned.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,7 +16,8 @@ pub struct Candidate {
     /// Number of the candidate within its object's [`PlanReport`](crate::PlanReport), in
     /// generation order across the tiers; equal scores rank the lower id first.
     pub id: usize,
-    /// Index of the closing tier (0 = the paper's narrowest axis).
+    /// Index of the closing tier: the whole-object tiers first (0 = the paper's narrowest
+    /// axis), then the local-section tiers (narrowest across the body, then across that).
     pub tier: usize,
     /// World direction from the first finger to the second.
     pub closing: Unit<Vector3<f64>>,
@@ -129,6 +132,57 @@ pub fn tier_candidates(
                     } else {
                         &[1.0]
                     };
+                    for &sign in flips {
+                        out.push(Candidate {
+                            id: first_id + out.len(),
+                            tier: tier_index,
+                            closing: Unit::new_unchecked(closing.into_inner() * sign),
+                            approach,
+                            centre,
+                            extent: c_hi - c_lo,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// All candidates of one local-section tier, numbered from `first_id`: per section the
+/// closing directions of `axis`, approach directions across each, depths and flips. The
+/// centre lies at the section's centroid along the body and midway across the section's
+/// samples along the closing axis and the approach (less the depth), so the open fingers
+/// clear both sides; `extent` is the section's width along the closing axis.
+pub fn section_candidates(
+    pose: &Isometry3<f64>,
+    tier_index: usize,
+    sections: &[Section],
+    axis: SectionAxis,
+    config: &CandidateConfig,
+    first_id: usize,
+) -> Vec<Candidate> {
+    let to_model = pose.rotation.inverse();
+    let flips: &[f64] = if config.hand_flips {
+        &[1.0, -1.0]
+    } else {
+        &[1.0]
+    };
+    let mut out = Vec::new();
+    for section in sections {
+        for closing_model in section.directions(axis, &pose.rotation, config.roll_steps) {
+            let closing = Unit::new_normalize(pose.rotation * closing_model);
+            let closing_model = closing_model.normalize();
+            let (c_lo, c_hi) = section.range_along(&closing_model);
+            let across = 0.5 * (c_lo + c_hi) - section.centroid.coords.dot(&closing_model);
+            for approach in approach_directions(&closing, config.approach_steps) {
+                let approach_model = to_model * approach.into_inner();
+                let (a_lo, a_hi) = section.range_along(&approach_model);
+                let mid = 0.5 * (a_lo + a_hi) - section.centroid.coords.dot(&approach_model);
+                for &depth in &config.depth_offsets {
+                    let centre_model =
+                        section.centroid + closing_model * across + approach_model * (mid - depth);
+                    let centre = pose * centre_model;
                     for &sign in flips {
                         out.push(Candidate {
                             id: first_id + out.len(),

@@ -3,9 +3,10 @@
 //! The oriented bounding box is the model's (see `obb`) in the estimated pose. Its axes, narrowest
 //! first, are the closing-axis tiers; for an object symmetric about an axis, every
 //! direction across that axis is equally narrow and forms the first tier, the axis itself
-//! the last. The planner tries a tier only when all narrower tiers failed.
+//! the last. The planner tries a tier only when all narrower tiers failed, and the local
+//! sections of a long object (`sections`) only when all of these did.
 
-use nalgebra::{Isometry3, Unit, Vector3};
+use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
 use crate::model::PreparedModel;
 
@@ -30,21 +31,7 @@ pub fn closing_tiers(
     let to_world = |d: Vector3<f64>| Unit::new_normalize(pose.rotation * d);
     match model.symmetry_axis {
         Some(axis) => {
-            let axis_world = pose.rotation * axis.into_inner();
-            // Start the roll at the most horizontal direction across the axis, so that the
-            // first sample is the one a table grasp wants.
-            let first_world = axis_world
-                .cross(&Vector3::z())
-                .try_normalize(1e-9)
-                .unwrap_or_else(|| any_perpendicular(&axis_world));
-            let first = pose.rotation.inverse() * first_world;
-            let second = axis.cross(&first);
-            let directions: Vec<Vector3<f64>> = (0..roll_steps)
-                .map(|k| {
-                    let phi = std::f64::consts::PI * k as f64 / roll_steps as f64;
-                    first * phi.cos() + second * phi.sin()
-                })
-                .collect();
+            let directions = rolls_across(&axis, &pose.rotation, roll_steps);
             let across = directions.iter().map(width).fold(0.0, f64::max);
             vec![
                 ClosingTier {
@@ -69,6 +56,29 @@ pub fn closing_tiers(
             tiers
         }
     }
+}
+
+/// `steps` directions across `axis` (model frame) over half a turn, starting at the most
+/// horizontal one once `rotation` (model to world) turns them, so that the first sample is
+/// the one a table grasp wants.
+pub fn rolls_across(
+    axis: &Unit<Vector3<f64>>,
+    rotation: &UnitQuaternion<f64>,
+    steps: usize,
+) -> Vec<Vector3<f64>> {
+    let axis_world = rotation * axis.into_inner();
+    let first_world = axis_world
+        .cross(&Vector3::z())
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| any_perpendicular(&axis_world));
+    let first = rotation.inverse() * first_world;
+    let second = axis.cross(&first);
+    (0..steps)
+        .map(|k| {
+            let phi = std::f64::consts::PI * k as f64 / steps as f64;
+            first * phi.cos() + second * phi.sin()
+        })
+        .collect()
 }
 
 /// A unit vector perpendicular to `v` (v non-zero).

@@ -47,6 +47,31 @@ pub struct CandidateConfig {
     pub lift_height: f64,
     /// Free space on each side between a finger and the object when the hand arrives, metres.
     pub opening_clearance: f64,
+    /// Closing axes read off the body's local cross-sections, tried after the whole-object
+    /// tiers.
+    pub local_sections: SectionConfig,
+}
+
+/// Closing axes across the local direction of a long object's body, at the grasp positions
+/// along its long axis (`long_axis_offsets`, the centre of mass): a curved object's whole box
+/// measures its arc, not its body, so every box axis can be too wide or have a finger under
+/// the object. Tried only after all whole-object tiers fail, so the paper's rule stays first.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SectionConfig {
+    /// Offer the section tiers at all.
+    pub enabled: bool,
+    /// Half-thickness of the slab of surface around each grasp position, as a fraction of the
+    /// object's length: thick enough that its slices give the body's direction, thin enough
+    /// that the body is straight within it (and about a finger pad wide).
+    pub slab_half_width: f64,
+    /// A section counts only where the object is at least this many times longer than the
+    /// section's wider side: a squat object has no body direction to read.
+    pub min_elongation: f64,
+    /// Spacing of the surface points the sections are cut from, metres: each triangle is cut
+    /// into a regular grid this fine, its cells weighted by area, so that neither a scan's
+    /// uneven vertex density nor random sampling pulls the centroids and the tangent.
+    pub sample_spacing: f64,
 }
 
 /// Tolerances of the checks and the physics of the contacts.
@@ -143,6 +168,18 @@ impl Default for CandidateConfig {
             standoff: 0.08,
             lift_height: 0.10,
             opening_clearance: 0.01,
+            local_sections: SectionConfig::default(),
+        }
+    }
+}
+
+impl Default for SectionConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            slab_half_width: 0.1,
+            min_elongation: 2.0,
+            sample_spacing: 0.002,
         }
     }
 }
@@ -224,6 +261,15 @@ impl Validate for PlannerConfig {
         non_negative("candidates.standoff", c.standoff)?;
         non_negative("candidates.lift_height", c.lift_height)?;
         non_negative("candidates.opening_clearance", c.opening_clearance)?;
+        let l = &c.local_sections;
+        if !(l.slab_half_width > 0.0 && l.slab_half_width <= 0.5) {
+            return Err(FieldError::new(
+                "candidates.local_sections.slab_half_width",
+                format!("{} is outside (0, 0.5]", l.slab_half_width),
+            ));
+        }
+        positive("candidates.local_sections.min_elongation", l.min_elongation)?;
+        positive("candidates.local_sections.sample_spacing", l.sample_spacing)?;
         non_negative("checks.friction_mu", k.friction_mu)?;
         non_negative("checks.torsional_friction", k.torsional_friction)?;
         positive("checks.grip_safety_factor", k.grip_safety_factor)?;
@@ -308,6 +354,16 @@ mod tests {
         let err = load_yaml::<PlannerConfig>(&path).unwrap_err().to_string();
         assert!(
             err.contains("checks.friction_mu") && err.contains("planner.yaml"),
+            "{err}"
+        );
+        std::fs::write(
+            &path,
+            "candidates:\n  local_sections:\n    slab_half_width: 0.7\n",
+        )
+        .unwrap();
+        let err = load_yaml::<PlannerConfig>(&path).unwrap_err().to_string();
+        assert!(
+            err.contains("candidates.local_sections.slab_half_width"),
             "{err}"
         );
         std::fs::write(&path, "checks:\n  frictoin_mu: 0.2\n").unwrap();

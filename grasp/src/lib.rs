@@ -24,11 +24,14 @@ mod plan;
 mod planner;
 mod reach;
 mod scene;
+mod sections;
 mod support;
 mod world_pose;
 
 pub use candidates::Candidate;
-pub use config::{CandidateConfig, CheckConfig, PlannerConfig, ReachConfig, ScoreConfig};
+pub use config::{
+    CandidateConfig, CheckConfig, PlannerConfig, ReachConfig, ScoreConfig, SectionConfig,
+};
 pub use contacts::{find_contacts, ContactPair};
 pub use error::{GraspError, Result};
 pub use force_closure::{Contact, Friction};

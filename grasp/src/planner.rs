@@ -1,5 +1,6 @@
-//! The grasp planner: for one target, the paper's closing-axis tiers, candidates, hand
-//! checks, then force closure and whole-body reach for the best of them.
+//! The grasp planner: for one target, the paper's closing-axis tiers (then the local-section
+//! tiers of a long object), candidates, hand checks, then force closure and whole-body reach
+//! for the best of them.
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
@@ -11,7 +12,7 @@ use parry3d_f64::shape::{Cuboid, SharedShape};
 use rayon::prelude::*;
 use robot_model::{Gripper, RobotModel};
 
-use crate::candidates::{tier_candidates, Candidate};
+use crate::candidates::{section_candidates, tier_candidates, Candidate};
 use crate::closing::closing_tiers;
 use crate::config::PlannerConfig;
 use crate::contacts::{find_contacts, ContactPair};
@@ -24,14 +25,17 @@ use crate::obstacles::{HandPart, Include, ObstacleKind, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::scene::PlanningScene;
+use crate::sections::{local_sections, Section, SectionAxis};
 use crate::support::settle_on_table;
 use crate::world_pose::WorldObjectPose;
 
-/// Plans grasps of known objects for the HSR-B: the models prepared by id, the hand
-/// sampled and whole-body reach set up once, borrowing the robot model and gripper.
+/// Plans grasps of known objects for the HSR-B: the models prepared by id (with their local
+/// sections), the hand sampled and whole-body reach set up once, borrowing the robot model
+/// and gripper.
 pub struct GraspPlanner<'m> {
     config: PlannerConfig,
     models: BTreeMap<u32, PreparedModel>,
+    sections: BTreeMap<u32, Vec<Section>>,
     hand: HandModel<'m>,
     reach: HsrReach<'m>,
 }
@@ -64,6 +68,8 @@ type PlacedModel<'a> = (u32, &'a PreparedModel, Isometry3<f64>);
 /// Everything about one target that every candidate check reads.
 struct TargetContext<'a> {
     model: &'a PreparedModel,
+    /// The model's local sections (model frame), for the tiers after the whole-object ones.
+    sections: &'a [Section],
     pose: Isometry3<f64>,
     obstacles: SceneObstacles<'a>,
 }
@@ -82,9 +88,12 @@ impl<'m> GraspPlanner<'m> {
         let hand = HandModel::new(gripper)?;
         let reach = HsrReach::new(robot, &config.reach)?;
         let mut prepared = BTreeMap::new();
+        let mut sections = BTreeMap::new();
         for model in models {
             let id = model.id;
-            if prepared.insert(id, PreparedModel::new(model)?).is_some() {
+            let model = PreparedModel::new(model)?;
+            sections.insert(id, local_sections(&model, &config.candidates));
+            if prepared.insert(id, model).is_some() {
                 return Err(GraspError::invalid(
                     "models",
                     format!("object id {id} appears twice"),
@@ -94,6 +103,7 @@ impl<'m> GraspPlanner<'m> {
         Ok(Self {
             config,
             models: prepared,
+            sections,
             hand,
             reach,
         })
@@ -167,7 +177,7 @@ impl<'m> GraspPlanner<'m> {
     /// What the hand checks read: the target and the obstacles near it (table, other
     /// objects' hulls, the observed points the hand can meet).
     fn target_context<'s>(
-        &self,
+        &'s self,
         table: &Table,
         model: &'s PreparedModel,
         pose: Isometry3<f64>,
@@ -177,6 +187,10 @@ impl<'m> GraspPlanner<'m> {
         let near_cloud = self.near_target(cloud, model, &pose);
         TargetContext {
             model,
+            sections: self
+                .sections
+                .get(&model.model.id)
+                .map_or(&[], Vec::as_slice),
             pose,
             obstacles: SceneObstacles::new(
                 table.cuboid(),
@@ -212,7 +226,8 @@ impl<'m> GraspPlanner<'m> {
     }
 
     /// The closing-axis tiers in order: a tier too wide for the hand is rejected whole,
-    /// the others planned until one yields a plan.
+    /// the others planned until one yields a plan; then, if none did, the local-section
+    /// tiers, whose candidates too wide for the hand are rejected one by one.
     fn plan_tiers(
         &self,
         ctx: &TargetContext,
@@ -243,7 +258,30 @@ impl<'m> GraspPlanner<'m> {
             }
             self.plan_tier(ctx, candidates, scene, reach_env, report);
             if !report.plans.is_empty() {
-                break;
+                return;
+            }
+        }
+        for (k, axis) in SectionAxis::ALL.into_iter().enumerate() {
+            let (fits, too_wide): (Vec<_>, Vec<_>) = section_candidates(
+                &ctx.pose,
+                tiers.len() + k,
+                ctx.sections,
+                axis,
+                &self.config.candidates,
+                report.candidates(),
+            )
+            .into_iter()
+            .partition(|c| c.extent + 2.0 * clearance <= max_opening);
+            for candidate in too_wide {
+                let reason = RejectReason::TooWide {
+                    extent: candidate.extent,
+                    max_opening,
+                };
+                report.rejected.push(Rejection { candidate, reason });
+            }
+            self.plan_tier(ctx, fits, scene, reach_env, report);
+            if !report.plans.is_empty() {
+                return;
             }
         }
     }
