@@ -211,7 +211,7 @@ fn randomized_synthesis_is_deterministic_in_its_seed() {
     let plain = files(&write(&plain, &tmp.path().join("d")).unwrap());
     assert!(rgb(&a).iter().zip(&rgb(&plain)).all(|(x, y)| x != y));
 
-    let dataset = BopDataset::open(&tmp.path().join("a")).unwrap();
+    let dataset = BopDataset::open(tmp.path().join("a")).unwrap();
     let cameras = config.cameras();
     assert_eq!(cameras.len(), 2);
     let mut used = std::collections::BTreeSet::new();

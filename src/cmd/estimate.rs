@@ -11,9 +11,7 @@ use image::{Rgb, RgbImage};
 use nalgebra::Point3;
 use perception::bop::CameraInfo;
 use perception::raster;
-use perception::runtime::{
-    DepthFitConfig, Detection, PoseEstimator, RegionConfig, RuntimeConfig,
-};
+use perception::runtime::{DepthFitConfig, Detection, PoseEstimator, RegionConfig, RuntimeConfig};
 use serde_json::json;
 
 /// Flags shared by the perception subcommands.

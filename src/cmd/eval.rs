@@ -110,7 +110,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .iter()
             .filter(|d| d.rejected.is_some())
             .count();
-        let shown = |id: u32| scene.gt.get(&im_id).is_some_and(|g| g.iter().any(|g| g.obj_id == id));
+        let shown = |id: u32| {
+            scene
+                .gt
+                .get(&im_id)
+                .is_some_and(|g| g.iter().any(|g| g.obj_id == id))
+        };
         false_detections += estimate
             .detections
             .iter()

@@ -12,9 +12,9 @@ use ort::value::{Outlet, Tensor, TensorElementType, ValueType};
 use serde::Deserialize;
 
 use crate::runtime::depth_fit::DepthFitConfig;
-use crate::runtime::regions::RegionConfig;
 use crate::runtime::library::environment;
 use crate::runtime::manifest::Manifest;
+use crate::runtime::regions::RegionConfig;
 use densegrasp_core::{DataError, Result};
 
 /// Runtime settings (the `runtime` section of the perception config).

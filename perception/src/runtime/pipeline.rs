@@ -14,10 +14,10 @@ use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
 use crate::runtime::not_found::NotFound;
-use crate::runtime::regions::refine_labels;
 use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
+use crate::runtime::regions::refine_labels;
 use densegrasp_core::config::Validate;
 use densegrasp_core::RgbdFrame;
 use densegrasp_core::{quaternion_from_wxyz, ObjectPose};

@@ -72,7 +72,10 @@ impl Validate for RegionConfig {
             ("min_vote_share", self.min_vote_share),
         ] {
             if !(0.0..=1.0).contains(&v) {
-                return Err(FieldError::new(field, format!("must lie in [0, 1], got {v}")));
+                return Err(FieldError::new(
+                    field,
+                    format!("must lie in [0, 1], got {v}"),
+                ));
             }
         }
         if !(self.depth_gap_per_m.is_finite() && self.depth_gap_per_m >= 0.0) {
@@ -159,7 +162,14 @@ pub fn refine_labels(
             }
             // Several objects in one region (touching at the same depth): each pixel goes to
             // the class of the nearest of their labels inside the region.
-            many => split_region(&mut out, &region, r as u32, labels, many, frame.width() as usize),
+            many => split_region(
+                &mut out,
+                &region,
+                r as u32,
+                labels,
+                many,
+                frame.width() as usize,
+            ),
         }
     }
     out
@@ -193,7 +203,9 @@ fn remove_planes(
     let measured = free.iter().filter(|f| **f).count();
     for _ in 0..config.planes {
         let sample: Vec<Point3<f64>> = (0..points.len())
-            .filter(|i| (i % width) % step == 0 && (i / width) % step == 0 && free[*i])
+            .filter(|i| {
+                (i % width).is_multiple_of(step) && (i / width).is_multiple_of(step) && free[*i]
+            })
             .filter_map(|i| points[i])
             .collect();
         if sample.len() < 3 {
@@ -381,7 +393,10 @@ mod tests {
             // Class 2 and 3 share a region: split at the nearest label, the boundary may
             // shift by the width of the unlabelled band (20 px of class 3's 60).
             let allowed = if class == 1 { 0 } else { size / 3 };
-            assert!(wrong <= allowed, "class {class}: {wrong} of {size} pixels wrong");
+            assert!(
+                wrong <= allowed,
+                "class {class}: {wrong} of {size} pixels wrong"
+            );
         }
     }
 
