@@ -34,8 +34,11 @@ pub struct RegionConfig {
     /// Regions smaller than this are ignored, pixels.
     pub min_region_pixels: usize,
     /// A class takes the region holding most of its labels when the region holds at least
-    /// this share of the class's labelled pixels that fall in any region.
+    /// this share of the class's labelled pixels that fall in any region…
     pub min_vote_share: f64,
+    /// …or when the class labels at least this share of the region's pixels (labels that
+    /// also bleed elsewhere do not keep an object from its own region).
+    pub min_region_purity: f64,
     /// …and at least this many of them.
     pub min_votes: usize,
     /// Seed of the RANSAC draws.
@@ -54,6 +57,7 @@ impl Default for RegionConfig {
             depth_gap_per_m: 0.02,
             min_region_pixels: 150,
             min_vote_share: 0.4,
+            min_region_purity: 0.5,
             min_votes: 30,
             seed: 1,
         }
@@ -70,6 +74,7 @@ impl Validate for RegionConfig {
         for (field, v) in [
             ("plane_min_share", self.plane_min_share),
             ("min_vote_share", self.min_vote_share),
+            ("min_region_purity", self.min_region_purity),
         ] {
             if !(0.0..=1.0).contains(&v) {
                 return Err(FieldError::new(
@@ -137,8 +142,9 @@ pub fn refine_labels(
                 .filter(|(r, _)| sizes[*r] >= config.min_region_pixels)
                 .map(|(r, v)| (r, v[c]))
                 .max_by_key(|&(r, n)| (n, std::cmp::Reverse(r)))?;
-            (n >= config.min_votes && n as f64 >= config.min_vote_share * total as f64)
-                .then_some(best)
+            let share = n as f64 >= config.min_vote_share * total as f64;
+            let purity = n as f64 >= config.min_region_purity * sizes[best] as f64;
+            (n >= config.min_votes && (share || purity)).then_some(best)
         })
         .collect();
     let mut out: Vec<u8> = labels
