@@ -86,3 +86,66 @@ fn gaussian_blur(image: &mut [f32], width: usize, sigma: f32) {
     pass(image, &mut tmp, true);
     pass(&tmp, image, false);
 }
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+
+    use super::*;
+
+    fn ramp() -> Vec<u8> {
+        (0..48).map(|i| (i * 5) as u8).collect()
+    }
+
+    #[test]
+    fn the_default_settings_leave_the_image_as_it_is() {
+        let mut rgb = ramp();
+        apply(
+            &ImageConfig::default(),
+            &mut rgb,
+            4,
+            &mut ChaCha8Rng::seed_from_u64(1),
+        );
+        assert_eq!(rgb, ramp());
+    }
+
+    #[test]
+    fn exposure_gamma_and_saturation_follow_their_formulas() {
+        // Exposure 2 and gamma 0.5: out = 255 · min(1, 2 c / 255)^0.5 on a grey pixel.
+        let config = ImageConfig {
+            exposure: [2.0, 2.0],
+            gamma: [0.5, 0.5],
+            ..ImageConfig::default()
+        };
+        let mut rgb = vec![40u8, 40, 40, 200, 200, 200];
+        apply(&config, &mut rgb, 2, &mut ChaCha8Rng::seed_from_u64(1));
+        let want = (255.0 * (80.0f64 / 255.0).sqrt()).round() as u8;
+        assert_eq!(rgb, vec![want, want, want, 255, 255, 255]);
+        // Saturation 0: every pixel becomes its luminance.
+        let config = ImageConfig {
+            saturation: [0.0, 0.0],
+            ..ImageConfig::default()
+        };
+        let mut rgb = vec![255u8, 0, 0];
+        apply(&config, &mut rgb, 1, &mut ChaCha8Rng::seed_from_u64(1));
+        let grey = (0.299f64 * 255.0).round() as u8;
+        assert_eq!(rgb, vec![grey, grey, grey]);
+    }
+
+    #[test]
+    fn blur_keeps_a_flat_image_and_spreads_an_edge() {
+        let config = ImageConfig {
+            blur_sigma_px: [1.0, 1.0],
+            ..ImageConfig::default()
+        };
+        let mut flat = vec![90u8; 3 * 16];
+        apply(&config, &mut flat, 4, &mut ChaCha8Rng::seed_from_u64(1));
+        assert!(flat.iter().all(|&c| c == 90));
+        // A vertical edge 0 | 255 between columns 3 and 4 of an 8-wide row.
+        let mut edge: Vec<u8> = (0..8)
+            .flat_map(|x| [if x < 4 { 0 } else { 255 }; 3])
+            .collect();
+        apply(&config, &mut edge, 8, &mut ChaCha8Rng::seed_from_u64(1));
+        assert!(edge[3 * 3] > 0 && edge[3 * 4] < 255 && edge[0] < 5 && edge[3 * 7] > 250);
+    }
+}

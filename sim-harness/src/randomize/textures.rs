@@ -136,3 +136,50 @@ pub fn planar_uvs(positions: &[Point3<f64>], axes: [usize; 2], tile: f64) -> Vec
         .map(|p| [(p[axes[0]] / tile) as f32, (p[axes[1]] / tile) as f32])
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+
+    use super::*;
+
+    #[test]
+    fn procedural_textures_follow_their_seed_and_tile() {
+        let make = |seed| procedural(&mut ChaCha8Rng::seed_from_u64(seed));
+        assert_eq!(make(3), make(3));
+        assert_ne!(make(3), make(4));
+        let t = make(5);
+        assert_eq!(t.rgb.len(), (3 * SIZE * SIZE) as usize);
+        // UVs one repeat apart sample the same colour: the patterns tile.
+        let (a, b) = (t.sample(0.3, 0.7), t.sample(1.3, -0.3));
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-3),
+            "{a:?} {b:?}"
+        );
+    }
+
+    #[test]
+    fn photos_load_by_name_and_an_empty_folder_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let err = load_photos(dir.path(), "randomization.surfaces.photos")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("randomization.surfaces.photos"), "{err}");
+        for (name, rgb) in [("b.png", [0u8, 0, 255]), ("a.png", [255, 0, 0])] {
+            image::RgbImage::from_pixel(4, 2, image::Rgb(rgb))
+                .save(dir.path().join(name))
+                .unwrap();
+        }
+        std::fs::write(dir.path().join("notes.txt"), "not an image").unwrap();
+        let photos = load_photos(dir.path(), "photos").unwrap();
+        assert_eq!(photos.len(), 2);
+        assert_eq!((photos[0].width, photos[0].height), (4, 2));
+        assert_eq!(&photos[0].rgb[..3], &[255, 0, 0], "a.png first");
+    }
+
+    #[test]
+    fn planar_uvs_repeat_once_per_tile() {
+        let p = [Point3::new(0.5, 0.25, 9.0), Point3::new(-1.0, 2.0, 0.0)];
+        assert_eq!(planar_uvs(&p, [0, 1], 0.5), vec![[1.0, 0.5], [-2.0, 4.0]]);
+    }
+}
