@@ -81,7 +81,8 @@ pub struct Args {
     /// Camera in BOP camera.json form: fx, fy, cx, cy, width, height, depth_scale.
     #[arg(long)]
     pub camera: PathBuf,
-    /// Folder of given masks `mask_OBJID.png` (non-zero inside) instead of segmentation.
+    /// Folder of given masks `mask_OBJID.png` (OBJID in six digits as BOP writes ids, e.g.
+    /// `mask_000005.png`; non-zero inside) instead of segmentation.
     #[arg(long)]
     pub masks: Option<PathBuf>,
     /// Output folder for poses.json, overlay.png and config.json.
