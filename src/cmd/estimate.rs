@@ -46,10 +46,19 @@ pub struct RuntimeArgs {
     #[arg(long = "depth-fit", overrides_with = "depth_fit")]
     #[serde(skip)]
     pub depth_fit_flag: bool,
-    /// Masks from the depth's regions: the large planes removed, depth-continuous regions,
-    /// each given to the object whose network labels it holds (RegionConfig's defaults).
-    #[arg(long)]
+    /// Keep the segmentation network's masks as they are. Without this flag each object's
+    /// mask becomes the depth region its network labels vote for: the large planes removed,
+    /// depth-continuous regions (RegionConfig's defaults).
+    #[arg(
+        long = "no-regions",
+        action = clap::ArgAction::SetFalse,
+        overrides_with = "regions_flag"
+    )]
     pub regions: bool,
+    /// Masks from the depth regions (the default; accepted for symmetry with --no-regions).
+    #[arg(long = "regions", overrides_with = "regions")]
+    #[serde(skip)]
+    pub regions_flag: bool,
 }
 
 impl RuntimeArgs {
