@@ -14,8 +14,8 @@ use serde_json::Value;
 /// the mustard bottle of frame 1; the segmentation network is the limit, with the true masks
 /// 80).
 const FLOOR_BELOW_2CM: f64 = 20.0;
-/// False detections (objects found that the image does not show) per image, at most
-/// (measured 0).
+/// False detections (objects found that the image does not show, or found with ADD-S ≥ 5 cm)
+/// per image, at most (measured 0.5: the soup can found on the cracker box).
 const MAX_FALSE_PER_IMAGE: f64 = 0.5;
 
 #[test]

@@ -88,7 +88,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scenes = SceneCache::default();
     let mut excluded = 0;
     let mut rejected = 0;
-    // Objects reported found that the image does not show at all (no annotated instance).
+    // Objects reported found that the image does not show at all (no annotated instance), or
+    // found off the object (ADD-S ≥ MISPLACED_ADDS).
     let mut false_detections = 0;
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
@@ -121,7 +122,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .iter()
             .filter(|d| d.result.is_ok() && !shown(d.obj_id))
             .count();
-        for (obj_id, found) in scores.process(&gt, &estimate, &frame)? {
+        let (found_poses, misplaced) = scores.process(&gt, &estimate, &frame)?;
+        false_detections += misplaced;
+        for (obj_id, found) in found_poses {
             results.push(BopResult {
                 scene_id,
                 im_id,
@@ -150,7 +153,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("The depth fit refused {rejected} estimated objects (score above reject_above).");
     }
     println!(
-        "False detections (found, not in the image): {false_detections} in {} images, {:.2} per image.",
+        "False detections (found, not in the image or ADD-S >= 5 cm): {false_detections} in {} images, {:.2} per image.",
         images.len(),
         false_detections as f64 / images.len().max(1) as f64
     );
@@ -197,6 +200,10 @@ fn gt_masks(
     Ok(given)
 }
 
+/// A found pose this far from the truth (ADD-S, metres) is off the object: a false detection
+/// as much as one of an object the image does not show.
+const MISPLACED_ADDS: f64 = 0.05;
+
 /// The three columns of the paper's table for the networks: the per-pixel pose, the refined
 /// one, and (unless `--no-depth-fit`) the fitted one.
 struct NetworkScores {
@@ -225,9 +232,10 @@ impl NetworkScores {
         targets: &[(usize, &GtInstance)],
         estimate: &FrameEstimate,
         frame: &RgbdFrame,
-    ) -> anyhow::Result<Vec<(u32, ObjectPose)>> {
+    ) -> anyhow::Result<(Vec<(u32, ObjectPose)>, usize)> {
         let mut used = Vec::new();
         let mut found_poses = Vec::new();
+        let mut misplaced = 0;
         for (_, g) in targets {
             let detection = estimate
                 .detections
@@ -252,9 +260,12 @@ impl NetworkScores {
             if let Some(fitted) = &mut self.fitted {
                 fitted.process(g.obj_id, &g.pose, found.map(|f| &f.pose.pose), occlusion)?;
             }
+            if let (Some(f), Some(o)) = (found, self.per_pixel.object(g.obj_id)) {
+                misplaced += usize::from(o.points.adds(&f.pose.pose, &g.pose) >= MISPLACED_ADDS);
+            }
             found_poses.extend(found.map(|f| (g.obj_id, f.pose)));
         }
-        Ok(found_poses)
+        Ok((found_poses, misplaced))
     }
 }
 
