@@ -35,6 +35,25 @@ fn models(root: &Path) -> PathBuf {
     root.join("ok")
 }
 
+fn densegrasp() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+}
+
+/// Runs `command`, failing the test with its stderr unless it succeeds.
+fn succeeded(command: &mut Command) -> std::process::Output {
+    let out = command.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 fn patch(obj: u32, u: usize, v: usize) -> bool {
     match obj {
         1 => (10..22).contains(&u) && (10..20).contains(&v),
@@ -137,25 +156,19 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let json_path = dir.path().join("eval.json");
     let csv_path = dir.path().join("results.csv");
     let eval = |flags: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-            .args(["eval", "--data"])
-            .arg(&data)
-            .arg("--models")
-            .arg(&model_dir)
-            .arg("--json")
-            .arg(&json_path)
-            .arg("--results")
-            .arg(&csv_path)
-            .args(flags)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        let out = succeeded(
+            densegrasp()
+                .args(["eval", "--data"])
+                .arg(&data)
+                .arg("--models")
+                .arg(&model_dir)
+                .arg("--json")
+                .arg(&json_path)
+                .arg("--results")
+                .arg(&csv_path)
+                .args(flags),
         );
-        let report: Value =
-            serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+        let report = read_json(&json_path);
         let csv = std::fs::read_to_string(&csv_path).unwrap();
         (
             String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -230,24 +243,18 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
 
     // Every annotated instance scored: the hidden one counts as missed.
     let eval_all = |floor: &str| {
-        Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+        let mut command = densegrasp();
+        command
             .args(["eval", "--min-visib-fract", floor, "--data"])
             .arg(&data)
             .arg("--models")
             .arg(&model_dir)
             .arg("--json")
-            .arg(&json_path)
-            .output()
-            .unwrap()
+            .arg(&json_path);
+        command
     };
-    let out = eval_all("0");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    succeeded(&mut eval_all("0"));
+    let report = read_json(&json_path);
     let all = &report["iterative"]["all"];
     assert_eq!(
         (
@@ -258,7 +265,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
         (Some(3), Some(1), Some(0)),
         "{report}"
     );
-    let out = eval_all("1.5");
+    let out = eval_all("1.5").output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && stderr.contains("--min-visib-fract"),
@@ -269,27 +276,22 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let out_dir = dir.path().join("estimate");
     let scene_dir = data.join("test/000000");
     let estimate = |flags: &[&str]| -> Value {
-        let out = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-            .arg("estimate")
-            .arg("--rgb")
-            .arg(scene_dir.join("rgb/000000.png"))
-            .arg("--depth")
-            .arg(scene_dir.join("depth/000000.png"))
-            .arg("--camera")
-            .arg(data.join("camera.json"))
-            .arg("--models")
-            .arg(&model_dir)
-            .arg("--out")
-            .arg(&out_dir)
-            .args(flags)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        succeeded(
+            densegrasp()
+                .arg("estimate")
+                .arg("--rgb")
+                .arg(scene_dir.join("rgb/000000.png"))
+                .arg("--depth")
+                .arg(scene_dir.join("depth/000000.png"))
+                .arg("--camera")
+                .arg(data.join("camera.json"))
+                .arg("--models")
+                .arg(&model_dir)
+                .arg("--out")
+                .arg(&out_dir)
+                .args(flags),
         );
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("poses.json")).unwrap()).unwrap()
+        read_json(&out_dir.join("poses.json"))
     };
     // By default (and with the old `--depth-fit`, now the default) both objects are refused,
     // each with the reason, the networks' confidence and the fit's score.

@@ -127,21 +127,19 @@ pub fn tier_candidates(
                     let along_a = 0.5 * (a_lo + a_hi) - depth;
                     let centre_model = axes[0] * along_c + axes[1] * along_l + axes[2] * along_a;
                     let centre = pose * Point3::from(centre_model);
-                    let flips: &[f64] = if config.hand_flips {
-                        &[1.0, -1.0]
-                    } else {
-                        &[1.0]
-                    };
-                    for &sign in flips {
-                        out.push(Candidate {
-                            id: first_id + out.len(),
+                    push_flipped(
+                        &mut out,
+                        first_id,
+                        hand_flips(config),
+                        Candidate {
+                            id: 0,
                             tier: tier_index,
-                            closing: Unit::new_unchecked(closing.into_inner() * sign),
+                            closing: *closing,
                             approach,
                             centre,
                             extent: c_hi - c_lo,
-                        });
-                    }
+                        },
+                    );
                 }
             }
         }
@@ -163,11 +161,6 @@ pub fn section_candidates(
     first_id: usize,
 ) -> Vec<Candidate> {
     let to_model = pose.rotation.inverse();
-    let flips: &[f64] = if config.hand_flips {
-        &[1.0, -1.0]
-    } else {
-        &[1.0]
-    };
     let mut out = Vec::new();
     for section in sections {
         for closing_model in section.directions(axis, &pose.rotation, config.roll_steps) {
@@ -183,21 +176,44 @@ pub fn section_candidates(
                     let centre_model =
                         section.centroid + closing_model * across + approach_model * (mid - depth);
                     let centre = pose * centre_model;
-                    for &sign in flips {
-                        out.push(Candidate {
-                            id: first_id + out.len(),
+                    push_flipped(
+                        &mut out,
+                        first_id,
+                        hand_flips(config),
+                        Candidate {
+                            id: 0,
                             tier: tier_index,
-                            closing: Unit::new_unchecked(closing.into_inner() * sign),
+                            closing,
                             approach,
                             centre,
                             extent: c_hi - c_lo,
-                        });
-                    }
+                        },
+                    );
                 }
             }
         }
     }
     out
+}
+
+/// The closing signs a candidate is tried with: both hand orientations, or the first only.
+fn hand_flips(config: &CandidateConfig) -> &'static [f64] {
+    if config.hand_flips {
+        &[1.0, -1.0]
+    } else {
+        &[1.0]
+    }
+}
+
+/// Pushes `candidate` once per closing sign of `flips`, numbered on from `first_id`.
+fn push_flipped(out: &mut Vec<Candidate>, first_id: usize, flips: &[f64], candidate: Candidate) {
+    for &sign in flips {
+        out.push(Candidate {
+            id: first_id + out.len(),
+            closing: Unit::new_unchecked(candidate.closing.into_inner() * sign),
+            ..candidate
+        });
+    }
 }
 
 #[cfg(test)]

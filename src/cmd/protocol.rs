@@ -26,8 +26,9 @@ pub struct Args {
     /// Overrides the number of random orientations per location (3 in the paper).
     #[arg(long)]
     pub orientations: Option<usize>,
-    /// Meshes of the five objects instead of the built-in ones (`DIR/NAME/textured.obj`,
-    /// `DIR/NAME.obj` or `.ply`, metres), e.g. ../shared/assets/ycbv/models.
+    /// Every mesh in DIR as the objects instead of the built-in ones (`DIR/NAME/textured.obj`,
+    /// `DIR/NAME.obj` or `.ply`, metres; YCB-Video names get BOP YCB-V's ids), e.g.
+    /// ../shared/assets/ycb16k.
     #[arg(long)]
     pub objects: Option<PathBuf>,
     /// DenseFusion model folder matching the objects (overrides the config's `models`).

@@ -16,18 +16,9 @@ budgets=("${3:-2400}" "${4:-600}" "${5:-900}")
 shift $(( $# < 5 ? $# : 5 ))
 config="${MODEL_CONFIG:-$root/training/configs/fast-model.yaml}"
 
-phase() {  # STAGE BUDGET [EXTRA FLAGS]
-  local stage=$1 budget=$2
-  shift 2
-  if [[ -f "$run/${stage}_last.pt" ]]; then
-    "$train" train --stage "$stage" --resume "$run/${stage}_last.pt" --run-dir "$run" \
-      --time-budget "$budget" "$@"
-  else
-    "$train" train --stage "$stage" --config "$config" --data "$data" --run-dir "$run" \
-      --time-budget "$budget" "$@" "${overrides[@]}"
-  fi
-}
-overrides=("$@")
+# shellcheck source=training/scripts/phase.sh
+source "$root/training/scripts/phase.sh"
+fresh=("$@")
 echo "$(date -Is) estimator phase (${budgets[0]} s)"
 phase pose "${budgets[0]}"
 echo "$(date -Is) refiner phase (${budgets[1]} s)"

@@ -18,23 +18,18 @@ if [[ ! -f "$start/pose.pt" || ! -f "$start/segmentation.pt" ]]; then
   "$train" import-model --model "$root/models/default" --out "$start"
 fi
 
-phase() {  # STAGE BUDGET [EXTRA FLAGS]
-  local stage=$1 budget=$2
-  shift 2
-  if [[ -f "$run/${stage}_last.pt" ]]; then
-    "$train" train --stage "$stage" --resume "$run/${stage}_last.pt" --run-dir "$run" \
-      --time-budget "$budget" "$@"
-  else
-    "$train" train --stage "$stage" --config "$config" --data "$data" --run-dir "$run" \
-      --init-from "$start/$stage.pt" --init-objects-in-order --time-budget "$budget" \
-      --set threads=1 --set train.lr=1e-4 --set train.w=0.0045 "$@"
-  fi
+# shellcheck source=training/scripts/phase.sh
+source "$root/training/scripts/phase.sh"
+phase_from() {  # STAGE BUDGET [FLAGS]: a fresh run starts from the imported networks
+  fresh=(--init-from "$start/$1.pt" --init-objects-in-order
+         --set threads=1 --set train.lr=1e-4 --set train.w=0.0045)
+  phase "$@"
 }
 echo "$(date -Is) segmentation (${seg_s} s) and estimator (${estimator_s} s)"
-phase segmentation "$seg_s" > "$run/segmentation.log" 2>&1 &
+phase_from segmentation "$seg_s" > "$run/segmentation.log" 2>&1 &
 seg=$!
-phase pose "$estimator_s"
+phase_from pose "$estimator_s"
 echo "$(date -Is) refiner (${refiner_s} s)"
-phase pose "$refiner_s" --start-refiner
+phase_from pose "$refiner_s" --start-refiner
 wait "$seg"
 echo "$(date -Is) done"

@@ -1,5 +1,18 @@
 //! Object masks from a label image: connected components and the minimum pixel count.
 
+/// The 4-neighbours of pixel `p` (row-major, `width` × `height`) inside the image.
+pub(crate) fn neighbours4(p: usize, width: usize, height: usize) -> impl Iterator<Item = usize> {
+    let (u, v) = (p % width, p / width);
+    [
+        (u > 0).then(|| p - 1),
+        (u + 1 < width).then(|| p + 1),
+        (v > 0).then(|| p - width),
+        (v + 1 < height).then(|| p + width),
+    ]
+    .into_iter()
+    .flatten()
+}
+
 /// The largest 4-connected component of `mask` (row-major, `width` wide) and its pixel count;
 /// `None` when the mask is empty.
 pub fn largest_component(mask: &[bool], width: usize) -> Option<(Vec<bool>, usize)> {
@@ -17,14 +30,7 @@ pub fn largest_component(mask: &[bool], width: usize) -> Option<(Vec<bool>, usiz
         stack.push(start);
         while let Some(p) = stack.pop() {
             size += 1;
-            let (u, v) = (p % width, p / width);
-            let neighbours = [
-                (u > 0).then(|| p - 1),
-                (u + 1 < width).then(|| p + 1),
-                (v > 0).then(|| p - width),
-                (v + 1 < height).then(|| p + width),
-            ];
-            for q in neighbours.into_iter().flatten() {
+            for q in neighbours4(p, width, height) {
                 if mask[q] && component[q] == u32::MAX {
                     component[q] = next;
                     stack.push(q);

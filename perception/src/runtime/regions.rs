@@ -11,6 +11,8 @@ use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::masks::neighbours4;
+
 /// Settings of the region step (`RuntimeConfig::regions`).
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(default, deny_unknown_fields)]
@@ -155,10 +157,15 @@ pub fn refine_labels(
             l => l,
         })
         .collect();
-    for (r, _) in sizes.iter().enumerate() {
-        let owners: Vec<usize> = (0..classes).filter(|&c| claimed[c] == Some(r)).collect();
-        match owners.as_slice() {
-            [] => {}
+    // The classes of each claimed region.
+    let mut owners: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for (c, r) in claimed.iter().enumerate() {
+        if let Some(r) = r {
+            owners.entry(*r).or_default().push(c);
+        }
+    }
+    for (r, classes) in owners {
+        match classes.as_slice() {
             [one] => {
                 for (o, reg) in out.iter_mut().zip(&region) {
                     if *reg == Some(r as u32) {
@@ -276,14 +283,7 @@ fn regions(
         let mut size = 0;
         while let Some(p) = stack.pop() {
             size += 1;
-            let (u, v) = (p % w, p / w);
-            let neighbours = [
-                (u > 0).then(|| p - 1),
-                (u + 1 < w).then(|| p + 1),
-                (v > 0).then(|| p - w),
-                (v + 1 < h).then(|| p + w),
-            ];
-            for q in neighbours.into_iter().flatten() {
+            for q in neighbours4(p, w, h) {
                 if free[q] && region[q].is_none() && points[q].is_some() && joined(p, q) {
                     region[q] = Some(id);
                     stack.push(q);
@@ -315,14 +315,7 @@ fn split_region(
         }
     }
     while let Some(p) = queue.pop_front() {
-        let (u, v) = (p % width, p / width);
-        let neighbours = [
-            (u > 0).then(|| p - 1),
-            (u + 1 < width).then(|| p + 1),
-            (v > 0).then(|| p - width),
-            (v + 1 < height).then(|| p + width),
-        ];
-        for q in neighbours.into_iter().flatten() {
+        for q in neighbours4(p, width, height) {
             if region[q] == Some(r) && owner[q] == 0 {
                 owner[q] = owner[p];
                 queue.push_back(q);

@@ -184,6 +184,14 @@ impl DirCatalog {
         }
     }
 
+    /// The same folder taken from `base` when relative.
+    fn relative_to(&self, base: &Path) -> Self {
+        Self {
+            dir: base.join(&self.dir),
+            ..self.clone()
+        }
+    }
+
     /// The names asked for, or every mesh in the folder (sorted) when none are.
     fn resolved_names(&self) -> Result<Vec<String>, DataError> {
         if !self.names.is_empty() {
@@ -428,15 +436,6 @@ impl Catalog {
     /// The model called `name`, object or distractor; `None` when the catalog has none.
     pub fn by_name(&self, name: &str) -> Option<&ObjectModel> {
         self.all().find(|o| o.name == name)
-    }
-}
-
-impl DirCatalog {
-    fn relative_to(&self, base: &Path) -> Self {
-        Self {
-            dir: base.join(&self.dir),
-            ..self.clone()
-        }
     }
 }
 

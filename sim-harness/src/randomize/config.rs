@@ -7,7 +7,7 @@ use densegrasp_core::config::{non_negative, Validate};
 use densegrasp_core::{CameraIntrinsics, FieldError};
 use serde::{Deserialize, Serialize};
 
-use crate::scene::Interval;
+use crate::scene::{interval as scene_interval, Interval};
 
 /// Domain randomization of synthesized frames (see [`super`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -136,29 +136,29 @@ impl Default for DepthConfig {
     }
 }
 
-fn interval(field: &str, [lo, hi]: Interval, min: f64) -> Result<(), FieldError> {
-    if lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi {
+/// `[lo, hi]` an interval (the scene config's rule) whose lower end is at least `min`.
+fn interval(field: &str, range: Interval, min: f64) -> Result<(), FieldError> {
+    scene_interval(field, range)?;
+    if range[0] >= min {
         Ok(())
     } else {
         Err(FieldError::new(
             field,
-            format!("[{lo}, {hi}] is not an interval with min >= {min}"),
+            format!("{range:?}: the lower end must be >= {min}"),
         ))
     }
 }
 
 /// A share in [0, 1].
 fn fraction(field: &str, v: f64) -> Result<(), FieldError> {
-    below(field, v, f64::INFINITY).and_then(|()| {
-        if v <= 1.0 {
-            Ok(())
-        } else {
-            Err(FieldError::new(
-                field,
-                format!("must lie in [0, 1], got {v}"),
-            ))
-        }
-    })
+    if (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            format!("must lie in [0, 1], got {v}"),
+        ))
+    }
 }
 
 /// A value in [0, max).

@@ -39,7 +39,9 @@ pub fn apply(config: &ImageConfig, rgb: &mut [u8], width: usize, rng: &mut ChaCh
     if d.blur_sigma > 0.05 {
         gaussian_blur(&mut image, width, d.blur_sigma);
     }
-    let noise = Normal::new(0.0f32, d.noise_sigma / 255.0).ok();
+    let noise = (d.noise_sigma > 0.0)
+        .then(|| Normal::new(0.0f32, d.noise_sigma / 255.0).ok())
+        .flatten();
     for (px, out) in image.chunks_exact(3).zip(rgb.chunks_exact_mut(3)) {
         let c: [f32; 3] =
             std::array::from_fn(|k| (px[k] * d.gain[k]).clamp(0.0, 1.0).powf(d.gamma));

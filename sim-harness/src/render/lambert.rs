@@ -50,8 +50,8 @@ impl ShadingLight {
     }
 
     /// The colour of a surface point of `albedo` (0–255) with `normal` (any length), seen at
-    /// pixel (u, v) with depth z (used for highlights only).
-    pub fn shade(&self, albedo: Vector3<f32>, normal: Vector3<f32>, pixel: [f64; 3]) -> [u8; 3] {
+    /// pixel (u, v) (where highlights are seen from).
+    pub fn shade(&self, albedo: Vector3<f32>, normal: Vector3<f32>, pixel: [f64; 2]) -> [u8; 3] {
         // The division after the dot product (not a normalised normal) keeps one white light's
         // result bit-identical to the single-light model's.
         let length = normal.norm().max(f32::MIN_POSITIVE);
@@ -76,7 +76,7 @@ impl ShadingLight {
     }
 
     /// Unit vector from the surface point seen at pixel (u, v) towards the camera.
-    fn view_direction(&self, [u, v, _z]: [f64; 3]) -> Vector3<f32> {
+    fn view_direction(&self, [u, v]: [f64; 2]) -> Vector3<f32> {
         let [fx, fy, cx, cy] = self.camera;
         let ray = Vector3::new((u as f32 - cx) / fx, (v as f32 - cy) / fy, 1.0);
         -ray.normalize()

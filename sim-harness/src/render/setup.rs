@@ -231,7 +231,7 @@ impl Frame<'_> {
                     && normals[0] == normals[1]
                     && normals[1] == normals[2]
                 {
-                    TriAlbedo::Flat(self.light.shade(c[0].into(), normals[0].into(), [0.0; 3]))
+                    TriAlbedo::Flat(self.light.shade(c[0].into(), normals[0].into(), [0.0; 2]))
                 } else {
                     TriAlbedo::Vertex(c)
                 }

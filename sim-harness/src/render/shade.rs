@@ -79,5 +79,5 @@ pub(crate) fn colour(tri: &ShadeTri, u: f64, v: f64, z: f64, light: &ShadingLigh
             (b, Vector3::from(texture.sample(s, t)))
         }
     };
-    light.shade(albedo, mix3(&b, &tri.normals), [u, v, z])
+    light.shade(albedo, mix3(&b, &tri.normals), [u, v])
 }

@@ -179,7 +179,8 @@ impl Validate for SceneConfig {
     }
 }
 
-fn interval(field: &str, [lo, hi]: Interval) -> Result<(), FieldError> {
+/// Checks that `[lo, hi]` is a finite interval (lo ≤ hi); the error names `field`.
+pub(crate) fn interval(field: &str, [lo, hi]: Interval) -> Result<(), FieldError> {
     if lo.is_finite() && hi.is_finite() && lo <= hi {
         Ok(())
     } else {

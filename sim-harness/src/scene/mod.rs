@@ -28,6 +28,7 @@ use crate::catalog::Catalog;
 use crate::render::Lighting;
 
 pub use camera::{check_camera_sees_table, CameraChoice};
+pub(crate) use config::interval;
 pub use config::{
     CameraConfig, FaceChoice, Interval, LightingConfig, PlacementConfig, SceneConfig, TableConfig,
 };
