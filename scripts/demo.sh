@@ -6,4 +6,4 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ./scripts/setup-python.sh
 source scripts/env.sh
-cargo run --release --locked -- demo --out out/demo "$@"
+cargo run --release --locked -- demo --out out/demo --overwrite "$@"

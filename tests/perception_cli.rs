@@ -289,6 +289,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
                 .arg(&model_dir)
                 .arg("--out")
                 .arg(&out_dir)
+                .arg("--overwrite")
                 .args(flags),
         );
         read_json(&out_dir.join("poses.json"))
@@ -297,6 +298,30 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     // each with the reason, the networks' confidence and the fit's score.
     let refused = estimate(&[]);
     assert_eq!(estimate(&["--depth-fit"])["objects"], refused["objects"]);
+    // Another run's files are kept unless the run is told to replace them.
+    let refusal = densegrasp()
+        .arg("estimate")
+        .arg("--rgb")
+        .arg(scene_dir.join("rgb/000000.png"))
+        .arg("--depth")
+        .arg(scene_dir.join("depth/000000.png"))
+        .arg("--camera")
+        .arg(data.join("camera.json"))
+        .arg("--models")
+        .arg(&model_dir)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&refusal.stderr);
+    assert!(
+        refusal.status.code() == Some(1) && stderr.contains("--overwrite"),
+        "{stderr}"
+    );
+    assert_eq!(
+        read_json(&out_dir.join("poses.json"))["objects"],
+        refused["objects"]
+    );
     let objects = refused["objects"].as_array().unwrap();
     assert_eq!(objects.len(), 2);
     for object in objects {

@@ -97,6 +97,13 @@ impl CameraIntrinsics {
         }
     }
 
+    /// Largest image side accepted, pixels: beyond any RGB-D sensor (8K), and it bounds the
+    /// buffers a config can ask for.
+    pub const MAX_SIDE: u32 = 8192;
+    /// Fields of view accepted, degrees: a pinhole model stops describing lenses past
+    /// ~170°, and below 1° a focal length is most likely a typo (e.g. `fx: 1e308`).
+    const FOV_DEG: (f64, f64) = (1.0, 170.0);
+
     /// Pixels in one image.
     pub fn pixel_count(&self) -> usize {
         self.width as usize * self.height as usize
@@ -118,11 +125,32 @@ impl Validate for CameraIntrinsics {
         };
         finite_positive("fx", self.fx)?;
         finite_positive("fy", self.fy)?;
-        if self.width == 0 || self.height == 0 {
-            return Err(FieldError::new(
-                "width/height",
-                format!("image size {}x{} is empty", self.width, self.height),
-            ));
+        for (name, side) in [("width", self.width), ("height", self.height)] {
+            if side == 0 || side > Self::MAX_SIDE {
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "image size {}x{} is outside 1..={} pixels a side",
+                        self.width,
+                        self.height,
+                        Self::MAX_SIDE
+                    ),
+                ));
+            }
+        }
+        for (name, focal, side) in [("fx", self.fx, self.width), ("fy", self.fy, self.height)] {
+            let fov_deg = 2.0 * (f64::from(side) / (2.0 * focal)).atan().to_degrees();
+            if !(Self::FOV_DEG.0..=Self::FOV_DEG.1).contains(&fov_deg) {
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "{focal} px gives a {fov_deg:.3}° field of view over {side} px, outside \
+                         the {}°..{}° a pinhole RGB-D camera has",
+                        Self::FOV_DEG.0,
+                        Self::FOV_DEG.1
+                    ),
+                ));
+            }
         }
         for (name, v, limit) in [("cx", self.cx, self.width), ("cy", self.cy, self.height)] {
             if !v.is_finite() || v < 0.0 || v > f64::from(limit) {
@@ -171,5 +199,26 @@ mod tests {
         let mut cam = xtion();
         cam.cx = 900.0;
         assert_eq!(cam.validate().unwrap_err().field, "cx");
+    }
+
+    #[test]
+    fn sizes_and_focal_lengths_are_bounded() {
+        let mut cam = xtion();
+        cam.width = 4_000_000_000;
+        assert_eq!(cam.validate().unwrap_err().field, "width");
+        let mut cam = xtion();
+        cam.fy = 1e308;
+        let err = cam.validate().unwrap_err();
+        assert!(
+            err.field == "fy" && err.to_string().contains("field of view"),
+            "{err}"
+        );
+        // The Xtion's 62° and a 2° telephoto are cameras; 0.5° is not.
+        assert!(xtion().validate().is_ok());
+        let mut cam = xtion();
+        cam.fx = 640.0 / (2.0 * 1f64.to_radians().tan());
+        assert!(cam.validate().is_ok());
+        cam.fx *= 4.0;
+        assert_eq!(cam.validate().unwrap_err().field, "fx");
     }
 }

@@ -72,6 +72,18 @@ pub fn non_negative(field: &str, value: f64) -> Result<(), FieldError> {
     }
 }
 
+/// `Ok` when `value` is finite and within `[lo, hi]`.
+pub fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), FieldError> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            format!("must be within [{lo}, {hi}], got {value}"),
+        ))
+    }
+}
+
 /// `Ok` when a count is at least 1.
 pub fn at_least_one(field: &str, count: usize) -> Result<(), FieldError> {
     if count >= 1 {

@@ -20,6 +20,7 @@ mod object;
 mod placed;
 mod pose;
 mod seed;
+mod staged;
 mod table;
 pub mod testing;
 
@@ -29,11 +30,12 @@ pub use camera::CameraIntrinsics;
 pub use error::{DataError, FieldError, Result};
 pub use frame::RgbdFrame;
 pub use mesh::{farthest_pair_distance, Mesh, Texture};
-pub use object::{ContinuousSymmetry, ObjectModel, Symmetry};
+pub use object::{check_table_top_scale, ContinuousSymmetry, ObjectModel, Symmetry};
 pub use placed::PlacedShape;
 pub use pose::{
     isometry_from_rt, isometry_is_finite, quaternion_from_wxyz, quaternion_wxyz,
     rotation_row_major, ObjectPose,
 };
 pub use seed::mix;
+pub use staged::{check_output_file, sibling_path, StagedDir};
 pub use table::Table;

@@ -7,6 +7,28 @@ use crate::aabb::Aabb;
 use crate::error::{DataError, Result};
 use crate::mesh::Mesh;
 
+/// Diameters, metres, that an object on a table for the HSR's hand can have: a unit
+/// mistake (millimetres read as metres, or the other way) lands a factor 1000 outside.
+pub const TABLE_TOP_DIAMETER_M: (f64, f64) = (0.005, 1.5);
+
+/// `Err` says which unit mistake a diameter outside `TABLE_TOP_DIAMETER_M` suggests.
+pub fn check_table_top_scale(diameter_m: f64) -> std::result::Result<(), String> {
+    let (lo, hi) = TABLE_TOP_DIAMETER_M;
+    if diameter_m > hi {
+        Err(format!(
+            "{diameter_m:.3} m across, larger than any table-top object ({lo}–{hi} m): \
+             millimetres? Give the unit as mm"
+        ))
+    } else if diameter_m < lo {
+        Err(format!(
+            "{diameter_m:.6} m across, smaller than any graspable object ({lo}–{hi} m): \
+             metres read as millimetres? Give the unit as m"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
 /// Rotation symmetry about an axis through `offset` (object frame, metres).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContinuousSymmetry {
@@ -112,6 +134,17 @@ impl ObjectModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn table_top_scale_names_the_likely_unit() {
+        assert!(check_table_top_scale(0.2).is_ok());
+        assert!(check_table_top_scale(200.0)
+            .unwrap_err()
+            .contains("millimetres?"));
+        assert!(check_table_top_scale(0.0002)
+            .unwrap_err()
+            .contains("metres read as millimetres"));
+    }
     use crate::mesh::tests::unit_cube;
 
     #[test]

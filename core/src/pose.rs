@@ -71,14 +71,32 @@ pub fn quaternion_from_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
     Ok(UnitQuaternion::from_quaternion(raw))
 }
 
-/// Isometry from a row-major rotation matrix and a translation (any unit).
-pub fn isometry_from_rt(r: &[f64; 9], t: [f64; 3]) -> Isometry3<f64> {
+/// Largest deviation of RᵀR from the identity accepted as a rotation: LM-O's annotations
+/// deviate by up to 2e-3; a corrupt matrix by far more. Accepted ones are re-orthonormalised.
+pub const ORTHONORMAL_TOLERANCE: f64 = 1e-2;
+
+/// Isometry from a row-major rotation matrix and a translation (any unit); `Err` says why the
+/// matrix is not a rotation (a scaled, sheared, mirrored or non-finite one is refused, never
+/// projected onto a rotation).
+pub fn isometry_from_rt(r: &[f64; 9], t: [f64; 3]) -> std::result::Result<Isometry3<f64>, String> {
     let m = nalgebra::Matrix3::from_row_slice(r);
+    let deviation = (m.transpose() * m - nalgebra::Matrix3::identity())
+        .abs()
+        .max();
+    let det = m.determinant();
+    if !deviation.is_finite() || deviation >= ORTHONORMAL_TOLERANCE || det < 0.0 {
+        return Err(format!(
+            "{r:?} is not a rotation matrix (RᵀR deviates from I by {deviation:.2e}, det {det:.3})"
+        ));
+    }
+    if !t.iter().all(|v| v.is_finite()) {
+        return Err(format!("translation {t:?} is not finite"));
+    }
     let rot = nalgebra::Rotation3::from_matrix(&m);
-    Isometry3::from_parts(
+    Ok(Isometry3::from_parts(
         Translation3::new(t[0], t[1], t[2]),
         UnitQuaternion::from_rotation_matrix(&rot),
-    )
+    ))
 }
 
 /// Row-major rotation matrix of an isometry.
@@ -106,8 +124,24 @@ mod tests {
     #[test]
     fn rt_round_trip() {
         let pose = Isometry3::new(Vector3::new(0.1, -0.2, 0.9), Vector3::new(0.3, -1.1, 2.0));
-        let back = isometry_from_rt(&rotation_row_major(&pose), pose.translation.vector.into());
+        let back =
+            isometry_from_rt(&rotation_row_major(&pose), pose.translation.vector.into()).unwrap();
         assert!((back.to_homogeneous() - pose.to_homogeneous()).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn non_rotations_are_refused_not_projected() {
+        let id = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let scaled = id.map(|v| v * 2.0);
+        let mirror = id.map(|v| -v);
+        let sheared = [1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        for bad in [scaled, mirror, sheared, [0.0; 9], [f64::NAN; 9]] {
+            assert!(isometry_from_rt(&bad, [0.0; 3]).is_err(), "{bad:?}");
+        }
+        assert!(isometry_from_rt(&mirror, [0.0; 3])
+            .unwrap_err()
+            .contains("det -1"));
+        assert!(isometry_from_rt(&id, [f64::INFINITY, 0.0, 0.0]).is_err());
     }
 
     #[test]

@@ -1,9 +1,13 @@
 //! The planner's configuration: sampling density, check tolerances and score weights.
 //! Every field has a default; `configs/planner.yaml` spells them out.
 
-use densegrasp_core::config::{all_finite, non_empty, non_negative, positive, Validate};
+use densegrasp_core::config::{all_finite, in_range, non_empty, non_negative, positive, Validate};
 use densegrasp_core::FieldError;
 use serde::{Deserialize, Serialize};
+
+/// Longest straight hand motion of a plan (approach standoff, lift), metres: the HSR's arm
+/// lift travels 0.69 m, and a table-top pick needs far less.
+const MAX_HAND_TRAVEL: f64 = 0.5;
 
 /// Everything the grasp planner is tuned by, as `configs/planner.yaml` spells it out;
 /// [`Validate`] checks the ranges the planner relies on.
@@ -258,8 +262,13 @@ impl Validate for PlannerConfig {
             ));
         }
         all_finite("candidates.depth_offsets", &c.depth_offsets)?;
-        non_negative("candidates.standoff", c.standoff)?;
-        non_negative("candidates.lift_height", c.lift_height)?;
+        in_range("candidates.standoff", c.standoff, 0.0, MAX_HAND_TRAVEL)?;
+        in_range(
+            "candidates.lift_height",
+            c.lift_height,
+            0.0,
+            MAX_HAND_TRAVEL,
+        )?;
         non_negative("candidates.opening_clearance", c.opening_clearance)?;
         let l = &c.local_sections;
         if !(l.slab_half_width > 0.0 && l.slab_half_width <= 0.5) {

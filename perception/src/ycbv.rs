@@ -150,12 +150,10 @@ fn read_poses(
                 at(2, 1),
                 at(2, 2),
             ];
-            ObjectPose::new(
-                cls as u32,
-                isometry_from_rt(&rot, [at(0, 3), at(1, 3), at(2, 3)]),
-                1.0,
-            )
-            .map_err(|e| DataError::format(path, format!("poses[{i}]"), e.to_string()))
+            let pose = isometry_from_rt(&rot, [at(0, 3), at(1, 3), at(2, 3)])
+                .map_err(|m| DataError::format(path, format!("poses[{i}]"), m))?;
+            ObjectPose::new(cls as u32, pose, 1.0)
+                .map_err(|e| DataError::format(path, format!("poses[{i}]"), e.to_string()))
         })
         .collect()
 }

@@ -25,6 +25,13 @@ pub enum Which {
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
+    let json = match &which {
+        Which::Render { json } | Which::Ik { json } | Which::Grasp { json } => json,
+        Which::Perception(args) => &args.json,
+    };
+    if let Some(path) = json {
+        densegrasp_core::check_output_file("--json", path)?;
+    }
     match which {
         Which::Render { json } => super::bench_render::run(json.as_deref()),
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),

@@ -2,6 +2,7 @@
 //! DenseFusion → plan → IK → execution → judge); an HTML page of the steps and a summary.
 
 use densegrasp_core::config::{load_yaml, Validate};
+use densegrasp_core::StagedDir;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -27,8 +28,13 @@ pub struct Args {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Output folder: index.html, images/, the report and the config used.
+    /// Written in full or not at all; one holding another run's files is refused unless
+    /// --overwrite.
     #[arg(long, default_value = "out/demo")]
     pub out: PathBuf,
+    /// Replace the output folder's files from an earlier run.
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -42,12 +48,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(seed) = args.seed {
         config.seed = seed;
     }
-    let report = run_and_write(&config, &args.out, "demo")?;
-    let page = args.out.join("index.html");
+    let out = StagedDir::begin(&args.out, args.overwrite)?;
+    let report = run_and_write(&config, out.path(), "demo")?;
+    let page = out.path().join("index.html");
     densegrasp_core::write_atomic(&page, html(&report).as_bytes())
         .with_context(|| format!("writing {}", page.display()))?;
+    let out = out.commit()?;
     print!("{}", summary(&report));
-    println!("steps: {}", page.display());
+    println!("steps: {}", out.join("index.html").display());
     Ok(())
 }
 

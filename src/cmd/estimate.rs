@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use densegrasp_core::quaternion_wxyz;
-use densegrasp_core::write_atomic;
 use densegrasp_core::RgbdFrame;
+use densegrasp_core::{write_atomic, StagedDir};
 use image::{Rgb, RgbImage};
 use nalgebra::Point3;
 use perception::bop::CameraInfo;
@@ -94,14 +94,19 @@ pub struct Args {
     /// `mask_000005.png`; non-zero inside) instead of segmentation.
     #[arg(long)]
     pub masks: Option<PathBuf>,
-    /// Output folder for poses.json, overlay.png and config.json.
+    /// Output folder for poses.json, overlay.png and config.json. Written in full or not at
+    /// all; one holding another run's files is refused unless --overwrite.
     #[arg(long, default_value = "estimate-out")]
     pub out: PathBuf,
+    /// Replace the output folder's files from an earlier run.
+    #[arg(long)]
+    pub overwrite: bool,
     #[command(flatten)]
     pub runtime: RuntimeArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let out = StagedDir::begin(&args.out, args.overwrite)?;
     let camera = CameraInfo::read(&args.camera)?;
     let rgb = raster::read_rgb(&args.rgb)?;
     raster::check_size(
@@ -130,22 +135,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         None => estimator.estimate(&frame)?,
     };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
     let objects: Vec<_> = estimate.detections.iter().map(detection_json).collect();
     let poses = json!({ "timings_s": estimate.timings, "objects": objects });
     write_atomic(
-        args.out.join("poses.json"),
+        out.path().join("poses.json"),
         serde_json::to_string_pretty(&poses)?.as_bytes(),
     )?;
     write_atomic(
-        args.out.join("config.json"),
+        out.path().join("config.json"),
         serde_json::to_string_pretty(&args)?.as_bytes(),
     )?;
     let overlay = draw_overlay(&frame, &estimate.detections, &estimator);
     let mut png = std::io::Cursor::new(Vec::new());
     overlay.write_to(&mut png, image::ImageFormat::Png)?;
-    write_atomic(args.out.join("overlay.png"), png.get_ref())?;
+    write_atomic(out.path().join("overlay.png"), png.get_ref())?;
+    out.commit()?;
     println!("{}", serde_json::to_string_pretty(&poses)?);
     Ok(())
 }

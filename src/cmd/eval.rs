@@ -7,11 +7,11 @@
 //! With `--score CSV` it scores given poses (a BOP results file) instead of running the model.
 //! Both score BOP's targets: the instances at least 10 % visible (`--min-visib-fract`).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use densegrasp_core::{write_atomic, ObjectPose, RgbdFrame};
+use densegrasp_core::{check_output_file, write_atomic, ObjectPose, RgbdFrame};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use perception::bop::{BopDataset, BopScene, GtInstance, MIN_VISIB_FRACT};
@@ -74,6 +74,15 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    for (flag, path) in [
+        ("--json", &args.json),
+        ("--results", &args.results),
+        ("--chart", &args.chart),
+    ] {
+        if let Some(path) = path {
+            check_output_file(flag, path)?;
+        }
+    }
     if let Some(csv) = &args.score {
         return score_results(&args, csv);
     }
@@ -86,7 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut timing_sum = StageTimings::default();
     let mut results = Vec::new();
     let mut scenes = SceneCache::default();
-    let mut excluded = 0;
+    let mut left_out = LeftOut::default();
     let mut rejected = 0;
     // Objects reported found that the image does not show at all (no annotated instance), or
     // found off the object (ADD-S ≥ MISPLACED_ADDS).
@@ -95,10 +104,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
         let manifest = &estimator.model().manifest;
-        let (gt, left_out) = image_targets(scene, im_id, args.min_visib_fract, |id| {
+        let image = image_targets(scene, im_id, args.min_visib_fract, |id| {
             manifest.class_index(id).is_some()
         })?;
-        excluded += left_out;
+        left_out.add(&image);
+        let gt = image.targets;
         let estimate = match args.masks {
             MaskSource::Gt => {
                 estimator.estimate_with_masks(&frame, &gt_masks(scene, im_id, &gt)?)?
@@ -146,7 +156,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &args,
         &format!("{:?} masks", args.masks),
         images.len(),
-        excluded,
+        &left_out,
         &columns,
     );
     if args.runtime.depth_fit {
@@ -160,7 +170,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     print_timing(&timing);
     let mut report = json!({
         "data": args.data, "split": args.split, "masks": args.masks, "images": images.len(),
-        "min_visib_fract": args.min_visib_fract, "excluded": excluded,
+        "min_visib_fract": args.min_visib_fract, "excluded": left_out.below_visib_fract,
+        "unknown_objects": left_out.unknown_objects,
         "per_pixel": pp, "iterative": it, "timing_s": timing,
         "false_detections": false_detections,
     });
@@ -312,16 +323,16 @@ fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
     let images = image_list(&dataset, args)?;
     let bar = progress_bar(images.len());
     let mut scenes = SceneCache::default();
-    let mut excluded = 0;
+    let mut left_out = LeftOut::default();
     for &(scene_id, im_id) in &images {
         let scene = scenes.get(&dataset, &args.split, scene_id)?;
         let frame = scene.load_frame(im_id)?;
         let mut used: HashMap<u32, usize> = HashMap::new();
-        let (targets, left_out) = image_targets(scene, im_id, args.min_visib_fract, |id| {
+        let image = image_targets(scene, im_id, args.min_visib_fract, |id| {
             evaluator.object(id).is_some()
         })?;
-        excluded += left_out;
-        for (_, g) in targets {
+        left_out.add(&image);
+        for (_, g) in image.targets {
             let Some(object) = evaluator.object(g.obj_id) else {
                 continue;
             };
@@ -344,12 +355,13 @@ fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let summary = evaluator.evaluate();
     let source = format!("poses of {}", csv.display());
-    print_accuracy(args, &source, images.len(), excluded, &[("est", &summary)]);
+    print_accuracy(args, &source, images.len(), &left_out, &[("est", &summary)]);
     write_report(
         args,
         json!({
             "data": args.data, "split": args.split, "images": images.len(),
-            "min_visib_fract": args.min_visib_fract, "excluded": excluded,
+            "min_visib_fract": args.min_visib_fract, "excluded": left_out.below_visib_fract,
+            "unknown_objects": left_out.unknown_objects,
             "results": csv, "estimates": summary,
         }),
     )
@@ -357,23 +369,71 @@ fn score_results(args: &Args, csv: &Path) -> anyhow::Result<()> {
 
 /// The image's targets (`Scene::targets`) among the objects `known` and how many instances of
 /// those objects the visibility floor left out.
+/// One image's evaluation targets and the annotated instances left out of them.
+struct ImageTargets<'a> {
+    targets: Vec<(usize, &'a GtInstance)>,
+    /// Instances of known objects below the visibility floor.
+    below_visib: usize,
+    /// Object ids of instances the models do not cover (never scored, always reported).
+    unknown: Vec<u32>,
+}
+
 fn image_targets(
     scene: &BopScene,
     im_id: u32,
     min_visib_fract: f64,
     known: impl Fn(u32) -> bool,
-) -> anyhow::Result<(Vec<(usize, &GtInstance)>, usize)> {
-    let annotated = scene
-        .gt
-        .get(&im_id)
-        .map_or(0, |v| v.iter().filter(|g| known(g.obj_id)).count());
+) -> anyhow::Result<ImageTargets<'_>> {
+    let annotated = scene.gt.get(&im_id).map_or(&[][..], Vec::as_slice);
+    let unknown: Vec<u32> = annotated
+        .iter()
+        .map(|g| g.obj_id)
+        .filter(|&id| !known(id))
+        .collect();
     let targets: Vec<_> = scene
         .targets(im_id, min_visib_fract)?
         .into_iter()
         .filter(|(_, g)| known(g.obj_id))
         .collect();
-    let left_out = annotated - targets.len();
-    Ok((targets, left_out))
+    let below_visib = annotated.len() - unknown.len() - targets.len();
+    Ok(ImageTargets {
+        targets,
+        below_visib,
+        unknown,
+    })
+}
+
+/// The instances left out of the scores: how many fell below the visibility floor, and how
+/// many of each object the models do not know.
+#[derive(Default)]
+struct LeftOut {
+    below_visib_fract: usize,
+    unknown_objects: BTreeMap<u32, usize>,
+}
+
+impl LeftOut {
+    fn add(&mut self, image: &ImageTargets) {
+        self.below_visib_fract += image.below_visib;
+        for &id in &image.unknown {
+            *self.unknown_objects.entry(id).or_default() += 1;
+        }
+    }
+
+    fn describe(&self, min_visib_fract: f64) -> String {
+        let mut text = format!(
+            "{} below visib_fract {min_visib_fract} not scored",
+            self.below_visib_fract
+        );
+        if !self.unknown_objects.is_empty() {
+            let list: Vec<String> = self
+                .unknown_objects
+                .iter()
+                .map(|(id, n)| format!("obj_id {id}: {n}"))
+                .collect();
+            text += &format!("; not in the models, not scored: {}", list.join(", "));
+        }
+        text
+    }
 }
 
 fn parse_fraction(text: &str) -> Result<f64, String> {
@@ -462,7 +522,7 @@ fn print_accuracy(
     args: &Args,
     source: &str,
     images: usize,
-    excluded: usize,
+    left_out: &LeftOut,
     columns: &[(&str, &EvaluationSummary)],
 ) {
     let Some((_, first)) = columns.first() else {
@@ -470,11 +530,11 @@ fn print_accuracy(
     };
     println!(
         "Table 1: ADD-S on {} / {} ({source}), {images} images, {} instances \
-         ({excluded} below visib_fract {} not scored)",
+         ({})",
         args.data.display(),
         args.split,
         first.all.count,
-        args.min_visib_fract
+        left_out.describe(args.min_visib_fract)
     );
     let mut header = format!("{:<28} {:>6}", "object", "count");
     for (label, _) in columns {

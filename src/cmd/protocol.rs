@@ -2,6 +2,7 @@
 //! writes it (JSON, Markdown, pictures, the config used) to the output folder.
 
 use densegrasp_core::config::{load_yaml, write_yaml};
+use densegrasp_core::{check_output_file, StagedDir};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -34,9 +35,13 @@ pub struct Args {
     /// DenseFusion model folder matching the objects (overrides the config's `models`).
     #[arg(long)]
     pub models: Option<PathBuf>,
-    /// Output folder: report.json, report.md, images/, protocol.used.yaml.
+    /// Output folder: report.json, report.md, images/, protocol.used.yaml. Written in full or
+    /// not at all; one holding another run's files is refused unless --overwrite.
     #[arg(long, default_value = "out/protocol")]
     pub out: PathBuf,
+    /// Replace the output folder's files from an earlier run.
+    #[arg(long)]
+    pub overwrite: bool,
     /// Also write the JSON report here.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -85,17 +90,23 @@ pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let config = effective_config(&args)?;
-    let report = run_and_write(&config, &args.out, "protocol")?;
+    if let Some(json) = &args.json {
+        check_output_file("--json", json)?;
+    }
+    let out = StagedDir::begin(&args.out, args.overwrite)?;
+    let report = run_and_write(&config, out.path(), "protocol")?;
+    let out = out.commit()?;
     print!("{}", summary(&report));
     if let Some(json) = &args.json {
         densegrasp_core::write_atomic(json, report.to_json().as_bytes())
             .with_context(|| format!("writing {}", json.display()))?;
     }
-    println!("report: {}", args.out.join("report.md").display());
+    println!("report: {}", out.join("report.md").display());
     Ok(())
 }
 
-/// Runs the protocol and writes report.json, report.md and `<name>.used.yaml` into `out`.
+/// Runs the protocol and writes report.json, report.md and `<name>.used.yaml` into the
+/// existing folder `out`.
 pub fn run_and_write(
     config: &ProtocolConfig,
     out: &Path,
@@ -108,7 +119,6 @@ pub fn run_and_write(
         config.depth_fit.clone(),
     )?;
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     write_yaml(&out.join(format!("{name}.used.yaml")), config)?;
     let progress = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} attempts [{elapsed_precise} < {eta}]")

@@ -22,6 +22,7 @@ pub struct CameraInfo {
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawCameraInfo {
     cx: f64,
     cy: f64,

@@ -1,26 +1,13 @@
 //! Poses and transforms at the BOP boundary: row-major rotations, translations in mm.
 
-use nalgebra::{Isometry3, Matrix3, Matrix4};
+use nalgebra::{Isometry3, Matrix4};
 
 use densegrasp_core::{isometry_from_rt, rotation_row_major};
-
-/// Largest deviation of RᵀR from the identity accepted as a rotation: LM-O's annotations
-/// deviate by up to 2e-3; a corrupt matrix by far more. Accepted ones are re-orthonormalised.
-const ORTHONORMAL_TOLERANCE: f64 = 1e-2;
 
 /// A pose in metres from a row-major rotation and a translation in mm; `Err` explains why the
 /// rotation is not one.
 pub(crate) fn pose_from_mm(r: &[f64; 9], t_mm: &[f64; 3]) -> Result<Isometry3<f64>, String> {
-    let m = Matrix3::from_row_slice(r);
-    let deviation = (m.transpose() * m - Matrix3::identity()).abs().max();
-    if !deviation.is_finite() || deviation >= ORTHONORMAL_TOLERANCE || m.determinant() < 0.0 {
-        return Err(format!(
-            "{r:?} is not a rotation matrix (RᵀR deviates from I by {deviation:.2e}, det {:.3})",
-            m.determinant()
-        ));
-    }
-    let t = t_mm.map(|v| v * 1e-3);
-    Ok(isometry_from_rt(r, t))
+    isometry_from_rt(r, t_mm.map(|v| v * 1e-3))
 }
 
 /// Row-major rotation and translation in mm of a pose in metres.

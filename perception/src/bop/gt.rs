@@ -54,6 +54,29 @@ pub struct GtInfo {
 }
 
 impl GtInfo {
+    /// `Err((field, why))` when the entry cannot be what BOP's tools compute: a visible
+    /// fraction outside [0, 1], or more visible or valid pixels than the silhouette has.
+    fn check(&self) -> std::result::Result<(), (&'static str, String)> {
+        if !(0.0..=1.0).contains(&self.visib_fract) {
+            return Err((
+                "visib_fract",
+                format!("{} is not a fraction in [0, 1]", self.visib_fract),
+            ));
+        }
+        for (field, count) in [
+            ("px_count_visib", self.px_count_visib),
+            ("px_count_valid", self.px_count_valid),
+        ] {
+            if count > self.px_count_all {
+                return Err((
+                    field,
+                    format!("{count} exceeds px_count_all {}", self.px_count_all),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Computes the entry from an instance's full and visible masks and the frame's depth
     /// (row-major, `width` pixels a row). `bbox_obj` is the full mask's box, so it is clipped
     /// to the image (BOP's own tools box the projected model, which may reach outside).
@@ -153,7 +176,15 @@ pub(crate) fn write_scene_gt(path: &Path, gt: &BTreeMap<u32, Vec<GtInstance>>) -
 }
 
 pub(crate) fn read_scene_gt_info(path: &Path) -> Result<BTreeMap<u32, Vec<GtInfo>>> {
-    read_json(path)
+    let info: BTreeMap<u32, Vec<GtInfo>> = read_json(path)?;
+    for (im_id, list) in &info {
+        for (k, entry) in list.iter().enumerate() {
+            entry.check().map_err(|(field, m)| {
+                DataError::format(path, format!("{im_id}[{k}].{field}"), m)
+            })?;
+        }
+    }
+    Ok(info)
 }
 
 pub(crate) fn write_scene_gt_info(path: &Path, info: &BTreeMap<u32, Vec<GtInfo>>) -> Result<()> {

@@ -23,8 +23,7 @@ pub struct BopDataset {
 }
 
 impl BopDataset {
-    /// Lists the dataset: a split is a folder holding scene folders (six digits, with a
-    /// `scene_camera.json`). `camera.json` is read when present.
+    /// Lists the dataset: a split is a folder holding scene folders (six digits). `camera.json` is read when present.
     pub fn open(root: impl AsRef<Path>) -> Result<Self> {
         let root = root.as_ref().to_path_buf();
         let camera_path = root.join("camera.json");
@@ -34,9 +33,10 @@ impl BopDataset {
             .transpose()?;
         let mut splits = BTreeMap::new();
         for dir in subfolders(&root)? {
+            // Every six-digit folder is a scene: one without its `scene_camera.json` is then
+            // reported by name when read, rather than hiding the split.
             let mut scenes: Vec<u32> = subfolders(&dir)?
                 .iter()
-                .filter(|s| s.join(layout::SCENE_CAMERA).is_file())
                 .filter_map(|s| six_digit_id(s))
                 .collect();
             if !scenes.is_empty() {
@@ -76,7 +76,15 @@ impl BopDataset {
         self.splits.get(split).map(Vec::as_slice).ok_or_else(|| {
             DataError::invalid(
                 "split",
-                format!("{} has no split `{split}` with scenes", self.root.display()),
+                format!(
+                    "{} has no split `{split}` with scenes (six-digit folders); it has: {}",
+                    self.root.display(),
+                    if self.splits.is_empty() {
+                        "none".to_string()
+                    } else {
+                        self.splits.keys().cloned().collect::<Vec<_>>().join(", ")
+                    }
+                ),
             )
         })
     }

@@ -398,6 +398,42 @@ fn targets_follow_the_visibility_floor_and_need_the_gt_info() {
 }
 
 #[test]
+fn impossible_gt_info_entries_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("synth");
+    write_sample(&root);
+    let info_path = root.join("train_synt/000002/scene_gt_info.json");
+    let original = std::fs::read_to_string(&info_path).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&original).unwrap();
+    for (field, value, why) in [
+        ("visib_fract", serde_json::json!(-0.2), "not a fraction"),
+        ("visib_fract", serde_json::json!(1.5), "not a fraction"),
+        (
+            "px_count_visib",
+            serde_json::json!(1_000_000),
+            "exceeds px_count_all",
+        ),
+    ] {
+        let mut bad = json.clone();
+        bad["4"][0][field] = value;
+        std::fs::write(&info_path, bad.to_string()).unwrap();
+        let err = BopScene::open(&root.join("train_synt/000002"))
+            .err()
+            .expect("an impossible entry opens")
+            .to_string();
+        assert!(
+            err.contains("scene_gt_info.json")
+                && err.contains(&format!("4[0].{field}"))
+                && err.contains(why),
+            "{err}"
+        );
+    }
+    json["4"][0]["visib_fract"] = serde_json::json!(1.0);
+    std::fs::write(&info_path, json.to_string()).unwrap();
+    assert!(BopScene::open(&root.join("train_synt/000002")).is_ok());
+}
+
+#[test]
 fn lmo_model_loads_into_an_object_model() {
     let Some(lmo_root) = shared_asset("lmo") else {
         return;

@@ -15,7 +15,7 @@ use super::models::write_models;
 use densegrasp_core::ObjectModel;
 use densegrasp_core::ObjectPose;
 use densegrasp_core::RgbdFrame;
-use densegrasp_core::{DataError, Result};
+use densegrasp_core::{sibling_path, DataError, Result};
 
 /// What to do when the dataset folder already exists and is not empty.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -312,13 +312,13 @@ fn is_absent_or_empty(dir: &Path) -> Result<bool> {
 
 /// `ROOT.SUFFIX` beside `ROOT`.
 fn sibling(root: &Path, suffix: &str) -> Result<PathBuf> {
-    let name = root.file_name().ok_or_else(|| {
-        DataError::invalid(
+    if root.file_name().is_none() {
+        return Err(DataError::invalid(
             "dataset root",
             format!("{} has no folder name", root.display()),
-        )
-    })?;
-    Ok(root.with_file_name(format!("{}.{suffix}", name.to_string_lossy())))
+        ));
+    }
+    Ok(sibling_path(root, suffix))
 }
 
 fn create_dir(dir: &Path) -> Result<()> {

@@ -113,13 +113,31 @@ pub fn parse_bop_results(path: &Path, text: &str) -> Result<Vec<BopResult>> {
             let t = numbers(5, "t", 3)?;
             let mut r9 = [0.0; 9];
             r9.copy_from_slice(&r);
+            let pose = isometry_from_rt(&r9, [t[0] / 1000.0, t[1] / 1000.0, t[2] / 1000.0])
+                .map_err(|m| DataError::format(path, field("R"), m))?;
+            let score = num(3, "score")?;
+            if !score.is_finite() {
+                return Err(DataError::format(
+                    path,
+                    field("score"),
+                    format!("{score} is not finite"),
+                ));
+            }
+            let time_s = num(6, "time")?;
+            if !(time_s.is_finite() && time_s >= 0.0) && time_s != -1.0 {
+                return Err(DataError::format(
+                    path,
+                    field("time"),
+                    format!("{time_s} is neither seconds ≥ 0 nor BOP's -1 (not measured)"),
+                ));
+            }
             Ok(BopResult {
                 scene_id: id(0, "scene_id")?,
                 im_id: id(1, "im_id")?,
                 obj_id: id(2, "obj_id")?,
-                score: num(3, "score")?,
-                pose: isometry_from_rt(&r9, [t[0] / 1000.0, t[1] / 1000.0, t[2] / 1000.0]),
-                time_s: num(6, "time")?,
+                score,
+                pose,
+                time_s,
             })
         })
         .collect()
@@ -194,6 +212,21 @@ mod tests {
             err.contains("results.csv") && err.contains("line 2.R"),
             "{err}"
         );
+        let row = |r: &str| format!("{HEADER}\n48,1,5,0.9,{r},0 0 700,0.05\n");
+        for bad_r in [
+            "-1 0 0 0 -1 0 0 0 -1",
+            "0 0 0 0 0 0 0 0 0",
+            "2 0 0 0 2 0 0 0 2",
+        ] {
+            let err = parse_bop_results(path, &row(bad_r))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains("line 2.R") && err.contains("not a rotation"),
+                "{err}"
+            );
+        }
+        assert!(parse_bop_results(path, &row("1 0 0 0 1 0 0 0 1")).is_ok());
         assert!(parse_bop_results(path, "bad header\n")
             .unwrap_err()
             .to_string()

@@ -5,12 +5,18 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 use serde::Deserialize;
 
+use super::model::MAX_REFINE_ITERATIONS;
 use crate::ycbv::read_xyz;
-use densegrasp_core::{DataError, Result};
+use densegrasp_core::{check_table_top_scale, farthest_pair_distance, DataError, Result};
 
 pub const FORMAT_VERSION: u32 = 1;
 
+/// How far the model points' farthest pair may lie from the manifest's diameter, as a
+/// fraction of it: surface samples reach ~0.9–1.0 of the true diameter.
+const POINTS_SPAN_OF_DIAMETER: (f64, f64) = (0.8, 1.05);
+
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct ManifestObject {
     pub id: u32,
     pub name: String,
@@ -22,12 +28,14 @@ pub struct ManifestObject {
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Normalisation {
     pub mean: [f32; 3],
     pub std: [f32; 3],
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct SegmentationEntry {
     pub file: PathBuf,
     pub input_height: usize,
@@ -35,6 +43,7 @@ pub struct SegmentationEntry {
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct NetworkEntry {
     pub file: PathBuf,
 }
@@ -42,6 +51,7 @@ pub struct NetworkEntry {
 /// A model folder's `manifest.yaml`: the objects the networks know, their tensor sizes,
 /// the pre-processing constants and the three ONNX files (docs/model-contract.md).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Manifest {
     /// Version of the manifest layout; only `FORMAT_VERSION` (1) is read.
     pub format_version: u32,
@@ -123,6 +133,15 @@ impl Manifest {
                 return bad(field, "must be > 0".into());
             }
         }
+        if self.refine_iterations > MAX_REFINE_ITERATIONS {
+            return bad(
+                "refine_iterations",
+                format!(
+                    "{} is more than {MAX_REFINE_ITERATIONS}",
+                    self.refine_iterations
+                ),
+            );
+        }
         if !(self.crop_margin.is_finite() && self.crop_margin >= 1.0) {
             return bad("crop_margin", format!("{} is not >= 1", self.crop_margin));
         }
@@ -138,10 +157,39 @@ impl Manifest {
     }
 
     /// The model points of every object (manifest order), metres; `dir` is the model folder.
+    /// Each object's diameter must be a table-top object's, and its points must span it: a
+    /// points file in millimetres, or another object's, is refused here rather than scoring 0 %.
     pub fn load_points(&self, dir: &Path) -> Result<Vec<Vec<Point3<f64>>>> {
+        let manifest_path = dir.join("manifest.yaml");
         self.objects
             .iter()
-            .map(|o| read_xyz(&dir.join(&o.points)))
+            .enumerate()
+            .map(|(i, o)| {
+                check_table_top_scale(o.diameter).map_err(|m| {
+                    DataError::format(&manifest_path, format!("objects[{i}].diameter"), m)
+                })?;
+                let path = dir.join(&o.points);
+                let points = read_xyz(&path)?;
+                let span = farthest_pair_distance(&points);
+                let ratio = span / o.diameter;
+                if !(POINTS_SPAN_OF_DIAMETER.0..=POINTS_SPAN_OF_DIAMETER.1).contains(&ratio) {
+                    let hint = if (300.0..3000.0).contains(&ratio) {
+                        ": millimetres? The points must be in metres"
+                    } else {
+                        ""
+                    };
+                    return Err(DataError::format(
+                        &path,
+                        "points",
+                        format!(
+                            "they span {span:.4} m, but manifest.yaml objects[{i}].diameter \
+                             is {} m{hint}",
+                            o.diameter
+                        ),
+                    ));
+                }
+                Ok(points)
+            })
             .collect()
     }
 

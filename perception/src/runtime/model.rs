@@ -39,6 +39,31 @@ pub struct RuntimeConfig {
     pub regions: Option<RegionConfig>,
 }
 
+/// Most refiner iterations accepted: the paper refines twice, and past a few the pose no
+/// longer moves, so a larger count is a typo that would only cost time.
+pub const MAX_REFINE_ITERATIONS: usize = 20;
+
+impl RuntimeConfig {
+    /// Checks the counts; errors name the `runtime.` field.
+    pub fn validate(&self) -> Result<()> {
+        if let Some(k) = self.refine_iterations {
+            if k > MAX_REFINE_ITERATIONS {
+                return Err(DataError::invalid(
+                    "runtime.refine_iterations",
+                    format!("{k} is more than {MAX_REFINE_ITERATIONS}"),
+                ));
+            }
+        }
+        if self.threads == 0 || self.threads > 1024 {
+            return Err(DataError::invalid(
+                "runtime.threads",
+                format!("{} is outside 1..=1024", self.threads),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for RuntimeConfig {
     fn default() -> Self {
         Self {

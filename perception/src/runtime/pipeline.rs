@@ -159,6 +159,7 @@ impl PoseEstimator {
     /// Loads the model folder (see [`DenseFusionModel::load`]) and checks the depth fit's
     /// settings; errors name the file or the `runtime.depth_fit.` field.
     pub fn load(model_dir: &Path, config: RuntimeConfig) -> Result<Self> {
+        config.validate()?;
         let model = DenseFusionModel::load(model_dir, &config)?;
         let fit_models = match &config.depth_fit {
             None => Vec::new(),

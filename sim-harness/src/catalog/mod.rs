@@ -16,7 +16,7 @@ mod ycb;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use densegrasp_core::{DataError, Mesh, ObjectModel, Symmetry};
+use densegrasp_core::{check_table_top_scale, DataError, Mesh, ObjectModel, Symmetry};
 use perception::mesh_io::{load_mesh_with, LengthUnit, MeshOptions};
 use serde::{Deserialize, Serialize};
 
@@ -315,8 +315,14 @@ impl DirCatalog {
                     );
                     mesh.colors = Some(vec![colour; mesh.positions.len()]);
                 }
+                if let Err(e) = mesh.check_watertight(name) {
+                    tracing::warn!(
+                        mesh = %path.display(),
+                        "{e}: a volume-based mass and the physics' inertia may be off"
+                    );
+                }
                 let mass = mass(name, &mesh)?;
-                ObjectModel::from_mesh(
+                let model = ObjectModel::from_mesh(
                     id,
                     name.clone(),
                     mesh,
@@ -324,7 +330,15 @@ impl DirCatalog {
                     mass,
                     MODEL_POINTS,
                     u64::from(id),
-                )
+                )?;
+                check_table_top_scale(model.diameter).map_err(|m| {
+                    DataError::format(
+                        &path,
+                        "unit",
+                        format!("read in {}: {m}", self.unit.as_str()),
+                    )
+                })?;
+                Ok(model)
             })
             .collect()
     }

@@ -18,7 +18,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use densegrasp_core::config::{write_yaml, Validate};
-use densegrasp_core::{mix, write_atomic, DataError, FieldError, ObjectModel, RgbdFrame};
+use densegrasp_core::{
+    mix, sibling_path, write_atomic, DataError, FieldError, ObjectModel, RgbdFrame,
+};
 use indicatif::ProgressBar;
 use perception::bop::{
     CameraInfo, DatasetWriter, GtInfo, GtInstance, IfExists, ImageRecord, InstanceMasks,
@@ -144,7 +146,7 @@ pub fn synthesize(
         });
     }
     let world = Synthesizer::new(config.clone(), config_dir)?;
-    let staging = sibling(out, "staging");
+    let staging = sibling_path(out, "staging");
     let result = world.write_staged(&staging, progress);
     let report = match result {
         Ok(report) => report,
@@ -453,15 +455,9 @@ fn scene_seed(seed: u64, split_index: u64, scene_id: u32) -> u64 {
     mix(mix(seed, split_index), u64::from(scene_id))
 }
 
-fn sibling(path: &Path, suffix: &str) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(format!(".{suffix}"));
-    path.with_file_name(name)
-}
-
 /// Removes what a failed run left (best effort: the error that stopped it matters more).
 fn remove_staging(staging: &Path) {
-    for dir in [staging.to_path_buf(), sibling(staging, "partial")] {
+    for dir in [staging.to_path_buf(), sibling_path(staging, "partial")] {
         if dir.exists() {
             if let Err(e) = std::fs::remove_dir_all(&dir) {
                 tracing::warn!(dir = %dir.display(), error = %e, "could not remove leftovers");
