@@ -34,6 +34,8 @@ enum Command {
     Protocol(cmd::protocol::Args),
     /// Clear one simulated table with the full pipeline; an HTML page of the steps.
     Demo(cmd::demo::Args),
+    /// Check a robot description (URDF) and print its joints and limits.
+    Robot(cmd::robot::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -52,5 +54,6 @@ fn main() -> anyhow::Result<()> {
         Command::Serve(args) => cmd::serve::run(args),
         Command::Protocol(args) => cmd::protocol::run(args),
         Command::Demo(args) => cmd::demo::run(args),
+        Command::Robot(args) => cmd::robot::run(args),
     }
 }

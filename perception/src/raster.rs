@@ -89,15 +89,25 @@ pub fn depth_metres(raw: &[u16], metres_per_unit: f64) -> Vec<f32> {
         .collect()
 }
 
-/// Checks that an image has the size the camera says.
-pub fn check_size(path: &Path, width: u32, height: u32, expected: (u32, u32)) -> Result<()> {
-    if (width, height) != expected {
+/// An image of another size than `source` (the camera file or the colour image it must
+/// match) is an error naming both files.
+pub fn check_size(
+    path: &Path,
+    size: (u32, u32),
+    source: &Path,
+    expected: (u32, u32),
+) -> Result<()> {
+    if size != expected {
         return Err(DataError::format(
             path,
             "size",
             format!(
-                "{width}x{height} image, but the camera is {}x{}",
-                expected.0, expected.1
+                "{}x{} image, but {} is {}x{}",
+                size.0,
+                size.1,
+                source.display(),
+                expected.0,
+                expected.1
             ),
         ));
     }

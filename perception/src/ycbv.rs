@@ -81,16 +81,16 @@ pub fn read_frame(dir: &Path, prefix: &str) -> Result<YcbvFrame> {
     let depth = raster::read_u16(&depth_path)?;
     raster::check_size(
         &depth_path,
-        depth.width,
-        depth.height,
+        (depth.width, depth.height),
+        &color_path,
         (color.width, color.height),
     )?;
     let label_path = file("label.png");
     let labels = raster::read_u8(&label_path)?;
     raster::check_size(
         &label_path,
-        labels.width,
-        labels.height,
+        (labels.width, labels.height),
+        &color_path,
         (color.width, color.height),
     )?;
     let frame = RgbdFrame::new(

@@ -60,9 +60,18 @@ enum ResolveError {
 /// How a joint moves its child.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JointKind {
+    /// Rigid: the child does not move.
     Fixed,
-    Revolute { axis: Unit<Vector3<f64>> },
-    Prismatic { axis: Unit<Vector3<f64>> },
+    /// Turns about `axis` (joint frame), radians.
+    Revolute {
+        /// Rotation axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// Slides along `axis` (joint frame), metres.
+    Prismatic {
+        /// Translation axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
 }
 
 /// `value = multiplier * value(joint) + offset`.

@@ -47,7 +47,7 @@ pub use collision::{
     swept_hand_motion, Collider, CollisionModel, CollisionReport, Contact, Environment,
     SweepFailure, SweepOptions, SweptMotion, HSRB_ALLOWED_PAIRS,
 };
-pub use description::PackageMap;
+pub use description::{JointKind, PackageMap};
 pub use error::RobotModelError;
 pub use gripper::Gripper;
 pub use ik::{BasePose, IkFailure, IkOptions, IkSolution, WholeBodyIk, WHOLE_BODY_JOINTS};

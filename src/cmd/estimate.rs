@@ -111,15 +111,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let rgb = raster::read_rgb(&args.rgb)?;
     raster::check_size(
         &args.rgb,
-        rgb.width,
-        rgb.height,
+        (rgb.width, rgb.height),
+        &args.camera,
         (camera.intrinsics.width, camera.intrinsics.height),
     )?;
     let depth = raster::read_u16(&args.depth)?;
     raster::check_size(
         &args.depth,
-        depth.width,
-        depth.height,
+        (depth.width, depth.height),
+        &args.rgb,
         (rgb.width, rgb.height),
     )?;
     let frame = RgbdFrame::new(

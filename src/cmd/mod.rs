@@ -9,6 +9,7 @@ pub mod demo;
 pub mod estimate;
 pub mod eval;
 pub mod protocol;
+pub mod robot;
 pub mod serve;
 pub mod synth;
 

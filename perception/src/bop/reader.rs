@@ -177,16 +177,12 @@ impl BopScene {
         let depth_path = self.dir.join("depth").join(&name);
         let rgb = read_rgb(&rgb_path)?;
         let depth = read_depth(&depth_path)?;
-        if (depth.width, depth.height) != (rgb.width, rgb.height) {
-            return Err(DataError::format(
-                &depth_path,
-                "image",
-                format!(
-                    "{}x{} does not match the colour image's {}x{}",
-                    depth.width, depth.height, rgb.width, rgb.height
-                ),
-            ));
-        }
+        crate::raster::check_size(
+            &depth_path,
+            (depth.width, depth.height),
+            &rgb_path,
+            (rgb.width, rgb.height),
+        )?;
         let metres_per_unit = camera.depth_scale * 1e-3;
         let depth_m = depth
             .data

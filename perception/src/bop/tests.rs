@@ -417,10 +417,10 @@ fn impossible_gt_info_entries_are_refused() {
         let mut bad = json.clone();
         bad["4"][0][field] = value;
         std::fs::write(&info_path, bad.to_string()).unwrap();
-        let err = BopScene::open(&root.join("train_synt/000002"))
-            .err()
-            .expect("an impossible entry opens")
-            .to_string();
+        let Err(err) = BopScene::open(root.join("train_synt/000002")) else {
+            panic!("an impossible {field} opens");
+        };
+        let err = err.to_string();
         assert!(
             err.contains("scene_gt_info.json")
                 && err.contains(&format!("4[0].{field}"))
@@ -430,7 +430,7 @@ fn impossible_gt_info_entries_are_refused() {
     }
     json["4"][0]["visib_fract"] = serde_json::json!(1.0);
     std::fs::write(&info_path, json.to_string()).unwrap();
-    assert!(BopScene::open(&root.join("train_synt/000002")).is_ok());
+    assert!(BopScene::open(root.join("train_synt/000002")).is_ok());
 }
 
 #[test]

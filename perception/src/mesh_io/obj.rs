@@ -98,6 +98,13 @@ fn parse(path: &Path, text: &str, options: &MeshOptions) -> Result<ObjData> {
             Some("mtllib") => {
                 let file = rest_of_line(raw, "mtllib");
                 let mtl = path.parent().unwrap_or(Path::new(".")).join(file);
+                if !mtl.is_file() {
+                    return Err(DataError::format(
+                        path,
+                        format!("line {line}: mtllib"),
+                        format!("the material file {} does not exist", mtl.display()),
+                    ));
+                }
                 load_materials(&mtl, &mut data.materials)?;
             }
             Some("usemtl") => {

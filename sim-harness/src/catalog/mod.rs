@@ -193,7 +193,13 @@ impl DirCatalog {
     }
 
     /// The names asked for, or every mesh in the folder (sorted) when none are.
-    fn resolved_names(&self) -> Result<Vec<String>, DataError> {
+    fn resolved_names(&self, section: &str) -> Result<Vec<String>, DataError> {
+        if !self.dir.is_dir() {
+            return Err(DataError::invalid(
+                format!("{section}.dir"),
+                format!("the mesh folder {} does not exist", self.dir.display()),
+            ));
+        }
         if !self.names.is_empty() {
             return Ok(self.names.clone());
         }
@@ -321,8 +327,18 @@ impl DirCatalog {
                         "{e}: a volume-based mass and the physics' inertia may be off"
                     );
                 }
+                // The box's diagonal bounds the diameter from above and costs nothing: a unit
+                // mistake is a factor 1000, far beyond the difference.
+                let aabb = mesh.aabb();
+                check_table_top_scale((aabb.max - aabb.min).norm()).map_err(|m| {
+                    DataError::format(
+                        &path,
+                        "unit",
+                        format!("read in {}: {m}", self.unit.as_str()),
+                    )
+                })?;
                 let mass = mass(name, &mesh)?;
-                let model = ObjectModel::from_mesh(
+                ObjectModel::from_mesh(
                     id,
                     name.clone(),
                     mesh,
@@ -330,15 +346,7 @@ impl DirCatalog {
                     mass,
                     MODEL_POINTS,
                     u64::from(id),
-                )?;
-                check_table_top_scale(model.diameter).map_err(|m| {
-                    DataError::format(
-                        &path,
-                        "unit",
-                        format!("read in {}: {m}", self.unit.as_str()),
-                    )
-                })?;
-                Ok(model)
+                )
             })
             .collect()
     }
@@ -364,7 +372,7 @@ impl Catalog {
     /// by the builtin distractors. Masses come from the config, then `DIR/masses_kg.json`,
     /// then [`YCB_MASSES`]; an object none of them knows is an error naming it.
     pub fn from_dir(config: &DirCatalog) -> Result<Self, DataError> {
-        let names = config.resolved_names()?;
+        let names = config.resolved_names("objects")?;
         let ids = config.resolved_ids(&names)?;
         let file = config.masses_file()?;
         let objects = config.load("objects", &names, &ids, config.geometry_only, |name, _| {
@@ -405,7 +413,7 @@ impl Catalog {
             CatalogConfig::Dir(dir) => dir.relative_to(base),
         };
         let names: Vec<String> = dir
-            .resolved_names()?
+            .resolved_names("distractors")?
             .into_iter()
             .filter(|n| dir.names.contains(n) || self.objects.iter().all(|o| &o.name != n))
             .collect();
