@@ -20,6 +20,7 @@ mod sim;
 mod topics;
 mod worker;
 
+pub use admission::validate_goal;
 pub use client::{PickClient, PickOutcome};
 pub use codes::{ErrorCode, Stage};
 pub use components::topics_components;
