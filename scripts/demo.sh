@@ -4,6 +4,6 @@
 # out/demo/index.html. Extra arguments go to `densegrasp demo`.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-./scripts/setup-python.sh
+./scripts/setup-python.sh runtime
 source scripts/env.sh
 cargo run --release --locked -- demo --out out/demo --overwrite "$@"
