@@ -68,7 +68,7 @@ const JUDGED: [(&str, ErrorCode, Stage); 5] = [
         Stage::Approaching,
     ),
     ("missed_contact", ErrorCode::GraspFailed, Stage::Closing),
-    ("slipped", ErrorCode::GraspFailed, Stage::Lifting),
+    ("slipped_on_lift", ErrorCode::GraspFailed, Stage::Lifting),
     (
         "collision_on_lift",
         ErrorCode::ExecutionFailed,

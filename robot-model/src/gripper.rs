@@ -14,10 +14,24 @@ use crate::model::{JointConfig, RobotModel, HAND_LINK};
 const MOTOR_JOINT: &str = "hand_motor_joint";
 const TIPS: [&str; 2] = ["hand_l_finger_tip_frame", "hand_r_finger_tip_frame"];
 
+/// The hand's shapes at one opening, grouped by the body that carries them (palm frame).
+#[derive(Clone)]
+pub struct HandShapes {
+    /// Shapes fixed to the palm.
+    pub palm: LinkShapes,
+    /// Each finger's links, in the order of the fingertip frames (left, at −closing, first).
+    pub fingers: [LinkShapes; 2],
+    /// Each finger's pad: the shapes of the link its fingertip frame sits on (among `fingers`).
+    pub pads: [LinkShapes; 2],
+}
+
 /// The two-finger hand.
 pub struct Gripper {
-    /// Hand links below the palm (palm included) with their shapes in the link frame.
-    links: Vec<(usize, LinkShapes)>,
+    /// Hand links below the palm (palm included) with their shapes in the link frame, and the
+    /// finger (index into the fingertips) whose chain holds the link, if any.
+    links: Vec<(usize, LinkShapes, Option<usize>)>,
+    /// The links the fingertip frames sit on.
+    pad_links: [usize; 2],
     model_tips: [usize; 2],
     palm: usize,
     motor: (f64, f64),
@@ -79,6 +93,15 @@ impl Gripper {
                 }
             }
         }
+        // A finger's links are those on the joint path from the palm down to its fingertip.
+        let finger_links = model_tips.map(|tip| {
+            description
+                .path_to(tip)
+                .iter()
+                .skip_while(|&&j| joints[j].parent != palm)
+                .map(|&j| joints[j].child)
+                .collect::<Vec<_>>()
+        });
         let links = (0..description.links.len())
             .filter(|&l| {
                 l == palm
@@ -88,11 +111,20 @@ impl Gripper {
                         .any(|&j| joints[j].parent == palm)
             })
             .filter(|&l| !description.links[l].shapes.is_empty())
-            .map(|l| (l, description.links[l].shapes.clone()))
+            .map(|l| {
+                let finger = finger_links.iter().position(|f| f.contains(&l));
+                (l, description.links[l].shapes.clone(), finger)
+            })
             .collect();
+        let pad_links = model_tips.map(|tip| {
+            description
+                .parent_joint(tip)
+                .map_or(tip, |j| joints[j].parent)
+        });
         let joint_count = joints.len();
         Ok(Self {
             links,
+            pad_links,
             model_tips,
             palm,
             motor,
@@ -167,12 +199,38 @@ impl Gripper {
         Ok(self
             .links
             .iter()
-            .flat_map(|(link, shapes)| {
-                let pose = poses[*link];
-                shapes
-                    .iter()
-                    .map(move |(shape, local)| (shape.clone(), pose * local))
-            })
+            .flat_map(|(link, shapes, _)| placed(shapes, &poses[*link]))
             .collect())
     }
+
+    /// [`Self::shapes`] grouped into the palm's and each finger's, with the pads named.
+    pub fn hand_shapes(&self, opening: f64) -> Result<HandShapes, RobotModelError> {
+        let poses = self.hand_poses(self.motor_angle(opening)?);
+        let mut hand = HandShapes {
+            palm: Vec::new(),
+            fingers: [Vec::new(), Vec::new()],
+            pads: [Vec::new(), Vec::new()],
+        };
+        for (link, shapes, finger) in &self.links {
+            let placed = placed(shapes, &poses[*link]);
+            match finger {
+                Some(f) => {
+                    if self.pad_links[*f] == *link {
+                        hand.pads[*f].extend(placed.iter().cloned());
+                    }
+                    hand.fingers[*f].extend(placed);
+                }
+                None => hand.palm.extend(placed),
+            }
+        }
+        Ok(hand)
+    }
+}
+
+/// `shapes` (link frame) moved by the link's pose.
+fn placed(shapes: &LinkShapes, link: &Isometry3<f64>) -> LinkShapes {
+    shapes
+        .iter()
+        .map(|(shape, local)| (shape.clone(), link * local))
+        .collect()
 }

@@ -49,6 +49,6 @@ pub use collision::{
 };
 pub use description::PackageMap;
 pub use error::RobotModelError;
-pub use gripper::Gripper;
+pub use gripper::{Gripper, HandShapes};
 pub use ik::{BasePose, IkFailure, IkOptions, IkSolution, WholeBodyIk, WHOLE_BODY_JOINTS};
 pub use model::{JointConfig, RobotModel, CAMERA_LINK, HAND_LINK, HSRB_URDF};

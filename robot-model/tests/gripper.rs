@@ -54,3 +54,29 @@ fn a_box_fits_between_open_fingers_only_if_narrower_than_the_opening() {
     assert!(hits(0.09));
     assert_eq!(Gripper::approach_axis(), nalgebra::Vector3::z());
 }
+
+#[test]
+fn hand_shapes_split_the_hand_into_palm_and_fingers_with_their_pads_at_the_tips() {
+    let gripper = Gripper::hsrb();
+    let opening = 0.08;
+    let hand = gripper.hand_shapes(opening).unwrap();
+    assert_eq!(
+        hand.palm.len() + hand.fingers[0].len() + hand.fingers[1].len(),
+        gripper.shapes(opening).unwrap().len(),
+        "every shape in exactly one group"
+    );
+    assert_eq!((hand.fingers[0].len(), hand.fingers[1].len()), (2, 2));
+    let closing = Gripper::closing_axis();
+    for (f, side) in [(0, -1.0), (1, 1.0)] {
+        assert_eq!(hand.pads[f].len(), 1, "one pad box per finger");
+        // The pad sits on its own side of the palm, about half the opening out, and is the
+        // finger link farthest along the approach (the tip).
+        let pad = hand.pads[f][0].1.translation.vector;
+        assert!(side * pad.dot(&closing) > 0.3 * opening, "{pad:?}");
+        let deepest = hand.fingers[f]
+            .iter()
+            .map(|(_, p)| p.translation.vector.dot(&Gripper::approach_axis()))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(pad.dot(&Gripper::approach_axis()), deepest);
+    }
+}

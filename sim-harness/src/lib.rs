@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod catalog;
+pub mod physics;
 pub mod protocol;
 pub mod randomize;
 pub mod render;

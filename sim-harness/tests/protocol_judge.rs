@@ -158,7 +158,7 @@ fn each_physical_check_gives_its_failure_reason() {
     };
     assert_eq!(
         judge(&fx, &plan, weak, box_pose(), None),
-        Some(FailureReason::Slipped)
+        Some(FailureReason::SlippedOnLift)
     );
     let shaken = MASS * (G + config.shake_linear_accel) / (2.0 * config.friction_mu);
     let between = JudgeConfig {

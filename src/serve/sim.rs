@@ -231,9 +231,13 @@ fn judged(reason: FailureReason) -> (Stage, ErrorCode) {
     match reason {
         FailureReason::ObjectNotFound => (Stage::Perceiving, ErrorCode::ObjectNotFound),
         FailureReason::NoPlan | FailureReason::IkFailed => (Stage::Planning, ErrorCode::NoGrasp),
-        FailureReason::CollisionOnApproach => (Stage::Approaching, ErrorCode::ExecutionFailed),
-        FailureReason::MissedContact => (Stage::Closing, ErrorCode::GraspFailed),
-        FailureReason::Slipped => (Stage::Lifting, ErrorCode::GraspFailed),
+        FailureReason::CollisionOnApproach | FailureReason::KnockedNeighbour => {
+            (Stage::Approaching, ErrorCode::ExecutionFailed)
+        }
+        FailureReason::PushedOnClose | FailureReason::Tipped | FailureReason::MissedContact => {
+            (Stage::Closing, ErrorCode::GraspFailed)
+        }
+        FailureReason::SlippedOnLift => (Stage::Lifting, ErrorCode::GraspFailed),
         FailureReason::CollisionOnLift => (Stage::Lifting, ErrorCode::ExecutionFailed),
         // PoseTooFarOff is the protocol report's relabelling of a failure with a large pose
         // error, never the judge's own reason; it counts as a failed grasp.

@@ -22,11 +22,44 @@ use robot_model::{CollisionModel, Environment, JointConfig, RobotModel};
 use serde::{Deserialize, Serialize};
 
 use super::report::FailureReason;
+use crate::physics::PhysicsConfig;
+
+/// Which judge decides an attempt (YAML `judge.kind`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JudgeKind {
+    /// The rigid-body simulation (`crate::physics`).
+    Physics,
+    /// The contact and load model of this module.
+    #[default]
+    Analytic,
+    /// Both: physics decides, the analytic verdict is recorded beside it.
+    Both,
+}
+
+impl JudgeKind {
+    /// The config word: `physics`, `analytic` or `both`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Physics => "physics",
+            Self::Analytic => "analytic",
+            Self::Both => "both",
+        }
+    }
+
+    /// Whether the physics judge runs.
+    pub fn runs_physics(self) -> bool {
+        self != Self::Analytic
+    }
+}
 
 /// The physics the judge assumes (YAML `judge`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JudgeConfig {
+    /// Which judge decides (`physics`, `analytic`, `both`); `analytic` when absent.
+    #[serde(default)]
+    pub kind: JudgeKind,
     /// Coulomb friction between finger pads and objects.
     pub friction_mu: f64,
     /// Soft-finger torsional friction, metres (moment per newton of normal force).
@@ -44,11 +77,17 @@ pub struct JudgeConfig {
     /// A probe whose surface normal turns further than this from the contact's is off the
     /// face, radians.
     pub edge_normal_tolerance: f64,
+    /// The physics judge's solver, motions, decomposition and tolerances; its defaults when
+    /// absent.
+    #[serde(default)]
+    pub physics: PhysicsConfig,
 }
 
 impl Default for JudgeConfig {
     fn default() -> Self {
         Self {
+            kind: JudgeKind::default(),
+            physics: PhysicsConfig::default(),
             friction_mu: 0.5,
             torsional_friction: 0.005,
             max_grip_force: robot_model::Gripper::MAX_GRIP_FORCE,
@@ -83,7 +122,7 @@ impl Validate for JudgeConfig {
                 "must be positive and increasing",
             ));
         }
-        Ok(())
+        self.physics.validate().map_err(|e| e.within("physics"))
     }
 }
 
@@ -278,12 +317,12 @@ impl<'m> Judge<'m> {
             Ok(f) if f <= limit => f,
             Ok(f) => {
                 return Err(Box::new(failed(
-                    FailureReason::Slipped,
+                    FailureReason::SlippedOnLift,
                     format!("holding the weight needs {f:.1} N per finger"),
                     Some(f),
                 )))
             }
-            Err(e) => return Err(Box::new(failed(FailureReason::Slipped, e, None))),
+            Err(e) => return Err(Box::new(failed(FailureReason::SlippedOnLift, e, None))),
         };
         let shake = shake_loads(
             self.config.shake_linear_accel,

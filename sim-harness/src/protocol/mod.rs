@@ -11,7 +11,7 @@ mod table;
 
 pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig};
 pub use error::ProtocolError;
-pub use judge::{Judge, JudgeConfig, TrueBody, TrueWorld, Verdict};
+pub use judge::{Judge, JudgeConfig, JudgeKind, TrueBody, TrueWorld, Verdict};
 pub use poses::{load_estimator, Poses};
 pub use report::{AttemptRecord, FailureReason, ProtocolReport};
 pub use runner::run_protocol;

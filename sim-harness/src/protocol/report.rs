@@ -21,14 +21,21 @@ pub enum FailureReason {
     /// The candidates' most frequent rejection was that whole-body IK could not reach them.
     IkFailed,
     /// The open hand on its way from pre-grasp to grasp, or the arm on its path there, met
-    /// something.
+    /// something (physics: the table, or the target, pushed out of place).
     CollisionOnApproach,
+    /// Physics: the hand or the target moved another object out of place.
+    KnockedNeighbour,
+    /// Physics: the fingers did not both close on the target, and it was pushed away.
+    PushedOnClose,
+    /// Physics: the fingers did not both close on the target, and it tipped over.
+    Tipped,
     /// A finger touched no surface of the true target, or the fingers closed below the hand's
     /// minimum width.
     MissedContact,
-    /// Holding the weight needs more grip force than the hand has, or is impossible within the
-    /// friction cones.
-    Slipped,
+    /// The lift leaves the object behind: holding its weight needs more grip force than the
+    /// hand has or is impossible within the friction cones (physics: it is no longer held
+    /// between both fingers off the table after the lift).
+    SlippedOnLift,
     /// The grip holds still but not through the shake.
     DroppedInShake,
     /// The lifted object or the hand met another object, or the arm met something, on the way
@@ -38,14 +45,17 @@ pub enum FailureReason {
 
 impl FailureReason {
     /// Every reason, in the order of the attempt's stages (detection first, lift last).
-    pub const ALL: [FailureReason; 9] = [
+    pub const ALL: [FailureReason; 12] = [
         Self::ObjectNotFound,
         Self::PoseTooFarOff,
         Self::NoPlan,
         Self::IkFailed,
         Self::CollisionOnApproach,
+        Self::KnockedNeighbour,
+        Self::PushedOnClose,
+        Self::Tipped,
         Self::MissedContact,
-        Self::Slipped,
+        Self::SlippedOnLift,
         Self::DroppedInShake,
         Self::CollisionOnLift,
     ];
@@ -58,8 +68,11 @@ impl FailureReason {
             Self::NoPlan => "no_plan",
             Self::IkFailed => "ik_failed",
             Self::CollisionOnApproach => "collision_on_approach",
+            Self::KnockedNeighbour => "knocked_neighbour",
+            Self::PushedOnClose => "pushed_on_close",
+            Self::Tipped => "tipped",
             Self::MissedContact => "missed_contact",
-            Self::Slipped => "slipped",
+            Self::SlippedOnLift => "slipped_on_lift",
             Self::DroppedInShake => "dropped_in_shake",
             Self::CollisionOnLift => "collision_on_lift",
         }
@@ -332,7 +345,7 @@ mod tests {
     fn tallies_and_histogram_add_up() {
         let records = vec![
             record("011_banana", true, None),
-            record("011_banana", false, Some(FailureReason::Slipped)),
+            record("011_banana", false, Some(FailureReason::SlippedOnLift)),
             record("007_tuna_fish_can", false, Some(FailureReason::NoPlan)),
             record("007_tuna_fish_can", true, None),
             record("007_tuna_fish_can", true, None),
@@ -341,7 +354,7 @@ mod tests {
         assert_eq!((report.attempts, report.successes), (5, 3));
         assert_eq!(report.objects["011_banana"].successes, 1);
         assert_eq!(report.objects["007_tuna_fish_can"].attempts, 3);
-        assert_eq!(report.failures["slipped"], 1);
+        assert_eq!(report.failures["slipped_on_lift"], 1);
         assert_eq!(report.failures["no_plan"], 1);
         assert_eq!(report.failures.values().sum::<usize>(), 2);
         let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
