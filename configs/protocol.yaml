@@ -84,6 +84,8 @@ sensor:                   # Xtion noise model (sim-harness/src/sensor.rs)
   colour_sigma: 2.0
 
 judge:                    # the grasp-success judge, against the true poses
+  kind: analytic          # physics | analytic | both (physics decides; --judge overrides);
+                          # analytic stays the default: see docs/physics-judge.md
   friction_mu: 0.5
   torsional_friction: 0.005
   max_grip_force: 30.0    # N per finger (robot-model's Gripper::MAX_GRIP_FORCE)
@@ -92,5 +94,22 @@ judge:                    # the grasp-success judge, against the true poses
   sweep_step: 0.005
   edge_probe_offsets: [0.002, 0.004]
   edge_normal_tolerance: 0.35
+  physics:                # the rigid-body judge (rapier); every field has a default
+    timestep: 0.002       # s, fixed
+    solver_iterations: 8
+    contact_frequency: 1000.0 # Hz, stiffness of rapier's soft contacts
+    surface_friction: 0.5 # object–table and object–object (pads: friction_mu)
+    finger_speed: 0.05    # m/s per finger while closing
+    approach_speed: 0.1   # m/s, palm peak speed pre-grasp → grasp
+    lift_speed: 0.1       # m/s, palm peak speed on the lift
+    shake_frequency: 2.0  # Hz; amplitude from shake_*_accel
+    moved_tolerance: 0.01 # m: a neighbour (or the target before closing) moved further is knocked
+    tipped_deg: 15.0
+    rotated_out_deg: 45.0 # turned further in the grip: rotated out of it
+    settle_time: 2.0      # s at most to settle a laid table
+    vhacd_resolution: 64
+    vhacd_concavity: 0.01
+    max_convex_pieces: 16
+    cache_dir: target/physics-cache # each mesh's convex pieces, kept between runs
 # planner: the grasp planner's config (grasp::PlannerConfig); omitted = its defaults, which
 # configs/planner.yaml spells out.

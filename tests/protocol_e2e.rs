@@ -9,7 +9,7 @@ use densegrasp_core::testing::shared_asset;
 use indicatif::ProgressBar;
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 use sim_harness::protocol::{
-    load_estimator, run_protocol, FailureReason, PoseSourceKind, Poses, ProtocolConfig,
+    load_estimator, run_protocol, FailureReason, JudgeKind, PoseSourceKind, Poses, ProtocolConfig,
     ProtocolReport,
 };
 
@@ -52,6 +52,26 @@ fn oracle_poses_clear_the_tables() {
     }
     // Measured: 59/60 on the full protocol (seed 7; one tuna can without a plan).
     assert!(report.successes >= 9, "{}", report.to_markdown());
+}
+
+#[test]
+fn both_judges_report_their_agreement_on_every_attempt() {
+    let mut config = config(1, 1, PoseSourceKind::Oracle);
+    config.judge.kind = JudgeKind::Both;
+    let report = run(&config, Poses::Oracle);
+    assert_eq!(report.judge, "both");
+    let a = report.agreement.as_ref().expect("both judges ran");
+    assert_eq!(
+        a.both_success + a.physics_only + a.analytic_only + a.both_fail,
+        report.attempts
+    );
+    assert_eq!(a.disagreements.len(), a.physics_only + a.analytic_only);
+    // Physics decides: the record's verdict is its, the analytic one rides along.
+    let physics_successes = a.both_success + a.physics_only;
+    assert_eq!(report.successes, physics_successes);
+    assert!(report.records.iter().all(|r| r.analytic.is_some()));
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    assert_eq!(json["agreement"]["both_fail"], a.both_fail);
 }
 
 #[test]

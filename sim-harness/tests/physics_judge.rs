@@ -211,8 +211,10 @@ fn the_friction_threshold_sits_where_friction_carries_the_weight_and_the_shake()
         (found - expected).abs() < 0.2 * expected,
         "lift-only threshold μ {found:.4}, hand calculation {expected:.4}"
     );
-    // With the shake the worst case is the upward stroke: μ·2F = m·(g + a). So μ 0.05, above
-    // the lift's threshold, drops the box in the shake.
+    // With the shake, friction holds without slipping down to μ·2F = m·(g + a) (the upward
+    // stroke). Below that the box slips during the strokes' peaks, briefly, and may still be
+    // held at the end: the threshold of being held lies between the lift's and that one, above
+    // the lift's. μ 0.05, just above the lift's threshold, drops the box in the shake.
     let shaken = judge(0.05);
     let outcome = grasp_alone(&grip.pieces, BOX_MASS, grip.pose, grip.path, &shaken);
     assert_eq!(
@@ -222,11 +224,11 @@ fn the_friction_threshold_sits_where_friction_carries_the_weight_and_the_shake()
         outcome.detail
     );
     let a = JudgeConfig::default().shake_linear_accel;
-    let expected = BOX_MASS * (g + a) / (2.0 * force);
-    let found = threshold_mu(&grip, &judge(0.5), 0.01, 0.3);
+    let no_slip = BOX_MASS * (g + a) / (2.0 * force);
+    let with_shake = threshold_mu(&grip, &judge(0.5), 0.01, 0.3);
     assert!(
-        (found - expected).abs() < 0.2 * expected,
-        "shake threshold μ {found:.4}, hand calculation {expected:.4}"
+        with_shake > found && with_shake < 1.2 * no_slip,
+        "shake threshold μ {with_shake:.4}: not between the lift's {found:.4} and no slip's {no_slip:.4}"
     );
 }
 
@@ -235,13 +237,13 @@ fn a_bar_gripped_10_cm_off_its_centre_of_mass_turns_out_in_the_shake() {
     let gripper = Gripper::hsrb();
     let hand = HandModel::new(&gripper).unwrap();
     let (pieces, pose) = standing_box(Vector3::new(0.4, 0.04, 0.04), 0.75, 0.0);
-    let mass = 0.4;
+    let mass = 0.75;
     let centre = |dx: f64| Point3::new(0.75 + dx, 0.0, TABLE_HEIGHT + 0.02);
     let config = judge(0.5);
     // At its centre the bar holds; 10 cm off, the weight's moment about the pads' axis
-    // (m·g·0.1 m = 0.39 N·m) holds on the lift, but the shake's upward stroke (m·(g + a)·0.1 m
-    // = 0.59 N·m) is beyond what the friction along the pads' tip edges (4 cm long) resists:
-    // μ·F·2 cm per pad, 0.3 N·m each.
+    // (m·g·0.1 m = 0.74 N·m) holds on the lift, but the shake's upward stroke (m·(g + a)·0.1 m
+    // = 1.1 N·m) is beyond what the pads resist: friction along their tip edges (4 cm long,
+    // μ·F·2 cm = 0.3 N·m each) and their torsional friction (0.005 m·F = 0.15 N·m each).
     let centred = grasp_alone(
         &pieces,
         mass,

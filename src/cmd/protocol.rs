@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
-use sim_harness::protocol::{run_protocol, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport};
+use sim_harness::protocol::{
+    run_protocol, JudgeKind, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport,
+};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -17,6 +19,10 @@ pub struct Args {
     /// Overrides the config's pose source.
     #[arg(long, value_enum)]
     pub poses: Option<PoseArg>,
+    /// Overrides the config's judge (`judge.kind`): physics, analytic, or both (physics
+    /// decides; the report adds the two judges' agreement).
+    #[arg(long, value_enum)]
+    pub judge: Option<JudgeArg>,
     /// Overrides the config's seed.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -59,11 +65,31 @@ impl From<PoseArg> for PoseSourceKind {
     }
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum JudgeArg {
+    Physics,
+    Analytic,
+    Both,
+}
+
+impl From<JudgeArg> for JudgeKind {
+    fn from(j: JudgeArg) -> Self {
+        match j {
+            JudgeArg::Physics => Self::Physics,
+            JudgeArg::Analytic => Self::Analytic,
+            JudgeArg::Both => Self::Both,
+        }
+    }
+}
+
 /// The config with the command line's overrides applied.
 pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
     let mut config = load_yaml::<ProtocolConfig>(&args.config)?;
     if let Some(p) = args.poses {
         config.poses = p.into();
+    }
+    if let Some(judge) = args.judge {
+        config.judge.kind = judge.into();
     }
     if let Some(seed) = args.seed {
         config.seed = seed;
@@ -130,7 +156,11 @@ fn write(path: &Path, text: &str) -> anyhow::Result<()> {
 pub fn summary(report: &ProtocolReport) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
-    let _ = writeln!(s, "poses: {}, seed {}", report.pose_source, report.seed);
+    let _ = writeln!(
+        s,
+        "poses: {}, judge: {}, seed {}",
+        report.pose_source, report.judge, report.seed
+    );
     for (name, t) in &report.objects {
         let _ = writeln!(
             s,
@@ -150,6 +180,13 @@ pub fn summary(report: &ProtocolReport) -> String {
     );
     for (reason, n) in report.failures.iter().filter(|(_, n)| **n > 0) {
         let _ = writeln!(s, "  failure {reason}: {n}");
+    }
+    if let Some(a) = &report.agreement {
+        let _ = writeln!(
+            s,
+            "  judges: both succeed {}, physics only {}, analytic only {}, both fail {}",
+            a.both_success, a.physics_only, a.analytic_only, a.both_fail
+        );
     }
     let _ = writeln!(s, "  wall time {:.1} s", report.wall_s);
     s

@@ -342,8 +342,10 @@ impl PickPipeline for SimPipeline {
                     StageError::new(ErrorCode::Internal, "executing before planning")
                 })?;
                 // The judge runs the whole motion against the truth at once; each step then
-                // reports what happened during it.
-                self.verdict = Some(self.table.execute(plan));
+                // reports what happened during it. What it pushed stays pushed.
+                let executed = self.table.execute(plan);
+                self.table.keep(&executed, plan.obj_id);
+                self.verdict = Some(executed.verdict);
                 Stage::Approaching
             }
             MotionStep::Close => Stage::Closing,

@@ -145,6 +145,40 @@ impl HandRig {
         }
     }
 
+    /// Soft-finger torsional friction of the pads on `object` (rapier has none: a contact
+    /// point resists no twist, and a patch only through its points' spread): before the coming
+    /// step, an angular impulse about the closing axis that cancels the object's twist
+    /// relative to the palm, at most `coefficient` (metres) times each touching pad's force.
+    pub fn twist_friction(
+        &self,
+        world: &mut World,
+        object: (RigidBodyHandle, ColliderHandle),
+        coefficient: f64,
+    ) {
+        let touching = self.fingers_touching(world, object.1);
+        let forces = self.motor_forces(world);
+        let normal_force: f64 = (0..2)
+            .filter(|&f| touching[f])
+            .map(|f| forces[f].max(0.0))
+            .sum();
+        let Some(palm) = world.bodies.get(self.palm) else {
+            return;
+        };
+        let axis = palm.position().rotation * self.axes[0].into_inner();
+        let palm_spin = palm.angvel().dot(&axis);
+        let limit = coefficient * normal_force * world.dt();
+        let Some(body) = world.bodies.get_mut(object.0) else {
+            return;
+        };
+        let twist = body.angvel().dot(&axis) - palm_spin;
+        let per_impulse = axis.dot(&(body.mass_properties().effective_world_inv_inertia * axis));
+        if limit <= 0.0 || per_impulse <= 0.0 {
+            return;
+        }
+        let impulse = (twist / per_impulse).clamp(-limit, limit);
+        body.apply_torque_impulse(-axis * impulse, true);
+    }
+
     /// Drives both finger motors.
     pub fn drive(&self, world: &mut World, fingers: Fingers) {
         let v = match fingers {

@@ -298,10 +298,14 @@ impl Sim<'_, '_> {
         }
     }
 
-    /// One step with the palm moving to `palm` and the fingers' linkage acting.
+    /// One step with the palm moving to `palm`, the fingers' linkage and the pads' torsional
+    /// friction on the target acting.
     fn advance(&mut self, palm: Isometry3<f64>) {
         self.hand.move_palm(&mut self.world, palm);
         self.hand.couple(&mut self.world);
+        let target = self.bodies[self.trial.target];
+        self.hand
+            .twist_friction(&mut self.world, target, self.judge.torsional_friction);
         self.world.step();
     }
 

@@ -10,18 +10,20 @@
 //! the lifted object and hand meet no other object and the arm nothing on the way up.
 
 use densegrasp_core::config::{non_negative, positive, Validate};
-use densegrasp_core::{FieldError, ObjectModel, PlacedShape, Table};
+use densegrasp_core::FieldError;
 use grasp::{
     find_contacts, required_grip_force, shake_loads, Candidate, Contact, ContactPair, Friction,
-    GraspPlan, HandModel, HeldBody, Load, PreparedModel,
+    GraspPlan, HandModel, HeldBody, Load,
 };
 use nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use parry3d_f64::query::intersection_test;
-use parry3d_f64::shape::{ConvexPolyhedron, Shape};
-use robot_model::{CollisionModel, Environment, JointConfig, RobotModel};
+use parry3d_f64::shape::Shape;
+use robot_model::RobotModel;
 use serde::{Deserialize, Serialize};
 
+use super::arm_path::ArmPath;
 use super::report::FailureReason;
+use super::true_world::{TrueBody, TrueWorld};
 use crate::physics::PhysicsConfig;
 
 /// Which judge decides an attempt (YAML `judge.kind`).
@@ -126,32 +128,6 @@ impl Validate for JudgeConfig {
     }
 }
 
-/// One true object: its model, the shapes the judge tests it with, and its world pose.
-pub struct TrueBody<'a> {
-    /// The model with its surface (finger rays, hand contacts) and centre of mass.
-    pub prepared: &'a PreparedModel,
-    /// The convex hull, for object–object tests of the lift.
-    pub hull: &'a ConvexPolyhedron,
-    /// model → world.
-    pub pose: Isometry3<f64>,
-}
-
-impl TrueBody<'_> {
-    fn model(&self) -> &ObjectModel {
-        &self.prepared.model
-    }
-}
-
-/// The world as it really is during one attempt.
-pub struct TrueWorld<'a> {
-    /// The table top, in the world frame.
-    pub table: Table,
-    /// Every object on the table, the target included, at its true pose.
-    pub objects: Vec<TrueBody<'a>>,
-    /// The robot's odometry origin in the world (the plans' frame).
-    pub robot_base: Isometry3<f64>,
-}
-
 /// What happened when the plan was executed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
@@ -187,7 +163,7 @@ impl Failed {
 pub struct Judge<'m> {
     config: JudgeConfig,
     hand: &'m HandModel<'m>,
-    collision: CollisionModel<'m>,
+    arm: ArmPath<'m>,
 }
 
 impl<'m> Judge<'m> {
@@ -195,9 +171,9 @@ impl<'m> Judge<'m> {
     /// `config` is not checked here.
     pub fn new(config: JudgeConfig, robot: &'m RobotModel, hand: &'m HandModel<'m>) -> Self {
         Self {
+            arm: ArmPath::new(robot, config.sweep_step),
             config,
             hand,
-            collision: CollisionModel::hsrb(robot),
         }
     }
 
@@ -234,8 +210,7 @@ impl<'m> Judge<'m> {
                 format!("hand meets {what}"),
             )));
         }
-        let env = self.environment(world, target);
-        if let Some(what) = self.sweep_arm(&plan.bodies[0].joints, &plan.bodies[1].joints, &env) {
+        if let Some(what) = self.arm.approach(plan, world, target) {
             return Err(Box::new(Failed::new(
                 FailureReason::CollisionOnApproach,
                 format!("arm meets {what}"),
@@ -257,7 +232,7 @@ impl<'m> Judge<'m> {
                 format!("lifted object or hand meets {what}"),
             )));
         }
-        if let Some(what) = self.sweep_arm(&plan.bodies[1].joints, &plan.bodies[2].joints, &env) {
+        if let Some(what) = self.arm.lift(plan, world, target) {
             return Err(Box::new(lifted(
                 FailureReason::CollisionOnLift,
                 format!("arm meets {what}"),
@@ -383,60 +358,6 @@ impl<'m> Judge<'m> {
             }
         }
         None
-    }
-
-    /// The arm and body along the straight joint-space path between two configurations,
-    /// sampled so that no joint moves more than the sweep step (radians or metres) per sample.
-    fn sweep_arm(&self, from: &JointConfig, to: &JointConfig, env: &Environment) -> Option<String> {
-        let largest = from
-            .values
-            .keys()
-            .chain(to.values.keys())
-            .map(|j| (to.get(j) - from.get(j)).abs())
-            .fold(0.0, f64::max);
-        let steps = (largest / self.config.sweep_step).ceil().max(1.0) as usize;
-        for k in 0..=steps {
-            let s = k as f64 / steps as f64;
-            let mut q = from.clone();
-            for j in from.values.keys().chain(to.values.keys()) {
-                q.set(j, from.get(j) + s * (to.get(j) - from.get(j)));
-            }
-            match self.collision.check(&q, env) {
-                Ok(None) => {}
-                Ok(Some(report)) => {
-                    let what = report
-                        .contacts
-                        .first()
-                        .map(|c| format!("{:?} (link {})", c.other, c.link))
-                        .unwrap_or_default();
-                    return Some(what);
-                }
-                Err(e) => return Some(format!("an unchecked configuration: {e}")),
-            }
-        }
-        None
-    }
-
-    /// The true world in the robot's frame for the body check, without the target (the hand
-    /// around it is the hand check's job, as in the planner).
-    fn environment(&self, world: &TrueWorld, target: usize) -> Environment {
-        let to_robot = world.robot_base.inverse();
-        Environment {
-            table: Some(world.table.in_frame(&to_robot)),
-            objects: world
-                .objects
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| *i != target)
-                .map(|(_, o)| PlacedShape {
-                    name: o.model().name.clone(),
-                    shape: o.prepared.shape.clone(),
-                    pose: to_robot * o.pose,
-                })
-                .collect(),
-            points: Vec::new(),
-            point_radius: 0.0,
-        }
     }
 
     /// The largest per-finger normal force over `loads`, or why the contacts cannot hold one.

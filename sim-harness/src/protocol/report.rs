@@ -109,6 +109,82 @@ pub struct AttemptRecord {
     pub image: Option<String>,
     /// What the judge saw: why it failed, or how it succeeded.
     pub detail: String,
+    /// With the judge kind `both`: the analytic judge's verdict on the same attempt (the
+    /// fields above are the physics judge's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub analytic: Option<Opinion>,
+}
+
+/// One judge's verdict on an attempt.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Opinion {
+    /// Whether it passed every stage.
+    pub success: bool,
+    /// Why it failed; `None` on success.
+    pub failure: Option<FailureReason>,
+    /// What it saw.
+    pub detail: String,
+}
+
+/// How the physics and the analytic judge agreed over a run (judge kind `both`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Agreement {
+    /// Attempts both judged a success.
+    pub both_success: usize,
+    /// Attempts only physics judged a success.
+    pub physics_only: usize,
+    /// Attempts only the analytic judge judged a success.
+    pub analytic_only: usize,
+    /// Attempts both failed (for the same reason or not).
+    pub both_fail: usize,
+    /// The attempts whose success the two judges disagree on.
+    pub disagreements: Vec<Disagreement>,
+}
+
+/// An attempt the two judges disagree on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Disagreement {
+    /// Index of the table configuration.
+    pub configuration: usize,
+    /// Order of the attempt within it.
+    pub step: usize,
+    /// The target.
+    pub object: String,
+    /// The physics judge's reason (`None`: success) and detail.
+    pub physics: (Option<FailureReason>, String),
+    /// The analytic judge's reason (`None`: success) and detail.
+    pub analytic: (Option<FailureReason>, String),
+}
+
+impl Agreement {
+    /// The agreement over `records` that carry an analytic opinion; `None` when none does.
+    pub fn of(records: &[AttemptRecord]) -> Option<Self> {
+        let mut agreement = Self::default();
+        let mut any = false;
+        for r in records {
+            let Some(a) = &r.analytic else { continue };
+            any = true;
+            match (r.success, a.success) {
+                (true, true) => agreement.both_success += 1,
+                (false, false) => agreement.both_fail += 1,
+                (physics, _) => {
+                    if physics {
+                        agreement.physics_only += 1;
+                    } else {
+                        agreement.analytic_only += 1;
+                    }
+                    agreement.disagreements.push(Disagreement {
+                        configuration: r.configuration,
+                        step: r.step,
+                        object: r.object.clone(),
+                        physics: (r.failure, r.detail.clone()),
+                        analytic: (a.failure, a.detail.clone()),
+                    });
+                }
+            }
+        }
+        any.then_some(agreement)
+    }
 }
 
 /// Successes of one object with the Wilson 95 % interval of its success rate.
@@ -162,6 +238,8 @@ pub const PAPER_BANANA_SUCCESSES: usize = 7;
 pub struct ProtocolReport {
     /// The pose source's config word (`densefusion`, `oracle`, `noisy`).
     pub pose_source: String,
+    /// The judge kind (`physics`, `analytic`, `both`: physics decides).
+    pub judge: String,
     /// The config's seed, from which every random choice of the run derives.
     pub seed: u64,
     /// Attempts made (one per object per table configuration).
@@ -174,6 +252,9 @@ pub struct ProtocolReport {
     pub objects: BTreeMap<String, Tally>,
     /// Failure reason name → count; every reason is listed, 0 when it never occurred.
     pub failures: BTreeMap<String, usize>,
+    /// With the judge kind `both`: how the two judges agreed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub agreement: Option<Agreement>,
     /// Wall-clock seconds of the whole run.
     pub wall_s: f64,
     /// Every attempt, in the order made.
@@ -181,10 +262,12 @@ pub struct ProtocolReport {
 }
 
 impl ProtocolReport {
-    /// Tallies `records` per object and per failure reason; `pose_source` and `seed` are
-    /// recorded as given, `wall_s` in seconds.
+    /// Tallies `records` per object and per failure reason, and the judges' agreement when
+    /// the records carry both; `pose_source`, `judge` and `seed` are recorded as given,
+    /// `wall_s` in seconds.
     pub fn from_records(
         pose_source: &str,
+        judge: &str,
         seed: u64,
         records: Vec<AttemptRecord>,
         wall_s: f64,
@@ -206,6 +289,8 @@ impl ProtocolReport {
         let successes = records.iter().filter(|r| r.success).count();
         Self {
             pose_source: pose_source.to_string(),
+            judge: judge.to_string(),
+            agreement: Agreement::of(&records),
             seed,
             attempts,
             successes,
@@ -231,8 +316,8 @@ impl ProtocolReport {
         let pct = |t: &Tally| 100.0 * t.rate();
         let _ = writeln!(
             md,
-            "# 60-grasp protocol — poses: {}, seed {}\n",
-            self.pose_source, self.seed
+            "# 60-grasp protocol — poses: {}, judge: {}, seed {}\n",
+            self.pose_source, self.judge, self.seed
         );
         let _ = writeln!(md, "| object | successes | rate | Wilson 95 % |");
         let _ = writeln!(md, "|---|---|---|---|");
@@ -274,6 +359,27 @@ impl ProtocolReport {
         let _ = writeln!(md, "| failure reason | count |\n|---|---|");
         for (reason, n) in self.failures.iter().filter(|(_, n)| **n > 0) {
             let _ = writeln!(md, "| {reason} | {n} |");
+        }
+        if let Some(a) = &self.agreement {
+            let _ = writeln!(
+                md,
+                "\n| judges | both succeed | physics only | analytic only | both fail |\n|---|---|---|---|---|\n| attempts | {} | {} | {} | {} |",
+                a.both_success, a.physics_only, a.analytic_only, a.both_fail
+            );
+            for d in &a.disagreements {
+                let name = |f: &Option<FailureReason>| f.map_or("success", |r| r.as_str());
+                let _ = writeln!(
+                    md,
+                    "- config {} step {} {}: physics {} ({}), analytic {} ({})",
+                    d.configuration,
+                    d.step,
+                    d.object,
+                    name(&d.physics.0),
+                    d.physics.1,
+                    name(&d.analytic.0),
+                    d.analytic.1
+                );
+            }
         }
         let _ = writeln!(md, "\nWall time: {:.1} s\n", self.wall_s);
         let _ = writeln!(
@@ -338,6 +444,7 @@ mod tests {
             timings: AttemptTimings::default(),
             image: None,
             detail: String::new(),
+            analytic: None,
         }
     }
 
@@ -350,7 +457,7 @@ mod tests {
             record("007_tuna_fish_can", true, None),
             record("007_tuna_fish_can", true, None),
         ];
-        let report = ProtocolReport::from_records("oracle", 3, records, 1.5);
+        let report = ProtocolReport::from_records("oracle", "analytic", 3, records, 1.5);
         assert_eq!((report.attempts, report.successes), (5, 3));
         assert_eq!(report.objects["011_banana"].successes, 1);
         assert_eq!(report.objects["007_tuna_fish_can"].attempts, 3);
@@ -363,5 +470,48 @@ mod tests {
         let md = report.to_markdown();
         assert!(md.contains("| **total** | **3/5** |"), "{md}");
         assert!(md.contains("banana 1/2"), "{md}");
+        assert!(json.get("agreement").is_none());
+    }
+
+    #[test]
+    fn agreement_counts_each_pair_of_verdicts_and_lists_the_disagreements() {
+        let opinion = |success: bool| Opinion {
+            success,
+            failure: (!success).then_some(FailureReason::DroppedInShake),
+            detail: String::new(),
+        };
+        let with = |physics: bool, analytic: bool| AttemptRecord {
+            analytic: Some(opinion(analytic)),
+            ..record(
+                "011_banana",
+                physics,
+                (!physics).then_some(FailureReason::SlippedOnLift),
+            )
+        };
+        let records = vec![
+            with(true, true),
+            with(true, true),
+            with(true, false),
+            with(false, true),
+            with(false, true),
+            with(false, false),
+        ];
+        let report = ProtocolReport::from_records("oracle", "both", 7, records, 1.0);
+        let a = report.agreement.as_ref().unwrap();
+        assert_eq!(
+            (a.both_success, a.physics_only, a.analytic_only, a.both_fail),
+            (2, 1, 2, 1)
+        );
+        assert_eq!(a.disagreements.len(), 3);
+        assert_eq!(
+            a.disagreements[0].analytic.0,
+            Some(FailureReason::DroppedInShake)
+        );
+        let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+        assert_eq!(json["judge"], "both");
+        assert_eq!(json["agreement"]["analytic_only"], 2);
+        assert!(report
+            .to_markdown()
+            .contains("| attempts | 2 | 1 | 2 | 1 |"));
     }
 }

@@ -12,9 +12,10 @@ use robot_model::{Gripper, RobotModel};
 
 use super::config::ProtocolConfig;
 use super::error::ProtocolError;
+use super::judge::{JudgeKind, Verdict};
 use super::poses::Poses;
-use super::report::{AttemptRecord, AttemptTimings, FailureReason, ProtocolReport};
-use super::table::SimTable;
+use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, ProtocolReport};
+use super::table::{Executed, SimTable};
 use crate::catalog::Catalog;
 use crate::scene::Placement;
 
@@ -56,15 +57,20 @@ pub fn run_protocol(
                 step,
                 seed: mix(mix(config.seed, c as u64), step as u64 + 1),
             };
-            let record = attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
+            let (record, executed) =
+                attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
             progress.inc(1);
             records.push(record);
+            if let Some(executed) = &executed {
+                table.keep(executed, target.obj_id);
+            }
             table.remove(target.obj_id);
             step += 1;
         }
     }
     Ok(ProtocolReport::from_records(
         poses.kind().as_str(),
+        config.judge.kind.as_str(),
         config.seed,
         records,
         start.elapsed().as_secs_f64(),
@@ -77,14 +83,15 @@ struct Attempt {
     seed: u64,
 }
 
-/// One attempt of the protocol on `target`: observe, plan, execute and judge, and the record.
+/// One attempt of the protocol on `target`: observe, plan, execute and judge; the record, and
+/// the execution when there was a plan.
 fn attempt_on(
     table: &SimTable,
     attempt: &Attempt,
     target: &Placement,
     poses: &mut Poses,
     images: Option<&Path>,
-) -> Result<AttemptRecord, ProtocolError> {
+) -> Result<(AttemptRecord, Option<Executed>), ProtocolError> {
     let model = table.catalog().by_id(target.obj_id).ok_or_else(|| {
         FieldError::new(
             "objects",
@@ -114,16 +121,35 @@ fn attempt_on(
     timings.planning_s = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    let (plan, outcome) = match planned {
-        Err(failure) => (None, Err(failure)),
+    let both = table.judge_kind() == JudgeKind::Both;
+    let outcome = |v: &Verdict| v.failure.clone().map_or(Ok(()), Err);
+    let (plan, decided, analytic, executed) = match planned {
+        // Without a plan both judges fail the attempt alike.
+        Err(failure) => (
+            None,
+            Err(failure.clone()),
+            both.then_some(Err(failure)),
+            None,
+        ),
         Ok(plan) => {
-            let verdict = table.execute(&plan);
-            (Some(plan), verdict.failure.map_or(Ok(()), Err))
+            let executed = table.execute(&plan);
+            let decided = outcome(&executed.verdict);
+            let analytic = executed.analytic.as_ref().map(outcome);
+            (Some(plan), decided, analytic, Some(executed))
         }
     };
     timings.judge_s = clock.elapsed().as_secs_f64();
 
-    let (failure, detail) = classify(outcome, pose_error, table.config().pose_error_limit);
+    let limit = table.config().pose_error_limit;
+    let (failure, detail) = classify(decided, pose_error, limit);
+    let analytic = analytic.map(|a| {
+        let (failure, detail) = classify(a, pose_error, limit);
+        Opinion {
+            success: failure.is_none(),
+            failure,
+            detail,
+        }
+    });
     let image = match images {
         Some(dir) => {
             let name = format!(
@@ -141,7 +167,7 @@ fn attempt_on(
         }
         None => None,
     };
-    Ok(AttemptRecord {
+    let record = AttemptRecord {
         configuration: attempt.configuration,
         step: attempt.step,
         object: model.name.clone(),
@@ -151,7 +177,9 @@ fn attempt_on(
         timings,
         image,
         detail,
-    })
+        analytic,
+    };
+    Ok((record, executed))
 }
 
 /// The attempt's failure reason (none on success) and its detail. A failure whose estimate

@@ -23,14 +23,27 @@ use robot_model::{Gripper, JointConfig, RobotModel};
 
 use super::config::{PoseNoise, ProtocolConfig};
 use super::error::ProtocolError;
-use super::judge::{Judge, TrueBody, TrueWorld, Verdict};
+use super::judge::{Judge, JudgeKind, Verdict};
+use super::physics_judge::PhysicsJudge;
 use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
 use super::poses::Poses;
 use super::report::FailureReason;
+use super::true_world::{TrueBody, TrueWorld};
 use crate::catalog::Catalog;
 use crate::render::{Instance, RenderMesh, Renderer};
 use crate::scene::{Placement, Scene, SceneBuilder};
 use crate::sensor::Xtion;
+
+/// What executing a plan gave.
+pub struct Executed {
+    /// The deciding judge's verdict.
+    pub verdict: Verdict,
+    /// The analytic judge's verdict beside it, when the judge kind is `both`.
+    pub analytic: Option<Verdict>,
+    /// With physics, every object still on the table where the attempt left it (the table's
+    /// order).
+    pub poses_after: Option<Vec<Isometry3<f64>>>,
+}
 
 /// The table, the robot looking at it, and everything an attempt reads, prepared once.
 pub struct SimTable<'m> {
@@ -47,6 +60,8 @@ pub struct SimTable<'m> {
     world_from_camera: Isometry3<f64>,
     planner: GraspPlanner<'m>,
     judge: Judge<'m>,
+    /// The physics judge, when the config's judge kind runs it.
+    physics: Option<PhysicsJudge<'m>>,
     layout: Option<Layout>,
 }
 
@@ -87,6 +102,16 @@ impl<'m> SimTable<'m> {
             gripper,
         )?;
         let judge = Judge::new(config.judge.clone(), robot, hand);
+        let physics = if config.judge.kind.runs_physics() {
+            Some(PhysicsJudge::new(
+                config.judge.clone(),
+                robot,
+                gripper,
+                &catalog.objects,
+            )?)
+        } else {
+            None
+        };
         let mut scene_config = config.scene.clone();
         let n = catalog.objects.len();
         scene_config.objects_per_scene = [n, n];
@@ -123,6 +148,7 @@ impl<'m> SimTable<'m> {
             world_from_camera,
             planner,
             judge,
+            physics,
             layout: None,
         })
     }
@@ -147,7 +173,8 @@ impl<'m> SimTable<'m> {
         &self.world_from_camera
     }
 
-    /// Puts `scene` on the table in place of whatever was there.
+    /// Puts `scene` on the table in place of whatever was there; with the physics judge its
+    /// objects are first dropped onto the table and settled there.
     pub fn lay(&mut self, scene: Scene) -> Result<(), ProtocolError> {
         let fixtures = scene
             .fixtures
@@ -155,6 +182,18 @@ impl<'m> SimTable<'m> {
             .map(|f| RenderMesh::new(&f.mesh, f.name))
             .collect::<Result<Vec<_>, _>>()?;
         let mut remaining = scene.objects.clone();
+        if let Some(physics) = &self.physics {
+            let placed: Vec<_> = remaining
+                .iter()
+                .map(|p| (p.obj_id, p.world_from_object))
+                .collect();
+            for (p, settled) in remaining
+                .iter_mut()
+                .zip(physics.settle(&self.table, &placed))
+            {
+                p.world_from_object = settled;
+            }
+        }
         // The robot clears the table nearest object first.
         remaining.sort_by(|a, b| {
             let d = |p: &Placement| p.world_from_object.translation.vector.xy().norm();
@@ -231,20 +270,59 @@ impl<'m> SimTable<'m> {
         best_plan(&self.planner, target, &observation.estimates, &scene)
     }
 
-    /// Executes `plan` against the true world and judges it. The table is unchanged: the
-    /// caller decides what leaves it.
-    pub fn execute(&self, plan: &GraspPlan) -> Verdict {
+    /// The judge that decides the attempts: `physics`, `analytic` or `both` (physics decides).
+    pub fn judge_kind(&self) -> JudgeKind {
+        self.config.judge.kind
+    }
+
+    /// Executes `plan` against the true world and judges it with the deciding judge (physics
+    /// when it runs). The table is unchanged: the caller decides what leaves it (and, with
+    /// physics, keeps where the attempt left the other objects through [`Self::keep`]).
+    pub fn execute(&self, plan: &GraspPlan) -> Executed {
         let remaining = self.remaining();
-        match remaining.iter().position(|p| p.obj_id == plan.obj_id) {
-            Some(target) => self.judge.judge(plan, &self.true_world(remaining), target),
-            None => Verdict {
-                failure: Some((
-                    FailureReason::ObjectNotFound,
-                    format!("object {} is not on the table", plan.obj_id),
-                )),
-                contacts: None,
-                required_force: None,
+        let Some(target) = remaining.iter().position(|p| p.obj_id == plan.obj_id) else {
+            return Executed {
+                verdict: Verdict {
+                    failure: Some((
+                        FailureReason::ObjectNotFound,
+                        format!("object {} is not on the table", plan.obj_id),
+                    )),
+                    contacts: None,
+                    required_force: None,
+                },
+                analytic: None,
+                poses_after: None,
+            };
+        };
+        let world = self.true_world(remaining);
+        let analytic = || self.judge.judge(plan, &world, target);
+        match (&self.physics, self.config.judge.kind) {
+            (Some(physics), kind) => {
+                let judged = physics.judge(plan, &world, target);
+                Executed {
+                    verdict: judged.verdict,
+                    analytic: (kind == JudgeKind::Both).then(analytic),
+                    poses_after: Some(judged.poses_after),
+                }
+            }
+            (None, _) => Executed {
+                verdict: analytic(),
+                analytic: None,
+                poses_after: None,
             },
+        }
+    }
+
+    /// Keeps the objects other than `target` where `executed` left them (they were pushed, or
+    /// stayed put), as the next look at the table will see them.
+    pub fn keep(&mut self, executed: &Executed, target: u32) {
+        let (Some(layout), Some(poses)) = (&mut self.layout, &executed.poses_after) else {
+            return;
+        };
+        for (p, pose) in layout.remaining.iter_mut().zip(poses) {
+            if p.obj_id != target {
+                p.world_from_object = *pose;
+            }
         }
     }
 
