@@ -231,9 +231,13 @@ fn judged(reason: FailureReason) -> (Stage, ErrorCode) {
     match reason {
         FailureReason::ObjectNotFound => (Stage::Perceiving, ErrorCode::ObjectNotFound),
         FailureReason::NoPlan | FailureReason::IkFailed => (Stage::Planning, ErrorCode::NoGrasp),
-        FailureReason::CollisionOnApproach => (Stage::Approaching, ErrorCode::ExecutionFailed),
-        FailureReason::MissedContact => (Stage::Closing, ErrorCode::GraspFailed),
-        FailureReason::Slipped => (Stage::Lifting, ErrorCode::GraspFailed),
+        FailureReason::CollisionOnApproach | FailureReason::KnockedNeighbour => {
+            (Stage::Approaching, ErrorCode::ExecutionFailed)
+        }
+        FailureReason::PushedOnClose | FailureReason::Tipped | FailureReason::MissedContact => {
+            (Stage::Closing, ErrorCode::GraspFailed)
+        }
+        FailureReason::SlippedOnLift => (Stage::Lifting, ErrorCode::GraspFailed),
         FailureReason::CollisionOnLift => (Stage::Lifting, ErrorCode::ExecutionFailed),
         // PoseTooFarOff is the protocol report's relabelling of a failure with a large pose
         // error, never the judge's own reason; it counts as a failed grasp.
@@ -338,8 +342,10 @@ impl PickPipeline for SimPipeline {
                     StageError::new(ErrorCode::Internal, "executing before planning")
                 })?;
                 // The judge runs the whole motion against the truth at once; each step then
-                // reports what happened during it.
-                self.verdict = Some(self.table.execute(plan));
+                // reports what happened during it. What it pushed stays pushed.
+                let executed = self.table.execute(plan);
+                self.table.keep(&executed, plan.obj_id);
+                self.verdict = Some(executed.verdict);
                 Stage::Approaching
             }
             MotionStep::Close => Stage::Closing,
