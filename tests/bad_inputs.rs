@@ -477,6 +477,11 @@ fn bad_inputs_fail_cleanly_naming_the_file_and_the_field() {
     );
     protocol_case("unknown field", format!("speed: fast\n{p}"), &["speed"]);
     protocol_case(
+        "unknown judge",
+        replaced(p, "kind: analytic ", "kind: dice "),
+        &["kind", "dice"],
+    );
+    protocol_case(
         "zero cloud stride",
         replaced(p, "cloud_stride: 4 ", "cloud_stride: 0 "),
         &["cloud_stride"],
