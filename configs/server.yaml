@@ -6,8 +6,10 @@ node:
 ros:
   # The peers' ROS 2 distro; must match the cargo feature of the build (jazzy default, humble).
   distro: jazzy
-  # enhanced: Fast DDS (ROS 2 default RMW); cyclone: rmw_cyclonedds_cpp; basic: RPC-over-DDS basic.
-  service_mapping: enhanced
+  # How the action's services are carried on DDS. auto: each request in its own RMW's convention
+  # (rmw_fastrtps_cpp and rmw_cyclonedds_cpp clients side by side); enhanced (Fast DDS),
+  # cyclone (rmw_cyclonedds_cpp) or basic (RPC-over-DDS basic): only that one.
+  service_mapping: auto
   # DDS domain; leave out to use ROS_DOMAIN_ID (else 0).
   # domain_id: 0
 goals:
@@ -18,7 +20,7 @@ goals:
   max_attempts: 12
   default_time_limit: 60.0
   max_time_limit: 600.0
-  result_wait: 30.0
+  result_timeout: 900.0       # seconds a result is kept after its goal ended (ROS 2's default)
 frames:
   camera: head_rgbd_sensor_rgb_frame
 world:

@@ -71,7 +71,7 @@ fn main() -> anyhow::Result<()> {
     let mut client = PickClient::new(
         &mut node,
         &config.node.action,
-        config.ros.service_mapping.into(),
+        config.ros.service_mapping.for_client(),
     )?;
     let spinner = spin(&mut node)?;
     let outcome = smol::block_on(smol::future::or(
@@ -95,6 +95,7 @@ fn main() -> anyhow::Result<()> {
             status,
             result,
             feedback,
+            ..
         } => {
             for f in &feedback {
                 let stage = Stage::from_u8(f.stage);

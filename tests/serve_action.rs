@@ -13,6 +13,7 @@ use densegrasp::serve::BusyPolicy;
 use densegrasp::serve::PickOutcome;
 use densegrasp::serve::{ErrorCode, Stage};
 use ros2_client::action::GoalStatusEnum;
+use ros2_client::ServiceMapping;
 use serve_support::*;
 
 #[test]
@@ -291,4 +292,68 @@ fn the_time_limit_aborts_with_the_timeout_code() {
         result.timings
     );
     assert!(took < Duration::from_secs_f64(limit + 1.0), "{took:?}");
+}
+
+#[test]
+fn fast_dds_and_cyclone_mapping_clients_are_served_side_by_side() {
+    // The shipped config tells the request conventions apart per request: a ros2-client client
+    // of each mapping, goals in flight at once.
+    let mut config = config(BusyPolicy::Queue);
+    config.ros.service_mapping = densegrasp::serve::ServiceMappingName::Auto;
+    let mut rig = rig(69, config, Scripted::boxed(Duration::from_millis(30), 0));
+    let (enhanced, cyclone) = rig.run_pair_mapped(ServiceMapping::Cyclone, async |a, b| {
+        futures::join!(
+            a.pick(goal("011_banana"), WAIT, |_| false),
+            b.pick(goal("021_bleach_cleanser"), WAIT, |_| false)
+        )
+    });
+    for (outcome, object) in [(enhanced, "011_banana"), (cyclone, "021_bleach_cleanser")] {
+        let (status, result, feedback) = finished(outcome.unwrap());
+        assert_eq!(status, GoalStatusEnum::Succeeded, "{object}");
+        assert_eq!(result.object_name, object);
+        assert_eq!(
+            stages(&feedback).len(),
+            Stage::FULL_ATTEMPT.len(),
+            "{object}"
+        );
+    }
+}
+
+#[test]
+fn every_goal_stays_in_the_status_list_until_its_result_expires() {
+    let mut config = config(BusyPolicy::Reject);
+    let timeout = 1.5;
+    config.goals.result_timeout = timeout;
+    let mut rig = rig(70, config, Scripted::boxed(Duration::ZERO, 0));
+    let (ids, listed, kept, after) = rig.run(async |c, _| {
+        let mut ids = Vec::new();
+        for object in OBJECTS {
+            match c.pick(goal(object), WAIT, |_| false).await.unwrap() {
+                PickOutcome::Finished { goal_id, .. } => ids.push(goal_id),
+                other => panic!("{other:?}"),
+            }
+        }
+        let listed = c
+            .status_when(WAIT, |list| {
+                list.len() == 2 && list.iter().all(|s| s.status == GoalStatusEnum::Succeeded)
+            })
+            .await
+            .unwrap();
+        let kept = c.result_of(ids[0], WAIT).await.unwrap();
+        let expired = Instant::now();
+        c.status_when(WAIT, |list| list.is_empty()).await.unwrap();
+        let after = (c.result_of(ids[0], WAIT).await.unwrap(), expired.elapsed());
+        (ids, listed, kept, after)
+    });
+    // Both goals listed, in acceptance order, though the second came after the first ended.
+    let listed: Vec<_> = listed.iter().map(|s| s.goal_info.goal_id).collect();
+    assert_eq!(listed, ids);
+    // A later request gets the kept result: the first goal's.
+    assert_eq!(kept.0, GoalStatusEnum::Succeeded);
+    assert_eq!(kept.1.object_name, OBJECTS[0]);
+    // Once expired, the goal answers as an unknown one: status UNKNOWN, an empty result.
+    let ((status, result), waited) = after;
+    assert_eq!(status, GoalStatusEnum::Unknown);
+    assert_eq!(result, densegrasp::serve::msgs::PickResult::default());
+    assert!(waited.as_secs_f64() < timeout + 1.0, "{waited:?}");
 }

@@ -8,15 +8,19 @@ mod serve_support;
 
 use std::time::Duration;
 
-use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult, PoseStamped};
+use densegrasp::serve::msgs::{
+    Detection3DArray, Marker, MarkerArray, PickFeedback, PickGoal, PickResult, PoseStamped,
+    TfMessage,
+};
 use densegrasp::serve::until_matched;
 use densegrasp::serve::{BusyPolicy, WorldConfig};
 use densegrasp::serve::{ErrorCode, Stage};
 use nalgebra::Isometry3;
 use robot_model::{JointConfig, RobotModel};
 use ros2_client::action::GoalStatusEnum;
-use ros2_client::{MessageTypeName, Name, QosProfile, Subscription};
+use ros2_client::{MessageTypeName, Name, Node, QosProfile, Subscription};
 use serve_support::*;
+use sim_harness::catalog::Catalog;
 use sim_harness::protocol::{PoseNoise, PoseSourceKind, ProtocolConfig};
 
 /// Goals here render and plan on a debug build: seconds, not milliseconds.
@@ -42,8 +46,19 @@ fn world_from_camera(protocol: &ProtocolConfig) -> Isometry3<f64> {
 
 /// The result's object pose lies on the configured table, and the grasp is at the object.
 fn assert_on_the_table(result: &PickResult, protocol: &ProtocolConfig) {
+    let p = assert_pose_on_the_table(&result.object_pose.pose, protocol);
     let camera = world_from_camera(protocol);
-    let object = camera * result.object_pose.pose.to_isometry();
+    let grasp = camera * result.grasp_pose.pose.to_isometry();
+    let reach = (grasp.translation.vector - p).norm();
+    assert!(reach < 0.2, "the hand is {reach} m from the object");
+}
+
+/// A camera-frame pose on the configured table top; its world position.
+fn assert_pose_on_the_table(
+    pose: &densegrasp::serve::msgs::Pose,
+    protocol: &ProtocolConfig,
+) -> nalgebra::Vector3<f64> {
+    let object = world_from_camera(protocol) * pose.to_isometry();
     let p = object.translation.vector;
     let t = &protocol.scene.table;
     assert!(
@@ -55,9 +70,7 @@ fn assert_on_the_table(result: &PickResult, protocol: &ProtocolConfig) {
         "object at {p:?} is not on the table top at {}",
         t.height
     );
-    let grasp = camera * result.grasp_pose.pose.to_isometry();
-    let reach = (grasp.translation.vector - p).norm();
-    assert!(reach < 0.2, "the hand is {reach} m from the object");
+    p
 }
 
 /// The judge's reason names in failure messages, with the code and stage each is reported at.
@@ -242,4 +255,165 @@ fn densefusion_poses_end_to_end() {
     assert!(published
         .iter()
         .all(|p| p.header.frame_id == config.frames.camera));
+}
+
+fn subscribe<M: 'static>(
+    node: &mut Node,
+    name: &str,
+    package: &str,
+    type_name: &str,
+) -> Subscription<M> {
+    let qos =
+        QosProfile::publisher_default().history(ros2_client::qos::History::KeepLast { depth: 100 });
+    let t = node
+        .create_topic(
+            &Name::parse(name).unwrap(),
+            MessageTypeName::new(package, type_name),
+            &qos,
+        )
+        .unwrap();
+    node.create_subscription(&t, None).unwrap()
+}
+
+fn drain<M: serde::de::DeserializeOwned + 'static>(sub: &Subscription<M>) -> Vec<M> {
+    std::iter::from_fn(|| sub.take().ok().flatten().map(|(m, _)| m)).collect()
+}
+
+fn close(a: &densegrasp::serve::msgs::Pose, b: &densegrasp::serve::msgs::Pose) -> bool {
+    let (a, b) = (a.to_isometry(), b.to_isometry());
+    (a.translation.vector - b.translation.vector).norm() < 1e-9
+        && a.rotation.angle_to(&b.rotation) < 1e-6
+}
+
+#[test]
+fn every_look_is_published_as_detections_markers_and_frames() {
+    let protocol = protocol_config();
+    let config = config(BusyPolicy::Reject);
+    let camera = config.frames.camera.clone();
+    let mut rig = rig_with(
+        76,
+        config,
+        sim_pipeline(PoseSourceKind::Oracle, protocol.clone()),
+    );
+    // The names docs/ros2.md gives: the node's private topics and /tf.
+    let detections: Subscription<Detection3DArray> = subscribe(
+        &mut rig.node,
+        "/densegrasp/detections",
+        "vision_msgs",
+        "Detection3DArray",
+    );
+    let markers: Subscription<MarkerArray> = subscribe(
+        &mut rig.node,
+        "/densegrasp/markers",
+        "visualization_msgs",
+        "MarkerArray",
+    );
+    let tf: Subscription<TfMessage> = subscribe(&mut rig.node, "/tf", "tf2_msgs", "TFMessage");
+    let object = "006_mustard_bottle";
+    let outcome = rig.run(async |c, node| {
+        until_matched(|| async {
+            futures::join!(
+                detections.wait_for_publisher(node),
+                markers.wait_for_publisher(node),
+                tf.wait_for_publisher(node)
+            );
+        })
+        .await;
+        smol::Timer::after(Duration::from_millis(300)).await;
+        let plan_only = PickGoal {
+            plan_only: true,
+            ..sim_goal(object, 1)
+        };
+        c.pick(plan_only, SIM_WAIT, |_| false).await
+    });
+    let received = std::time::SystemTime::now();
+    let (status, result, _) = finished(outcome.unwrap());
+    assert_eq!(status, GoalStatusEnum::Succeeded, "{}", result.message);
+
+    // One look: every object on the table, each with its model's box, on the table top.
+    let catalog = Catalog::from_config(&protocol.objects, root()).unwrap();
+    let arrays = drain(&detections);
+    assert_eq!(arrays.len(), 1, "one perception run, one array");
+    let array = &arrays[0];
+    assert_eq!(array.header.frame_id, camera);
+    let mut ids: Vec<&str> = array.detections.iter().map(|d| d.id.as_str()).collect();
+    ids.sort_unstable();
+    let mut names: Vec<&str> = catalog.objects.iter().map(|m| m.name.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(ids, names, "the first table holds every catalog object");
+    let stamp = std::time::UNIX_EPOCH
+        + Duration::from_nanos(u64::try_from(array.header.stamp.to_nanos()).unwrap());
+    assert!(received.duration_since(stamp).unwrap() < SIM_WAIT);
+    for d in &array.detections {
+        let model = catalog.objects.iter().find(|m| m.name == d.id).unwrap();
+        assert_eq!(d.results.len(), 1);
+        let hypothesis = &d.results[0];
+        assert_eq!(hypothesis.hypothesis.class_id, d.id);
+        assert!((0.0..=1.0).contains(&hypothesis.hypothesis.score));
+        let size = model.bbox.size();
+        assert!((d.bbox.size.x - size.x).abs() < 1e-12 && (d.bbox.size.z - size.z).abs() < 1e-12);
+        assert_pose_on_the_table(&hypothesis.pose.pose, &protocol);
+    }
+    let target = array.detections.iter().find(|d| d.id == object).unwrap();
+    assert!(close(
+        &target.results[0].pose.pose,
+        &result.object_pose.pose
+    ));
+
+    // Markers: the last look's cleared, then a box and a label per object; then the grasp.
+    let marker_arrays = drain(&markers);
+    assert_eq!(marker_arrays.len(), 2, "{marker_arrays:?}");
+    let look = &marker_arrays[0].markers;
+    assert_eq!(look[0].action, Marker::DELETEALL);
+    let cubes: Vec<&Marker> = look
+        .iter()
+        .filter(|m| m.kind == Marker::CUBE && m.action == Marker::ADD)
+        .collect();
+    assert_eq!(cubes.len(), array.detections.len());
+    for (cube, d) in cubes.iter().zip(&array.detections) {
+        assert_eq!(cube.header.frame_id, camera);
+        assert!(close(&cube.pose, &d.bbox.center));
+        assert_eq!(
+            (cube.scale.x, cube.scale.y, cube.scale.z),
+            (d.bbox.size.x, d.bbox.size.y, d.bbox.size.z)
+        );
+    }
+    let labels = look
+        .iter()
+        .filter(|m| m.kind == Marker::TEXT_VIEW_FACING)
+        .count();
+    assert_eq!(labels, array.detections.len());
+    let arrow = &marker_arrays[1].markers[0];
+    assert_eq!(arrow.kind, Marker::ARROW);
+    let grasp = result.grasp_pose.pose.to_isometry();
+    let tip = &arrow.points[1];
+    assert!((nalgebra::Vector3::new(tip.x, tip.y, tip.z) - grasp.translation.vector).norm() < 1e-9);
+    // The arrow points along the approach, hand_palm_link's +z.
+    let tail = &arrow.points[0];
+    let along = nalgebra::Vector3::new(tip.x - tail.x, tip.y - tail.y, tip.z - tail.z).normalize();
+    assert!((along - grasp.rotation * nalgebra::Vector3::z()).norm() < 1e-9);
+
+    // TF: a frame per object at its detected pose, then the grasp's.
+    let frames: Vec<_> = drain(&tf).into_iter().flat_map(|m| m.transforms).collect();
+    assert_eq!(frames.len(), array.detections.len() + 1);
+    for d in &array.detections {
+        let frame = frames
+            .iter()
+            .find(|f| f.child_frame_id == format!("densegrasp/{}", d.id))
+            .unwrap();
+        assert_eq!(frame.header.frame_id, camera);
+        let t = frame.transform.translation;
+        let p = d.results[0].pose.pose.position;
+        assert!(
+            (t.x - p.x).abs() < 1e-12 && (t.y - p.y).abs() < 1e-12 && (t.z - p.z).abs() < 1e-12
+        );
+    }
+    let grasp_frame = frames
+        .iter()
+        .find(|f| f.child_frame_id == "densegrasp/grasp")
+        .unwrap();
+    assert_eq!(
+        grasp_frame.transform.rotation,
+        result.grasp_pose.pose.orientation
+    );
 }

@@ -17,7 +17,7 @@ use densegrasp::serve::topics_components;
 use densegrasp::serve::until_matched;
 use densegrasp::serve::ErrorCode;
 use densegrasp::serve::{BusyPolicy, TopicsConfig, WorldConfig};
-use densegrasp::serve::{FrameEstimator, MotionPlanner, TopicsPipeline};
+use densegrasp::serve::{Estimated, FrameEstimator, MotionPlanner, TopicsPipeline};
 use densegrasp::serve::{GraspPlan, JointMotion, Perception, StageResult, Target};
 use densegrasp_core::mix;
 use densegrasp_core::RgbdFrame;
@@ -33,12 +33,12 @@ use sim_harness::protocol::{Poses, SimTable};
 struct CentrePixel;
 
 impl FrameEstimator for CentrePixel {
-    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> StageResult<Perception> {
+    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> Estimated {
         let k = frame.intrinsics;
         let (u, v) = (k.cx.round() as u32, k.cy.round() as u32);
         let z = f64::from(frame.depth_at(u, v));
         let p = k.back_project(f64::from(u), f64::from(v), z);
-        Ok(Perception {
+        only(Perception {
             object_name: match target {
                 Target::Named(n) => n.clone(),
                 Target::Any => OBJECTS[0].into(),
@@ -377,8 +377,8 @@ fn rendered_frame() -> (Image, Image, CameraInfo, Isometry3<f64>) {
 struct TrueCan(Isometry3<f64>);
 
 impl FrameEstimator for TrueCan {
-    fn estimate(&mut self, _: &RgbdFrame, _: &Target) -> StageResult<Perception> {
-        Ok(Perception {
+    fn estimate(&mut self, _: &RgbdFrame, _: &Target) -> Estimated {
+        only(Perception {
             object_name: CAN.into(),
             object_pose: self.0,
             confidence: 1.0,

@@ -104,7 +104,7 @@ mod tests {
             max_attempts: 5,
             default_time_limit: 20.0,
             max_time_limit: 100.0,
-            result_wait: 5.0,
+            result_timeout: 60.0,
         }
     }
 

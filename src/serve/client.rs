@@ -5,7 +5,9 @@ use std::time::Duration;
 
 use futures::{FutureExt, StreamExt};
 use ros2_client::action::{ActionClient, GoalId, GoalStatusEnum};
-use ros2_client::{MessageTypeName, Name, Node, ServiceMapping, Subscription};
+use ros2_client::action_msgs::GoalStatus;
+use ros2_client::{MessageTypeName, Name, Node, ReadResult, ServiceMapping, Subscription};
+use tracing::debug;
 
 use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
 use super::node::until_matched;
@@ -37,6 +39,24 @@ async fn within<T>(
     }
 }
 
+/// How often a reply is looked for.
+const REPLY_POLL: Duration = Duration::from_millis(1);
+
+/// The next reply `take` finds. Replies to clients of other RMW conventions come on the same
+/// topic, and ros2-client's client fails on the first one it cannot decode instead of passing
+/// it by; polling takes one sample at a time and skips those.
+async fn reply<T>(mut take: impl FnMut() -> ReadResult<Option<T>>) -> T {
+    loop {
+        match take() {
+            Ok(Some(reply)) => return reply,
+            Ok(None) => {
+                smol::Timer::after(REPLY_POLL).await;
+            }
+            Err(e) => debug!("skipped a reply this client cannot read: {e:?}"),
+        }
+    }
+}
+
 /// Time for the server to match us after we matched it.
 const DISCOVERY_SETTLE: Duration = Duration::from_millis(300);
 
@@ -45,6 +65,7 @@ const DISCOVERY_SETTLE: Duration = Duration::from_millis(300);
 pub enum PickOutcome {
     Rejected(GoalRejection),
     Finished {
+        goal_id: GoalId,
         status: GoalStatusEnum,
         result: Box<PickResult>,
         /// Every feedback message of the goal, in arrival order.
@@ -118,11 +139,12 @@ impl PickClient {
         wait: Duration,
         mut cancel_when: impl FnMut(&PickFeedback) -> bool,
     ) -> Result<PickOutcome, ClientError> {
-        let (goal_id, response) = within(wait, "goal response", async {
-            self.action
-                .async_send_goal(goal)
-                .await
-                .map_err(|e| call_error("sending the goal", e))
+        let (request, goal_id) = self
+            .action
+            .send_goal(goal)
+            .map_err(|e| call_error("sending the goal", e))?;
+        let response = within(wait, "goal response", async {
+            Ok(reply(|| self.action.receive_goal_response(request)).await)
         })
         .await?;
         if !response.accepted {
@@ -135,11 +157,15 @@ impl PickClient {
         let result = within(wait, "result", async {
             let stream = self.action.feedback_stream(goal_id);
             futures::pin_mut!(stream);
-            let result = self.action.async_request_result(goal_id).fuse();
+            let request = self
+                .action
+                .request_result(goal_id)
+                .map_err(|e| call_error("requesting the result", e))?;
+            let result = reply(|| self.action.receive_result(request)).fuse();
             futures::pin_mut!(result);
             loop {
                 futures::select! {
-                    result = result => break result.map_err(|e| call_error("requesting the result", e)),
+                    result = result => break Ok(result),
                     message = stream.select_next_some() => {
                         let Ok(message) = message else { continue };
                         if !canceled && cancel_when(&message) {
@@ -158,6 +184,7 @@ impl PickClient {
         }
         let (status, result) = result;
         Ok(PickOutcome::Finished {
+            goal_id,
             status,
             result: Box::new(result),
             feedback,
@@ -178,6 +205,42 @@ impl PickClient {
 }
 
 impl PickClient {
+    /// Asks for the result of any goal, as a late or second client would.
+    pub async fn result_of(
+        &self,
+        goal_id: GoalId,
+        wait: Duration,
+    ) -> Result<(GoalStatusEnum, PickResult), ClientError> {
+        let request = self
+            .action
+            .request_result(goal_id)
+            .map_err(|e| call_error("requesting the result", e))?;
+        within(wait, "result", async {
+            Ok(reply(|| self.action.receive_result(request)).await)
+        })
+        .await
+    }
+
+    /// Waits for a goal status list that `done` accepts (the topic keeps only the newest list).
+    pub async fn status_when(
+        &self,
+        wait: Duration,
+        done: impl Fn(&[GoalStatus]) -> bool,
+    ) -> Result<Vec<GoalStatus>, ClientError> {
+        within(wait, "goal status list", async {
+            let stream = self.action.all_statuses_stream();
+            futures::pin_mut!(stream);
+            loop {
+                match stream.next().await {
+                    Some(Ok(array)) if done(&array.status_list) => return Ok(array.status_list),
+                    Some(_) => continue,
+                    None => return Err(call_error("reading goal statuses", "stream ended")),
+                }
+            }
+        })
+        .await
+    }
+
     /// Drains result responses no request is waiting for; more than one result per goal would
     /// show up here.
     pub fn unclaimed_results(&self) -> usize {

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use densegrasp_core::RgbdFrame;
-use densegrasp_core::Table;
+use densegrasp_core::{Aabb, Table};
 use grasp::{GraspPlanner, WorldObjectPose};
 use nalgebra::Isometry3;
 use perception::runtime::PoseEstimator;
@@ -22,38 +22,56 @@ use sim_harness::protocol::{load_estimator, ProtocolConfig};
 use super::codes::ErrorCode;
 use super::config::TopicsConfig;
 use super::hsr::{hsr, joint_motion};
-use super::pipeline::{GraspPlan, Perception, StageError, StageResult, Target};
+use super::pipeline::{Detection, GraspPlan, Perception, StageError, StageResult, Target};
 use super::sim::{grasp_object_names, WorldError};
-use super::topics::{FrameEstimator, MotionPlanner};
+use super::topics::{Estimated, FrameEstimator, MotionPlanner};
 
 /// DenseFusion on the camera's frames.
 pub struct DenseFusion {
     estimator: PoseEstimator,
+    /// The model boxes of the catalog's objects, by name.
+    bounds: BTreeMap<String, Aabb>,
 }
 
 impl FrameEstimator for DenseFusion {
-    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> StageResult<Perception> {
-        let estimate = self
-            .estimator
-            .estimate(frame)
-            .map_err(|e| StageError::new(ErrorCode::BadCameraData, e.to_string()))?;
-        let wanted = |name: &str| match target {
-            Target::Named(want) => want == name,
-            Target::Any => true,
+    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> Estimated {
+        let estimate = match self.estimator.estimate(frame) {
+            Ok(estimate) => estimate,
+            Err(e) => {
+                return Estimated {
+                    objects: Vec::new(),
+                    target: Err(StageError::new(ErrorCode::BadCameraData, e.to_string())),
+                }
+            }
         };
         let mut why = Vec::new();
-        let mut best: Option<(String, densegrasp_core::ObjectPose)> = None;
-        for d in estimate.detections.into_iter().filter(|d| wanted(&d.name)) {
-            match d.result {
-                Ok(found) if best.as_ref().is_none_or(|b| found.pose.score > b.1.score) => {
-                    best = Some((d.name, found.pose));
-                }
-                Ok(_) => {}
-                Err(reason) => why.push(format!("{}: {reason}", d.name)),
+        let mut objects = Vec::new();
+        for d in estimate.detections {
+            match (d.result, self.bounds.get(&d.name)) {
+                (Ok(found), Some(bounds)) => objects.push(Detection {
+                    object_name: d.name,
+                    pose: found.pose.pose,
+                    score: found.pose.score.clamp(0.0, 1.0),
+                    bounds: *bounds,
+                }),
+                (Ok(_), None) => why.push(format!("{}: not in the catalog", d.name)),
+                (Err(reason), _) => why.push(format!("{}: {reason}", d.name)),
             }
         }
-        let (object_name, pose) = best.ok_or_else(|| {
-            StageError::new(
+        let best = objects
+            .iter()
+            .filter(|d| match target {
+                Target::Named(want) => *want == d.object_name,
+                Target::Any => true,
+            })
+            .max_by(|a, b| a.score.total_cmp(&b.score));
+        let target = match best {
+            Some(d) => Ok(Perception {
+                object_name: d.object_name.clone(),
+                object_pose: d.pose,
+                confidence: d.score,
+            }),
+            None => Err(StageError::new(
                 ErrorCode::ObjectNotFound,
                 format!(
                     "DenseFusion found no {} in the frame{}",
@@ -67,13 +85,9 @@ impl FrameEstimator for DenseFusion {
                         format!(" ({})", why.join("; "))
                     }
                 ),
-            )
-        })?;
-        Ok(Perception {
-            object_name,
-            object_pose: pose.pose,
-            confidence: pose.score.clamp(0.0, 1.0),
-        })
+            )),
+        };
+        Estimated { objects, target }
     }
 }
 
@@ -169,7 +183,14 @@ pub fn topics_components(
         cloud_stride: protocol.cloud_stride,
     };
     Ok(TopicsComponents {
-        estimator: Box::new(DenseFusion { estimator }),
+        estimator: Box::new(DenseFusion {
+            estimator,
+            bounds: catalog
+                .objects
+                .iter()
+                .map(|m| (m.name.clone(), m.bbox))
+                .collect(),
+        }),
         planner: Box::new(planner),
         object_names: grasp_object_names(&catalog),
     })

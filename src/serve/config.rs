@@ -6,6 +6,8 @@ use densegrasp_core::config::{positive, Validate};
 use densegrasp_core::FieldError;
 
 use ros2_client::ServiceMapping;
+
+use super::rpc::{Convention, Policy};
 use serde::{Deserialize, Serialize};
 use sim_harness::protocol::PoseSourceKind;
 
@@ -36,29 +38,44 @@ pub struct RosConfig {
     /// The ROS 2 distro the peers run; must match the cargo feature this binary was built with
     /// (`jazzy`, the default, or `humble`).
     pub distro: String,
-    /// Request/reply mapping of services and actions on DDS, which differs between vendors.
+    /// Request/reply convention of the action's services on DDS, which differs between RMWs:
+    /// `auto` tells them apart per request; a named one is the only one read.
     pub service_mapping: ServiceMappingName,
     /// DDS domain; absent: `ROS_DOMAIN_ID`, else 0.
     #[serde(default)]
     pub domain_id: Option<u16>,
 }
 
-/// [`ServiceMapping`] by name, for YAML.
+/// The request/reply convention by name, for YAML (ros2-client's [`ServiceMapping`] names).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ServiceMappingName {
-    /// Fast DDS (ROS 2's default RMW) and Connext with `RMW_CONNEXT_REQUEST_REPLY_MAPPING=extended`.
+    /// Each request's own: Fast DDS's and Cyclone DDS's side by side.
+    Auto,
+    /// Fast DDS (`rmw_fastrtps_cpp`) and Connext with `RMW_CONNEXT_REQUEST_REPLY_MAPPING=extended`.
     Enhanced,
     /// The RPC-over-DDS basic mapping.
     Basic,
-    /// Cyclone DDS (`RMW_IMPLEMENTATION=rmw_cyclonedds_cpp`).
+    /// Cyclone DDS (`rmw_cyclonedds_cpp`).
     Cyclone,
 }
 
-impl From<ServiceMappingName> for ServiceMapping {
-    fn from(name: ServiceMappingName) -> Self {
-        match name {
-            ServiceMappingName::Enhanced => ServiceMapping::Enhanced,
+impl ServiceMappingName {
+    /// How the server reads requests.
+    pub fn policy(self) -> Policy {
+        match self {
+            ServiceMappingName::Auto => Policy::Detect,
+            ServiceMappingName::Enhanced => Policy::Fixed(Convention::Plain),
+            ServiceMappingName::Basic => Policy::Fixed(Convention::BasicHeader),
+            ServiceMappingName::Cyclone => Policy::Fixed(Convention::CycloneHeader),
+        }
+    }
+
+    /// The one mapping a client speaks: the named one; for `auto`, Fast DDS's (ROS 2's
+    /// default RMW).
+    pub fn for_client(self) -> ServiceMapping {
+        match self {
+            ServiceMappingName::Auto | ServiceMappingName::Enhanced => ServiceMapping::Enhanced,
             ServiceMappingName::Basic => ServiceMapping::Basic,
             ServiceMappingName::Cyclone => ServiceMapping::Cyclone,
         }
@@ -89,8 +106,10 @@ pub struct GoalLimits {
     pub default_time_limit: f64,
     /// Seconds; goals asking for more are rejected.
     pub max_time_limit: f64,
-    /// Seconds to wait for a client to ask for a finished goal's result before dropping it.
-    pub result_wait: f64,
+    /// Seconds an ended goal's result is kept for clients to ask (ROS 2's `result_timeout`;
+    /// its default is 900). The goal stays in the status list until then; afterwards it
+    /// answers as an unknown goal.
+    pub result_timeout: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -173,7 +192,7 @@ impl Validate for ServerConfig {
         }
         positive("goals.default_time_limit", g.default_time_limit)?;
         positive("goals.max_time_limit", g.max_time_limit)?;
-        positive("goals.result_wait", g.result_wait)?;
+        positive("goals.result_timeout", g.result_timeout)?;
         if g.default_time_limit > g.max_time_limit {
             return Err(FieldError::new(
                 "goals.default_time_limit",

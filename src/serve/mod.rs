@@ -2,8 +2,10 @@
 //!
 //! The ROS layer ([`server`]) drives a [`pipeline::PickPipeline`] stage by stage on one worker
 //! thread ([`worker`], [`run`]); world sources implement the pipeline: [`sim`] (the simulated
-//! table) and [`topics`] (a real camera's topics in, planned motion out).
+//! table) and [`topics`] (a real camera's topics in, planned motion out). The action protocol
+//! ([`action`]) runs over services that answer each RMW in its own convention ([`rpc`]).
 
+mod action;
 mod admission;
 mod camera;
 mod client;
@@ -14,21 +16,28 @@ mod hsr;
 pub mod msgs;
 mod node;
 mod pipeline;
+pub mod rpc;
 mod run;
 mod server;
 mod sim;
 mod topics;
+mod visuals;
 mod worker;
 
 pub use client::{PickClient, PickOutcome};
 pub use codes::{ErrorCode, Stage};
 pub use components::topics_components;
-pub use config::{BusyPolicy, ServerConfig, SimConfig, TopicsConfig, WorldConfig};
+pub use config::{
+    BusyPolicy, ServerConfig, ServiceMappingName, SimConfig, TopicsConfig, WorldConfig,
+};
 pub use hsr::hsr;
-pub use node::{new_node, run_node, spin, until_matched, MakePipeline, NodeThread};
+pub use node::{
+    new_context, new_node, node_on, run_node, spin, until_matched, MakePipeline, NodeThread,
+};
 pub use pipeline::{
-    GraspPlan, JointMotion, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+    Detection, Detections, GraspPlan, JointMotion, MotionStep, Perceived, Perception, PickPipeline,
+    StageError, StageResult, Target,
 };
 pub use server::ServeError;
 pub use sim::{SimPipeline, WorldError};
-pub use topics::{FrameEstimator, MotionPlanner, TopicsPipeline};
+pub use topics::{Estimated, FrameEstimator, MotionPlanner, TopicsPipeline};

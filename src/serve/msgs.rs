@@ -3,6 +3,7 @@
 //! fields in declaration order, nothing else). Keep them in step with `ros2/densegrasp_msgs/`.
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use ros2_client::action::GoalInfo;
 use ros2_client::builtin_interfaces::Time;
 use ros2_client::message::Message;
 use ros2_client::unique_identifier_msgs::UUID;
@@ -32,7 +33,8 @@ pub struct Point {
     pub z: f64,
 }
 
-/// `geometry_msgs/Quaternion` (ROS order on the wire: x, y, z, w).
+/// `geometry_msgs/Quaternion` (ROS order on the wire: x, y, z, w; the default is the identity,
+/// as ROS 2 declares it).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuaternionMsg {
     pub x: f64,
@@ -42,10 +44,16 @@ pub struct QuaternionMsg {
 }
 
 /// `geometry_msgs/Pose`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
     pub position: Point,
     pub orientation: QuaternionMsg,
+}
+
+impl Default for QuaternionMsg {
+    fn default() -> Self {
+        Pose::IDENTITY.orientation
+    }
 }
 
 impl Pose {
@@ -100,6 +108,12 @@ pub struct PoseStamped {
 }
 impl Message for PoseStamped {}
 
+impl Default for PoseStamped {
+    fn default() -> Self {
+        PoseStamped::none()
+    }
+}
+
 impl PoseStamped {
     /// An empty pose (identity, no frame) for results that have none.
     pub fn none() -> Self {
@@ -112,6 +126,243 @@ impl PoseStamped {
         }
     }
 }
+
+/// `geometry_msgs/Vector3`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vector3 {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+impl From<nalgebra::Vector3<f64>> for Vector3 {
+    fn from(v: nalgebra::Vector3<f64>) -> Self {
+        Vector3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    }
+}
+
+/// `geometry_msgs/Transform`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    pub translation: Vector3,
+    pub rotation: QuaternionMsg,
+}
+
+impl Transform {
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        let pose = Pose::from_isometry(iso);
+        Transform {
+            translation: iso.translation.vector.into(),
+            rotation: pose.orientation,
+        }
+    }
+}
+
+/// `geometry_msgs/TransformStamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TransformStamped {
+    pub header: Header,
+    pub child_frame_id: String,
+    pub transform: Transform,
+}
+
+/// `tf2_msgs/TFMessage`, what `/tf` carries.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage {
+    pub transforms: Vec<TransformStamped>,
+}
+impl Message for TfMessage {}
+
+/// The `float64[36]` covariance of `geometry_msgs/PoseWithCovariance` (row-major 6 × 6 over
+/// x, y, z and the rotations about them). CDR writes a fixed array as its elements alone;
+/// serde derives arrays only up to 32, hence the hand-written impls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut tuple = serializer.serialize_tuple(36)?;
+        for value in &self.0 {
+            tuple.serialize_element(value)?;
+        }
+        tuple.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Elements;
+        impl<'de> serde::de::Visitor<'de> for Elements {
+            type Value = Covariance;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("36 numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Covariance, A::Error> {
+                let mut values = [0.0; 36];
+                for (i, value) in values.iter_mut().enumerate() {
+                    *value = seq
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                Ok(Covariance(values))
+            }
+        }
+        deserializer.deserialize_tuple(36, Elements)
+    }
+}
+
+/// `geometry_msgs/PoseWithCovariance`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    pub pose: Pose,
+    pub covariance: Covariance,
+}
+
+/// `vision_msgs/ObjectHypothesis` (vision_msgs 4, ROS 2 Humble and later).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectHypothesis {
+    pub class_id: String,
+    pub score: f64,
+}
+
+/// `vision_msgs/ObjectHypothesisWithPose`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectHypothesisWithPose {
+    pub hypothesis: ObjectHypothesis,
+    pub pose: PoseWithCovariance,
+}
+
+/// `vision_msgs/BoundingBox3D`: a box of `size` centred at `center`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoundingBox3D {
+    pub center: Pose,
+    pub size: Vector3,
+}
+
+/// `vision_msgs/Detection3D`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Detection3D {
+    pub header: Header,
+    pub results: Vec<ObjectHypothesisWithPose>,
+    pub bbox: BoundingBox3D,
+    pub id: String,
+}
+
+/// `vision_msgs/Detection3DArray`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Detection3DArray {
+    pub header: Header,
+    pub detections: Vec<Detection3D>,
+}
+impl Message for Detection3DArray {}
+
+/// `std_msgs/ColorRGBA`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ColorRgba {
+    pub r: f32,
+    pub g: f32,
+    pub b: f32,
+    pub a: f32,
+}
+
+/// `sensor_msgs/CompressedImage`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompressedImage {
+    pub header: Header,
+    pub format: String,
+    pub data: Vec<u8>,
+}
+
+/// `visualization_msgs/UVCoordinate`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UvCoordinate {
+    pub u: f32,
+    pub v: f32,
+}
+
+/// `visualization_msgs/MeshFile`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeshFile {
+    pub filename: String,
+    pub data: Vec<u8>,
+}
+
+/// `visualization_msgs/Marker` (Humble and later: with the texture and mesh-file fields).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Marker {
+    pub header: Header,
+    pub ns: String,
+    pub id: i32,
+    #[serde(rename = "type")]
+    pub kind: i32,
+    pub action: i32,
+    pub pose: Pose,
+    pub scale: Vector3,
+    pub color: ColorRgba,
+    pub lifetime: DurationMsg,
+    pub frame_locked: bool,
+    pub points: Vec<Point>,
+    pub colors: Vec<ColorRgba>,
+    pub texture_resource: String,
+    pub texture: CompressedImage,
+    pub uv_coordinates: Vec<UvCoordinate>,
+    pub text: String,
+    pub mesh_resource: String,
+    pub mesh_file: MeshFile,
+    pub mesh_use_embedded_materials: bool,
+}
+
+impl Marker {
+    pub const ARROW: i32 = 0;
+    pub const CUBE: i32 = 1;
+    pub const TEXT_VIEW_FACING: i32 = 9;
+    pub const ADD: i32 = 0;
+    pub const DELETEALL: i32 = 3;
+
+    /// A marker of `kind` with every optional part empty.
+    pub fn new(header: Header, ns: &str, id: i32, kind: i32) -> Self {
+        Marker {
+            texture: CompressedImage {
+                header: header.clone(),
+                format: String::new(),
+                data: Vec::new(),
+            },
+            header,
+            ns: ns.to_owned(),
+            id,
+            kind,
+            action: Marker::ADD,
+            pose: Pose::IDENTITY,
+            scale: Vector3::default(),
+            color: ColorRgba::default(),
+            lifetime: DurationMsg::default(),
+            frame_locked: false,
+            points: Vec::new(),
+            colors: Vec::new(),
+            texture_resource: String::new(),
+            uv_coordinates: Vec::new(),
+            text: String::new(),
+            mesh_resource: String::new(),
+            mesh_file: MeshFile::default(),
+            mesh_use_embedded_materials: false,
+        }
+    }
+}
+
+/// `visualization_msgs/MarkerArray`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MarkerArray {
+    pub markers: Vec<Marker>,
+}
+impl Message for MarkerArray {}
 
 /// `sensor_msgs/Image`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -239,8 +490,9 @@ pub struct StageTimings {
     pub total: f64,
 }
 
-/// `densegrasp_msgs/action/Pick` result.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// `densegrasp_msgs/action/Pick` result; the default is the empty one a ROS 2 server sends for
+/// an unknown goal.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PickResult {
     pub success: bool,
     /// One of [`super::codes::ErrorCode`] as u8.
@@ -254,6 +506,13 @@ pub struct PickResult {
     pub timings: StageTimings,
 }
 impl Message for PickResult {}
+
+/// `action_msgs/srv/CancelGoal` request (ros2-client's keeps its field private).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CancelGoalRequest {
+    pub goal_info: GoalInfo,
+}
+impl Message for CancelGoalRequest {}
 
 /// `densegrasp_msgs/msg/GoalRejection`: why a goal was rejected (the action protocol's goal
 /// response carries only a boolean), published on `<action>/rejections`.

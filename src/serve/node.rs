@@ -1,29 +1,47 @@
 //! The node itself: a DDS participant on the configured domain and a ROS 2 node on it.
 
 use std::future::Future;
+use std::net::Ipv4Addr;
 use std::time::Duration;
 
-use ros2_client::{Context, ContextOptions, Node, NodeName, NodeOptions};
+use ros2_client::dds::rustdds::DomainParticipantBuilder;
+use ros2_client::{Context, Node, NodeName, NodeOptions};
 
 use super::config::ServerConfig;
 use super::pipeline::PickPipeline;
 use super::server::{PickServer, ServeError};
 
-/// Creates a context on `domain_id` and the node named in the config. The node's spinner
-/// (ROS graph discovery, parameter services) must be driven: see [`spin`].
-pub fn create_node(config: &ServerConfig, domain_id: u16) -> Result<Node, ServeError> {
-    new_node(&config.node.namespace, &config.node.name, domain_id)
+/// Whether ROS 2's environment asks to keep discovery on this host:
+/// `ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST` (Jazzy), else `ROS_LOCALHOST_ONLY=1` (Humble).
+fn localhost_only(range: Option<&str>, localhost_only: Option<&str>) -> bool {
+    match range.map(str::trim).filter(|r| !r.is_empty()) {
+        Some(range) => range.eq_ignore_ascii_case("LOCALHOST"),
+        None => localhost_only.map(str::trim) == Some("1"),
+    }
 }
 
-/// A node with its own participant on `domain_id` (also what test clients use).
-pub fn new_node(namespace: &str, name: &str, domain_id: u16) -> Result<Node, ServeError> {
-    let context =
-        Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(|e| {
-            ServeError::Create {
-                what: format!("a DDS participant on domain {domain_id}"),
-                message: format!("{e:?}"),
-            }
-        })?;
+/// A DDS participant on `domain_id` (on the loopback interface only when the environment
+/// asks for it, as ROS 2 nodes do) and its ros2-client context.
+pub fn new_context(domain_id: u16) -> Result<Context, ServeError> {
+    let create = |e: &dyn std::fmt::Debug| ServeError::Create {
+        what: format!("a DDS participant on domain {domain_id}"),
+        message: format!("{e:?}"),
+    };
+    let env = |name: &str| std::env::var(name).ok();
+    let mut participant = DomainParticipantBuilder::new(domain_id);
+    if localhost_only(
+        env("ROS_AUTOMATIC_DISCOVERY_RANGE").as_deref(),
+        env("ROS_LOCALHOST_ONLY").as_deref(),
+    ) {
+        participant = participant.with_only_networks([Ipv4Addr::LOCALHOST]);
+    }
+    let participant = participant.build().map_err(|e| create(&e))?;
+    Context::from_domain_participant(participant).map_err(|e| create(&e))
+}
+
+/// The node `namespace`/`name` on `context`. Its spinner (ROS graph discovery, parameter
+/// services) must be driven: see [`spin`].
+pub fn node_on(context: &Context, namespace: &str, name: &str) -> Result<Node, ServeError> {
     let node_name = NodeName::new(namespace, name).map_err(|e| ServeError::Create {
         what: format!("node name `{namespace}` `{name}`"),
         message: format!("{e:?}"),
@@ -34,6 +52,11 @@ pub fn new_node(namespace: &str, name: &str, domain_id: u16) -> Result<Node, Ser
             what: format!("node `{name}`"),
             message: format!("{e:?}"),
         })
+}
+
+/// A node with its own participant on `domain_id` (what clients use).
+pub fn new_node(namespace: &str, name: &str, domain_id: u16) -> Result<Node, ServeError> {
+    node_on(&new_context(domain_id)?, namespace, name)
 }
 
 /// The node's spinner as a future to run beside the server.
@@ -85,9 +108,10 @@ pub fn run_node(
     ready: impl FnOnce(),
     stop: impl std::future::Future<Output = ()>,
 ) -> Result<(), ServeError> {
-    let mut node = create_node(config, domain_id)?;
+    let context = new_context(domain_id)?;
+    let mut node = node_on(&context, &config.node.namespace, &config.node.name)?;
     let pipeline = make_pipeline(&mut node)?;
-    let server = PickServer::new(&mut node, config, pipeline)?;
+    let server = PickServer::new(&mut node, &context.domain_participant(), config, pipeline)?;
     let spinner = spin(&mut node)?;
     ready();
     smol::block_on(smol::future::or(
@@ -159,5 +183,21 @@ impl Drop for NodeThread {
         if let Some(thread) = self.thread.take() {
             let _ = thread.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::localhost_only;
+
+    #[test]
+    fn the_discovery_range_decides_before_the_humble_switch() {
+        assert!(localhost_only(Some("LOCALHOST"), None));
+        assert!(localhost_only(Some("localhost"), Some("0")));
+        assert!(!localhost_only(Some("SUBNET"), Some("1")));
+        assert!(localhost_only(None, Some("1")));
+        assert!(localhost_only(Some(""), Some("1")));
+        assert!(!localhost_only(None, Some("0")));
+        assert!(!localhost_only(None, None));
     }
 }

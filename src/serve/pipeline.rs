@@ -2,6 +2,9 @@
 //! cancel and the time limit between them. A world source (the simulated table, camera topics)
 //! implements [`PickPipeline`]; the ROS layer knows nothing else about it.
 
+use std::time::SystemTime;
+
+use densegrasp_core::Aabb;
 use nalgebra::Isometry3;
 
 use super::codes::ErrorCode;
@@ -26,7 +29,32 @@ impl Target {
     }
 }
 
-/// The object the perceive stage found: its name and pose (model → camera frame).
+/// One object found in a frame: its catalog name, pose (model → camera frame), confidence in
+/// [0, 1], and its model's box (model frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detection {
+    pub object_name: String,
+    pub pose: Isometry3<f64>,
+    pub score: f64,
+    pub bounds: Aabb,
+}
+
+/// Every object one look found, and when the frame was taken.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detections {
+    pub stamp: SystemTime,
+    pub objects: Vec<Detection>,
+}
+
+/// What the perceive stage saw (absent when there was no frame to look at) and the goal's
+/// target among it, or why not.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Perceived {
+    pub detections: Option<Detections>,
+    pub target: StageResult<Perception>,
+}
+
+/// The object the perceive stage chose: its name and pose (model → camera frame).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Perception {
     pub object_name: String,
@@ -91,8 +119,8 @@ pub type StageResult<T> = Result<T, StageError>;
 pub trait PickPipeline: Send {
     /// The catalog names goals may ask for.
     fn object_names(&self) -> Vec<String>;
-    /// Looks at the scene and finds the target.
-    fn perceive(&mut self, target: &Target) -> StageResult<Perception>;
+    /// Looks at the scene: everything found, and the target among it.
+    fn perceive(&mut self, target: &Target) -> Perceived;
     /// Chooses a grasp for the perceived object.
     fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan>;
     /// Runs one part of the motion.

@@ -4,13 +4,14 @@
 
 use std::cell::Cell;
 use std::future::Future;
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use futures::FutureExt;
 
 use super::codes::{ErrorCode, Stage};
 use super::msgs::{Header, PickAttempt, PickFeedback, PickResult, Pose, PoseStamped, StageTimings};
 use super::pipeline::{GraspPlan, MotionStep, Perception, PickPipeline, StageError, Target};
+use super::visuals::Visuals;
 use super::worker::PipelineWorker;
 
 /// A validated goal.
@@ -40,6 +41,7 @@ enum Interrupt {
 
 pub struct GoalRun<'a, F> {
     worker: &'a PipelineWorker,
+    visuals: &'a Visuals,
     spec: &'a GoalSpec,
     camera_frame: &'a str,
     cancel: &'a Cell<bool>,
@@ -57,6 +59,7 @@ where
 {
     pub fn new(
         worker: &'a PipelineWorker,
+        visuals: &'a Visuals,
         spec: &'a GoalSpec,
         camera_frame: &'a str,
         cancel: &'a Cell<bool>,
@@ -64,6 +67,7 @@ where
     ) -> Self {
         GoalRun {
             worker,
+            visuals,
             spec,
             camera_frame,
             cancel,
@@ -146,11 +150,16 @@ where
         plan: &mut Option<GraspPlan>,
     ) -> Result<(), Interrupt> {
         let target = self.spec.target.clone();
-        let seen = self
-            .stage(Stage::Perceiving, move |p| p.perceive(&target))
+        let perceived = self
+            .stage(Stage::Perceiving, move |p| Ok(p.perceive(&target)))
             .await?;
+        if let Some(detections) = &perceived.detections {
+            self.visuals.detected(detections);
+        }
+        let seen = perceived.target.map_err(Interrupt::Failed)?;
         *perception = Some(seen.clone());
         let planned = self.stage(Stage::Planning, move |p| p.plan(&seen)).await?;
+        self.visuals.planned(&planned, SystemTime::now());
         self.best_score = self.best_score.max(planned.score);
         *plan = Some(planned.clone());
         if self.spec.plan_only {

@@ -1,28 +1,27 @@
 //! The `/densegrasp/pick` action server: admits goals (accept, or reject with a published
 //! reason), runs them one at a time on the pipeline worker, honours cancel requests between
-//! stages, and delivers exactly one result per accepted goal.
+//! stages, and ends every accepted goal with exactly one result.
 
 use std::cell::{Cell, RefCell};
 use std::collections::{BTreeSet, VecDeque};
 use std::rc::Rc;
 use std::time::Duration;
 
-use futures::FutureExt;
-use ros2_client::action::{
-    AcceptedGoalHandle, ActionClientQosPolicies, ActionServerQosPolicies, AsyncActionServer,
-    ExecutingGoalHandle, GoalEndStatus, GoalId,
-};
+use ros2_client::action::{ActionClientQosPolicies, GoalId, GoalStatusEnum};
+use ros2_client::dds::rustdds::DomainParticipant;
 use ros2_client::qos::{Durability, History};
 use ros2_client::{ActionTypeName, MessageTypeName, Name, Node, Publisher, QosProfile};
 use smol::channel::{Receiver, Sender};
-use tracing::{debug, info, warn};
+use tracing::{info, warn};
 
+use super::action::{ActionQos, ActionServer, NewGoal};
 use super::admission::{admit, validate_goal, Refusal};
 use super::codes::ErrorCode;
 use super::config::ServerConfig;
-use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult, PoseStamped, StageTimings};
+use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
 use super::pipeline::PickPipeline;
 use super::run::{Ending, GoalRun, GoalSpec};
+use super::visuals::Visuals;
 use super::worker::PipelineWorker;
 
 /// The ROS 2 type of the action: `densegrasp_msgs/action/Pick`.
@@ -62,13 +61,11 @@ fn status_qos() -> QosProfile {
         .history(History::KeepLast { depth: 1 })
 }
 
-pub fn server_qos() -> ActionServerQosPolicies {
-    ActionServerQosPolicies {
-        goal_service: volatile_qos(),
-        result_service: volatile_qos(),
-        cancel_service: volatile_qos(),
-        feedback_publisher: volatile_qos(),
-        status_publisher: status_qos(),
+fn server_qos() -> ActionQos {
+    ActionQos {
+        services: volatile_qos(),
+        feedback: volatile_qos(),
+        status: status_qos(),
     }
 }
 
@@ -88,10 +85,10 @@ pub fn rejections_qos() -> QosProfile {
     volatile_qos()
 }
 
-pub type PickActionServer = AsyncActionServer<PickGoal, PickResult, PickFeedback>;
+pub type PickActionServer = ActionServer<PickGoal, PickResult, PickFeedback>;
 
 struct Waiting {
-    handle: AcceptedGoalHandle<PickGoal>,
+    id: GoalId,
     spec: GoalSpec,
 }
 
@@ -100,34 +97,33 @@ struct Running {
     cancel: Rc<Cell<bool>>,
 }
 
-type Finished = (ExecutingGoalHandle<PickGoal>, Ending, PickResult);
-
 pub struct PickServer {
     action: PickActionServer,
     rejections: Publisher<GoalRejection>,
+    visuals: Visuals,
     worker: PipelineWorker,
     objects: BTreeSet<String>,
     config: ServerConfig,
 }
 
 impl PickServer {
-    /// Creates the action server and its rejections topic on `node`, and starts the pipeline
-    /// worker.
+    /// Creates the action server (its services on `participant`, the node's) and its
+    /// rejections topic on `node`, and starts the pipeline worker.
     pub fn new(
         node: &mut Node,
+        participant: &DomainParticipant,
         config: &ServerConfig,
         pipeline: Box<dyn PickPipeline>,
     ) -> Result<Self, ServeError> {
-        let action_name = Name::parse(&config.node.action)
-            .map_err(|e| create_error(format!("action name `{}`", config.node.action), e))?;
-        let action = node
-            .create_action_server(
-                config.ros.service_mapping.into(),
-                &action_name,
-                &pick_action_type(),
-                server_qos(),
-            )
-            .map_err(|e| create_error("the action server", e))?;
+        let action = ActionServer::new(
+            node,
+            participant,
+            &config.node.action,
+            &pick_action_type(),
+            config.ros.service_mapping.policy(),
+            &server_qos(),
+            Duration::from_secs_f64(config.goals.result_timeout),
+        )?;
         let topic_name = rejections_topic(&config.node.action);
         let topic = node
             .create_topic(
@@ -139,12 +135,14 @@ impl PickServer {
         let rejections = node
             .create_publisher(&topic, None)
             .map_err(|e| create_error(&topic_name, e))?;
+        let visuals = Visuals::new(node, config)?;
         let objects = pipeline.object_names().into_iter().collect();
         let worker =
             PipelineWorker::start(pipeline).map_err(|e| create_error("the pipeline worker", e))?;
         Ok(PickServer {
-            action: AsyncActionServer::new(action),
+            action,
             rejections,
+            visuals,
             worker,
             objects,
             config: config.clone(),
@@ -156,13 +154,17 @@ impl PickServer {
         let waiting = RefCell::new(VecDeque::new());
         let running = RefCell::new(None);
         let (doorbell, rung) = smol::channel::unbounded();
-        let (finished, to_deliver) = smol::channel::unbounded();
         let intake = self.intake(&waiting, &running, &doorbell);
-        let execution = self.execution(&waiting, &running, &rung, &finished);
-        let cancels = self.cancels(&waiting, &running, &finished);
-        let delivery = self.delivery(&to_deliver);
-        info!(action = %self.config.node.action, "serving pick goals");
-        futures::join!(intake, execution, cancels, delivery);
+        let execution = self.execution(&waiting, &running, &rung);
+        let cancels = self.cancels(&waiting, &running);
+        info!(action = %self.config.node.action, mapping = ?self.config.ros.service_mapping, "serving pick goals");
+        futures::join!(
+            intake,
+            execution,
+            cancels,
+            self.action.serve_results(),
+            self.action.expire_results()
+        );
     }
 
     async fn intake(
@@ -172,54 +174,54 @@ impl PickServer {
         doorbell: &Sender<()>,
     ) {
         loop {
-            let handle = match self.action.receive_new_goal().await {
-                Ok(handle) => handle,
+            let new = match self.action.receive_goal().await {
+                Ok(new) => new,
                 Err(e) => {
-                    warn!("receiving a goal: {e:?}");
+                    warn!("receiving a goal: {e}");
                     continue;
                 }
             };
-            let Some(goal) = self.action.get_new_goal(handle.clone()) else {
-                continue;
-            };
-            let decision =
-                validate_goal(&goal, &self.config.goals, &self.objects).and_then(|spec| {
+            let decision = if self.action.is_known(&new.id) {
+                Err(Refusal {
+                    code: ErrorCode::InvalidGoal,
+                    reason: format!("goal id {:?} is already in use", new.id),
+                })
+            } else {
+                validate_goal(&new.goal, &self.config.goals, &self.objects).and_then(|spec| {
                     admit(
                         &self.config.goals,
                         running.borrow().is_some(),
                         waiting.borrow().len(),
                     )
                     .map(|()| spec)
-                });
+                })
+            };
             match decision {
-                Ok(spec) => match self.action.accept_goal(handle).await {
-                    Ok(handle) => {
-                        info!(goal = ?handle.goal_id(), object = %goal.object_name, "goal accepted");
-                        waiting.borrow_mut().push_back(Waiting { handle, spec });
+                Ok(spec) => match self.action.accept(&new).await {
+                    Ok(()) => {
+                        info!(goal = ?new.id, object = %new.goal.object_name, convention = ?new.requester().convention(), "goal accepted");
+                        waiting.borrow_mut().push_back(Waiting { id: new.id, spec });
                         let _ = doorbell.try_send(());
                     }
-                    Err(e) => warn!("accepting a goal: {e:?}"),
+                    Err(e) => warn!("accepting a goal: {e}"),
                 },
-                Err(refusal) => self.reject(handle, refusal).await,
+                Err(refusal) => self.reject(new, refusal).await,
             }
         }
     }
 
-    async fn reject(&self, handle: ros2_client::action::NewGoalHandle<PickGoal>, refusal: Refusal) {
-        let goal_id = handle.goal_id();
-        info!(goal = ?goal_id, code = ?refusal.code, reason = %refusal.reason, "goal rejected");
+    async fn reject(&self, new: NewGoal<PickGoal>, refusal: Refusal) {
+        info!(goal = ?new.id, code = ?refusal.code, reason = %refusal.reason, convention = ?new.requester().convention(), "goal rejected");
         // The reason goes out first, so a client that sees the rejection can already read it.
         let message = GoalRejection {
-            goal_id,
+            goal_id: new.id,
             error_code: refusal.code as u8,
             reason: refusal.reason,
         };
         if let Err(e) = self.rejections.async_publish(message).await {
             warn!("publishing a rejection reason: {e:?}");
         }
-        if let Err(e) = self.action.reject_goal(handle).await {
-            warn!("rejecting a goal: {e:?}");
-        }
+        self.action.reject(new).await;
     }
 
     async fn execution(
@@ -227,11 +229,10 @@ impl PickServer {
         waiting: &RefCell<VecDeque<Waiting>>,
         running: &RefCell<Option<Running>>,
         rung: &Receiver<()>,
-        finished: &Sender<Finished>,
     ) {
         loop {
             let next = waiting.borrow_mut().pop_front();
-            let Some(Waiting { handle, spec }) = next else {
+            let Some(Waiting { id, spec }) = next else {
                 if rung.recv().await.is_err() {
                     return;
                 }
@@ -239,40 +240,38 @@ impl PickServer {
             };
             let cancel = Rc::new(Cell::new(false));
             *running.borrow_mut() = Some(Running {
-                id: handle.goal_id(),
+                id,
                 cancel: cancel.clone(),
             });
-            let executing = match self.action.start_executing_goal(handle).await {
-                Ok(executing) => executing,
-                Err(e) => {
-                    warn!("starting a goal: {e:?}");
-                    running.borrow_mut().take();
-                    continue;
-                }
-            };
-            let feedback = |message: PickFeedback| {
-                let handle = executing.clone();
-                async move {
-                    // Fails only once a cancel has moved the goal to CANCELING; the stage that
-                    // is running then ends the goal anyway.
-                    if let Err(e) = self.action.publish_feedback(handle, message).await {
-                        debug!("feedback not published: {e:?}");
-                    }
-                }
-            };
+            if let Err(e) = self.action.execute(&id).await {
+                warn!("starting a goal: {e}");
+                running.borrow_mut().take();
+                continue;
+            }
+            let feedback = |message: PickFeedback| self.action.publish_feedback(id, message);
             let run = GoalRun::new(
                 &self.worker,
+                &self.visuals,
                 &spec,
                 &self.config.frames.camera,
                 &cancel,
                 feedback,
             );
             let (ending, result) = run.run().await;
-            info!(goal = ?executing.goal_id(), ?ending, code = result.error_code, message = %result.message, "goal ended");
+            info!(goal = ?id, ?ending, code = result.error_code, message = %result.message, "goal ended");
             running.borrow_mut().take();
-            if finished.send((executing, ending, result)).await.is_err() {
-                return;
-            }
+            self.end(&id, ending, result).await;
+        }
+    }
+
+    async fn end(&self, id: &GoalId, ending: Ending, result: PickResult) {
+        let status = match ending {
+            Ending::Succeeded => GoalStatusEnum::Succeeded,
+            Ending::Aborted => GoalStatusEnum::Aborted,
+            Ending::Canceled => GoalStatusEnum::Canceled,
+        };
+        if let Err(e) = self.action.finish(id, status, result).await {
+            warn!("ending a goal: {e}");
         }
     }
 
@@ -280,81 +279,36 @@ impl PickServer {
         &self,
         waiting: &RefCell<VecDeque<Waiting>>,
         running: &RefCell<Option<Running>>,
-        finished: &Sender<Finished>,
     ) {
         loop {
-            let request = match self.action.receive_cancel_request().await {
+            let request = match self.action.receive_cancel().await {
                 Ok(request) => request,
                 Err(e) => {
-                    warn!("receiving a cancel request: {e:?}");
+                    warn!("receiving a cancel request: {e}");
                     continue;
                 }
             };
-            let mut canceling = Vec::new();
+            let canceling: BTreeSet<GoalId> = request.canceling.iter().map(|g| g.goal_id).collect();
             if let Some(run) = running.borrow().as_ref() {
-                if request.contains_goal(&run.id) {
+                if canceling.contains(&run.id) {
                     run.cancel.set(true);
-                    canceling.push(run.id);
                 }
             }
-            let dequeued: Vec<Waiting> = {
+            let dequeued: Vec<GoalId> = {
                 let mut queue = waiting.borrow_mut();
-                let (hit, keep): (Vec<Waiting>, Vec<Waiting>) = queue
-                    .drain(..)
-                    .partition(|w| request.contains_goal(&w.handle.goal_id()));
-                *queue = keep.into();
-                hit
+                let before: Vec<GoalId> = queue.iter().map(|w| w.id).collect();
+                queue.retain(|w| !canceling.contains(&w.id));
+                before
+                    .into_iter()
+                    .filter(|id| canceling.contains(id))
+                    .collect()
             };
-            // A result can only be sent for an executing goal, so a waiting goal is moved to
-            // executing before it is canceled.
-            let mut ended = Vec::new();
-            for w in dequeued {
-                match self.action.start_executing_goal(w.handle).await {
-                    Ok(executing) => {
-                        canceling.push(executing.goal_id());
-                        ended.push(executing);
-                    }
-                    Err(e) => warn!("canceling a waiting goal: {e:?}"),
-                }
-            }
-            if let Err(e) = self
-                .action
-                .respond_to_cancel_requests(&request, canceling.into_iter())
-                .await
-            {
-                warn!("answering a cancel request: {e:?}");
-            }
-            for executing in ended {
-                let result = canceled_while_waiting();
-                if finished
-                    .send((executing, Ending::Canceled, result))
-                    .await
-                    .is_err()
-                {
-                    return;
-                }
-            }
-        }
-    }
-
-    /// Sends results one at a time: the action server reads result requests in one stream.
-    async fn delivery(&self, to_deliver: &Receiver<Finished>) {
-        let wait = Duration::from_secs_f64(self.config.goals.result_wait);
-        while let Ok((executing, ending, result)) = to_deliver.recv().await {
-            let goal = executing.goal_id();
-            let status = match ending {
-                Ending::Succeeded => GoalEndStatus::Succeeded,
-                Ending::Aborted => GoalEndStatus::Aborted,
-                Ending::Canceled => GoalEndStatus::Canceled,
-            };
-            let sent = futures::select! {
-                sent = self.action.send_result_response(executing, status, result).fuse() => Some(sent),
-                _ = FutureExt::fuse(smol::Timer::after(wait)) => None,
-            };
-            match sent {
-                Some(Ok(())) => debug!(?goal, "result delivered"),
-                Some(Err(e)) => warn!(?goal, "sending a result: {e:?}"),
-                None => warn!(?goal, "no client asked for the result within {wait:?}"),
+            info!(code = ?request.code, goals = canceling.len(), "cancel request");
+            self.action.answer_cancel(request).await;
+            // A waiting goal has no stage to finish: it ends now.
+            for id in dequeued {
+                self.end(&id, Ending::Canceled, canceled_while_waiting())
+                    .await;
             }
         }
     }
@@ -362,13 +316,8 @@ impl PickServer {
 
 fn canceled_while_waiting() -> PickResult {
     PickResult {
-        success: false,
         error_code: ErrorCode::Canceled as u8,
         message: "canceled while waiting in the queue".into(),
-        object_name: String::new(),
-        object_pose: PoseStamped::none(),
-        grasp_pose: PoseStamped::none(),
-        attempts: Vec::new(),
-        timings: StageTimings::default(),
+        ..PickResult::default()
     }
 }

@@ -8,6 +8,8 @@
 //! step and verify report the judge's failure where it physically happens. A picked object
 //! leaves the table; once it is empty the next configuration is drawn.
 
+use std::time::SystemTime;
+
 use densegrasp_core::mix;
 use ros2_client::{Node, Publisher};
 use sim_harness::catalog::Catalog;
@@ -20,7 +22,8 @@ use super::config::SimConfig;
 use super::hsr::{hsr, joint_motion};
 use super::msgs::{Header, Pose, PoseStamped};
 use super::pipeline::{
-    GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+    Detection, Detections, GraspPlan, MotionStep, Perceived, Perception, PickPipeline, StageError,
+    StageResult, Target,
 };
 use super::server::ServeError;
 use super::topics::{output_qos, topic};
@@ -211,44 +214,10 @@ impl SimPipeline {
             _ => Ok(()),
         }
     }
-}
 
-fn internal(e: impl std::fmt::Display) -> StageError {
-    StageError::new(ErrorCode::Internal, e.to_string())
-}
-
-/// The execution stage that reports a failure of the judge: where it happens, or the
-/// approach for one that would have stopped the pick before it.
-fn reported_at(reason: FailureReason) -> Stage {
-    match judged(reason).0 {
-        Stage::Perceiving | Stage::Planning => Stage::Approaching,
-        stage => stage,
-    }
-}
-
-/// Where in the pick a failure of the judge (or of planning) happens, and its code.
-fn judged(reason: FailureReason) -> (Stage, ErrorCode) {
-    match reason {
-        FailureReason::ObjectNotFound => (Stage::Perceiving, ErrorCode::ObjectNotFound),
-        FailureReason::NoPlan | FailureReason::IkFailed => (Stage::Planning, ErrorCode::NoGrasp),
-        FailureReason::CollisionOnApproach => (Stage::Approaching, ErrorCode::ExecutionFailed),
-        FailureReason::MissedContact => (Stage::Closing, ErrorCode::GraspFailed),
-        FailureReason::Slipped => (Stage::Lifting, ErrorCode::GraspFailed),
-        FailureReason::CollisionOnLift => (Stage::Lifting, ErrorCode::ExecutionFailed),
-        // PoseTooFarOff is the protocol report's relabelling of a failure with a large pose
-        // error, never the judge's own reason; it counts as a failed grasp.
-        FailureReason::DroppedInShake | FailureReason::PoseTooFarOff => {
-            (Stage::Verifying, ErrorCode::GraspFailed)
-        }
-    }
-}
-
-impl PickPipeline for SimPipeline {
-    fn object_names(&self) -> Vec<String> {
-        self.object_names.clone()
-    }
-
-    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+    /// Renders the head camera's frame of the table (laying the next configuration when it is
+    /// empty) and estimates the poses in it.
+    fn look(&mut self) -> StageResult<Observation> {
         self.seen = None;
         self.planned = None;
         self.verdict = None;
@@ -262,6 +231,34 @@ impl PickPipeline for SimPipeline {
             .observe(&mut self.poses, seed)
             .map_err(internal)?;
         self.publish(&observation)?;
+        Ok(observation)
+    }
+
+    /// Every estimate of a look in the camera frame; the frame's time is now, when its poses
+    /// exist (the simulated camera has no exposure time of its own).
+    fn detections(&self, observation: &Observation) -> Detections {
+        let camera_from_world = self.table.world_from_camera().inverse();
+        let objects = observation
+            .estimates
+            .iter()
+            .filter_map(|e| {
+                let model = self.table.catalog().by_id(e.obj_id)?;
+                Some(Detection {
+                    object_name: model.name.clone(),
+                    pose: camera_from_world * e.pose,
+                    score: e.score.clamp(0.0, 1.0),
+                    bounds: model.bbox,
+                })
+            })
+            .collect();
+        Detections {
+            stamp: SystemTime::now(),
+            objects,
+        }
+    }
+
+    /// The goal's target among the estimates.
+    fn choose(&mut self, target: &Target, observation: Observation) -> StageResult<Perception> {
         let estimate = match target {
             Target::Named(name) => {
                 let id = self.id_of(name).ok_or_else(|| {
@@ -307,6 +304,55 @@ impl PickPipeline for SimPipeline {
             observation,
         });
         Ok(perception)
+    }
+}
+
+fn internal(e: impl std::fmt::Display) -> StageError {
+    StageError::new(ErrorCode::Internal, e.to_string())
+}
+
+/// The execution stage that reports a failure of the judge: where it happens, or the
+/// approach for one that would have stopped the pick before it.
+fn reported_at(reason: FailureReason) -> Stage {
+    match judged(reason).0 {
+        Stage::Perceiving | Stage::Planning => Stage::Approaching,
+        stage => stage,
+    }
+}
+
+/// Where in the pick a failure of the judge (or of planning) happens, and its code.
+fn judged(reason: FailureReason) -> (Stage, ErrorCode) {
+    match reason {
+        FailureReason::ObjectNotFound => (Stage::Perceiving, ErrorCode::ObjectNotFound),
+        FailureReason::NoPlan | FailureReason::IkFailed => (Stage::Planning, ErrorCode::NoGrasp),
+        FailureReason::CollisionOnApproach => (Stage::Approaching, ErrorCode::ExecutionFailed),
+        FailureReason::MissedContact => (Stage::Closing, ErrorCode::GraspFailed),
+        FailureReason::Slipped => (Stage::Lifting, ErrorCode::GraspFailed),
+        FailureReason::CollisionOnLift => (Stage::Lifting, ErrorCode::ExecutionFailed),
+        // PoseTooFarOff is the protocol report's relabelling of a failure with a large pose
+        // error, never the judge's own reason; it counts as a failed grasp.
+        FailureReason::DroppedInShake | FailureReason::PoseTooFarOff => {
+            (Stage::Verifying, ErrorCode::GraspFailed)
+        }
+    }
+}
+
+impl PickPipeline for SimPipeline {
+    fn object_names(&self) -> Vec<String> {
+        self.object_names.clone()
+    }
+
+    fn perceive(&mut self, target: &Target) -> Perceived {
+        match self.look() {
+            Err(e) => Perceived {
+                detections: None,
+                target: Err(e),
+            },
+            Ok(observation) => Perceived {
+                detections: Some(self.detections(&observation)),
+                target: self.choose(target, observation),
+            },
+        }
     }
 
     fn plan(&mut self, _: &Perception) -> StageResult<GraspPlan> {

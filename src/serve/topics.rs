@@ -3,7 +3,7 @@
 //! (`geometry_msgs/PoseStamped`) and the planned motion (`trajectory_msgs/JointTrajectory`)
 //! and leaves execution to the robot's controllers.
 
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use densegrasp_core::RgbdFrame;
 use ros2_client::{MessageTypeName, Name, Node, Publisher, QosProfile, Subscription};
@@ -16,13 +16,21 @@ use super::msgs::{
     PoseStamped,
 };
 use super::pipeline::{
-    GraspPlan, JointMotion, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+    Detection, Detections, GraspPlan, JointMotion, MotionStep, Perceived, Perception, PickPipeline,
+    StageError, StageResult, Target,
 };
 use super::server::ServeError;
 
-/// Estimates the target's pose in the camera frame (DenseFusion: [`super::components`]).
+/// What an estimator made of a frame: every object it found (camera frame) and the target
+/// among them, or why not.
+pub struct Estimated {
+    pub objects: Vec<Detection>,
+    pub target: StageResult<Perception>,
+}
+
+/// Estimates the objects' poses in the camera frame (DenseFusion: [`super::components`]).
 pub trait FrameEstimator: Send {
-    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> StageResult<Perception>;
+    fn estimate(&mut self, frame: &RgbdFrame, target: &Target) -> Estimated;
 }
 
 /// Plans a grasp and its motion for an object perceived in `frame` (the grasp planner with
@@ -155,18 +163,23 @@ impl TopicsPipeline {
         newest(&self.info, &mut self.latest.2);
     }
 
-    /// The newest complete frame, waiting up to [`FRAME_WAIT`] for the missing parts. Messages
-    /// are used once: a goal never sees the frame a previous goal saw.
-    fn take_frame(&mut self) -> StageResult<RgbdFrame> {
+    /// The newest complete frame and its colour image's stamp, waiting up to [`FRAME_WAIT`]
+    /// for the missing parts. Messages are used once: a goal never sees the frame a previous
+    /// goal saw.
+    fn take_frame(&mut self) -> StageResult<(RgbdFrame, SystemTime)> {
         let started = Instant::now();
         loop {
             self.drain();
             if let (Some(rgb), Some(depth), Some(info)) = &self.latest {
                 let frame = rgbd_frame(rgb, depth, info, self.config.depth_unit_16uc1);
+                let nanos = u64::try_from(rgb.header.stamp.to_nanos()).unwrap_or(0);
+                let taken = SystemTime::UNIX_EPOCH + Duration::from_nanos(nanos);
                 // Camera info is latched per camera; images are used once.
                 self.latest.0 = None;
                 self.latest.1 = None;
-                return frame.map_err(|e| StageError::new(ErrorCode::BadCameraData, e.to_string()));
+                return frame
+                    .map(|frame| (frame, taken))
+                    .map_err(|e| StageError::new(ErrorCode::BadCameraData, e.to_string()));
             }
             if started.elapsed() >= FRAME_WAIT {
                 let missing: Vec<&str> = [
@@ -225,16 +238,33 @@ impl PickPipeline for TopicsPipeline {
         self.object_names.clone()
     }
 
-    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+    fn perceive(&mut self, target: &Target) -> Perceived {
         self.frame = None;
-        let frame = self.take_frame()?;
-        let seen = self.estimator.estimate(&frame, target)?;
+        let (frame, taken) = match self.take_frame() {
+            Ok(taken) => taken,
+            Err(e) => {
+                return Perceived {
+                    detections: None,
+                    target: Err(e),
+                }
+            }
+        };
+        let estimated = self.estimator.estimate(&frame, target);
         self.frame = Some(frame);
-        published(
-            &self.config.poses,
-            self.poses.publish(self.stamped(&seen.object_pose)),
-        )?;
-        Ok(seen)
+        let target = estimated.target.and_then(|seen| {
+            published(
+                &self.config.poses,
+                self.poses.publish(self.stamped(&seen.object_pose)),
+            )?;
+            Ok(seen)
+        });
+        Perceived {
+            detections: Some(Detections {
+                stamp: taken,
+                objects: estimated.objects,
+            }),
+            target,
+        }
     }
 
     fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {

@@ -14,14 +14,16 @@ use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
 use densegrasp::serve::SimPipeline;
 use densegrasp::serve::{new_node, spin, MakePipeline, NodeThread};
 use densegrasp::serve::{BusyPolicy, ServerConfig, WorldConfig};
-use densegrasp::serve::{ErrorCode, Stage};
 use densegrasp::serve::{
-    GraspPlan, MotionStep, Perception, PickPipeline, StageError, StageResult, Target,
+    Detection, Detections, Estimated, GraspPlan, MotionStep, Perceived, Perception, PickPipeline,
+    StageError, StageResult, Target,
 };
+use densegrasp::serve::{ErrorCode, Stage};
 use densegrasp::serve::{PickClient, PickOutcome};
-use nalgebra::{Isometry3, Vector3};
+use densegrasp_core::Aabb;
+use nalgebra::{Isometry3, Point3, Vector3};
 use ros2_client::action::GoalStatusEnum;
-use ros2_client::Node;
+use ros2_client::{Node, ServiceMapping};
 use sim_harness::protocol::{PoseSourceKind, ProtocolConfig};
 
 pub const WAIT: Duration = Duration::from_secs(10);
@@ -60,17 +62,24 @@ impl PickPipeline for Scripted {
     fn object_names(&self) -> Vec<String> {
         OBJECTS.map(String::from).to_vec()
     }
-    fn perceive(&mut self, target: &Target) -> StageResult<Perception> {
+    fn perceive(&mut self, target: &Target) -> Perceived {
         std::thread::sleep(self.stage_time);
         let name = match target {
             Target::Named(name) => name.clone(),
             Target::Any => OBJECTS[0].to_owned(),
         };
-        Ok(Perception {
+        let estimated = only(Perception {
             object_name: name,
             object_pose: object_pose(),
             confidence: 0.9,
-        })
+        });
+        Perceived {
+            detections: Some(Detections {
+                stamp: std::time::SystemTime::now(),
+                objects: estimated.objects,
+            }),
+            target: estimated.target,
+        }
     }
     fn plan(&mut self, perception: &Perception) -> StageResult<GraspPlan> {
         std::thread::sleep(self.stage_time);
@@ -98,6 +107,27 @@ impl PickPipeline for Scripted {
     }
 }
 
+/// The box the scripted objects have: 10 cm across.
+pub fn scripted_bounds() -> Aabb {
+    Aabb {
+        min: Point3::new(-0.05, -0.05, -0.05),
+        max: Point3::new(0.05, 0.05, 0.05),
+    }
+}
+
+/// An estimate that found one object, the target.
+pub fn only(perception: Perception) -> Estimated {
+    Estimated {
+        objects: vec![Detection {
+            object_name: perception.object_name.clone(),
+            pose: perception.object_pose,
+            score: perception.confidence,
+            bounds: scripted_bounds(),
+        }],
+        target: Ok(perception),
+    }
+}
+
 pub fn config(policy: BusyPolicy) -> ServerConfig {
     let mut config = load_yaml::<ServerConfig>(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -105,7 +135,7 @@ pub fn config(policy: BusyPolicy) -> ServerConfig {
     )))
     .unwrap();
     config.goals.busy_policy = policy;
-    config.goals.result_wait = 5.0;
+    config.goals.result_timeout = 60.0;
     config
 }
 
@@ -170,7 +200,12 @@ pub fn client_rig(domain: u16, config: &ServerConfig) -> Rig {
 }
 
 fn new_client(node: &mut Node, config: &ServerConfig) -> PickClient {
-    PickClient::new(node, &config.node.action, config.ros.service_mapping.into()).unwrap()
+    PickClient::new(
+        node,
+        &config.node.action,
+        config.ros.service_mapping.for_client(),
+    )
+    .unwrap()
 }
 
 impl Rig {
@@ -190,7 +225,18 @@ impl Rig {
         &mut self,
         work: impl AsyncFnOnce(&mut PickClient, &mut PickClient) -> T,
     ) -> T {
-        let mut second = new_client(&mut self.node, &self.config);
+        let mapping = self.config.ros.service_mapping.for_client();
+        self.run_pair_mapped(mapping, work)
+    }
+
+    /// [`Rig::run_pair`] with the second client speaking `mapping`.
+    pub fn run_pair_mapped<T>(
+        &mut self,
+        mapping: ServiceMapping,
+        work: impl AsyncFnOnce(&mut PickClient, &mut PickClient) -> T,
+    ) -> T {
+        let mut second =
+            PickClient::new(&mut self.node, &self.config.node.action, mapping).unwrap();
         let spinner = spin(&mut self.node).unwrap();
         let (first, node) = (&mut self.client, &self.node);
         beside_spinner(spinner, async {
@@ -226,6 +272,7 @@ pub fn finished(outcome: PickOutcome) -> (GoalStatusEnum, PickResult, Vec<PickFe
             status,
             result,
             feedback,
+            ..
         } => (status, *result, feedback),
         PickOutcome::Rejected(r) => panic!("goal rejected: {r:?}"),
     }
