@@ -7,6 +7,6 @@ source scripts/env.sh
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
-ruff check training
-ruff format --check training
+ruff check training tests/interop
+ruff format --check training tests/interop
 (cd training && python -m pytest -q)

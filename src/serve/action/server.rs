@@ -11,7 +11,8 @@ use ros2_client::action::{
 };
 use ros2_client::action_msgs::{CancelGoalResponse, CancelGoalResponseEnum, GoalStatusArray};
 use ros2_client::builtin_interfaces::Time;
-use ros2_client::dds::rustdds::{DomainParticipant, QosPolicies};
+use ros2_client::dds::rustdds::no_key::DataWriterCdr;
+use ros2_client::dds::rustdds::{DomainParticipant, QosPolicies, Timestamp, TopicKind};
 use ros2_client::{ActionTypeName, Message, MessageTypeName, Name, Node, Publisher, QosProfile};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -69,11 +70,21 @@ fn service_names(
     }
 }
 
+/// The feedback topic's DDS name and type, e.g. `rt/ns/pick/_action/feedback` carrying
+/// `pkg::action::dds_::Pick_FeedbackMessage_` (ros2-client's public topic names can only say
+/// `msg`, which Cyclone DDS, matching on type names, would not match).
+fn feedback_names(action: &str, package: &str, type_name: &str) -> (String, String) {
+    (
+        format!("rt/{}/_action/feedback", action.trim_start_matches('/')),
+        format!("{package}::action::dds_::{type_name}_FeedbackMessage_"),
+    )
+}
+
 pub struct ActionServer<G, R, F: Serialize> {
     goals: ServiceServer<SendGoalRequest<G>, SendGoalResponse>,
     cancels: ServiceServer<CancelGoalRequest, CancelGoalResponse>,
     results: ServiceServer<GetResultRequest, GetResultResponse<R>>,
-    feedback: Publisher<FeedbackMessage<F>>,
+    feedback: DataWriterCdr<FeedbackMessage<F>>,
     status: Publisher<GoalStatusArray>,
     table: RefCell<GoalTable<R, Requester>>,
     result_timeout: Duration,
@@ -126,38 +137,39 @@ where
             policy,
         )
         .map_err(service_error)?;
-        let topic = |node: &mut Node, topic: &str, type_name: MessageTypeName, qos: &QosProfile| {
-            let full = format!("{name}/_action/{topic}");
-            let create = |e: &dyn std::fmt::Debug| ServeError::Create {
-                what: full.clone(),
-                message: format!("{e:?}"),
-            };
-            let parsed = Name::parse(&full).map_err(|e| create(&e))?;
-            node.create_topic(&parsed, type_name, qos)
-                .map_err(|e| create(&e))
-        };
-        let feedback_topic = topic(
-            node,
-            "feedback",
-            MessageTypeName::new(package, &format!("{action}_FeedbackMessage")),
-            &qos.feedback,
-        )?;
-        let status_topic = topic(
-            node,
-            "status",
-            MessageTypeName::new("action_msgs", "GoalStatusArray"),
-            &qos.status,
-        )?;
-        let publisher_error = |what: &str, e: &dyn std::fmt::Debug| ServeError::Create {
+        let create = |what: &str, e: &dyn std::fmt::Debug| ServeError::Create {
             what: format!("{name} {what}"),
             message: format!("{e:?}"),
         };
-        let feedback = node
-            .create_publisher(&feedback_topic, Some(qos.feedback.clone()))
-            .map_err(|e| publisher_error("feedback", &e))?;
+        let (feedback_topic, feedback_type) = feedback_names(name, package, action);
+        let feedback_qos = QosPolicies::from(&qos.feedback);
+        let feedback = participant
+            .create_topic(
+                feedback_topic,
+                feedback_type,
+                &feedback_qos,
+                TopicKind::NoKey,
+            )
+            .and_then(|topic| {
+                participant
+                    .create_publisher(&feedback_qos)?
+                    .create_datawriter_no_key_cdr(&topic, Some(feedback_qos.clone()))
+            })
+            .map_err(|e| create("feedback", &e))?;
+        let status_name = format!("{name}/_action/status");
+        let status_topic = Name::parse(&status_name)
+            .map_err(|e| create("status", &e))
+            .and_then(|parsed| {
+                node.create_topic(
+                    &parsed,
+                    MessageTypeName::new("action_msgs", "GoalStatusArray"),
+                    &qos.status,
+                )
+                .map_err(|e| create("status", &e))
+            })?;
         let status = node
             .create_publisher(&status_topic, Some(qos.status.clone()))
-            .map_err(|e| publisher_error("status", &e))?;
+            .map_err(|e| create("status", &e))?;
         Ok(ActionServer {
             goals,
             cancels,
@@ -214,7 +226,11 @@ where
             goal_id: id,
             feedback,
         };
-        if let Err(e) = self.feedback.async_publish(message).await {
+        if let Err(e) = self
+            .feedback
+            .async_write(message, Some(Timestamp::now()))
+            .await
+        {
             debug!(goal = ?id, "feedback not published: {}", e);
         }
     }
