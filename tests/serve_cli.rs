@@ -4,7 +4,6 @@
 
 mod serve_support;
 
-use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use densegrasp::serve::msgs::PickGoal;
@@ -16,33 +15,9 @@ use serve_support::*;
 
 const DOMAIN: u16 = 72;
 
-/// Kills the server process however the test ends.
-struct Server(Child);
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 #[test]
 fn the_serve_command_answers_goals_in_sim_mode() {
-    let config_path = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/server.yaml");
-    let _server = Server(
-        Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-            .args([
-                "serve",
-                "--config",
-                config_path,
-                "--domain-id",
-                &DOMAIN.to_string(),
-            ])
-            .env("RUST_LOG", "warn")
-            .stdin(Stdio::null())
-            .spawn()
-            .expect("densegrasp serve starts"),
-    );
+    let _server = ServerProcess::spawn(DOMAIN, &[("RUST_LOG", "warn")], None);
     let mut rig = client_rig(DOMAIN, &config(BusyPolicy::Reject));
     // The server loads the table and planner before it offers the action; goals render and
     // plan on a debug build.

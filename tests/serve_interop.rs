@@ -10,13 +10,12 @@
 
 mod serve_support;
 
-use std::net::Ipv4Addr;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 use densegrasp::serve::msgs::{CancelGoalRequest, PickGoal, PickResult};
-use densegrasp::serve::{node_on, spin, ErrorCode, PickClient, PickOutcome};
+use densegrasp::serve::{spin, ErrorCode, PickClient, PickOutcome};
 use ros2_client::action::{
     GetResultRequest, GetResultResponse, GoalId, GoalInfo, GoalStatusEnum, SendGoalRequest,
     SendGoalResponse,
@@ -27,34 +26,17 @@ use ros2_client::dds::rustdds::no_key::{DataWriterCdr, SimpleDataReaderCdr};
 use ros2_client::dds::rustdds::rpc::SampleIdentity;
 use ros2_client::dds::rustdds::{policy, RTPSEntity};
 use ros2_client::dds::rustdds::{
-    DataReaderStatus, DataWriterStatus, DomainParticipant, DomainParticipantBuilder, QosPolicies,
-    QosPolicyBuilder, SequenceNumber, StatusEvented, TopicKind, WriteOptionsBuilder,
+    DataReaderStatus, DataWriterStatus, DomainParticipant, QosPolicies, QosPolicyBuilder,
+    SequenceNumber, StatusEvented, TopicKind, WriteOptionsBuilder,
 };
-use ros2_client::{Context, ServiceMapping};
+use ros2_client::ServiceMapping;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
-use serve_support::root;
+use serve_support::{loopback_node, loopback_participant, root, ServerProcess};
 
 const DOMAIN: u16 = 77;
 /// Goals render and plan on a debug build.
 const WAIT: Duration = Duration::from_secs(240);
-
-/// Kills the server process however the test ends.
-struct Server(Child);
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn loopback_participant() -> DomainParticipant {
-    DomainParticipantBuilder::new(DOMAIN)
-        .with_only_networks([Ipv4Addr::LOCALHOST])
-        .build()
-        .unwrap()
-}
 
 /// ROS 2's service QoS: reliable, volatile, keep last 10.
 fn service_qos() -> QosPolicies {
@@ -269,9 +251,8 @@ fn fast_dds_client(participant: &DomainParticipant) {
     assert_eq!(result, PickResult::default());
 }
 
-fn ros2_client_clients(participant: DomainParticipant) {
-    let context = Context::from_domain_participant(participant).unwrap();
-    let mut node = node_on(&context, "/test", "interop_client").unwrap();
+fn ros2_client_clients() {
+    let mut node = loopback_node(DOMAIN, "interop_client");
     let mut enhanced =
         PickClient::new(&mut node, "/densegrasp/pick", ServiceMapping::Enhanced).unwrap();
     let mut cyclone =
@@ -333,22 +314,17 @@ fn one_server_with_the_shipped_config_serves_every_request_convention() {
     );
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("server.log");
-    let _server = Server(
-        Command::new(env!("CARGO_BIN_EXE_densegrasp"))
-            .args(["serve", "--config", "configs/server.yaml"])
-            .args(["--domain-id", &DOMAIN.to_string()])
-            .current_dir(root())
-            .env("ROS_LOCALHOST_ONLY", "1")
-            .env("RUST_LOG", "info,rustdds=error,ros2_client=warn,k=warn")
-            .stdin(Stdio::null())
-            .stderr(std::fs::File::create(&log).unwrap())
-            .spawn()
-            .expect("densegrasp serve starts"),
+    let _server = ServerProcess::spawn(
+        DOMAIN,
+        &[
+            ("ROS_LOCALHOST_ONLY", "1"),
+            ("RUST_LOG", "info,rustdds=error,ros2_client=warn,k=warn"),
+        ],
+        Some(&log),
     );
     cyclone_client(&log);
-    let participant = loopback_participant();
-    fast_dds_client(&participant);
-    ros2_client_clients(loopback_participant());
+    fast_dds_client(&loopback_participant(DOMAIN));
+    ros2_client_clients();
     // The server told the conventions apart from the requests themselves.
     let text = without_colours(&std::fs::read_to_string(&log).unwrap());
     let accepted = |convention: &str| {

@@ -309,6 +309,18 @@ fn every_look_is_published_as_detections_markers_and_frames() {
         "MarkerArray",
     );
     let tf: Subscription<TfMessage> = subscribe(&mut rig.node, "/tf", "tf2_msgs", "TFMessage");
+    let latched = QosProfile::publisher_default()
+        .durability(ros2_client::qos::Durability::TransientLocal)
+        .history(ros2_client::qos::History::KeepLast { depth: 1 });
+    let t = rig
+        .node
+        .create_topic(
+            &Name::parse("/tf_static").unwrap(),
+            MessageTypeName::new("tf2_msgs", "TFMessage"),
+            &latched,
+        )
+        .unwrap();
+    let tf_static: Subscription<TfMessage> = rig.node.create_subscription(&t, None).unwrap();
     let object = "006_mustard_bottle";
     let outcome = rig.run(async |c, node| {
         until_matched(|| async {
@@ -412,6 +424,23 @@ fn every_look_is_published_as_detections_markers_and_frames() {
         .iter()
         .find(|f| f.child_frame_id == "densegrasp/grasp")
         .unwrap();
+    // Nothing else publishes the simulated camera: world → camera on /tf_static, as the
+    // robot model's forward kinematics of the observe posture puts it.
+    let statics: Vec<_> = drain(&tf_static)
+        .into_iter()
+        .flat_map(|m| m.transforms)
+        .collect();
+    assert_eq!(statics.len(), 1);
+    assert_eq!(
+        (
+            statics[0].header.frame_id.as_str(),
+            statics[0].child_frame_id.as_str()
+        ),
+        ("world", camera.as_str())
+    );
+    let fk = world_from_camera(&protocol);
+    let t = statics[0].transform.translation;
+    assert!((nalgebra::Vector3::new(t.x, t.y, t.z) - fk.translation.vector).norm() < 1e-9);
     assert_eq!(
         grasp_frame.transform.rotation,
         result.grasp_pose.pose.orientation

@@ -20,6 +20,7 @@ mod object;
 mod placed;
 mod pose;
 mod seed;
+mod stats;
 mod table;
 pub mod testing;
 
@@ -36,4 +37,5 @@ pub use pose::{
     rotation_row_major, ObjectPose,
 };
 pub use seed::mix;
+pub use stats::quantile;
 pub use table::Table;

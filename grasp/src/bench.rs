@@ -268,10 +268,7 @@ pub fn run_grasp_bench(
     })
 }
 
-/// The `q` quantile of sorted values (nearest rank); 0 for none.
+/// The `q` quantile of sorted values; 0 for none.
 fn quantile(sorted: &[f64], q: f64) -> f64 {
-    sorted
-        .get(((sorted.len() as f64 - 1.0) * q).round() as usize)
-        .copied()
-        .unwrap_or(0.0)
+    densegrasp_core::quantile(sorted, q).unwrap_or(0.0)
 }

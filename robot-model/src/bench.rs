@@ -125,12 +125,9 @@ fn solve_random_targets(
     solves
 }
 
-/// The `p` quantile of sorted values (nearest rank); NaN for none.
+/// The `p` quantile of sorted values; NaN for none.
 fn quantile(sorted: &[f64], p: f64) -> f64 {
-    sorted
-        .get(((sorted.len() as f64 - 1.0) * p).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
+    densegrasp_core::quantile(sorted, p).unwrap_or(f64::NAN)
 }
 
 /// The collision scene: a table, two objects on it and `cloud_points` random points above it.

@@ -22,6 +22,9 @@ pub enum Which {
     },
     /// Milliseconds per 640×480 five-object frame of the perception pipeline, by stage.
     Perception(super::bench_perception::Args),
+    /// The pick action in sim mode over DDS: goal → result of plan-and-execute goals, and
+    /// detections' delay after the perception result (p50, p99).
+    Serve(super::bench_serve::Args),
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
@@ -30,5 +33,6 @@ pub fn run(which: Which) -> anyhow::Result<()> {
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),
         Which::Grasp { json } => super::bench_grasp::run(json.as_deref()),
         Which::Perception(args) => super::bench_perception::run(args),
+        Which::Serve(args) => super::bench_serve::run(args),
     }
 }

@@ -5,6 +5,7 @@ pub mod bench_grasp;
 pub mod bench_ik;
 pub mod bench_perception;
 pub mod bench_render;
+pub mod bench_serve;
 pub mod demo;
 pub mod estimate;
 pub mod eval;

@@ -28,14 +28,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let domain_id = config.domain_id()?;
     tracing::info!(domain_id, "config in use:\n{}", to_yaml(&config)?);
+    run_node(
+        &config,
+        domain_id,
+        world_pipeline(&config),
+        || tracing::info!("ready"),
+        std::future::pending(),
+    )?;
+    Ok(())
+}
+
+/// The config's world source, built once the node exists (topics mode subscribes on it).
+/// Relative paths in the config are taken from the working directory, as everywhere.
+pub fn world_pipeline(config: &ServerConfig) -> MakePipeline {
     let world = config.world.clone();
     let camera_frame = config.frames.camera.clone();
-    let make_pipeline: MakePipeline = Box::new(move |node| {
+    Box::new(move |node| {
         let failed = |e: WorldError| ServeError::Create {
             what: "the world source".into(),
             message: e.to_string(),
         };
-        // Relative paths in the config are taken from the working directory, as everywhere.
         let base = Path::new(".");
         let pipeline: Box<dyn PickPipeline> = match &world {
             WorldConfig::Sim(sim) => {
@@ -60,13 +72,5 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         };
         Ok(pipeline)
-    });
-    run_node(
-        &config,
-        domain_id,
-        make_pipeline,
-        || tracing::info!("ready"),
-        std::future::pending(),
-    )?;
-    Ok(())
+    })
 }

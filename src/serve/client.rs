@@ -9,9 +9,10 @@ use ros2_client::action_msgs::GoalStatus;
 use ros2_client::{MessageTypeName, Name, Node, ReadResult, ServiceMapping, Subscription};
 use tracing::debug;
 
+use super::error::ServeError;
 use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
 use super::node::until_matched;
-use super::server::{client_qos, pick_action_type, rejections_qos, rejections_topic, ServeError};
+use super::server::{client_qos, pick_action_type, rejections_qos, rejections_topic};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ClientError {
@@ -131,14 +132,12 @@ impl PickClient {
         Ok(())
     }
 
-    /// Sends a goal and follows it to its end. `cancel_when` is asked at every feedback; the
-    /// first time it says yes, a cancel request for the goal is sent.
-    pub async fn pick(
+    /// Sends a goal and returns its id and whether it was accepted, without following it.
+    pub async fn send(
         &mut self,
         goal: PickGoal,
         wait: Duration,
-        mut cancel_when: impl FnMut(&PickFeedback) -> bool,
-    ) -> Result<PickOutcome, ClientError> {
+    ) -> Result<(GoalId, bool), ClientError> {
         let (request, goal_id) = self
             .action
             .send_goal(goal)
@@ -147,7 +146,19 @@ impl PickClient {
             Ok(reply(|| self.action.receive_goal_response(request)).await)
         })
         .await?;
-        if !response.accepted {
+        Ok((goal_id, response.accepted))
+    }
+
+    /// Sends a goal and follows it to its end. `cancel_when` is asked at every feedback; the
+    /// first time it says yes, a cancel request for the goal is sent.
+    pub async fn pick(
+        &mut self,
+        goal: PickGoal,
+        wait: Duration,
+        mut cancel_when: impl FnMut(&PickFeedback) -> bool,
+    ) -> Result<PickOutcome, ClientError> {
+        let (goal_id, accepted) = self.send(goal, wait).await?;
+        if !accepted {
             return within(wait, "rejection reason", self.rejection(goal_id))
                 .await
                 .map(PickOutcome::Rejected);

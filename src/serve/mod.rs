@@ -12,6 +12,7 @@ mod client;
 mod codes;
 mod components;
 mod config;
+mod error;
 mod hsr;
 pub mod msgs;
 mod node;
@@ -30,6 +31,7 @@ pub use components::topics_components;
 pub use config::{
     BusyPolicy, ServerConfig, ServiceMappingName, SimConfig, TopicsConfig, WorldConfig,
 };
+pub use error::ServeError;
 pub use hsr::hsr;
 pub use node::{
     new_context, new_node, node_on, run_node, spin, until_matched, MakePipeline, NodeThread,
@@ -38,6 +40,6 @@ pub use pipeline::{
     Detection, Detections, GraspPlan, JointMotion, MotionStep, Perceived, Perception, PickPipeline,
     StageError, StageResult, Target,
 };
-pub use server::ServeError;
 pub use sim::{SimPipeline, WorldError};
 pub use topics::{Estimated, FrameEstimator, MotionPlanner, TopicsPipeline};
+pub use visuals::{private_topic, DETECTIONS};

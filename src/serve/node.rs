@@ -8,8 +8,9 @@ use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::{Context, Node, NodeName, NodeOptions};
 
 use super::config::ServerConfig;
+use super::error::ServeError;
 use super::pipeline::PickPipeline;
-use super::server::{PickServer, ServeError};
+use super::server::PickServer;
 
 /// Whether ROS 2's environment asks to keep discovery on this host:
 /// `ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST` (Jazzy), else `ROS_LOCALHOST_ONLY=1` (Humble).

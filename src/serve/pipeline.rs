@@ -119,6 +119,11 @@ pub type StageResult<T> = Result<T, StageError>;
 pub trait PickPipeline: Send {
     /// The catalog names goals may ask for.
     fn object_names(&self) -> Vec<String>;
+    /// The camera's pose in the world (z up, the robot's base at the origin) when nothing
+    /// else publishes it: the simulated table knows it; a real robot's TF tree has it.
+    fn world_from_camera(&self) -> Option<Isometry3<f64>> {
+        None
+    }
     /// Looks at the scene: everything found, and the target among it.
     fn perceive(&mut self, target: &Target) -> Perceived;
     /// Chooses a grasp for the perceived object.

@@ -18,6 +18,7 @@ use super::action::{ActionQos, ActionServer, NewGoal};
 use super::admission::{admit, validate_goal, Refusal};
 use super::codes::ErrorCode;
 use super::config::ServerConfig;
+use super::error::ServeError;
 use super::msgs::{GoalRejection, PickFeedback, PickGoal, PickResult};
 use super::pipeline::PickPipeline;
 use super::run::{Ending, GoalRun, GoalSpec};
@@ -32,12 +33,6 @@ pub fn pick_action_type() -> ActionTypeName {
 /// The topic on which rejection reasons are published, next to the action.
 pub fn rejections_topic(action: &str) -> String {
     format!("{}/rejections", action.trim_end_matches('/'))
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum ServeError {
-    #[error("creating {what}: {message}")]
-    Create { what: String, message: String },
 }
 
 fn create_error(what: impl Into<String>, e: impl std::fmt::Debug) -> ServeError {
@@ -135,7 +130,7 @@ impl PickServer {
         let rejections = node
             .create_publisher(&topic, None)
             .map_err(|e| create_error(&topic_name, e))?;
-        let visuals = Visuals::new(node, config)?;
+        let visuals = Visuals::new(node, config, pipeline.world_from_camera())?;
         let objects = pipeline.object_names().into_iter().collect();
         let worker =
             PipelineWorker::start(pipeline).map_err(|e| create_error("the pipeline worker", e))?;

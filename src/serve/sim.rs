@@ -19,13 +19,13 @@ use sim_harness::protocol::{
 
 use super::codes::{ErrorCode, Stage};
 use super::config::SimConfig;
+use super::error::ServeError;
 use super::hsr::{hsr, joint_motion};
 use super::msgs::{Header, Pose, PoseStamped};
 use super::pipeline::{
     Detection, Detections, GraspPlan, MotionStep, Perceived, Perception, PickPipeline, StageError,
     StageResult, Target,
 };
-use super::server::ServeError;
 use super::topics::{output_qos, topic};
 
 /// The names of the catalog's grasp objects: what goals may ask for.
@@ -340,6 +340,10 @@ fn judged(reason: FailureReason) -> (Stage, ErrorCode) {
 impl PickPipeline for SimPipeline {
     fn object_names(&self) -> Vec<String> {
         self.object_names.clone()
+    }
+
+    fn world_from_camera(&self) -> Option<nalgebra::Isometry3<f64>> {
+        Some(*self.table.world_from_camera())
     }
 
     fn perceive(&mut self, target: &Target) -> Perceived {

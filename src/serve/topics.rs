@@ -11,6 +11,7 @@ use ros2_client::{MessageTypeName, Name, Node, Publisher, QosProfile, Subscripti
 use super::camera::rgbd_frame;
 use super::codes::ErrorCode;
 use super::config::TopicsConfig;
+use super::error::ServeError;
 use super::msgs::{
     CameraInfo, DurationMsg, Header, Image, JointTrajectory, JointTrajectoryPoint, Pose,
     PoseStamped,
@@ -19,7 +20,6 @@ use super::pipeline::{
     Detection, Detections, GraspPlan, JointMotion, MotionStep, Perceived, Perception, PickPipeline,
     StageError, StageResult, Target,
 };
-use super::server::ServeError;
 
 /// What an estimator made of a frame: every object it found (camera frame) and the target
 /// among them, or why not.

@@ -1,26 +1,30 @@
 //! What a ROS user looks at, all in the camera frame (`frames.camera`): every perception run as
 //! `vision_msgs/Detection3DArray` on `~/detections`, the objects' boxes with their names and
 //! the chosen grasp as `visualization_msgs/MarkerArray` on `~/markers`, and a TF frame per
-//! object (`<node>/<object>`) and for the grasp (`<node>/grasp`) on `/tf`.
+//! object (`<node>/<object>`) and for the grasp (`<node>/grasp`) on `/tf`. Where no robot
+//! publishes the camera's frame (sim mode), `world` → camera goes on `/tf_static`.
 
 use std::time::SystemTime;
 
 use nalgebra::{Isometry3, Translation3};
 use robot_model::Gripper;
 use ros2_client::builtin_interfaces::Time;
-use ros2_client::qos::History;
+use ros2_client::qos::{Durability, History};
 use ros2_client::{Node, Publisher, QosProfile};
 use tracing::warn;
 
 use super::config::ServerConfig;
+use super::error::ServeError;
 use super::msgs::{
     BoundingBox3D, ColorRgba, Covariance, Detection3D, Detection3DArray, Header, Marker,
     MarkerArray, ObjectHypothesis, ObjectHypothesisWithPose, Point, Pose, PoseWithCovariance,
     TfMessage, Transform, TransformStamped, Vector3,
 };
 use super::pipeline::{Detection, Detections, GraspPlan};
-use super::server::ServeError;
 use super::topics::{output_qos, topic};
+
+/// `~/detections`.
+pub const DETECTIONS: &str = "detections";
 
 /// How far back from the grasp the approach arrow starts, metres.
 const ARROW_LENGTH: f64 = 0.12;
@@ -45,7 +49,12 @@ const LABEL_COLOUR: ColorRgba = ColorRgba {
 /// Height of the name labels, metres.
 const LABEL_HEIGHT: f64 = 0.025;
 
+/// The world frame of sim mode: the robot's base at the origin, z up (the URDF's root).
+pub const WORLD_FRAME: &str = "world";
+
 pub struct Visuals {
+    /// Kept for late joiners: `/tf_static` is transient local.
+    _camera_in_world: Option<Publisher<TfMessage>>,
     detections: Publisher<Detection3DArray>,
     markers: Publisher<MarkerArray>,
     tf: Publisher<TfMessage>,
@@ -54,8 +63,8 @@ pub struct Visuals {
     prefix: String,
 }
 
-/// A topic in the node's private namespace (`~/name`).
-fn private_topic(config: &ServerConfig, name: &str) -> String {
+/// A topic in the node's private namespace (`~/name`), fully qualified.
+pub fn private_topic(config: &ServerConfig, name: &str) -> String {
     let namespace = config.node.namespace.trim_end_matches('/');
     format!("{namespace}/{}/{name}", config.node.name)
 }
@@ -63,6 +72,13 @@ fn private_topic(config: &ServerConfig, name: &str) -> String {
 /// `/tf` as tf2's broadcasters offer it: reliable, volatile, 100 deep.
 fn tf_qos() -> QosProfile {
     QosProfile::publisher_default().history(History::KeepLast { depth: 100 })
+}
+
+/// `/tf_static` as tf2's static broadcasters offer it: reliable, transient local, 1 deep.
+fn tf_static_qos() -> QosProfile {
+    QosProfile::publisher_default()
+        .durability(Durability::TransientLocal)
+        .history(History::KeepLast { depth: 1 })
 }
 
 fn stamp(at: SystemTime) -> Time {
@@ -73,12 +89,18 @@ fn stamp(at: SystemTime) -> Time {
 }
 
 impl Visuals {
-    pub fn new(node: &mut Node, config: &ServerConfig) -> Result<Self, ServeError> {
+    /// The publishers on `node`; `world_from_camera`, when given, goes out once on
+    /// `/tf_static`.
+    pub fn new(
+        node: &mut Node,
+        config: &ServerConfig,
+        world_from_camera: Option<Isometry3<f64>>,
+    ) -> Result<Self, ServeError> {
         let create = |what: &str, e: &dyn std::fmt::Debug| ServeError::Create {
             what: what.to_owned(),
             message: format!("{e:?}"),
         };
-        let detections_name = private_topic(config, "detections");
+        let detections_name = private_topic(config, DETECTIONS);
         let markers_name = private_topic(config, "markers");
         let t = topic(
             node,
@@ -104,7 +126,33 @@ impl Visuals {
         let tf = node
             .create_publisher(&t, None)
             .map_err(|e| create("/tf", &e))?;
+        let camera_in_world = world_from_camera
+            .map(|pose| {
+                let t = topic(
+                    node,
+                    "/tf_static",
+                    "tf2_msgs",
+                    "TFMessage",
+                    &tf_static_qos(),
+                )?;
+                let publisher = node
+                    .create_publisher(&t, None)
+                    .map_err(|e| create("/tf_static", &e))?;
+                let message = TfMessage {
+                    transforms: vec![TransformStamped {
+                        header: Header::now(WORLD_FRAME),
+                        child_frame_id: config.frames.camera.clone(),
+                        transform: Transform::from_isometry(&pose),
+                    }],
+                };
+                publisher
+                    .publish(message)
+                    .map_err(|e| create("/tf_static", &e))?;
+                Ok(publisher)
+            })
+            .transpose()?;
         Ok(Visuals {
+            _camera_in_world: camera_in_world,
             detections,
             markers,
             tf,
@@ -237,4 +285,53 @@ fn object_markers(header: &Header, id: i32, d: &Detection) -> [Marker; 2] {
     label.color = LABEL_COLOUR;
     label.text = format!("{} {:.2}", d.object_name, d.score);
     [cube, label]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use densegrasp_core::config::{load_yaml, parse_yaml};
+
+    fn topics(value: &serde_json::Value, out: &mut Vec<String>) {
+        match value {
+            serde_json::Value::Object(map) => {
+                if let Some(serde_json::Value::String(name)) =
+                    map.get("Topic").and_then(|t| t.get("Value"))
+                {
+                    out.push(name.clone());
+                }
+                map.values().for_each(|v| topics(v, out));
+            }
+            serde_json::Value::Array(items) => items.iter().for_each(|v| topics(v, out)),
+            _ => {}
+        }
+    }
+
+    #[test]
+    fn the_rviz_config_shows_what_the_shipped_node_publishes() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let config = load_yaml::<ServerConfig>(&root.join("configs/server.yaml")).unwrap();
+        let text = std::fs::read_to_string(root.join("ros2/densegrasp.rviz")).unwrap();
+        let rviz: serde_json::Value = parse_yaml(&text).unwrap();
+        let mut shown = Vec::new();
+        topics(&rviz, &mut shown);
+        for name in [DETECTIONS, "markers"] {
+            let topic = private_topic(&config, name);
+            assert!(shown.contains(&topic), "{topic} not in {shown:?}");
+        }
+        let fixed = &rviz["Visualization Manager"]["Global Options"]["Fixed Frame"];
+        assert_eq!(fixed, WORLD_FRAME);
+    }
+
+    #[test]
+    fn private_topics_sit_under_the_node() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut config = load_yaml::<ServerConfig>(&root.join("configs/server.yaml")).unwrap();
+        assert_eq!(private_topic(&config, DETECTIONS), "/densegrasp/detections");
+        config.node.namespace = "/robot1/".into();
+        assert_eq!(
+            private_topic(&config, "markers"),
+            "/robot1/densegrasp/markers"
+        );
+    }
 }

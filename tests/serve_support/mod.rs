@@ -12,7 +12,7 @@ use std::time::Duration;
 
 use densegrasp::serve::msgs::{PickFeedback, PickGoal, PickResult};
 use densegrasp::serve::SimPipeline;
-use densegrasp::serve::{new_node, spin, MakePipeline, NodeThread};
+use densegrasp::serve::{new_node, node_on, spin, MakePipeline, NodeThread};
 use densegrasp::serve::{BusyPolicy, ServerConfig, WorldConfig};
 use densegrasp::serve::{
     Detection, Detections, Estimated, GraspPlan, MotionStep, Perceived, Perception, PickPipeline,
@@ -23,10 +23,71 @@ use densegrasp::serve::{PickClient, PickOutcome};
 use densegrasp_core::Aabb;
 use nalgebra::{Isometry3, Point3, Vector3};
 use ros2_client::action::GoalStatusEnum;
-use ros2_client::{Node, ServiceMapping};
+use ros2_client::dds::rustdds::{DomainParticipant, DomainParticipantBuilder};
+use ros2_client::{Context, Node, ServiceMapping};
 use sim_harness::protocol::{PoseSourceKind, ProtocolConfig};
 
 pub const WAIT: Duration = Duration::from_secs(10);
+
+/// `densegrasp serve` as its own process with the shipped config on `domain`, run from the
+/// repository root; killed however the test ends.
+pub struct ServerProcess(std::process::Child);
+
+impl ServerProcess {
+    /// `env` is added to the process's environment; its log goes to `log` (or nowhere).
+    pub fn spawn(domain: u16, env: &[(&str, &str)], log: Option<&std::path::Path>) -> Self {
+        let stderr = match log {
+            Some(path) => std::process::Stdio::from(std::fs::File::create(path).unwrap()),
+            None => std::process::Stdio::null(),
+        };
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+            .args(["serve", "--config", "configs/server.yaml"])
+            .args(["--domain-id", &domain.to_string()])
+            .current_dir(root())
+            .envs(env.iter().copied())
+            .stdin(std::process::Stdio::null())
+            .stderr(stderr)
+            .spawn()
+            .expect("densegrasp serve starts");
+        ServerProcess(child)
+    }
+
+    /// Whether the process still runs (it has not crashed or exited).
+    pub fn is_running(&mut self) -> bool {
+        self.0.try_wait().unwrap().is_none()
+    }
+
+    /// The process's resident memory, KiB.
+    pub fn rss_kib(&self) -> u64 {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", self.0.id())).unwrap();
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap()
+    }
+}
+
+impl Drop for ServerProcess {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A participant on 127.0.0.1 alone, as `ROS_LOCALHOST_ONLY=1` makes the server's.
+pub fn loopback_participant(domain: u16) -> DomainParticipant {
+    DomainParticipantBuilder::new(domain)
+        .with_only_networks([std::net::Ipv4Addr::LOCALHOST])
+        .build()
+        .unwrap()
+}
+
+/// A client node on its own loopback participant.
+pub fn loopback_node(domain: u16, name: &str) -> Node {
+    let context = Context::from_domain_participant(loopback_participant(domain)).unwrap();
+    node_on(&context, "/test", name).unwrap()
+}
 /// For the server to come up: sim and topics mode load models and build the planner first.
 pub const SERVER_WAIT: Duration = Duration::from_secs(60);
 

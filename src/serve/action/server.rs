@@ -19,9 +19,9 @@ use serde::Serialize;
 use tracing::{debug, warn};
 
 use super::goals::{GoalError, GoalTable, ResultAnswer};
+use crate::serve::error::ServeError;
 use crate::serve::msgs::CancelGoalRequest;
 use crate::serve::rpc::{Policy, Requester, ServiceError, ServiceNames, ServiceServer};
-use crate::serve::server::ServeError;
 
 /// The QoS of an action's parts.
 pub struct ActionQos {

@@ -4,8 +4,9 @@
 //! convention per service and cannot set a reply's `related_sample_identity` per request.
 
 pub mod convention;
-mod raw;
+pub mod raw;
 pub mod service;
 
 pub use convention::{Convention, Policy};
+pub use raw::{RawAdapter, RawSample};
 pub use service::{Requester, ServiceError, ServiceNames, ServiceServer};

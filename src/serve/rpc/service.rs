@@ -1,16 +1,14 @@
 //! One ROS 2 service on DDS, server side: each request is read in the convention it arrives in
 //! ([`super::convention`]) and answered in the same one.
 
-use std::cell::RefCell;
-use std::collections::BTreeSet;
 use std::marker::PhantomData;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
 use ros2_client::dds::rustdds::no_key::{DataWriter, SimpleDataReader};
 use ros2_client::dds::rustdds::{
-    DataWriterStatus, DomainParticipant, QosPolicies, RepresentationIdentifier, StatusEvented,
-    Timestamp, TopicKind, WriteOptionsBuilder, GUID,
+    DomainParticipant, QosPolicies, RepresentationIdentifier, Timestamp, TopicKind,
+    WriteOptionsBuilder, GUID,
 };
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -62,11 +60,12 @@ const MATCH_POLL: Duration = Duration::from_millis(5);
 
 pub struct ServiceServer<Req, Resp> {
     name: String,
+    reply_topic: String,
     policy: Policy,
+    /// Its discovery database tells whose reply readers are known.
+    participant: DomainParticipant,
     requests: SimpleDataReader<RawSample, RawAdapter>,
     replies: DataWriter<RawSample, RawAdapter>,
-    /// Reply readers matched so far (from the writer's match events).
-    matched: RefCell<BTreeSet<GUID>>,
     types: PhantomData<fn(Req) -> Resp>,
 }
 
@@ -98,10 +97,11 @@ impl<Req: DeserializeOwned, Resp: Serialize> ServiceServer<Req, Resp> {
             .map_err(|e| create(&names.reply_topic, &e))?;
         Ok(ServiceServer {
             name: names.request_topic.clone(),
+            reply_topic: names.reply_topic.clone(),
             policy,
+            participant: participant.clone(),
             requests,
             replies,
-            matched: RefCell::new(BTreeSet::new()),
             types: PhantomData,
         })
     }
@@ -170,30 +170,20 @@ impl<Req: DeserializeOwned, Resp: Serialize> ServiceServer<Req, Resp> {
     }
 
     /// Waits (up to [`REPLY_MATCH_WAIT`]) until a reply reader of the participant of
-    /// `request_writer` is matched.
+    /// `request_writer` is discovered: the writer matches it on discovery. (The writer's own
+    /// match events are no help: RustDDS keeps four and drops the rest.)
     async fn until_reader_beside(&self, request_writer: GUID) {
         let started = Instant::now();
         loop {
-            {
-                let mut matched = self.matched.borrow_mut();
-                while let Some(status) = self.replies.try_recv_status() {
-                    if let DataWriterStatus::PublicationMatched {
-                        current, reader, ..
-                    } = status
-                    {
-                        if current.count_change() > 0 {
-                            matched.insert(reader);
-                        } else {
-                            matched.remove(&reader);
-                        }
-                    }
-                }
-                if matched.iter().any(|r| r.prefix == request_writer.prefix) {
-                    return;
-                }
+            let known = self.participant.discovered_readers().iter().any(|r| {
+                r.reader_proxy.remote_reader_guid.prefix == request_writer.prefix
+                    && *r.subscription_topic_data.topic_name() == self.reply_topic
+            });
+            if known {
+                return;
             }
             if started.elapsed() >= REPLY_MATCH_WAIT {
-                warn!(service = %self.name, "replying before the requester's reply reader was matched");
+                warn!(service = %self.name, "replying before the requester's reply reader was discovered");
                 return;
             }
             smol::Timer::after(MATCH_POLL).await;
