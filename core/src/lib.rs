@@ -1,6 +1,6 @@
 //! The value types every densegrasp stage shares — object model, pose, mesh, camera
 //! intrinsics, RGB-D frame, table, placed shape — and the workspace's one YAML config
-//! loader, atomic file writer and seed mixer.
+//! loader, atomic file writer, seed mixer and quantile.
 //!
 //! Conventions, stated once: metres, radians, seconds and kilograms inside; the camera frame
 //! is OpenCV's (x right, y down, z forward); a pose maps model coordinates into the camera
