@@ -52,11 +52,11 @@ pub enum ServiceError {
     Write { service: String, message: String },
 }
 
-/// How long a reply waits for the requester's reply reader to be matched. Discovery is not
+/// How long a reply waits for the requester's reply reader to be discovered. Discovery is not
 /// symmetric: a request can arrive before we know the reader its reply must go to (both
 /// ROS 2 RMWs wait in the same way).
-const REPLY_MATCH_WAIT: Duration = Duration::from_secs(2);
-const MATCH_POLL: Duration = Duration::from_millis(5);
+const REPLY_READER_WAIT: Duration = Duration::from_secs(2);
+const DISCOVERY_POLL: Duration = Duration::from_millis(5);
 
 pub struct ServiceServer<Req, Resp> {
     name: String,
@@ -169,7 +169,7 @@ impl<Req: DeserializeOwned, Resp: Serialize> ServiceServer<Req, Resp> {
             .map_err(|e| write_error(format!("{e:?}")))
     }
 
-    /// Waits (up to [`REPLY_MATCH_WAIT`]) until a reply reader of the participant of
+    /// Waits (up to [`REPLY_READER_WAIT`]) until a reply reader of the participant of
     /// `request_writer` is discovered: the writer matches it on discovery. (The writer's own
     /// match events are no help: RustDDS keeps four and drops the rest.)
     async fn until_reader_beside(&self, request_writer: GUID) {
@@ -182,11 +182,11 @@ impl<Req: DeserializeOwned, Resp: Serialize> ServiceServer<Req, Resp> {
             if known {
                 return;
             }
-            if started.elapsed() >= REPLY_MATCH_WAIT {
+            if started.elapsed() >= REPLY_READER_WAIT {
                 warn!(service = %self.name, "replying before the requester's reply reader was discovered");
                 return;
             }
-            smol::Timer::after(MATCH_POLL).await;
+            smol::Timer::after(DISCOVERY_POLL).await;
         }
     }
 }
