@@ -1,6 +1,6 @@
 //! The value types every densegrasp stage shares — object model, pose, mesh, camera
 //! intrinsics, RGB-D frame, table, placed shape — and the workspace's one YAML config
-//! loader, atomic file writer and seed mixer.
+//! loader, atomic file writer, seed mixer and quantile.
 //!
 //! Conventions, stated once: metres, radians, seconds and kilograms inside; the camera frame
 //! is OpenCV's (x right, y down, z forward); a pose maps model coordinates into the camera
@@ -21,6 +21,7 @@ mod placed;
 mod pose;
 mod seed;
 mod staged;
+mod stats;
 mod table;
 pub mod testing;
 
@@ -38,4 +39,5 @@ pub use pose::{
 };
 pub use seed::mix;
 pub use staged::{check_output_file, sibling_path, StagedDir};
+pub use stats::quantile;
 pub use table::Table;

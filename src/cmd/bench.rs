@@ -22,12 +22,16 @@ pub enum Which {
     },
     /// Milliseconds per 640×480 five-object frame of the perception pipeline, by stage.
     Perception(super::bench_perception::Args),
+    /// The pick action in sim mode over DDS: goal → result of plan-and-execute goals, and
+    /// detections' delay after the perception result (p50, p99).
+    Serve(super::bench_serve::Args),
 }
 
 pub fn run(which: Which) -> anyhow::Result<()> {
     let json = match &which {
         Which::Render { json } | Which::Ik { json } | Which::Grasp { json } => json,
         Which::Perception(args) => &args.json,
+        Which::Serve(args) => &args.json,
     };
     if let Some(path) = json {
         densegrasp_core::check_output_file("--json", path)?;
@@ -37,5 +41,6 @@ pub fn run(which: Which) -> anyhow::Result<()> {
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),
         Which::Grasp { json } => super::bench_grasp::run(json.as_deref()),
         Which::Perception(args) => super::bench_perception::run(args),
+        Which::Serve(args) => super::bench_serve::run(args),
     }
 }
