@@ -149,7 +149,8 @@ mod tests {
             width,
             distortion_model: "plumb_bob".into(),
             d: vec![0.0; 5],
-            k: [500.0, 0.0, 1.5, 0.0, 510.0, 1.0, 0.0, 0.0, 1.0],
+            // A ~60° field of view over these few pixels, as a real camera's would be.
+            k: [2.5, 0.0, 1.5, 0.0, 2.6, 1.0, 0.0, 0.0, 1.0],
             r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
             p: [0.0; 12],
             binning_x: 0,
@@ -199,7 +200,7 @@ mod tests {
                 "{got} vs {want}"
             );
         }
-        assert_eq!((frame.intrinsics.fx, frame.intrinsics.cy), (500.0, 1.0));
+        assert_eq!((frame.intrinsics.fx, frame.intrinsics.cy), (2.5, 1.0));
     }
 
     #[test]
