@@ -5,11 +5,14 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 use serde::Deserialize;
 
-use super::model::MAX_REFINE_ITERATIONS;
 use crate::ycbv::read_xyz;
 use densegrasp_core::{check_table_top_scale, farthest_pair_distance, DataError, Result};
 
 pub const FORMAT_VERSION: u32 = 1;
+
+/// Most refiner iterations accepted: the paper refines twice, and past a few the pose no
+/// longer moves, so a larger count is a typo that would only cost time.
+pub const MAX_REFINE_ITERATIONS: usize = 20;
 
 /// How far the model points' farthest pair may lie from the manifest's diameter, as a
 /// fraction of it: surface samples reach ~0.9–1.0 of the true diameter.

@@ -13,7 +13,7 @@ use serde::Deserialize;
 
 use crate::runtime::depth_fit::DepthFitConfig;
 use crate::runtime::library::environment;
-use crate::runtime::manifest::Manifest;
+use crate::runtime::manifest::{Manifest, MAX_REFINE_ITERATIONS};
 use crate::runtime::regions::RegionConfig;
 use densegrasp_core::{DataError, Result};
 
@@ -38,10 +38,6 @@ pub struct RuntimeConfig {
     /// removed, depth-continuous regions; `RegionConfig`); `None`: the network's masks.
     pub regions: Option<RegionConfig>,
 }
-
-/// Most refiner iterations accepted: the paper refines twice, and past a few the pose no
-/// longer moves, so a larger count is a typo that would only cost time.
-pub const MAX_REFINE_ITERATIONS: usize = 20;
 
 impl RuntimeConfig {
     /// Checks the counts; errors name the `runtime.` field.
