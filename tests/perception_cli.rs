@@ -275,23 +275,24 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     // estimate on the dataset's own files, segmenting with the network.
     let out_dir = dir.path().join("estimate");
     let scene_dir = data.join("test/000000");
+    let estimate_command = || {
+        let mut command = densegrasp();
+        command
+            .arg("estimate")
+            .arg("--rgb")
+            .arg(scene_dir.join("rgb/000000.png"))
+            .arg("--depth")
+            .arg(scene_dir.join("depth/000000.png"))
+            .arg("--camera")
+            .arg(data.join("camera.json"))
+            .arg("--models")
+            .arg(&model_dir)
+            .arg("--out")
+            .arg(&out_dir);
+        command
+    };
     let estimate = |flags: &[&str]| -> Value {
-        succeeded(
-            densegrasp()
-                .arg("estimate")
-                .arg("--rgb")
-                .arg(scene_dir.join("rgb/000000.png"))
-                .arg("--depth")
-                .arg(scene_dir.join("depth/000000.png"))
-                .arg("--camera")
-                .arg(data.join("camera.json"))
-                .arg("--models")
-                .arg(&model_dir)
-                .arg("--out")
-                .arg(&out_dir)
-                .arg("--overwrite")
-                .args(flags),
-        );
+        succeeded(estimate_command().arg("--overwrite").args(flags));
         read_json(&out_dir.join("poses.json"))
     };
     // By default (and with the old `--depth-fit`, now the default) both objects are refused,
@@ -299,20 +300,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let refused = estimate(&[]);
     assert_eq!(estimate(&["--depth-fit"])["objects"], refused["objects"]);
     // Another run's files are kept unless the run is told to replace them.
-    let refusal = densegrasp()
-        .arg("estimate")
-        .arg("--rgb")
-        .arg(scene_dir.join("rgb/000000.png"))
-        .arg("--depth")
-        .arg(scene_dir.join("depth/000000.png"))
-        .arg("--camera")
-        .arg(data.join("camera.json"))
-        .arg("--models")
-        .arg(&model_dir)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let refusal = estimate_command().output().unwrap();
     let stderr = String::from_utf8_lossy(&refusal.stderr);
     assert!(
         refusal.status.code() == Some(1) && stderr.contains("--overwrite"),
