@@ -366,6 +366,10 @@ fn fuzz_yaml_configs_and_manifest() {
             let _ = c.validate();
         }
     });
+}
+
+#[test]
+fn fuzz_model_manifest() {
     let (_d, path) = scratch("manifest.yaml");
     fuzz(
         "model manifest",

@@ -52,6 +52,65 @@ fn oracle_poses_clear_the_tables() {
     }
     // Measured: 59/60 on the full protocol (seed 7; one tuna can without a plan).
     assert!(report.successes >= 9, "{}", report.to_markdown());
+    assert_replayable(&report, &config);
+}
+
+/// Every attempt with a plan records what another simulator needs to replay it, and the
+/// record keeps the plan's geometry: the approach is `standoff` long, the lift goes
+/// `lift_height` straight up, the fingers close, and the pads meet at the target.
+fn assert_replayable(report: &ProtocolReport, config: &ProtocolConfig) {
+    let candidates = &config.planner.candidates;
+    let at = |p: &densegrasp_core::PoseRecord| nalgebra::Vector3::from(p.translation);
+    let mut planned = 0;
+    for r in &report.records {
+        let Some(e) = &r.executed else {
+            assert_eq!(r.failure, Some(FailureReason::NoPlan), "{r:?}");
+            continue;
+        };
+        planned += 1;
+        assert_eq!(e.objects[e.target].name, r.object);
+        let (pre, grasp, lift) = (at(&e.palm.pre_grasp), at(&e.palm.grasp), at(&e.palm.lift));
+        assert!(((pre - grasp).norm() - candidates.standoff).abs() < 1e-9);
+        assert!((lift - grasp - candidates.lift_height * nalgebra::Vector3::z()).norm() < 1e-9);
+        assert!(e.closed_width_m < e.opening_m);
+        // The pads (palm frame) stand further apart open than closed, and at the grasp their
+        // midpoint lies inside the target's bounding sphere.
+        let centre = |pads: &[Vec<sim_harness::protocol::PadBox>; 2], f: usize| {
+            nalgebra::Vector3::from(pads[f][0].pose.translation)
+        };
+        let gap = |pads| (centre(pads, 0) - centre(pads, 1)).norm();
+        assert!(gap(&e.pads_open) > gap(&e.pads_closed));
+        let q = e.palm.grasp.rotation_wxyz;
+        let palm = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::from(grasp),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                q[0], q[1], q[2], q[3],
+            )),
+        );
+        let midpoint = palm
+            * nalgebra::Point3::from(0.5 * (centre(&e.pads_closed, 0) + centre(&e.pads_closed, 1)));
+        let target = at(&e.objects[e.target].pose);
+        assert!((midpoint.coords - target).norm() < 0.15, "{r:?}");
+        assert!(e
+            .bodies
+            .iter()
+            .all(|b| b.joints.contains_key("arm_lift_joint")));
+    }
+    assert!(planned > 0);
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    let first = json["records"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| !r["executed"].is_null())
+        .unwrap();
+    assert_eq!(
+        first["executed"]["palm"]["grasp"]["rotation_wxyz"]
+            .as_array()
+            .unwrap()
+            .len(),
+        4
+    );
 }
 
 #[test]

@@ -35,7 +35,7 @@ pub use object::{check_table_top_scale, ContinuousSymmetry, ObjectModel, Symmetr
 pub use placed::PlacedShape;
 pub use pose::{
     isometry_from_rt, isometry_is_finite, quaternion_from_wxyz, quaternion_wxyz,
-    rotation_row_major, ObjectPose,
+    rotation_row_major, ObjectPose, PoseRecord,
 };
 pub use seed::mix;
 pub use staged::{check_output_file, sibling_path, StagedDir};

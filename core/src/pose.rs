@@ -59,6 +59,25 @@ pub fn quaternion_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
     [q.w, q.i, q.j, q.k]
 }
 
+/// A pose as the project's JSON writes it: translation in metres, rotation (w, x, y, z).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PoseRecord {
+    /// Metres.
+    pub translation: [f64; 3],
+    /// Unit quaternion (w, x, y, z).
+    pub rotation_wxyz: [f64; 4],
+}
+
+impl From<&Isometry3<f64>> for PoseRecord {
+    fn from(pose: &Isometry3<f64>) -> Self {
+        let t = pose.translation.vector;
+        Self {
+            translation: [t.x, t.y, t.z],
+            rotation_wxyz: quaternion_wxyz(&pose.rotation),
+        }
+    }
+}
+
 /// Unit quaternion from (w, x, y, z); normalises, rejects a zero or non-finite quaternion.
 pub fn quaternion_from_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
     let raw = Quaternion::new(q[0], q[1], q[2], q[3]);

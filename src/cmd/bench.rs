@@ -22,6 +22,8 @@ pub enum Which {
     },
     /// Milliseconds per 640×480 five-object frame of the perception pipeline, by stage.
     Perception(super::bench_perception::Args),
+    /// Milliseconds per attempt of the analytic and the physics judge on the protocol's tables.
+    Judge(super::bench_judge::Args),
     /// The pick action in sim mode over DDS: goal → result of plan-and-execute goals, and
     /// detections' delay after the perception result (p50, p99).
     Serve(super::bench_serve::Args),
@@ -31,6 +33,7 @@ pub fn run(which: Which) -> anyhow::Result<()> {
     let json = match &which {
         Which::Render { json } | Which::Ik { json } | Which::Grasp { json } => json,
         Which::Perception(args) => &args.json,
+        Which::Judge(args) => &args.json,
         Which::Serve(args) => &args.json,
     };
     if let Some(path) = json {
@@ -41,6 +44,7 @@ pub fn run(which: Which) -> anyhow::Result<()> {
         Which::Ik { json } => super::bench_ik::run(json.as_deref()),
         Which::Grasp { json } => super::bench_grasp::run(json.as_deref()),
         Which::Perception(args) => super::bench_perception::run(args),
+        Which::Judge(args) => super::bench_judge::run(args),
         Which::Serve(args) => super::bench_serve::run(args),
     }
 }

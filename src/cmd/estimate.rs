@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use densegrasp_core::quaternion_wxyz;
+use densegrasp_core::PoseRecord;
 use densegrasp_core::RgbdFrame;
 use densegrasp_core::{write_atomic, StagedDir};
 use image::{Rgb, RgbImage};
@@ -194,12 +194,10 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
     });
     match &d.result {
         Ok(found) => {
-            object["rotation_wxyz"] = json!(quaternion_wxyz(&found.pose.pose.rotation));
-            object["translation"] = json!(found.pose.pose.translation.vector.as_slice());
-            object["per_pixel"] = json!({
-                "rotation_wxyz": quaternion_wxyz(&found.per_pixel.rotation),
-                "translation": found.per_pixel.translation.vector.as_slice(),
-            });
+            let pose = PoseRecord::from(&found.pose.pose);
+            object["rotation_wxyz"] = json!(pose.rotation_wxyz);
+            object["translation"] = json!(pose.translation);
+            object["per_pixel"] = json!(PoseRecord::from(&found.per_pixel));
         }
         Err(reason) => object["reason"] = json!(reason.to_string()),
     }

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod bench_grasp;
 pub mod bench_ik;
+pub mod bench_judge;
 pub mod bench_perception;
 pub mod bench_render;
 pub mod bench_serve;

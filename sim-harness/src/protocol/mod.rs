@@ -7,6 +7,7 @@ mod judge;
 mod physics_judge;
 mod picture;
 mod poses;
+mod replay;
 mod report;
 mod runner;
 mod table;
@@ -17,6 +18,7 @@ pub use error::ProtocolError;
 pub use judge::{Judge, JudgeConfig, JudgeKind, Verdict};
 pub use physics_judge::{PhysicsJudge, PhysicsVerdict};
 pub use poses::{load_estimator, Poses};
+pub use replay::{BodyRecord, ExecutedPlan, PadBox, PalmPoses, PlacedObject};
 pub use report::{Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport};
 pub use runner::run_protocol;
 pub use table::{

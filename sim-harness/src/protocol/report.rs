@@ -6,6 +6,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::replay::ExecutedPlan;
+
 /// Why an attempt failed; exactly one per failed attempt.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -109,6 +111,8 @@ pub struct AttemptRecord {
     pub image: Option<String>,
     /// What the judge saw: why it failed, or how it succeeded.
     pub detail: String,
+    /// What the robot executed, in the world it executed it in (none without a plan).
+    pub executed: Option<ExecutedPlan>,
     /// With the judge kind `both`: the analytic judge's verdict on the same attempt (the
     /// fields above are the physics judge's).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -444,6 +448,7 @@ mod tests {
             timings: AttemptTimings::default(),
             image: None,
             detail: String::new(),
+            executed: None,
             analytic: None,
         }
     }

@@ -123,6 +123,7 @@ fn attempt_on(
     let clock = Instant::now();
     let both = table.judge_kind() == JudgeKind::Both;
     let outcome = |v: &Verdict| v.failure.clone().map_or(Ok(()), Err);
+    let mut replay = None;
     let (plan, decided, analytic, executed) = match planned {
         // Without a plan both judges fail the attempt alike.
         Err(failure) => (
@@ -132,6 +133,7 @@ fn attempt_on(
             None,
         ),
         Ok(plan) => {
+            replay = table.executed_plan(&plan)?;
             let executed = table.execute(&plan);
             let decided = outcome(&executed.verdict);
             let analytic = executed.analytic.as_ref().map(outcome);
@@ -177,6 +179,7 @@ fn attempt_on(
         timings,
         image,
         detail,
+        executed: replay,
         analytic,
     };
     Ok((record, executed))

@@ -27,6 +27,7 @@ use super::judge::{Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
 use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
 use super::poses::Poses;
+use super::replay::ExecutedPlan;
 use super::report::FailureReason;
 use super::true_world::{TrueBody, TrueWorld};
 use crate::catalog::Catalog;
@@ -59,6 +60,7 @@ pub struct SimTable<'m> {
     table: Table,
     world_from_camera: Isometry3<f64>,
     planner: GraspPlanner<'m>,
+    gripper: &'m Gripper,
     judge: Judge<'m>,
     /// The physics judge, when the config's judge kind runs it.
     physics: Option<PhysicsJudge<'m>>,
@@ -147,6 +149,7 @@ impl<'m> SimTable<'m> {
             table,
             world_from_camera,
             planner,
+            gripper,
             judge,
             physics,
             layout: None,
@@ -311,6 +314,17 @@ impl<'m> SimTable<'m> {
                 poses_after: None,
             },
         }
+    }
+
+    /// `plan` as it will be executed against the table now, for a replay elsewhere; `None`
+    /// when its object is not on the table.
+    pub fn executed_plan(&self, plan: &GraspPlan) -> Result<Option<ExecutedPlan>, ProtocolError> {
+        let remaining = self.remaining();
+        let Some(target) = remaining.iter().position(|p| p.obj_id == plan.obj_id) else {
+            return Ok(None);
+        };
+        let world = self.true_world(remaining);
+        Ok(Some(ExecutedPlan::new(plan, &world, target, self.gripper)?))
     }
 
     /// Keeps the objects other than `target` where `executed` left them (they were pushed, or
