@@ -31,7 +31,15 @@ fn run(config: &ProtocolConfig, poses: Poses) -> ProtocolReport {
 }
 
 fn run_on(config: &ProtocolConfig, catalog: &Catalog, poses: Poses) -> ProtocolReport {
-    run_protocol(config, catalog, poses, None, &ProgressBar::hidden()).unwrap()
+    run_protocol(
+        config,
+        catalog,
+        poses,
+        None,
+        &ProgressBar::hidden(),
+        &mut (),
+    )
+    .unwrap()
 }
 
 #[test]

@@ -152,6 +152,15 @@ impl Gripper {
         (r - l).dot(&Self::closing_axis())
     }
 
+    /// Names of the hand's links that have shapes: the palm and the fingers.
+    pub fn link_names(&self) -> Vec<&str> {
+        let links = &self.model.description().links;
+        self.links
+            .iter()
+            .map(|(l, _, _)| links[*l].name.as_str())
+            .collect()
+    }
+
     /// Fingertip (pad) distance range (m): 0 where the pads meet, up to fully open.
     pub fn opening_range(&self) -> (f64, f64) {
         (

@@ -13,3 +13,4 @@ pub mod render;
 pub mod scene;
 pub mod sensor;
 pub mod synth;
+pub mod views;

@@ -9,7 +9,8 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 use sim_harness::protocol::{
-    run_protocol, JudgeKind, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport,
+    run_protocol, table_top, JudgeKind, PoseSourceKind, Poses, ProtocolConfig, ProtocolReport,
+    Showcase, Showing, ThirdPerson, Which,
 };
 
 #[derive(clap::Args)]
@@ -120,7 +121,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         check_output_file("--json", json)?;
     }
     let out = StagedDir::begin(&args.out, args.overwrite)?;
-    let report = run_and_write(&config, out.path(), "protocol")?;
+    // The report shows the robot at each failed attempt.
+    let showing = Showing {
+        which: Which::Failures,
+        animate: false,
+        record: false,
+    };
+    let report = run_and_write(&config, out.path(), "protocol", showing, None)?;
     let out = out.commit()?;
     print!("{}", summary(&report));
     if let Some(json) = &args.json {
@@ -132,11 +139,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Runs the protocol and writes report.json, report.md and `<name>.used.yaml` into the
-/// existing folder `out`.
+/// existing folder `out`; with the config's `images`, the third-person pictures `showing`
+/// asks for; with `gltf`, the 3D recording of every attempt there.
 pub fn run_and_write(
     config: &ProtocolConfig,
     out: &Path,
     name: &str,
+    showing: Showing,
+    gltf: Option<&Path>,
 ) -> anyhow::Result<ProtocolReport> {
     let poses = Poses::from_kind(
         config.poses,
@@ -150,8 +160,25 @@ pub fn run_and_write(
         ProgressStyle::with_template("{bar:40} {pos}/{len} attempts [{elapsed_precise} < {eta}]")
             .context("progress bar template")?,
     );
-    let report = run_protocol(config, &catalog, poses, Some(out), &progress)?;
+    let showing = Showing {
+        record: gltf.is_some(),
+        ..showing
+    };
+    let mut views = if config.images || showing.record {
+        Some(ThirdPerson::new(out, &catalog, table_top(config), showing)?)
+    } else {
+        None
+    };
+    let showcase: &mut dyn Showcase = match &mut views {
+        Some(v) => v,
+        None => &mut (),
+    };
+    let report = run_protocol(config, &catalog, poses, Some(out), &progress, showcase)?;
     progress.finish_and_clear();
+    if let (Some(path), Some(views)) = (gltf, &views) {
+        densegrasp_core::write_atomic(path, &views.recording())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     write(&out.join("report.json"), &report.to_json())?;
     write(&out.join("report.md"), &report.to_markdown())?;
     Ok(report)

@@ -8,6 +8,17 @@ use robot_model::{CollisionModel, Environment, JointConfig, RobotModel};
 
 use super::true_world::TrueWorld;
 
+/// Where a motion met something.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hit {
+    /// What was met, in words.
+    pub what: String,
+    /// The robot links that touched it, by name.
+    pub links: Vec<String>,
+    /// How far along the motion it happened: 0 at its start, 1 at its end.
+    pub at: f64,
+}
+
 /// Sweeps the HSR-B's body along straight joint-space paths.
 pub struct ArmPath<'m> {
     collision: CollisionModel<'m>,
@@ -25,20 +36,20 @@ impl<'m> ArmPath<'m> {
     }
 
     /// What the body meets from pre-grasp to grasp, if anything.
-    pub fn approach(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Option<String> {
+    pub fn approach(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Option<Hit> {
         let env = environment(world, target);
         self.sweep(&plan.bodies[0].joints, &plan.bodies[1].joints, &env)
     }
 
     /// What the body meets from grasp to lift, if anything.
-    pub fn lift(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Option<String> {
+    pub fn lift(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Option<Hit> {
         let env = environment(world, target);
         self.sweep(&plan.bodies[1].joints, &plan.bodies[2].joints, &env)
     }
 
     /// The body along the straight joint-space path between two configurations, sampled so
     /// that no joint moves more than the step per sample.
-    fn sweep(&self, from: &JointConfig, to: &JointConfig, env: &Environment) -> Option<String> {
+    fn sweep(&self, from: &JointConfig, to: &JointConfig, env: &Environment) -> Option<Hit> {
         let largest = from
             .values
             .keys()
@@ -52,6 +63,7 @@ impl<'m> ArmPath<'m> {
             for j in from.values.keys().chain(to.values.keys()) {
                 q.set(j, from.get(j) + s * (to.get(j) - from.get(j)));
             }
+            let hit = |what, links| Some(Hit { what, links, at: s });
             match self.collision.check(&q, env) {
                 Ok(None) => {}
                 Ok(Some(report)) => {
@@ -60,9 +72,12 @@ impl<'m> ArmPath<'m> {
                         .first()
                         .map(|c| format!("{:?} (link {})", c.other, c.link))
                         .unwrap_or_default();
-                    return Some(what);
+                    let mut links: Vec<String> =
+                        report.contacts.iter().map(|c| c.link.clone()).collect();
+                    links.dedup();
+                    return hit(what, links);
                 }
-                Err(e) => return Some(format!("an unchecked configuration: {e}")),
+                Err(e) => return hit(format!("an unchecked configuration: {e}"), Vec::new()),
             }
         }
         None

@@ -21,7 +21,7 @@ use parry3d_f64::shape::Shape;
 use robot_model::RobotModel;
 use serde::{Deserialize, Serialize};
 
-use super::arm_path::ArmPath;
+use super::arm_path::{ArmPath, Hit};
 use super::report::FailureReason;
 use super::true_world::{TrueBody, TrueWorld};
 use crate::physics::PhysicsConfig;
@@ -137,6 +137,33 @@ pub struct Verdict {
     pub contacts: Option<[Contact; 2]>,
     /// Largest normal force the hold and the shake needed, newtons.
     pub required_force: Option<f64>,
+    /// What the views show of where it failed.
+    pub evidence: Evidence,
+}
+
+/// Where an execution went wrong, as far as a judge saw it (empty on success but for the
+/// closed width).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Evidence {
+    /// The robot links that touched something, by name (the hand's links when the swept
+    /// hand did).
+    pub colliding_links: Vec<String>,
+    /// How far along the failing motion (approach or lift) it stopped: 0 at the motion's
+    /// start, 1 at its end.
+    pub stopped_at: Option<f64>,
+    /// The pads' distance once the fingers closed, metres.
+    pub closed_width: Option<f64>,
+}
+
+impl Evidence {
+    /// The links of a hit, and where on its motion it happened.
+    pub(super) fn of_hit(hit: &Hit) -> Self {
+        Self {
+            colliding_links: hit.links.clone(),
+            stopped_at: Some(hit.at),
+            closed_width: None,
+        }
+    }
 }
 
 /// A failed stage of an execution, with what was known of the grip by then.
@@ -145,6 +172,7 @@ struct Failed {
     detail: String,
     contacts: Option<[Contact; 2]>,
     required_force: Option<f64>,
+    evidence: Evidence,
 }
 
 impl Failed {
@@ -154,6 +182,7 @@ impl Failed {
             detail,
             contacts: None,
             required_force: None,
+            evidence: Evidence::default(),
         }
     }
 }
@@ -180,15 +209,20 @@ impl<'m> Judge<'m> {
     /// Executes `plan` on object `target` of `world` (index into `world.objects`).
     pub fn judge(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> Verdict {
         match self.execute(plan, world, target) {
-            Ok((contacts, required)) => Verdict {
+            Ok((pair, required)) => Verdict {
                 failure: None,
-                contacts: Some(contacts),
+                contacts: Some(pair.contacts),
                 required_force: Some(required),
+                evidence: Evidence {
+                    closed_width: Some(pair.width),
+                    ..Evidence::default()
+                },
             },
             Err(f) => Verdict {
                 failure: Some((f.reason, f.detail)),
                 contacts: f.contacts,
                 required_force: f.required_force,
+                evidence: f.evidence,
             },
         }
     }
@@ -200,45 +234,55 @@ impl<'m> Judge<'m> {
         plan: &GraspPlan,
         world: &TrueWorld,
         target: usize,
-    ) -> Result<([Contact; 2], f64), Box<Failed>> {
+    ) -> Result<(ContactPair, f64), Box<Failed>> {
         let base = world.robot_base;
         let [pre, grasp, lift] = [plan.pre_grasp, plan.grasp, plan.lift].map(|p| base * p);
         let open = self.hand.place(plan.opening, &pre);
-        if let Some(what) = self.sweep_hand(&open, &pre, &grasp, world, None) {
-            return Err(Box::new(Failed::new(
+        let stopped = |reason, detail, evidence| Failed {
+            evidence,
+            ..Failed::new(reason, detail)
+        };
+        if let Some(hit) = self.sweep_hand(&open, &pre, &grasp, world, None) {
+            return Err(Box::new(stopped(
                 FailureReason::CollisionOnApproach,
-                format!("hand meets {what}"),
+                format!("hand meets {}", hit.what),
+                Evidence::of_hit(&hit),
             )));
         }
-        if let Some(what) = self.arm.approach(plan, world, target) {
-            return Err(Box::new(Failed::new(
+        if let Some(hit) = self.arm.approach(plan, world, target) {
+            return Err(Box::new(stopped(
                 FailureReason::CollisionOnApproach,
-                format!("arm meets {what}"),
+                format!("arm meets {}", hit.what),
+                Evidence::of_hit(&hit),
             )));
         }
         let body = &world.objects[target];
         let candidate = executed_candidate(self.hand, &grasp, plan.candidate);
         let pair = self.close_fingers(body, &candidate, plan.opening)?;
-        let required = self.hold_and_shake(&pair.contacts, body, &candidate.centre)?;
-        let lifted = |reason, detail| Failed {
+        let required = self
+            .hold_and_shake(&pair.contacts, body, &candidate.centre)
+            .map_err(|mut f| {
+                f.evidence.closed_width = Some(pair.width);
+                f
+            })?;
+        let lifted = |detail, hit: &Hit| Failed {
             contacts: Some(pair.contacts),
             required_force: Some(required),
-            ..Failed::new(reason, detail)
+            evidence: Evidence {
+                closed_width: Some(pair.width),
+                ..Evidence::of_hit(hit)
+            },
+            ..Failed::new(FailureReason::CollisionOnLift, detail)
         };
         let closed = self.hand.place(pair.width, &grasp);
-        if let Some(what) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
-            return Err(Box::new(lifted(
-                FailureReason::CollisionOnLift,
-                format!("lifted object or hand meets {what}"),
-            )));
+        if let Some(hit) = self.sweep_hand(&closed, &grasp, &lift, world, Some(target)) {
+            let detail = format!("lifted object or hand meets {}", hit.what);
+            return Err(Box::new(lifted(detail, &hit)));
         }
-        if let Some(what) = self.arm.lift(plan, world, target) {
-            return Err(Box::new(lifted(
-                FailureReason::CollisionOnLift,
-                format!("arm meets {what}"),
-            )));
+        if let Some(hit) = self.arm.lift(plan, world, target) {
+            return Err(Box::new(lifted(format!("arm meets {}", hit.what), &hit)));
         }
-        Ok((pair.contacts, required))
+        Ok((pair, required))
     }
 
     /// Where the fingers, closing from `opening`, touch the true object: both must land on
@@ -260,13 +304,19 @@ impl<'m> Judge<'m> {
         );
         match pair {
             Some(p) if p.width >= min_opening => Ok(p),
-            Some(p) => Err(Box::new(Failed::new(
-                FailureReason::MissedContact,
-                format!(
-                    "fingers close to {:.1} mm, below the hand's minimum",
-                    1e3 * p.width
-                ),
-            ))),
+            Some(p) => Err(Box::new(Failed {
+                evidence: Evidence {
+                    closed_width: Some(p.width),
+                    ..Evidence::default()
+                },
+                ..Failed::new(
+                    FailureReason::MissedContact,
+                    format!(
+                        "fingers close to {:.1} mm, below the hand's minimum",
+                        1e3 * p.width
+                    ),
+                )
+            })),
             None => Err(Box::new(Failed::new(
                 FailureReason::MissedContact,
                 "a finger touches no surface of the target".into(),
@@ -328,23 +378,38 @@ impl<'m> Judge<'m> {
         to: &Isometry3<f64>,
         world: &TrueWorld,
         carrying: Option<usize>,
-    ) -> Option<String> {
+    ) -> Option<Hit> {
         let shift = to.translation.vector - from.translation.vector;
         let steps = (shift.norm() / self.config.sweep_step).ceil().max(1.0) as usize;
         let (table_box, table_pose) = world.table.cuboid();
+        let hand_links: Vec<String> = self
+            .hand
+            .gripper()
+            .link_names()
+            .into_iter()
+            .map(str::to_owned)
+            .collect();
         for k in 0..=steps {
-            let t = Translation3::from(shift * (k as f64 / steps as f64));
+            let at = k as f64 / steps as f64;
+            let t = Translation3::from(shift * at);
             let moved = |pose: &Isometry3<f64>| t * pose;
+            let hit = |what: String| {
+                Some(Hit {
+                    what,
+                    links: hand_links.clone(),
+                    at,
+                })
+            };
             for (shape, pose) in parts {
                 let pose = moved(pose);
                 if carrying.is_none() && touches(&pose, shape.as_ref(), &table_pose, &table_box) {
-                    return Some("the table".into());
+                    return hit("the table".into());
                 }
                 for (i, o) in world.objects.iter().enumerate() {
                     if Some(i) != carrying
                         && touches(&pose, shape.as_ref(), &o.pose, o.prepared.shape.as_ref())
                     {
-                        return Some(o.model().name.clone());
+                        return hit(o.model().name.clone());
                     }
                 }
             }
@@ -352,7 +417,7 @@ impl<'m> Judge<'m> {
                 let held = moved(&world.objects[c].pose);
                 for (i, o) in world.objects.iter().enumerate() {
                     if i != c && touches(&held, world.objects[c].hull, &o.pose, o.hull) {
-                        return Some(o.model().name.clone());
+                        return hit(o.model().name.clone());
                     }
                 }
             }

@@ -9,16 +9,22 @@ mod picture;
 mod poses;
 mod report;
 mod runner;
+mod showcase;
+mod story;
 mod table;
 mod true_world;
 
 pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig};
 pub use error::ProtocolError;
-pub use judge::{Judge, JudgeConfig, JudgeKind, Verdict};
+pub use judge::{Evidence, Judge, JudgeConfig, JudgeKind, Verdict};
 pub use physics_judge::{PhysicsJudge, PhysicsVerdict};
 pub use poses::{load_estimator, Poses};
-pub use report::{Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport};
+pub use report::{
+    Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport, View,
+};
 pub use runner::run_protocol;
+pub use showcase::{Showcase, Showing, Shown, ThirdPerson, Which, ANIMATION_FPS, RECORDING_RATE};
+pub use story::{tell, Attempted, Still, Story};
 pub use table::{
     best_plan, observe_posture, table_top, world_cloud, Executed, Observation, SimTable,
 };

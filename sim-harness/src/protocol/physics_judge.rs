@@ -10,7 +10,7 @@ use nalgebra::Isometry3;
 use robot_model::{Gripper, RobotModel};
 
 use super::arm_path::ArmPath;
-use super::judge::{JudgeConfig, Verdict};
+use super::judge::{Evidence, JudgeConfig, Verdict};
 use super::report::FailureReason;
 use super::true_world::TrueWorld;
 use crate::physics::{settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PieceCache};
@@ -61,18 +61,20 @@ impl<'m> PhysicsJudge<'m> {
     /// Executes `plan` on object `target` of `world` (index into `world.objects`).
     pub fn judge(&self, plan: &GraspPlan, world: &TrueWorld, target: usize) -> PhysicsVerdict {
         let unmoved = || world.objects.iter().map(|o| o.pose).collect();
-        let failed = |reason, detail| PhysicsVerdict {
+        let failed = |reason, detail, evidence| PhysicsVerdict {
             verdict: Verdict {
                 failure: Some((reason, detail)),
                 contacts: None,
                 required_force: None,
+                evidence,
             },
             poses_after: unmoved(),
         };
-        if let Some(what) = self.arm.approach(plan, world, target) {
+        if let Some(hit) = self.arm.approach(plan, world, target) {
             return failed(
                 FailureReason::CollisionOnApproach,
-                format!("arm meets {what}"),
+                format!("arm meets {}", hit.what),
+                Evidence::of_hit(&hit),
             );
         }
         let base = world.robot_base;
@@ -97,13 +99,37 @@ impl<'m> PhysicsJudge<'m> {
                 return failed(
                     FailureReason::NoPlan,
                     format!("the plan's opening is not the hand's: {e}"),
+                    Evidence::default(),
                 )
             }
         };
         let mut failure = outcome.failure;
+        let mut evidence = Evidence {
+            closed_width: outcome.closed_width,
+            ..Evidence::default()
+        };
+        if failure
+            .as_ref()
+            .is_some_and(|(r, _)| *r == FailureReason::CollisionOnApproach)
+        {
+            // The simulated hand met the table or pushed the target.
+            evidence.colliding_links = self
+                .gripper
+                .link_names()
+                .into_iter()
+                .map(str::to_owned)
+                .collect();
+        }
         if failure.is_none() {
-            if let Some(what) = self.arm.lift(plan, world, target) {
-                failure = Some((FailureReason::CollisionOnLift, format!("arm meets {what}")));
+            if let Some(hit) = self.arm.lift(plan, world, target) {
+                failure = Some((
+                    FailureReason::CollisionOnLift,
+                    format!("arm meets {}", hit.what),
+                ));
+                evidence = Evidence {
+                    closed_width: outcome.closed_width,
+                    ..Evidence::of_hit(&hit)
+                };
             }
         }
         PhysicsVerdict {
@@ -111,6 +137,7 @@ impl<'m> PhysicsJudge<'m> {
                 failure,
                 contacts: None,
                 required_force: None,
+                evidence,
             },
             poses_after: outcome.poses_after,
         }

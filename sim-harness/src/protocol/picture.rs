@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use densegrasp_core::{CameraIntrinsics, DataError};
+use grasp::GraspPlan;
 use image::{ImageFormat, Rgb, RgbImage};
 use nalgebra::{Isometry3, Point3};
 
@@ -15,10 +16,30 @@ const APPROACH_COLOUR: [u8; 3] = [250, 220, 30];
 const PADS_COLOUR: [u8; 3] = [30, 220, 240];
 
 /// The planned grasp in the world: pad midpoints at pre-grasp and grasp, and both pads.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GraspSketch {
     pub pre_grasp_centre: Point3<f64>,
     pub grasp_centre: Point3<f64>,
     pub pads: [Point3<f64>; 2],
+}
+
+impl GraspSketch {
+    /// The sketch of `plan`'s grasp.
+    pub fn of(plan: &GraspPlan) -> Self {
+        let c = &plan.candidate;
+        let half = c.closing.into_inner() * (0.5 * plan.opening);
+        let back = plan.pre_grasp.translation.vector - plan.grasp.translation.vector;
+        Self {
+            pre_grasp_centre: c.centre + back,
+            grasp_centre: c.centre,
+            pads: [c.centre - half, c.centre + half],
+        }
+    }
+
+    /// The approach and the closing axis as segments.
+    pub fn segments(&self) -> Vec<[Point3<f64>; 2]> {
+        vec![[self.pre_grasp_centre, self.grasp_centre], self.pads]
+    }
 }
 
 pub struct Picture {

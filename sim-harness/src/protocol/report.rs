@@ -107,12 +107,25 @@ pub struct AttemptRecord {
     pub timings: AttemptTimings,
     /// Picture of the attempt, relative to the report's folder.
     pub image: Option<String>,
+    /// Third-person pictures of the attempt (relative to the report's folder) with their
+    /// captions, when the run shows them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub views: Vec<View>,
     /// What the judge saw: why it failed, or how it succeeded.
     pub detail: String,
     /// With the judge kind `both`: the analytic judge's verdict on the same attempt (the
     /// fields above are the physics judge's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<Opinion>,
+}
+
+/// A picture of an attempt and what it shows.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct View {
+    /// The image, relative to the report's folder.
+    pub image: String,
+    /// What it shows, for a person.
+    pub caption: String,
 }
 
 /// One judge's verdict on an attempt.
@@ -396,11 +409,19 @@ impl ProtocolReport {
                 .pose_error_adds_m
                 .map(|e| format!("{:.1}", 1000.0 * e))
                 .unwrap_or_else(|| "—".into());
-            let img = r
+            let img: Vec<String> = r
                 .image
-                .as_ref()
+                .iter()
                 .map(|p| format!("![]({p})"))
-                .unwrap_or_default();
+                .chain(r.views.iter().map(|v| {
+                    format!(
+                        "![{}]({})",
+                        v.caption.replace(['[', ']', '|'], " "),
+                        v.image
+                    )
+                }))
+                .collect();
+            let img = img.join(" ");
             let _ = writeln!(
                 md,
                 "| {} | {} | {} | {result} | {err} | {img} |",
@@ -443,6 +464,7 @@ mod tests {
             pose_error_adds_m: Some(0.004),
             timings: AttemptTimings::default(),
             image: None,
+            views: Vec::new(),
             detail: String::new(),
             analytic: None,
         }

@@ -6,8 +6,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use densegrasp_core::{mix, DataError, FieldError};
+use grasp::GraspPlan;
 use grasp::HandModel;
 use indicatif::ProgressBar;
+use nalgebra::Point3;
 use robot_model::{Gripper, RobotModel};
 
 use super::config::ProtocolConfig;
@@ -15,18 +17,22 @@ use super::error::ProtocolError;
 use super::judge::{JudgeKind, Verdict};
 use super::poses::Poses;
 use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, ProtocolReport};
-use super::table::{Executed, SimTable};
+use super::showcase::{Showcase, Shown};
+use super::story::{tell, Attempted};
+use super::table::{observe_posture, world_cloud, Executed, SimTable};
 use crate::catalog::Catalog;
 use crate::scene::Placement;
 
-/// Runs the table configurations: every location in every orientation. Pictures go to `out/images` when
-/// `out` is given and `config.images` is set.
+/// Runs the table configurations: every location in every orientation. Head-camera pictures
+/// go to `out/images` when `out` is given and `config.images` is set; `showcase` shows each
+/// attempt's story as it likes.
 pub fn run_protocol(
     config: &ProtocolConfig,
     catalog: &Catalog,
     mut poses: Poses,
     out: Option<&Path>,
     progress: &ProgressBar,
+    showcase: &mut dyn Showcase,
 ) -> Result<ProtocolReport, ProtocolError> {
     let start = Instant::now();
     let robot = RobotModel::hsrb();
@@ -42,6 +48,7 @@ pub fn run_protocol(
         _ => None,
     };
     progress.set_length((config.configurations() * catalog.objects.len()) as u64);
+    let observe = observe_posture(config);
     let mut records = Vec::new();
     for c in 0..config.configurations() {
         let (location, orientation) = (c / config.orientations, c % config.orientations);
@@ -57,11 +64,28 @@ pub fn run_protocol(
                 step,
                 seed: mix(mix(config.seed, c as u64), step as u64 + 1),
             };
-            let (record, executed) =
+            let (mut record, executed, cloud) =
                 attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
+            let story = tell(
+                &robot,
+                &gripper,
+                &Attempted {
+                    objects: table.remaining(),
+                    target: target.obj_id,
+                    observe: &observe,
+                    plan: executed.as_ref().map(|e| &e.1),
+                    executed: executed.as_ref().map(|e| &e.0),
+                    cloud,
+                },
+            )?;
+            record.views = showcase.show(&Shown {
+                name: &attempt.stem(&record.object),
+                failed: !record.success,
+                story: &story,
+            })?;
             progress.inc(1);
             records.push(record);
-            if let Some(executed) = &executed {
+            if let Some((executed, _)) = &executed {
                 table.keep(executed, target.obj_id);
             }
             table.remove(target.obj_id);
@@ -83,15 +107,30 @@ struct Attempt {
     seed: u64,
 }
 
+impl Attempt {
+    /// The file stem of the attempt's pictures.
+    fn stem(&self, object: &str) -> String {
+        format!("c{:02}_s{}_{object}", self.configuration, self.step)
+    }
+}
+
 /// One attempt of the protocol on `target`: observe, plan, execute and judge; the record, and
-/// the execution when there was a plan.
+/// the execution and its plan when there was a plan, and the measured points (world) of the
+/// look at the table.
 fn attempt_on(
     table: &SimTable,
     attempt: &Attempt,
     target: &Placement,
     poses: &mut Poses,
     images: Option<&Path>,
-) -> Result<(AttemptRecord, Option<Executed>), ProtocolError> {
+) -> Result<
+    (
+        AttemptRecord,
+        Option<(Executed, GraspPlan)>,
+        Vec<Point3<f64>>,
+    ),
+    ProtocolError,
+> {
     let model = table.catalog().by_id(target.obj_id).ok_or_else(|| {
         FieldError::new(
             "objects",
@@ -152,10 +191,7 @@ fn attempt_on(
     });
     let image = match images {
         Some(dir) => {
-            let name = format!(
-                "c{:02}_s{}_{}.png",
-                attempt.configuration, attempt.step, model.name
-            );
+            let name = format!("{}.png", attempt.stem(&model.name));
             table.picture(
                 &dir.join(&name),
                 target,
@@ -176,10 +212,16 @@ fn attempt_on(
         pose_error_adds_m: pose_error,
         timings,
         image,
+        views: Vec::new(),
         detail,
         analytic,
     };
-    Ok((record, executed))
+    let cloud = world_cloud(
+        &seen.frame,
+        table.world_from_camera(),
+        table.config().cloud_stride,
+    );
+    Ok((record, executed.zip(plan), cloud))
 }
 
 /// The attempt's failure reason (none on success) and its detail. A failure whose estimate

@@ -23,7 +23,7 @@ use robot_model::{Gripper, JointConfig, RobotModel};
 
 use super::config::{PoseNoise, ProtocolConfig};
 use super::error::ProtocolError;
-use super::judge::{Judge, JudgeKind, Verdict};
+use super::judge::{Evidence, Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
 use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
 use super::poses::Poses;
@@ -289,6 +289,7 @@ impl<'m> SimTable<'m> {
                     )),
                     contacts: None,
                     required_force: None,
+                    evidence: Evidence::default(),
                 },
                 analytic: None,
                 poses_after: None,
@@ -430,14 +431,7 @@ impl<'m> SimTable<'m> {
             picture.contour(&self.renderer, mesh, &e.pose, ESTIMATE_COLOUR)?;
         }
         if let Some(plan) = plan {
-            let c = &plan.candidate;
-            let half = c.closing.into_inner() * (0.5 * plan.opening);
-            let back = plan.pre_grasp.translation.vector - plan.grasp.translation.vector;
-            picture.grasp(&GraspSketch {
-                pre_grasp_centre: c.centre + back,
-                grasp_centre: c.centre,
-                pads: [c.centre - half, c.centre + half],
-            });
+            picture.grasp(&GraspSketch::of(plan));
         }
         Ok(picture.save(path)?)
     }

@@ -1,0 +1,150 @@
+//! The demo's report checked as a person would see it: the demo run twice with one seed gives
+//! the same bytes (report images, animations), and a real headless browser (Debian's
+//! `chromium`; `scripts/test.sh` installs it when missing) loads every image of the page and
+//! finds one section per step. The screenshot stays in `out/demo-report.png` for CI.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Runs the demo with oracle poses (no ONNX Runtime needed) into `out`.
+fn demo(out: &Path, extra: &[&str]) {
+    let status = Command::new(env!("CARGO_BIN_EXE_densegrasp"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["demo", "--poses", "oracle", "--seed", "11", "--out"])
+        .arg(out)
+        .args(extra)
+        .status()
+        .unwrap();
+    assert!(status.success(), "demo failed");
+}
+
+/// Every file under `dir` (relative path → bytes).
+fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut all = BTreeMap::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let bytes = std::fs::read(&path).unwrap();
+                all.insert(path.strip_prefix(dir).unwrap().to_path_buf(), bytes);
+            }
+        }
+    }
+    all
+}
+
+fn chromium() -> Option<PathBuf> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .map(|name| Path::new("/usr/bin").join(name))
+        .find(|p| p.exists())
+}
+
+#[test]
+fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let glb = dir.path().join("demo.glb");
+    demo(&a, &["--gltf", glb.to_str().unwrap()]);
+    demo(&b, &[]);
+    let (fa, fb) = (files(&a), files(&b));
+    let pictures: Vec<_> = fa
+        .keys()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    let motions = pictures
+        .iter()
+        .filter(|p| p.to_string_lossy().ends_with("_motion.png"))
+        .count();
+    assert_eq!(motions, 5, "one animation per step: {pictures:?}");
+    for (path, bytes) in &fa {
+        // Timings differ between runs; everything drawn is the same bytes.
+        if path.extension().is_some_and(|e| e == "png") {
+            assert!(fb.get(path) == Some(bytes), "{} differs", path.display());
+        }
+    }
+    let total: usize = fa.values().map(Vec::len).sum();
+    assert!(
+        total < 5_000_000,
+        "{total} bytes: over the 5 MB a demo run may take"
+    );
+    assert!(glb.exists());
+
+    let Some(browser) = chromium() else {
+        eprintln!(
+            "SKIPPED the browser check: no chromium in /usr/bin (scripts/test.sh installs it \
+             with `apt-get install -y chromium`)"
+        );
+        return;
+    };
+    let page = format!("file://{}", a.join("index.html").display());
+    let common = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--hide-scrollbars",
+        "--virtual-time-budget=20000",
+    ];
+    let dom = Command::new(&browser)
+        .args(common)
+        .arg("--dump-dom")
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(
+        dom.status.success(),
+        "{}",
+        String::from_utf8_lossy(&dom.stderr)
+    );
+    let dom = String::from_utf8(dom.stdout).unwrap();
+    let start = dom
+        .find("<pre id=\"image-check\" hidden=\"\">")
+        .expect("the check element")
+        + 34;
+    let end = start + dom[start..].find("</pre>").unwrap();
+    let check: serde_json::Value =
+        serde_json::from_str(&dom[start..end].replace("&quot;", "\"")).unwrap();
+    assert_eq!(check["sections"], 5, "one section per step");
+    let images = check["images"].as_array().unwrap();
+    // Per step: the head camera and the third-person views the report lists.
+    let report: serde_json::Value = serde_json::from_slice(&fa[Path::new("report.json")]).unwrap();
+    let listed: usize = report["records"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| usize::from(r["image"].is_string()) + r["views"].as_array().map_or(0, Vec::len))
+        .sum();
+    assert_eq!(images.len(), listed, "{images:?}");
+    assert!(
+        listed >= 5 * 3,
+        "at least a head-camera view, a still and an animation per step"
+    );
+    for image in images {
+        assert!(
+            image["width"].as_u64().unwrap() > 0,
+            "did not load: {image}"
+        );
+    }
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("out");
+    std::fs::create_dir_all(&shots).unwrap();
+    let screenshot = shots.join("demo-report.png");
+    let shot = Command::new(&browser)
+        .args(common)
+        .arg(format!("--screenshot={}", screenshot.display()))
+        .arg("--window-size=1500,3000")
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(
+        shot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&shot.stderr)
+    );
+    let decoded = image::open(&screenshot).unwrap().to_rgb8();
+    assert_eq!(decoded.dimensions(), (1500, 3000));
+}
