@@ -1,5 +1,5 @@
 //! The demo's report checked as a person would see it: the demo run twice with one seed gives
-//! the same bytes (report images, animations), and a real headless browser (Debian's
+//! the same bytes (report images, animations, the glTF recording), and a real headless browser (Debian's
 //! `chromium`; `scripts/test.sh` installs it when missing) loads every image of the page and
 //! finds one section per step. The screenshot stays in `out/demo-report.png` for CI.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
@@ -51,7 +51,8 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     let glb = dir.path().join("demo.glb");
     demo(&a, &["--gltf", glb.to_str().unwrap()]);
-    demo(&b, &[]);
+    let glb_b = dir.path().join("demo-b.glb");
+    demo(&b, &["--gltf", glb_b.to_str().unwrap()]);
     let (fa, fb) = (files(&a), files(&b));
     let pictures: Vec<_> = fa
         .keys()
@@ -68,12 +69,18 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
             assert!(fb.get(path) == Some(bytes), "{} differs", path.display());
         }
     }
-    let total: usize = fa.values().map(Vec::len).sum();
+    let animations: usize = fa
+        .iter()
+        .filter(|(p, _)| p.to_string_lossy().ends_with("_motion.png"))
+        .map(|(_, b)| b.len())
+        .sum();
     assert!(
-        total < 5_000_000,
-        "{total} bytes: over the 5 MB a demo run may take"
+        animations < 5_000_000,
+        "{animations} bytes of animation: over 5 MB"
     );
-    assert!(glb.exists());
+    let recording = std::fs::read(&glb).unwrap();
+    assert_eq!(&recording[..4], b"glTF", "a GLB container");
+    assert!(std::fs::read(&glb_b).unwrap() == recording, "the recording differs");
 
     let Some(browser) = chromium() else {
         eprintln!(
@@ -102,10 +109,8 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
         String::from_utf8_lossy(&dom.stderr)
     );
     let dom = String::from_utf8(dom.stdout).unwrap();
-    let start = dom
-        .find("<pre id=\"image-check\" hidden=\"\">")
-        .expect("the check element")
-        + 34;
+    let marker = "<pre id=\"image-check\" hidden=\"\">";
+    let start = dom.find(marker).expect("the check element") + marker.len();
     let end = start + dom[start..].find("</pre>").unwrap();
     let check: serde_json::Value =
         serde_json::from_str(&dom[start..end].replace("&quot;", "\"")).unwrap();

@@ -404,3 +404,163 @@ impl Writer {
         glb
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+    use robot_model::RobotModel;
+
+    /// An independent reading of a GLB: the JSON document and the binary chunk.
+    fn read_glb(glb: &[u8]) -> (Value, Vec<u8>) {
+        let u32_at = |i: usize| u32::from_le_bytes(glb[i..i + 4].try_into().unwrap()) as usize;
+        assert_eq!(&glb[0..4], b"glTF");
+        assert_eq!(u32_at(4), 2, "version");
+        assert_eq!(u32_at(8), glb.len(), "total length");
+        let json_len = u32_at(12);
+        assert_eq!(&glb[16..20], b"JSON");
+        assert_eq!(json_len % 4, 0);
+        let doc: Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+        let bin_at = 20 + json_len;
+        let bin_len = u32_at(bin_at);
+        assert_eq!(&glb[bin_at + 4..bin_at + 8], b"BIN\0");
+        assert_eq!(bin_at + 8 + bin_len, glb.len());
+        (doc, glb[bin_at + 8..].to_vec())
+    }
+
+    /// The floats an accessor holds.
+    fn floats(doc: &Value, bin: &[u8], accessor: usize) -> Vec<f32> {
+        let a = &doc["accessors"][accessor];
+        let view = &doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let offset = view["byteOffset"].as_u64().unwrap() as usize;
+        let length = view["byteLength"].as_u64().unwrap() as usize;
+        assert_eq!(a["componentType"], FLOAT);
+        bin[offset..offset + length]
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .collect()
+    }
+
+    #[test]
+    fn a_written_recording_reads_back_with_consistent_buffers_bounds_and_times() {
+        let robot = RobotModel::hsrb();
+        let links = crate::views::link_meshes(&robot, ROBOT_COLOUR).unwrap();
+        let cube = Mesh::cuboid(Point3::origin(), Vector3::new(0.05, 0.05, 0.1), [1, 1, 1]);
+        let objects: BTreeMap<u32, (String, Mesh)> = [
+            (1, ("box".to_string(), cube.clone())),
+            (2, ("other".into(), cube)),
+        ]
+        .into();
+        let clip = |n: usize, target: u32| {
+            let times: Vec<f64> = (0..n).map(|k| k as f64 / 10.0).collect();
+            let q = |t: f64| robot_model::JointConfig::new().with("arm_lift_joint", 0.1 * t);
+            Clip {
+                link_poses: times
+                    .iter()
+                    .map(|&t| robot.link_poses(&robot.joint_values(&q(t)).unwrap()))
+                    .collect(),
+                objects: times
+                    .iter()
+                    .map(|&t| {
+                        let mut on = vec![(
+                            target,
+                            Isometry3::translation(0.7, 0.0, 0.8 + t),
+                            Role::Target,
+                        )];
+                        if target == 1 {
+                            on.push((2, Isometry3::translation(0.8, 0.1, 0.8), Role::Other));
+                        }
+                        on
+                    })
+                    .collect(),
+                times,
+                cloud: vec![Point3::new(0.7, 0.0, 0.75), Point3::new(0.9, -0.2, 0.72)],
+                grasp: vec![[Point3::new(0.6, 0.0, 0.8), Point3::new(0.7, 0.0, 0.8)]],
+                path: vec![Point3::new(0.5, 0.0, 1.0), Point3::new(0.6, 0.0, 0.9)],
+            }
+        };
+        let clips = [clip(5, 1), clip(4, 2)];
+        let table = [Mesh::cuboid(
+            Point3::new(0.75, 0.0, 0.7),
+            Vector3::new(0.5, 0.9, 0.04),
+            [1, 1, 1],
+        )];
+        let glb = Recording {
+            links: &links,
+            objects: &objects,
+            table: &table,
+            clips: &clips,
+        }
+        .to_glb();
+        let (doc, bin) = read_glb(&glb);
+        assert_eq!(
+            doc["buffers"][0]["byteLength"].as_u64().unwrap() as usize,
+            bin.len()
+        );
+        // The root, a node per link, per object a posed node and its two colours, the table,
+        // and per clip its cloud, grasp and path.
+        let nodes = doc["nodes"].as_array().unwrap();
+        assert_eq!(nodes.len(), 1 + links.len() + 3 * 2 + 1 + 2 * 3);
+        let size = |kind: &str| match kind {
+            "SCALAR" => 1,
+            "VEC3" => 3,
+            "VEC4" => 4,
+            other => panic!("{other}"),
+        };
+        for (k, a) in doc["accessors"].as_array().unwrap().iter().enumerate() {
+            let view = &doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+            let offset = view["byteOffset"].as_u64().unwrap() as usize;
+            let length = view["byteLength"].as_u64().unwrap() as usize;
+            assert_eq!(offset % 4, 0);
+            assert!(offset + length <= bin.len());
+            let count = a["count"].as_u64().unwrap() as usize;
+            assert_eq!(
+                4 * count * size(a["type"].as_str().unwrap()),
+                length,
+                "accessor {k}"
+            );
+        }
+        for mesh in doc["meshes"].as_array().unwrap() {
+            let p = &mesh["primitives"][0];
+            let position = p["attributes"]["POSITION"].as_u64().unwrap() as usize;
+            let values = floats(&doc, &bin, position);
+            for axis in 0..3 {
+                let data = values.iter().skip(axis).step_by(3);
+                let lo = data.clone().copied().fold(f32::INFINITY, f32::min);
+                let hi = data.copied().fold(f32::NEG_INFINITY, f32::max);
+                let a = &doc["accessors"][position];
+                assert_eq!(a["min"][axis].as_f64().unwrap() as f32, lo);
+                assert_eq!(a["max"][axis].as_f64().unwrap() as f32, hi);
+            }
+            if let Some(indices) = p["indices"].as_u64() {
+                let count = doc["accessors"][indices as usize]["count"]
+                    .as_u64()
+                    .unwrap();
+                assert_eq!(count % 3, 0, "whole triangles");
+            }
+        }
+        let cloud = doc["meshes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == "attempt 1 cloud")
+            .unwrap();
+        assert_eq!(cloud["primitives"][0]["mode"], POINTS);
+        let animation = &doc["animations"][0];
+        for sampler in animation["samplers"].as_array().unwrap() {
+            let input = sampler["input"].as_u64().unwrap() as usize;
+            let times = floats(&doc, &bin, input);
+            assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+            let output = sampler["output"].as_u64().unwrap() as usize;
+            assert_eq!(
+                doc["accessors"][output]["count"],
+                doc["accessors"][input]["count"]
+            );
+        }
+        // The links play every sample of both clips: 9 keyframes each.
+        let first_link = &animation["channels"][0];
+        assert_eq!(first_link["target"]["node"], 0);
+        let input = animation["samplers"][0]["input"].as_u64().unwrap() as usize;
+        assert_eq!(doc["accessors"][input]["count"], 9);
+    }
+}

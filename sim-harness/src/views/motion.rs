@@ -58,7 +58,8 @@ impl Motion {
                 let (a, b, s) = bracket(&track.keys, t);
                 Posed {
                     obj_id: track.obj_id,
-                    pose: a.lerp_slerp(b, s),
+                    // Exactly the keyframe where one is held (slerp rounds).
+                    pose: if s > 0.0 { a.lerp_slerp(b, s) } else { *a },
                     role: track.role,
                 }
             })
