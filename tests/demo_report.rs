@@ -80,7 +80,10 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
     );
     let recording = std::fs::read(&glb).unwrap();
     assert_eq!(&recording[..4], b"glTF", "a GLB container");
-    assert!(std::fs::read(&glb_b).unwrap() == recording, "the recording differs");
+    assert!(
+        std::fs::read(&glb_b).unwrap() == recording,
+        "the recording differs"
+    );
 
     let Some(browser) = chromium() else {
         eprintln!(

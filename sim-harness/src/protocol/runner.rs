@@ -64,8 +64,11 @@ pub fn run_protocol(
                 step,
                 seed: mix(mix(config.seed, c as u64), step as u64 + 1),
             };
-            let (mut record, executed, cloud) =
-                attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
+            let AttemptOutcome {
+                mut record,
+                executed,
+                cloud,
+            } = attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
             let story = tell(
                 &robot,
                 &gripper,
@@ -114,23 +117,22 @@ impl Attempt {
     }
 }
 
-/// One attempt of the protocol on `target`: observe, plan, execute and judge; the record, and
-/// the execution and its plan when there was a plan, and the measured points (world) of the
-/// look at the table.
+/// What an attempt gave: its record, the execution and its plan when there was a plan, and
+/// the measured points (world) of the look at the table.
+struct AttemptOutcome {
+    record: AttemptRecord,
+    executed: Option<(Executed, GraspPlan)>,
+    cloud: Vec<Point3<f64>>,
+}
+
+/// One attempt of the protocol on `target`: observe, plan, execute and judge.
 fn attempt_on(
     table: &SimTable,
     attempt: &Attempt,
     target: &Placement,
     poses: &mut Poses,
     images: Option<&Path>,
-) -> Result<
-    (
-        AttemptRecord,
-        Option<(Executed, GraspPlan)>,
-        Vec<Point3<f64>>,
-    ),
-    ProtocolError,
-> {
+) -> Result<AttemptOutcome, ProtocolError> {
     let model = table.catalog().by_id(target.obj_id).ok_or_else(|| {
         FieldError::new(
             "objects",
@@ -221,7 +223,11 @@ fn attempt_on(
         table.world_from_camera(),
         table.config().cloud_stride,
     );
-    Ok((record, executed.zip(plan), cloud))
+    Ok(AttemptOutcome {
+        record,
+        executed: executed.zip(plan),
+        cloud,
+    })
 }
 
 /// The attempt's failure reason (none on success) and its detail. A failure whose estimate

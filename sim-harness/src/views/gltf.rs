@@ -41,6 +41,9 @@ pub struct Clip {
     pub path: Vec<Point3<f64>>,
 }
 
+/// An object's pose and role at a sample.
+type Placed = (Isometry3<f64>, Role);
+
 /// The recording's content: meshes, then the attempts played one after another.
 pub struct Recording<'a> {
     /// The robot's links.
@@ -81,7 +84,7 @@ impl Recording<'_> {
         for (id, (name, model)) in self.objects {
             // An object's role changes between attempts: one child per colour, the one of
             // its role shown; both hidden once it has left the table.
-            let samples: Vec<(f64, Option<(Isometry3<f64>, Role)>)> = self
+            let samples: Vec<(f64, Option<Placed>)> = self
                 .samples(&offsets)
                 .map(|(t, c, s)| {
                     let found = self.clips[c].objects[s].iter().find(|o| o.0 == *id);

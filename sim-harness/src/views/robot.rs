@@ -46,8 +46,11 @@ pub fn link_meshes(robot: &RobotModel, colour: [u8; 3]) -> Result<Vec<LinkMesh>,
     Ok(links)
 }
 
+/// Vertices and triangles.
+type Triangles = (Vec<Point3<f64>>, Vec<[u32; 3]>);
+
 /// The triangles of one convex collision shape, in its own frame.
-fn trimesh(shape: &SharedShape) -> Option<(Vec<Point3<f64>>, Vec<[u32; 3]>)> {
+fn trimesh(shape: &SharedShape) -> Option<Triangles> {
     Some(match shape.as_typed_shape() {
         TypedShape::Cuboid(c) => c.to_trimesh(),
         TypedShape::Cylinder(c) => c.to_trimesh(ROUND_SEGMENTS),
