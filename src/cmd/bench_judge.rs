@@ -49,7 +49,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for kind in [JudgeKind::Analytic, JudgeKind::Physics] {
         config.judge.kind = kind;
         let bar = ProgressBar::new(0).with_message(kind.as_str());
-        let report = run_protocol(&config, &catalog, Poses::Oracle, None, &bar)
+        let report = run_protocol(&config, &catalog, Poses::Oracle, None, &bar, &mut ())
             .with_context(|| format!("the protocol with the {} judge", kind.as_str()))?;
         bar.finish_and_clear();
         let mut ms: Vec<f64> = report
