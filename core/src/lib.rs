@@ -24,6 +24,7 @@ mod staged;
 mod stats;
 mod table;
 pub mod testing;
+mod uncertainty;
 
 pub use aabb::Aabb;
 pub use atomic::write_atomic;
@@ -41,3 +42,4 @@ pub use seed::mix;
 pub use staged::{check_output_file, sibling_path, StagedDir};
 pub use stats::quantile;
 pub use table::Table;
+pub use uncertainty::{fuse_estimates, PoseUncertainty};

@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::planner::GraspPlanner;
 use crate::scene::PlanningScene;
 use crate::world_pose::WorldObjectPose;
-use densegrasp_core::Table;
+use densegrasp_core::{PoseUncertainty, Table};
 
 /// What the planning benchmark runs (see [`run_grasp_bench`]); written into its report.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,6 +31,10 @@ pub struct GraspBenchConfig {
     pub table_height: f64,
     /// Observed surface points per object in the cloud.
     pub cloud_points_per_object: usize,
+    /// The uncertainty every pose is planned with: per-axis translation σ (metres) …
+    pub translation_sigma: f64,
+    /// … and RMS rotation angle (degrees), as the protocol's default `noisy` source.
+    pub rotation_sigma_deg: f64,
 }
 
 impl Default for GraspBenchConfig {
@@ -40,6 +44,8 @@ impl Default for GraspBenchConfig {
             seed: 7,
             table_height: 0.40,
             cloud_points_per_object: 150,
+            translation_sigma: 0.005,
+            rotation_sigma_deg: 5.0,
         }
     }
 }
@@ -139,6 +145,7 @@ pub fn rest_on_table(
 pub fn random_scene(
     models: &[ObjectModel],
     table_height: f64,
+    uncertainty: PoseUncertainty,
     rng: &mut ChaCha8Rng,
 ) -> Vec<WorldObjectPose> {
     let mut spots: Vec<(f64, f64)> = [0.62, 0.80]
@@ -166,6 +173,7 @@ pub fn random_scene(
             obj_id: models[i].id,
             pose,
             score: 1.0,
+            uncertainty,
         })
         .collect()
 }
@@ -227,7 +235,11 @@ pub fn run_grasp_bench(
     let (mut found, mut candidates, mut passed, mut unchecked) = (0, 0, 0, 0);
     let mut rejections = BTreeMap::new();
     for _ in 0..config.scenes {
-        let poses = random_scene(models, config.table_height, &mut rng);
+        let uncertainty = PoseUncertainty::isotropic(
+            config.translation_sigma,
+            config.rotation_sigma_deg.to_radians(),
+        );
+        let poses = random_scene(models, config.table_height, uncertainty, &mut rng);
         let scene = PlanningScene {
             table: Some(table),
             cloud: observed_cloud(models, &poses, &table, config.cloud_points_per_object),

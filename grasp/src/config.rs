@@ -22,6 +22,33 @@ pub struct PlannerConfig {
     pub reach: ReachConfig,
     /// Weights and caps of the score that ranks the plans.
     pub score: ScoreConfig,
+    /// Scoring over pose samples from each target's uncertainty.
+    pub robust: RobustConfig,
+}
+
+/// Robust quality (Dex-Net style): the best hand-checked candidates are scored by the share
+/// of pose samples, drawn from the target's uncertainty, on which they still hold (approach
+/// clear of the moved target, both contacts found, weight held within the friction cones);
+/// the hand opens wider and the target's own observed points are told apart with a margin
+/// that grow with the uncertainty. A target known exactly is planned as without it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobustConfig {
+    /// Score over pose samples at all.
+    pub enabled: bool,
+    /// Pose samples per target, shared by all its candidates.
+    pub samples: usize,
+    /// Seed of the samples (mixed with the target's id): the same seed gives the same plan.
+    pub seed: u64,
+    /// Hand-checked candidates, best first, scored on the samples before verification.
+    pub pool: usize,
+    /// Score weight of the share of samples held.
+    pub weight: f64,
+    /// Extra clearance per finger, in the target surface's σ (translation plus rotation over
+    /// the object's half diagonal); the opening stays within the hand's range.
+    pub opening_sigmas: f64,
+    /// Extra margin, in the same σ, within which observed points count as the target's.
+    pub cloud_margin_sigmas: f64,
 }
 
 /// How densely grasp candidates are sampled around the paper's closing axis.
@@ -228,6 +255,20 @@ impl Default for ReachConfig {
     }
 }
 
+impl Default for RobustConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            samples: 12,
+            seed: 7,
+            pool: 8,
+            weight: 2.0,
+            opening_sigmas: 1.5,
+            cloud_margin_sigmas: 2.0,
+        }
+    }
+}
+
 impl Default for ScoreConfig {
     fn default() -> Self {
         Self {
@@ -322,6 +363,12 @@ impl Validate for PlannerConfig {
             non_negative(field, w)?;
         }
         positive("score.edge_margin_cap", s.edge_margin_cap)?;
+        let r = &self.robust;
+        positive("robust.samples", r.samples as f64)?;
+        positive("robust.pool", r.pool as f64)?;
+        non_negative("robust.weight", r.weight)?;
+        non_negative("robust.opening_sigmas", r.opening_sigmas)?;
+        non_negative("robust.cloud_margin_sigmas", r.cloud_margin_sigmas)?;
         positive("score.collision_margin_cap", s.collision_margin_cap)?;
         Ok(())
     }

@@ -23,6 +23,7 @@ mod obstacles;
 mod plan;
 mod planner;
 mod reach;
+mod robust;
 mod scene;
 mod sections;
 mod support;
@@ -30,7 +31,8 @@ mod world_pose;
 
 pub use candidates::Candidate;
 pub use config::{
-    CandidateConfig, CheckConfig, PlannerConfig, ReachConfig, ScoreConfig, SectionConfig,
+    CandidateConfig, CheckConfig, PlannerConfig, ReachConfig, RobustConfig, ScoreConfig,
+    SectionConfig,
 };
 pub use contacts::{find_contacts, ContactPair};
 pub use error::{GraspError, Result};

@@ -148,37 +148,26 @@ impl<'a> SceneObstacles<'a> {
         motion: &Vector3<f64>,
         include: Include,
     ) -> Option<(ObstacleKind, f64)> {
-        let options = ShapeCastOptions {
-            max_time_of_impact: 1.0,
-            target_distance: 0.0,
-            stop_at_penetration: true,
-            compute_impact_geometry_on_penetration: false,
-        };
-        let still = Vector3::zeros();
         let mut first: Option<(ObstacleKind, f64)> = None;
         for (what, shape, pose) in self.each(include) {
-            for (part, part_pose) in parts {
-                let hit = query::cast_shapes(
-                    part_pose,
-                    motion,
-                    part.as_ref(),
-                    pose,
-                    &still,
-                    shape,
-                    options,
-                );
-                // An unsupported pair counts as a hit at the start: never pass unchecked.
-                let toi = match hit {
-                    Ok(Some(h)) => h.time_of_impact,
-                    Ok(None) => continue,
-                    Err(_) => 0.0,
-                };
+            if let Some(toi) = first_contact(parts, motion, shape, pose) {
                 if first.is_none_or(|(_, t)| toi < t) {
                     first = Some((what, toi));
                 }
             }
         }
         first
+    }
+
+    /// Whether the parts, translating by `motion`, meet the target placed at `target_pose`
+    /// instead of its estimate (a pose sample of the robust quality).
+    pub fn hits_target_at(
+        &self,
+        parts: &[HandPart],
+        motion: &Vector3<f64>,
+        target_pose: &Isometry3<f64>,
+    ) -> bool {
+        first_contact(parts, motion, self.target.0, target_pose).is_some()
     }
 
     /// Smallest distance from the parts to any obstacle but the target, capped at `cap`.
@@ -192,6 +181,34 @@ impl<'a> SceneObstacles<'a> {
         }
         best
     }
+}
+
+/// The fraction of `motion` after which any part first touches `shape` at `pose`.
+fn first_contact(
+    parts: &[HandPart],
+    motion: &Vector3<f64>,
+    shape: &dyn Shape,
+    pose: &Isometry3<f64>,
+) -> Option<f64> {
+    let options = ShapeCastOptions {
+        max_time_of_impact: 1.0,
+        target_distance: 0.0,
+        stop_at_penetration: true,
+        compute_impact_geometry_on_penetration: false,
+    };
+    let still = Vector3::zeros();
+    parts
+        .iter()
+        .filter_map(|(part, part_pose)| {
+            match query::cast_shapes(part_pose, motion, part.as_ref(), pose, &still, shape, options)
+            {
+                Ok(Some(h)) => Some(h.time_of_impact),
+                Ok(None) => None,
+                // An unsupported pair counts as a hit at the start: never pass unchecked.
+                Err(_) => Some(0.0),
+            }
+        })
+        .min_by(f64::total_cmp)
 }
 
 static IDENTITY: std::sync::LazyLock<Isometry3<f64>> =

@@ -114,7 +114,11 @@ pub struct ScoreTerms {
     pub collision_margin: f64,
     /// 1 − the required grip force (safety factor applied) / the hand's limit.
     pub force_margin: f64,
-    /// Σ weight × term with the weights of `ScoreConfig`: plans rank by it, highest first.
+    /// The share of the target's pose samples on which the grasp holds (1 for an exact pose
+    /// or with robust scoring off), weighted by `RobustConfig::weight`.
+    pub robustness: f64,
+    /// Σ weight × term with the weights of `ScoreConfig` (and `RobustConfig::weight`): plans
+    /// rank by it, highest first.
     pub total: f64,
 }
 

@@ -24,6 +24,7 @@ use crate::model::PreparedModel;
 use crate::obstacles::{HandPart, Include, ObstacleKind, SceneObstacles};
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
+use crate::robust::{surface_sigma, target_samples, SampleCheck};
 use crate::scene::PlanningScene;
 use crate::sections::{local_sections, Section, SectionAxis};
 use crate::support::settle_on_table;
@@ -59,6 +60,8 @@ struct HandChecked {
     opening: f64,
     pair: ContactPair,
     clearance: f64,
+    /// The share of the target's pose samples the grasp holds on (1 until scored on them).
+    robustness: f64,
     prelim_score: f64,
 }
 
@@ -72,6 +75,10 @@ struct TargetContext<'a> {
     sections: &'a [Section],
     pose: Isometry3<f64>,
     obstacles: SceneObstacles<'a>,
+    /// Possible true poses of the target (empty: its pose is taken as exact).
+    samples: Vec<Isometry3<f64>>,
+    /// σ of the target's surface under its uncertainty, metres (0 with robust scoring off).
+    surface_sigma: f64,
 }
 
 impl<'m> GraspPlanner<'m> {
@@ -125,10 +132,21 @@ impl<'m> GraspPlanner<'m> {
         let table = scene.require_table()?;
         let poses = self.settle_poses(poses, table)?;
         let model = self.model(target_id)?;
-        let target = target_pose(&poses, target_id)?;
-        let cloud = self.obstacle_points(scene, table, model, &target);
+        let estimate = target_pose(&poses, target_id)?;
+        let (target, uncertainty) = (estimate.pose, estimate.uncertainty);
+        let sigma = surface_sigma(model, &uncertainty, &self.config.robust);
+        let cloud = self.obstacle_points(scene, table, model, &target, sigma);
         let others = self.other_objects(&poses, target_id)?;
-        let ctx = self.target_context(table, model, target, &others, &cloud);
+        let mut ctx = self.target_context(table, model, target, &others, &cloud);
+        ctx.surface_sigma = sigma;
+        ctx.samples = target_samples(
+            model,
+            &target,
+            &uncertainty,
+            table,
+            &self.config.robust,
+            self.config.checks.settle_on_table_within,
+        );
         let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
         let mut report = PlanReport {
             obj_id: target_id,
@@ -202,6 +220,8 @@ impl<'m> GraspPlanner<'m> {
                 &near_cloud,
                 self.config.checks.cloud_point_radius,
             ),
+            samples: Vec::new(),
+            surface_sigma: 0.0,
         }
     }
 
@@ -307,15 +327,29 @@ impl<'m> GraspPlanner<'m> {
         let mut checked: Vec<HandChecked> = Vec::new();
         let mut next = 0;
         let mut verified = 0;
+        let threads = rayon::current_num_threads();
+        // With pose samples a pool of the best is scored on them first, then verified in
+        // the order of that score; without, one per thread, verified together.
+        let pool = if ctx.samples.is_empty() {
+            threads
+        } else {
+            self.config.robust.pool
+        };
         while report.plans.len() < checks.max_plans && verified < checks.max_verified {
             let bound_left = pending.get(next).map(|s| s.score_bound);
-            // One per thread, verified together.
-            let room = (checks.max_verified - verified).min(rayon::current_num_threads());
-            let ready = take_ready(&mut checked, bound_left, room);
+            let room = (checks.max_verified - verified).min(pool);
+            let mut ready = take_ready(&mut checked, bound_left, room);
             if !ready.is_empty() {
                 let verify_start = Instant::now();
-                verified += ready.len();
-                self.verify_batch(ctx, &ready, scene, reach_env, report);
+                self.score_on_samples(ctx, &mut ready);
+                for batch in ready.chunks(threads) {
+                    if report.plans.len() >= checks.max_plans {
+                        report.not_examined += batch.len();
+                        continue;
+                    }
+                    verified += batch.len();
+                    self.verify_batch(ctx, batch, scene, reach_env, report);
+                }
                 verify_time += verify_start.elapsed();
                 continue;
             }
@@ -353,6 +387,34 @@ impl<'m> GraspPlanner<'m> {
         // Stable: equal bounds keep the candidates' order.
         pending.sort_by(|a, b| b.score_bound.total_cmp(&a.score_bound));
         pending
+    }
+
+    /// Scores `ready` on the target's pose samples in parallel and orders it by the new
+    /// score, best first (ties: the earlier candidate); unchanged without samples.
+    fn score_on_samples(&self, ctx: &TargetContext, ready: &mut [HandChecked]) {
+        if ctx.samples.is_empty() {
+            return;
+        }
+        let check = SampleCheck {
+            hand: &self.hand,
+            model: ctx.model,
+            obstacles: &ctx.obstacles,
+            checks: &self.config.checks,
+            standoff: self.config.candidates.standoff,
+        };
+        let rates: Vec<f64> = ready
+            .par_iter()
+            .map(|h| check.success_rate(&ctx.samples, &h.candidate, &h.palm_in_world, h.opening))
+            .collect();
+        for (h, rate) in ready.iter_mut().zip(rates) {
+            h.robustness = rate;
+            h.prelim_score = self.score_terms(&h.pair, h.clearance, 1.0, rate).total;
+        }
+        ready.sort_by(|a, b| {
+            b.prelim_score
+                .total_cmp(&a.prelim_score)
+                .then(a.candidate.id.cmp(&b.candidate.id))
+        });
     }
 
     /// Verifies `ready` in parallel and records, in order, each plan or rejection; plans
@@ -420,10 +482,14 @@ impl<'m> GraspPlanner<'m> {
         table: &Table,
         model: &PreparedModel,
         pose: &Isometry3<f64>,
+        surface_sigma: f64,
     ) -> Vec<Point3<f64>> {
         let checks = &self.config.checks;
         let bbox = model.model.mesh.aabb();
-        let margin = Vector3::repeat(checks.cloud_target_margin);
+        // An uncertain estimate leaves some of the target's own points outside its box.
+        let margin = Vector3::repeat(
+            checks.cloud_target_margin + self.config.robust.cloud_margin_sigmas * surface_sigma,
+        );
         let (lo, hi) = (bbox.min - margin, bbox.max + margin);
         scene
             .cloud
@@ -469,8 +535,13 @@ impl<'m> GraspPlanner<'m> {
     ) -> std::result::Result<Screened, RejectReason> {
         let cand = &self.config.candidates;
         let checks = &self.config.checks;
-        let (min_opening, _) = self.hand.opening_range();
-        let opening = c.extent + 2.0 * cand.opening_clearance;
+        let (min_opening, max_opening) = self.hand.opening_range();
+        // Wider for an uncertain pose, as far as the hand opens.
+        let clearance =
+            cand.opening_clearance + self.config.robust.opening_sigmas * ctx.surface_sigma;
+        let opening = (c.extent + 2.0 * clearance)
+            .min(max_opening)
+            .max(c.extent + 2.0 * cand.opening_clearance);
         let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
         let open_hand = self.hand.place(opening, &palm);
         if ctx.obstacles.overlaps_table(&open_hand) {
@@ -503,7 +574,7 @@ impl<'m> GraspPlanner<'m> {
             opening,
             open_hand,
             pair,
-            score_bound: self.score_terms(&pair, to_table, 1.0).total,
+            score_bound: self.score_terms(&pair, to_table, 1.0, 1.0).total,
         })
     }
 
@@ -559,7 +630,8 @@ impl<'m> GraspPlanner<'m> {
             opening,
             pair: s.pair,
             clearance,
-            prelim_score: self.score_terms(&s.pair, clearance, 1.0).total,
+            robustness: 1.0,
+            prelim_score: self.score_terms(&s.pair, clearance, 1.0, 1.0).total,
         })
     }
 
@@ -627,13 +699,20 @@ impl<'m> GraspPlanner<'m> {
             closed_width: h.pair.width,
             contacts: h.pair.contacts,
             required_force: force,
-            score: self.score_terms(&h.pair, h.clearance, 1.0 - required / limit),
+            score: self.score_terms(&h.pair, h.clearance, 1.0 - required / limit, h.robustness),
             bodies,
         })
     }
 
-    fn score_terms(&self, pair: &ContactPair, clearance: f64, force_margin: f64) -> ScoreTerms {
+    fn score_terms(
+        &self,
+        pair: &ContactPair,
+        clearance: f64,
+        force_margin: f64,
+        robustness: f64,
+    ) -> ScoreTerms {
         let w = &self.config.score;
+        let robust_weight = self.config.robust.weight;
         let antipodality = pair.antipodality.clamp(0.0, 1.0);
         let edge_margin = (pair.edge_margin / w.edge_margin_cap).min(1.0);
         let collision_margin = (clearance / w.collision_margin_cap).clamp(0.0, 1.0);
@@ -643,20 +722,22 @@ impl<'m> GraspPlanner<'m> {
             edge_margin,
             collision_margin,
             force_margin,
+            robustness,
             total: w.antipodality * antipodality
                 + w.edge_margin * edge_margin
                 + w.collision_margin * collision_margin
-                + w.force_margin * force_margin,
+                + w.force_margin * force_margin
+                + robust_weight * robustness,
         }
     }
 }
 
-/// The settled pose of the target object.
-fn target_pose(poses: &[WorldObjectPose], target_id: u32) -> Result<Isometry3<f64>> {
+/// The settled pose of the target object, with its uncertainty.
+fn target_pose(poses: &[WorldObjectPose], target_id: u32) -> Result<WorldObjectPose> {
     poses
         .iter()
         .find(|p| p.obj_id == target_id)
-        .map(|p| p.pose)
+        .copied()
         .ok_or_else(|| {
             GraspError::invalid(
                 "poses",

@@ -1,5 +1,6 @@
 //! The planner's input pose: an object's model frame in the world frame.
 
+use densegrasp_core::PoseUncertainty;
 use nalgebra::Isometry3;
 
 use crate::error::{GraspError, Result};
@@ -13,6 +14,8 @@ pub struct WorldObjectPose {
     pub pose: Isometry3<f64>,
     /// The estimator's confidence (1 for ground truth); the planner only checks it is finite.
     pub score: f64,
+    /// The pose's error covariance, world frame ([`PoseUncertainty::EXACT`] for ground truth).
+    pub uncertainty: PoseUncertainty,
 }
 
 impl WorldObjectPose {
@@ -35,6 +38,9 @@ impl WorldObjectPose {
         }
         if !self.score.is_finite() {
             return Err(bad("score", "is not finite"));
+        }
+        if let Err(e) = self.uncertainty.validate() {
+            return Err(bad(&format!("uncertainty.{}", e.field), &e.message));
         }
         Ok(())
     }

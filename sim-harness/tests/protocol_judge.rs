@@ -84,6 +84,7 @@ impl Fixture {
             obj_id: 1,
             pose: box_pose(),
             score: 1.0,
+            uncertainty: densegrasp_core::PoseUncertainty::EXACT,
         }];
         let scene = PlanningScene {
             table: Some(table()),

@@ -8,6 +8,7 @@ pub mod bench_render;
 pub mod bench_serve;
 pub mod demo;
 pub mod estimate;
+pub mod noise_sweep;
 pub mod eval;
 pub mod protocol;
 pub mod robot;

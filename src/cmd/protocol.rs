@@ -1,7 +1,7 @@
 //! `densegrasp protocol`: the 60-grasp experiment in simulation; prints the report and
 //! writes it (JSON, Markdown, pictures, the config used) to the output folder.
 
-use densegrasp_core::config::{load_yaml, write_yaml};
+use densegrasp_core::config::{load_yaml, write_yaml, Validate};
 use densegrasp_core::{check_output_file, StagedDir};
 use std::path::{Path, PathBuf};
 
@@ -51,6 +51,17 @@ pub struct Args {
     /// Also write the JSON report here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Overrides the `noisy` source's per-axis translation σ, metres (`noise.translation_sigma`).
+    #[arg(long, value_name = "M")]
+    pub noise_translation: Option<f64>,
+    /// Overrides the `noisy` source's rotation σ, degrees (`noise.rotation_sigma_deg`).
+    #[arg(long, value_name = "D")]
+    pub noise_rotation_deg: Option<f64>,
+    /// Runs the `noisy` source at each noise level of the sweep, with the planner nominal and
+    /// robust, each without and with the second look; writes sweep.md, sweep.json and
+    /// sweep.png (success versus noise) into the output folder.
+    #[arg(long, conflicts_with_all = ["poses", "noise_translation", "noise_rotation_deg", "json"])]
+    pub sweep_noise: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -111,6 +122,16 @@ pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
     if let Some(models) = &args.models {
         config.models = models.clone();
     }
+    if let Some(sigma) = args.noise_translation {
+        config.noise.translation_sigma = sigma;
+    }
+    if let Some(sigma) = args.noise_rotation_deg {
+        config.noise.rotation_sigma_deg = sigma;
+    }
+    // The flags' values are checked as the config file's are.
+    config
+        .validate()
+        .map_err(|e| e.in_file(&args.config))?;
     Ok(config)
 }
 
@@ -120,6 +141,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         check_output_file("--json", json)?;
     }
     let out = StagedDir::begin(&args.out, args.overwrite)?;
+    if args.sweep_noise {
+        let sweep = super::noise_sweep::run(&config, &super::noise_sweep::LEVELS, out.path())?;
+        let out = out.commit()?;
+        print!("{}", sweep.to_markdown());
+        println!("sweep: {}", out.join("sweep.md").display());
+        return Ok(());
+    }
     let report = run_and_write(&config, out.path(), "protocol")?;
     let out = out.commit()?;
     print!("{}", summary(&report));

@@ -116,6 +116,7 @@ impl MotionPlanner for HsrPlanner {
             obj_id,
             pose: self.world_from_camera * perception.object_pose,
             score: perception.confidence,
+            uncertainty: densegrasp_core::PoseUncertainty::EXACT,
         }];
         let scene = grasp::PlanningScene {
             table: Some(self.table),

@@ -193,6 +193,7 @@ pub fn world_pose(obj_id: u32, pose: Isometry3<f64>) -> WorldObjectPose {
         obj_id,
         pose,
         score: 1.0,
+        uncertainty: densegrasp_core::PoseUncertainty::EXACT,
     }
 }
 

@@ -1,7 +1,8 @@
-//! A bar chart of accuracy per occlusion bin (the paper's occlusion figure) as a PNG.
-//! Drawn pixel by pixel: the y axis runs 0–100 % with a grid line every 10 % and a label
-//! every 20 %; each bin holds one bar per series, in the series' colour, and its range below
-//! the axis; empty bins get no bar. A legend above the plot names the series.
+//! Grouped bar charts of percentages as PNGs: accuracy per occlusion bin (the paper's
+//! occlusion figure), grasp success per pose-noise level. Drawn pixel by pixel: the y axis
+//! runs 0–100 % with a grid line every 10 % and a label every 20 %, its title above it; each
+//! category holds one bar per series, in the series' colour, and its label below the axis; a
+//! missing value gets no bar. A legend above the plot names the series.
 
 use std::io::Cursor;
 use std::path::Path;
@@ -13,7 +14,9 @@ use crate::metrics::evaluator::OcclusionBin;
 use densegrasp_core::write_atomic;
 use densegrasp_core::{DataError, Result};
 
+/// Width of every chart, pixels.
 pub const CHART_WIDTH: u32 = 640;
+/// Height of every chart, pixels.
 pub const CHART_HEIGHT: u32 = 420;
 /// Plot area inside the margins: the legend row above it, labels and the axis title below.
 const LEFT: u32 = 40;
@@ -78,22 +81,60 @@ fn bin_label(bin: &OcclusionBin) -> String {
     format!("{:.0}-{:.0}", bin.lower, bin.upper)
 }
 
-/// One series of the chart: its name in the legend and its bins.
+/// One series of the occlusion chart: its name in the legend and its bins.
 pub type Series<'a> = (&'a str, &'a [OcclusionBin]);
 
-/// Draws the chart; every series must have the same bins.
+/// A grouped bar chart of percentages: one bar per series in every category.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarChart {
+    /// Under the axis, one per group of bars.
+    pub categories: Vec<String>,
+    /// The x axis' title, under the category labels.
+    pub x_title: String,
+    /// The y axis' title, above it.
+    pub y_title: String,
+    /// Name and per-category value (percent; `None`: no bar), 1 to 4 series.
+    pub series: Vec<(String, Vec<Option<f64>>)>,
+}
+
+/// Draws the occlusion chart: ADD-S < 2 cm per occlusion bin; every series must have the
+/// same bins.
 pub fn draw_occlusion_chart(series: &[Series]) -> Result<RgbImage> {
+    let categories = series
+        .first()
+        .map(|(_, bins)| bins.iter().map(bin_label).collect())
+        .unwrap_or_default();
+    draw_bar_chart(&BarChart {
+        categories,
+        x_title: "occlusion (%)".into(),
+        y_title: "ADD-S < 2 cm (%)".into(),
+        series: series
+            .iter()
+            .map(|(name, bins)| {
+                let values = bins
+                    .iter()
+                    .map(|b| (b.count > 0).then_some(b.adds_lt_2cm))
+                    .collect();
+                ((*name).to_owned(), values)
+            })
+            .collect(),
+    })
+}
+
+/// Draws `chart`; every series must have one value per category.
+pub fn draw_bar_chart(chart: &BarChart) -> Result<RgbImage> {
+    let series = &chart.series;
     if series.is_empty() || series.len() > SERIES_COLOURS.len() {
         return Err(DataError::invalid(
             "chart.series",
             format!("{} series (1 to 4 can be drawn)", series.len()),
         ));
     }
-    let n_bins = series[0].1.len();
-    if n_bins == 0 || series.iter().any(|(_, bins)| bins.len() != n_bins) {
+    let n_bins = chart.categories.len();
+    if n_bins == 0 || series.iter().any(|(_, values)| values.len() != n_bins) {
         return Err(DataError::invalid(
             "chart.series",
-            "series are empty or differ in their number of bins",
+            "series are empty or differ in their number of values",
         ));
     }
     let mut img = RgbImage::from_pixel(CHART_WIDTH, CHART_HEIGHT, Rgb(BACKGROUND));
@@ -108,17 +149,15 @@ pub fn draw_occlusion_chart(series: &[Series]) -> Result<RgbImage> {
     }
     let bin_px = (RIGHT - LEFT) / n_bins as u32;
     let bar_px = (bin_px * 4 / 5) / series.len() as u32;
-    for (s, (_, bins)) in series.iter().enumerate() {
-        for (b, bin) in bins.iter().enumerate() {
-            if bin.count == 0 {
-                continue;
-            }
+    for (s, (_, values)) in series.iter().enumerate() {
+        for (b, value) in values.iter().enumerate() {
+            let Some(percent) = value else { continue };
             let x0 = LEFT + b as u32 * bin_px + bin_px / 10 + s as u32 * bar_px;
             fill(
                 &mut img,
                 x0,
                 x0 + bar_px,
-                row_of(bin.adds_lt_2cm),
+                row_of(*percent),
                 BOTTOM,
                 SERIES_COLOURS[s],
             );
@@ -131,16 +170,14 @@ pub fn draw_occlusion_chart(series: &[Series]) -> Result<RgbImage> {
         let x = (LEFT + b * bin_px).min(RIGHT - 1);
         fill(&mut img, x, x + 1, BOTTOM, BOTTOM + 6, AXIS);
     }
-    for (b, bin) in series[0].1.iter().enumerate() {
-        let label = bin_label(bin);
+    for (b, label) in chart.categories.iter().enumerate() {
         let centre = LEFT + b as u32 * bin_px + bin_px / 2;
-        let x = centre.saturating_sub(text_width(&label) / 2);
-        draw_text(&mut img, x, BIN_LABEL_ROW, &label, TEXT);
+        let x = centre.saturating_sub(text_width(label) / 2);
+        draw_text(&mut img, x, BIN_LABEL_ROW, label, TEXT);
     }
-    let x_title = "occlusion (%)";
-    let x = (LEFT + RIGHT - text_width(x_title)) / 2;
-    draw_text(&mut img, x, X_TITLE_ROW, x_title, TEXT);
-    draw_text(&mut img, LEFT, LEGEND_ROW, "ADD-S < 2 cm (%)", TEXT);
+    let x = (LEFT + RIGHT).saturating_sub(text_width(&chart.x_title)) / 2;
+    draw_text(&mut img, x, X_TITLE_ROW, &chart.x_title, TEXT);
+    draw_text(&mut img, LEFT, LEGEND_ROW, &chart.y_title, TEXT);
     // The legend, right-aligned: a swatch and the name per series.
     let mut x = RIGHT;
     for (s, (name, _)) in series.iter().enumerate().rev() {
@@ -160,9 +197,17 @@ pub fn draw_occlusion_chart(series: &[Series]) -> Result<RgbImage> {
     Ok(img)
 }
 
-/// Draws the chart and writes it as PNG (atomically).
+/// Draws the occlusion chart and writes it as PNG (atomically).
 pub fn write_occlusion_chart(path: &Path, series: &[Series]) -> Result<()> {
-    let img = draw_occlusion_chart(series)?;
+    write_png(path, &draw_occlusion_chart(series)?)
+}
+
+/// Draws `chart` and writes it as PNG (atomically).
+pub fn write_bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
+    write_png(path, &draw_bar_chart(chart)?)
+}
+
+fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
     let mut bytes = Cursor::new(Vec::new());
     img.write_to(&mut bytes, ImageFormat::Png)
         .map_err(|e| DataError::format(path, "png", e.to_string()))?;

@@ -11,7 +11,7 @@ mod occlusion;
 
 pub use auc::{share_below, ycb_auc, AUC_MAX_DISTANCE};
 pub use bop_results::{parse_bop_results, write_bop_results, BopResult};
-pub use chart::write_occlusion_chart;
+pub use chart::{write_bar_chart, write_occlusion_chart, BarChart, CHART_HEIGHT, CHART_WIDTH};
 pub use distance::ModelPoints;
 pub use evaluator::{EvalObject, EvaluationSummary, MetricSummary, OcclusionBin, PoseEvaluator};
 pub use occlusion::invisible_surface_percentage;

@@ -5,12 +5,13 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use densegrasp_core::config::{at_least_one, non_negative, Validate};
-use densegrasp_core::{CameraIntrinsics, FieldError};
+use densegrasp_core::{CameraIntrinsics, FieldError, PoseUncertainty};
 use grasp::PlannerConfig;
 use perception::runtime::DepthFitConfig;
 use serde::{Deserialize, Serialize};
 
 use super::judge::JudgeConfig;
+use super::second_look::SecondLookConfig;
 use crate::catalog::CatalogConfig;
 use crate::scene::SceneConfig;
 use crate::sensor::XtionConfig;
@@ -47,6 +48,16 @@ pub struct PoseNoise {
     pub translation_sigma: f64,
     /// Standard deviation of the rotation angle, degrees.
     pub rotation_sigma_deg: f64,
+}
+
+impl PoseNoise {
+    /// The covariance the `noisy` source reports with its poses: exactly its own error.
+    pub fn uncertainty(&self) -> PoseUncertainty {
+        PoseUncertainty::isotropic(
+            self.translation_sigma,
+            self.rotation_sigma_deg.to_radians(),
+        )
+    }
 }
 
 /// The protocol's settings (`configs/protocol.yaml`; unknown fields are refused).
@@ -95,6 +106,9 @@ pub struct ProtocolConfig {
     /// (perception's depth fit); absent: the networks' poses go to the planner.
     #[serde(default)]
     pub depth_fit: Option<DepthFitConfig>,
+    /// A second look at the table from the pre-grasp before the approach; on when absent.
+    #[serde(default)]
+    pub second_look: SecondLookConfig,
 }
 
 impl ProtocolConfig {
@@ -130,6 +144,9 @@ impl Validate for ProtocolConfig {
         if let Some(fit) = &self.depth_fit {
             fit.validate().map_err(|e| e.within("depth_fit"))?;
         }
+        self.second_look
+            .validate()
+            .map_err(|e| e.within("second_look"))?;
         self.judge.validate().map_err(|e| e.within("judge"))
     }
 }

@@ -9,6 +9,7 @@ mod picture;
 mod poses;
 mod report;
 mod runner;
+mod second_look;
 mod table;
 mod true_world;
 
@@ -19,6 +20,7 @@ pub use physics_judge::{PhysicsJudge, PhysicsVerdict};
 pub use poses::{load_estimator, Poses};
 pub use report::{Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport};
 pub use runner::run_protocol;
+pub use second_look::{SecondLookConfig, SecondLookRecord};
 pub use table::{
     best_plan, observe_posture, table_top, world_cloud, Executed, Observation, SimTable,
 };

@@ -3,11 +3,15 @@
 
 use std::path::Path;
 
-use densegrasp_core::FieldError;
+use densegrasp_core::{FieldError, PoseUncertainty};
 use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
 
 use super::config::{PoseNoise, PoseSourceKind};
 use super::error::ProtocolError;
+
+/// What the oracle reports with its exact poses: a millimetre and a tenth of a degree, so
+/// that the planner keeps the margin any real estimate needs.
+pub const ORACLE_UNCERTAINTY: PoseUncertainty = PoseUncertainty::isotropic(0.001, 0.1_f64 * std::f64::consts::PI / 180.0);
 
 /// Where the estimated poses come from during a run.
 pub enum Poses {

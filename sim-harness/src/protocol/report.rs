@@ -6,6 +6,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::second_look::SecondLookRecord;
+
 /// Why an attempt failed; exactly one per failed attempt.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -113,6 +115,8 @@ pub struct AttemptRecord {
     /// fields above are the physics judge's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<Opinion>,
+    /// What the second look saw and did, when it ran (there was a first plan).
+    pub second_look: Option<SecondLookRecord>,
 }
 
 /// One judge's verdict on an attempt.
@@ -384,7 +388,7 @@ impl ProtocolReport {
         let _ = writeln!(md, "\nWall time: {:.1} s\n", self.wall_s);
         let _ = writeln!(
             md,
-            "| config | step | object | result | ADD-S (mm) | image |\n|---|---|---|---|---|---|"
+            "| config | step | object | result | ADD-S (mm) | second look | image |\n|---|---|---|---|---|---|---|"
         );
         for r in &self.records {
             let result = match (r.success, r.failure) {
@@ -401,9 +405,22 @@ impl ProtocolReport {
                 .as_ref()
                 .map(|p| format!("![]({p})"))
                 .unwrap_or_default();
+            let look = match r.second_look {
+                None => "—".to_string(),
+                Some(SecondLookRecord {
+                    moved_m: Some(m),
+                    turned_deg: Some(d),
+                    replanned,
+                }) => format!(
+                    "moved {:.1} mm, {d:.1}°{}",
+                    1000.0 * m,
+                    if replanned { ", re-planned" } else { "" }
+                ),
+                Some(_) => "target not found again".to_string(),
+            };
             let _ = writeln!(
                 md,
-                "| {} | {} | {} | {result} | {err} | {img} |",
+                "| {} | {} | {} | {result} | {err} | {look} | {img} |",
                 r.configuration, r.step, r.object
             );
         }
@@ -435,6 +452,7 @@ mod tests {
 
     fn record(object: &str, success: bool, failure: Option<FailureReason>) -> AttemptRecord {
         AttemptRecord {
+            second_look: None,
             configuration: 0,
             step: 0,
             object: object.into(),
@@ -481,6 +499,7 @@ mod tests {
             detail: String::new(),
         };
         let with = |physics: bool, analytic: bool| AttemptRecord {
+            second_look: None,
             analytic: Some(opinion(analytic)),
             ..record(
                 "011_banana",

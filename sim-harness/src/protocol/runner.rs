@@ -14,6 +14,7 @@ use super::config::ProtocolConfig;
 use super::error::ProtocolError;
 use super::judge::{JudgeKind, Verdict};
 use super::poses::Poses;
+use super::second_look::look_again;
 use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, ProtocolReport};
 use super::table::{Executed, SimTable};
 use crate::catalog::Catalog;
@@ -77,6 +78,9 @@ pub fn run_protocol(
     ))
 }
 
+/// The seed stream of an attempt's second look.
+const SECOND_LOOK_STREAM: u64 = 0x5EC0_4D;
+
 struct Attempt {
     configuration: usize,
     step: usize,
@@ -117,6 +121,15 @@ fn attempt_on(
             "the target was not detected".to_string(),
         )),
         Some(_) => table.plan(target.obj_id, &seen),
+    };
+    let (planned, second_look) = match planned {
+        Ok(plan) if table.config().second_look.enabled => {
+            let seed = mix(attempt.seed, SECOND_LOOK_STREAM);
+            let (planned, record) =
+                look_again(table, poses, seed, target.obj_id, &seen, plan)?;
+            (planned, Some(record))
+        }
+        planned => (planned, None),
     };
     timings.planning_s = clock.elapsed().as_secs_f64();
 
@@ -178,6 +191,7 @@ fn attempt_on(
         image,
         detail,
         analytic,
+        second_look,
     };
     Ok((record, executed))
 }

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use densegrasp_core::config::Validate;
-use densegrasp_core::{mix, Table};
+use densegrasp_core::{mix, PoseUncertainty, Table};
 use densegrasp_core::{DataError, FieldError, RgbdFrame};
 use grasp::PreparedModel;
 use grasp::{GraspPlan, GraspPlanner, HandModel, RejectReason, WorldObjectPose};
@@ -26,7 +26,7 @@ use super::error::ProtocolError;
 use super::judge::{Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
 use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
-use super::poses::Poses;
+use super::poses::{Poses, ORACLE_UNCERTAINTY};
 use super::report::FailureReason;
 use super::true_world::{TrueBody, TrueWorld};
 use crate::catalog::Catalog;
@@ -382,21 +382,25 @@ impl<'m> SimTable<'m> {
         remaining: &[Placement],
         seed: u64,
     ) -> Result<Vec<WorldObjectPose>, ProtocolError> {
-        let truth = |p: &Placement, pose| WorldObjectPose {
+        let truth = |p: &Placement, pose, uncertainty| WorldObjectPose {
             obj_id: p.obj_id,
             pose,
             score: 1.0,
+            uncertainty,
         };
         Ok(match poses {
             Poses::Oracle => remaining
                 .iter()
-                .map(|p| truth(p, p.world_from_object))
+                .map(|p| truth(p, p.world_from_object, ORACLE_UNCERTAINTY))
                 .collect(),
             Poses::Noisy(noise) => {
                 let mut rng = ChaCha8Rng::seed_from_u64(mix(seed, 0x0015E));
                 remaining
                     .iter()
-                    .map(|p| truth(p, perturb(&p.world_from_object, noise, &mut rng)))
+                    .map(|p| {
+                        let pose = perturb(&p.world_from_object, noise, &mut rng);
+                        truth(p, pose, noise.uncertainty())
+                    })
                     .collect()
             }
             Poses::DenseFusion(estimator) => estimator
@@ -409,6 +413,7 @@ impl<'m> SimTable<'m> {
                     pose: self.world_from_camera * found.pose.pose,
                     // The networks' confidence: what a pick's feedback reports.
                     score: found.pose.score,
+                    uncertainty: PoseUncertainty::EXACT,
                 })
                 .collect(),
         })

@@ -1,0 +1,121 @@
+//! The second look: once the hand is at the pre-grasp, the robot observes the table again (a
+//! fresh frame through the sensor model, the pose source again: fresh noise for `noisy`),
+//! fuses the two estimates of each object by their covariances, and re-plans when the
+//! target's estimate moved by more than a threshold.
+
+use densegrasp_core::config::{non_negative, Validate};
+use densegrasp_core::{fuse_estimates, FieldError};
+use grasp::{GraspPlan, WorldObjectPose};
+use serde::{Deserialize, Serialize};
+
+use super::error::ProtocolError;
+use super::poses::Poses;
+use super::report::FailureReason;
+use super::table::{Observation, SimTable};
+
+/// When the second look re-plans (YAML `second_look`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SecondLookConfig {
+    /// Look again before the approach at all.
+    pub enabled: bool,
+    /// Re-plan when the target's estimate moved further than this, metres …
+    pub translation_threshold: f64,
+    /// … or turned further than this, degrees.
+    pub rotation_threshold_deg: f64,
+}
+
+impl Default for SecondLookConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            translation_threshold: 0.003,
+            rotation_threshold_deg: 2.0,
+        }
+    }
+}
+
+impl Validate for SecondLookConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        non_negative("translation_threshold", self.translation_threshold)?;
+        non_negative("rotation_threshold_deg", self.rotation_threshold_deg)
+    }
+}
+
+/// What the second look of one attempt saw and did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SecondLookRecord {
+    /// How far the target's second estimate lay from the first, metres (`None`: the target
+    /// was not found again, and the first plan stands).
+    pub moved_m: Option<f64>,
+    /// How far it turned, degrees.
+    pub turned_deg: Option<f64>,
+    /// Whether the grasp was re-planned against the fused estimates.
+    pub replanned: bool,
+}
+
+/// The plan to execute after the second look at the table for `target`, first planned as
+/// `plan` against `first`, and what the look did; `seed` drives the new frame and noise.
+pub fn look_again(
+    table: &SimTable,
+    poses: &mut Poses,
+    seed: u64,
+    target: u32,
+    first: &Observation,
+    plan: GraspPlan,
+) -> Result<(Result<GraspPlan, (FailureReason, String)>, SecondLookRecord), ProtocolError> {
+    let config = &table.config().second_look;
+    let second = table.observe(poses, seed)?;
+    let find = |o: &Observation| o.estimates.iter().find(|p| p.obj_id == target).copied();
+    let (Some(before), Some(after)) = (find(first), find(&second)) else {
+        let record = SecondLookRecord {
+            moved_m: None,
+            turned_deg: None,
+            replanned: false,
+        };
+        return Ok((Ok(plan), record));
+    };
+    let (_, _, moved) = fuse_estimates(
+        (&before.pose, &before.uncertainty),
+        (&after.pose, &after.uncertainty),
+    );
+    let moved_m = moved.fixed_rows::<3>(0).norm();
+    let turned_deg = moved.fixed_rows::<3>(3).norm().to_degrees();
+    let replanned =
+        moved_m > config.translation_threshold || turned_deg > config.rotation_threshold_deg;
+    let record = SecondLookRecord {
+        moved_m: Some(moved_m),
+        turned_deg: Some(turned_deg),
+        replanned,
+    };
+    if !replanned {
+        return Ok((Ok(plan), record));
+    }
+    let fused = Observation {
+        estimates: fused_estimates(&first.estimates, &second.estimates),
+        ..second
+    };
+    Ok((table.plan(target, &fused), record))
+}
+
+/// Every object of `second` fused with its estimate in `first` when there is one.
+fn fused_estimates(
+    first: &[WorldObjectPose],
+    second: &[WorldObjectPose],
+) -> Vec<WorldObjectPose> {
+    second
+        .iter()
+        .map(|b| match first.iter().find(|a| a.obj_id == b.obj_id) {
+            Some(a) => {
+                let (pose, uncertainty, _) =
+                    fuse_estimates((&a.pose, &a.uncertainty), (&b.pose, &b.uncertainty));
+                WorldObjectPose {
+                    pose,
+                    uncertainty,
+                    ..*b
+                }
+            }
+            None => *b,
+        })
+        .collect()
+}
