@@ -63,3 +63,15 @@ score:
   collision_margin: 1.0
   collision_margin_cap: 0.03
   force_margin: 0.5
+# Robust quality (docs/robust-grasping.md): the best hand-checked candidates scored by the
+# share of pose samples, drawn from the target's covariance, on which they still hold
+# (approach clear of the moved target, both contacts, the weight within the friction cones).
+# A target given as exact (covariance 0) is planned as without it.
+robust:
+  enabled: true
+  samples: 12             # pose samples per target, shared by its candidates
+  seed: 7                 # mixed with the target's id: the same seed gives the same plan
+  pool: 8                 # hand-checked candidates, best first, scored on the samples
+  weight: 2.0             # score weight of the share of samples held
+  opening_sigmas: 1.5     # extra clearance per finger in the target surface's σ (within the hand's range)
+  cloud_margin_sigmas: 2.0  # extra margin in that σ within which observed points are the target's

@@ -6,7 +6,8 @@ orientations: 3           # random orientations at each location (the paper: 3);
                           # 4 × 3 table configurations is cleared object by object (12 × 5 = 60)
 seed: 7                   # every random choice derives from it (--seed overrides)
 poses: densefusion        # densefusion | oracle | noisy (--poses overrides)
-noise:                    # the `noisy` source: per-axis translation σ, rotation-angle σ
+noise:                    # the `noisy` source: per-axis translation σ, rotation-angle σ; it reports
+                          # this covariance with its poses (--noise-translation, --noise-rotation-deg)
   translation_sigma: 0.005
   rotation_sigma_deg: 5.0
 models: models/default    # DenseFusion model folder (--models overrides)
@@ -19,6 +20,14 @@ cloud_stride: 4           # every 4th depth pixel per row and column feeds the p
 # this section the planner gets the networks' poses as they are.
 depth_fit:
   reject_above: 0.007     # metres; a worse fit is "not found" (a mask on another object)
+# Once the hand is at the pre-grasp the robot looks at the table again (a fresh frame, the
+# pose source again: fresh noise for `noisy`), fuses the two estimates by their covariances
+# and re-plans when the target's estimate moved further than a threshold. Reported per
+# attempt (`second_look` in report.json, a column in report.md).
+second_look:
+  enabled: true
+  translation_threshold: 0.003  # metres
+  rotation_threshold_deg: 2.0
 
 # The HSR head's Asus Xtion (as configs/synth.yaml).
 camera:

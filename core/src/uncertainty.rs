@@ -165,7 +165,9 @@ mod tests {
         let draws = u.draws(4000, 3);
         assert_eq!(draws, u.draws(4000, 3));
         assert_ne!(draws, u.draws(4000, 4));
-        let second = draws.iter().fold(Matrix6::zeros(), |m, d| m + d * d.transpose())
+        let second = draws
+            .iter()
+            .fold(Matrix6::zeros(), |m, d| m + d * d.transpose())
             / draws.len() as f64;
         for k in 0..6 {
             let want = u.covariance[(k, k)];
@@ -213,7 +215,11 @@ mod tests {
         u.covariance[(0, 1)] = 1.0;
         assert!(u.validate().unwrap_err().to_string().contains("symmetric"));
         u.covariance[(1, 0)] = 1.0;
-        assert!(u.validate().unwrap_err().to_string().contains("semidefinite"));
+        assert!(u
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("semidefinite"));
         u.covariance[(2, 2)] = f64::NAN;
         assert!(u.validate().unwrap_err().to_string().contains("NaN"));
     }

@@ -200,8 +200,15 @@ fn first_contact(
     parts
         .iter()
         .filter_map(|(part, part_pose)| {
-            match query::cast_shapes(part_pose, motion, part.as_ref(), pose, &still, shape, options)
-            {
+            match query::cast_shapes(
+                part_pose,
+                motion,
+                part.as_ref(),
+                pose,
+                &still,
+                shape,
+                options,
+            ) {
                 Ok(Some(h)) => Some(h.time_of_impact),
                 Ok(None) => None,
                 // An unsupported pair counts as a hit at the start: never pass unchecked.

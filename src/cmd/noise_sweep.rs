@@ -62,7 +62,11 @@ impl Sweep {
             "# Success versus pose noise — poses: noisy, judge: {}, seed {}\n",
             self.judge, self.seed
         );
-        let _ = writeln!(md, "| translation σ, rotation σ | {} |", self.settings.join(" | "));
+        let _ = writeln!(
+            md,
+            "| translation σ, rotation σ | {} |",
+            self.settings.join(" | ")
+        );
         let _ = writeln!(md, "|---|{}", "---|".repeat(self.settings.len()));
         for row in &self.rows {
             let cells: Vec<String> = row
@@ -70,7 +74,12 @@ impl Sweep {
                 .iter()
                 .map(|k| format!("{k}/{}", self.attempts))
                 .collect();
-            let _ = writeln!(md, "| {} | {} |", level_label(&row.noise), cells.join(" | "));
+            let _ = writeln!(
+                md,
+                "| {} | {} |",
+                level_label(&row.noise),
+                cells.join(" | ")
+            );
         }
         md
     }

@@ -129,9 +129,7 @@ pub fn effective_config(args: &Args) -> anyhow::Result<ProtocolConfig> {
         config.noise.rotation_sigma_deg = sigma;
     }
     // The flags' values are checked as the config file's are.
-    config
-        .validate()
-        .map_err(|e| e.in_file(&args.config))?;
+    config.validate().map_err(|e| e.in_file(&args.config))?;
     Ok(config)
 }
 

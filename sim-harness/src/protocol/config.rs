@@ -53,10 +53,7 @@ pub struct PoseNoise {
 impl PoseNoise {
     /// The covariance the `noisy` source reports with its poses: exactly its own error.
     pub fn uncertainty(&self) -> PoseUncertainty {
-        PoseUncertainty::isotropic(
-            self.translation_sigma,
-            self.rotation_sigma_deg.to_radians(),
-        )
+        PoseUncertainty::isotropic(self.translation_sigma, self.rotation_sigma_deg.to_radians())
     }
 }
 

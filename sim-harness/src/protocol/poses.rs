@@ -11,7 +11,8 @@ use super::error::ProtocolError;
 
 /// What the oracle reports with its exact poses: a millimetre and a tenth of a degree, so
 /// that the planner keeps the margin any real estimate needs.
-pub const ORACLE_UNCERTAINTY: PoseUncertainty = PoseUncertainty::isotropic(0.001, 0.1_f64 * std::f64::consts::PI / 180.0);
+pub const ORACLE_UNCERTAINTY: PoseUncertainty =
+    PoseUncertainty::isotropic(0.001, 0.1_f64 * std::f64::consts::PI / 180.0);
 
 /// Where the estimated poses come from during a run.
 pub enum Poses {

@@ -14,8 +14,8 @@ use super::config::ProtocolConfig;
 use super::error::ProtocolError;
 use super::judge::{JudgeKind, Verdict};
 use super::poses::Poses;
-use super::second_look::look_again;
 use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, ProtocolReport};
+use super::second_look::look_again;
 use super::table::{Executed, SimTable};
 use crate::catalog::Catalog;
 use crate::scene::Placement;
@@ -125,8 +125,7 @@ fn attempt_on(
     let (planned, second_look) = match planned {
         Ok(plan) if table.config().second_look.enabled => {
             let seed = mix(attempt.seed, SECOND_LOOK_STREAM);
-            let (planned, record) =
-                look_again(table, poses, seed, target.obj_id, &seen, plan)?;
+            let (planned, record) = look_again(table, poses, seed, target.obj_id, &seen, plan)?;
             (planned, Some(record))
         }
         planned => (planned, None),

@@ -99,10 +99,7 @@ pub fn look_again(
 }
 
 /// Every object of `second` fused with its estimate in `first` when there is one.
-fn fused_estimates(
-    first: &[WorldObjectPose],
-    second: &[WorldObjectPose],
-) -> Vec<WorldObjectPose> {
+fn fused_estimates(first: &[WorldObjectPose], second: &[WorldObjectPose]) -> Vec<WorldObjectPose> {
     second
         .iter()
         .map(|b| match first.iter().find(|a| a.obj_id == b.obj_id) {
