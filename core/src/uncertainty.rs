@@ -124,7 +124,7 @@ impl PoseUncertainty {
 
 /// Two independent estimates of one pose fused (the Kalman update in the error model's
 /// tangent space): `(pose, uncertainty)` of each in; the fused pose, its covariance, and the
-/// error (δt, δθ) that moves `first` onto `second`. Two exact estimates count alike.
+/// error (δt, δθ) that moves `first` onto `second`. An estimate reported as exact is kept.
 pub fn fuse_estimates(
     first: (&Isometry3<f64>, &PoseUncertainty),
     second: (&Isometry3<f64>, &PoseUncertainty),
@@ -133,12 +133,9 @@ pub fn fuse_estimates(
     let shift = second.0.translation.vector - first.0.translation.vector;
     let turn = (second.0.rotation * first.0.rotation.inverse()).scaled_axis();
     let moved = Vector6::new(shift.x, shift.y, shift.z, turn.x, turn.y, turn.z);
-    // A floor on both covariances keeps the gain defined for exact estimates (then ½).
-    let floor = Matrix6::identity() * 1e-12;
-    let gain = (a + floor)
-        * (a + sa + 2.0 * floor)
-            .try_inverse()
-            .unwrap_or(Matrix6::identity() * 0.5);
+    // A floor on the sum keeps the gain defined where both know an axis exactly (then 0).
+    let floor = Matrix6::identity() * 1e-15;
+    let gain = a * (a + sa + floor).try_inverse().unwrap_or(Matrix6::zeros());
     let fused = (Matrix6::identity() - gain) * a;
     let covariance = 0.5 * (fused + fused.transpose());
     (

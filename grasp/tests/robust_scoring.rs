@@ -1,5 +1,6 @@
 //! Robust scoring over pose samples on hand-made scenes: the real planner, hand, IK and force
 //! closure; expectations from the geometry.
+#![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 mod common;
 

@@ -153,7 +153,7 @@ pub fn run(config: &ProtocolConfig, levels: &[PoseNoise], out: &Path) -> anyhow:
         rows,
     };
     super::write_json(&out.join("sweep.json"), &sweep)?;
-    densegrasp_core::write_atomic(&out.join("sweep.md"), sweep.to_markdown().as_bytes())
+    densegrasp_core::write_atomic(out.join("sweep.md"), sweep.to_markdown().as_bytes())
         .context("writing sweep.md")?;
     write_bar_chart(&out.join("sweep.png"), &sweep.chart())?;
     densegrasp_core::config::write_yaml(&out.join("protocol.used.yaml"), config)?;

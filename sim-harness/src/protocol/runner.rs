@@ -79,7 +79,7 @@ pub fn run_protocol(
 }
 
 /// The seed stream of an attempt's second look.
-const SECOND_LOOK_STREAM: u64 = 0x5EC0_4D;
+const SECOND_LOOK_STREAM: u64 = 0x0005_EC0D;
 
 struct Attempt {
     configuration: usize,

@@ -13,13 +13,16 @@ use super::poses::Poses;
 use super::report::FailureReason;
 use super::table::{Observation, SimTable};
 
+/// A plan, or why there is none (the failure the attempt reports).
+type Planned = Result<GraspPlan, (FailureReason, String)>;
+
 /// When the second look re-plans (YAML `second_look`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SecondLookConfig {
     /// Look again before the approach at all.
     pub enabled: bool,
-    /// Re-plan when the target's estimate moved further than this, metres …
+    /// Re-plan when the fusion moves the target's estimate further than this, metres …
     pub translation_threshold: f64,
     /// … or turned further than this, degrees.
     pub rotation_threshold_deg: f64,
@@ -63,7 +66,7 @@ pub fn look_again(
     target: u32,
     first: &Observation,
     plan: GraspPlan,
-) -> Result<(Result<GraspPlan, (FailureReason, String)>, SecondLookRecord), ProtocolError> {
+) -> Result<(Planned, SecondLookRecord), ProtocolError> {
     let config = &table.config().second_look;
     let second = table.observe(poses, seed)?;
     let find = |o: &Observation| o.estimates.iter().find(|p| p.obj_id == target).copied();
@@ -75,14 +78,18 @@ pub fn look_again(
         };
         return Ok((Ok(plan), record));
     };
-    let (_, _, moved) = fuse_estimates(
+    let (fused, _, moved) = fuse_estimates(
         (&before.pose, &before.uncertainty),
         (&after.pose, &after.uncertainty),
     );
     let moved_m = moved.fixed_rows::<3>(0).norm();
     let turned_deg = moved.fixed_rows::<3>(3).norm().to_degrees();
-    let replanned =
-        moved_m > config.translation_threshold || turned_deg > config.rotation_threshold_deg;
+    // What the fusion corrects decides: an estimate reported as exact is not corrected.
+    let shift = (fused.translation.vector - before.pose.translation.vector).norm();
+    let turn = (fused.rotation * before.pose.rotation.inverse())
+        .angle()
+        .to_degrees();
+    let replanned = shift > config.translation_threshold || turn > config.rotation_threshold_deg;
     let record = SecondLookRecord {
         moved_m: Some(moved_m),
         turned_deg: Some(turned_deg),
