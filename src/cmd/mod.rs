@@ -10,6 +10,7 @@ pub mod bench_serve;
 pub mod demo;
 pub mod estimate;
 pub mod eval;
+pub mod noise_sweep;
 pub mod protocol;
 pub mod robot;
 pub mod serve;

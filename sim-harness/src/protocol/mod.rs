@@ -10,6 +10,7 @@ mod poses;
 mod replay;
 mod report;
 mod runner;
+mod second_look;
 mod showcase;
 mod story;
 mod table;
@@ -25,6 +26,7 @@ pub use report::{
     Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport, View,
 };
 pub use runner::run_protocol;
+pub use second_look::{SecondLookConfig, SecondLookRecord};
 pub use showcase::{Showcase, Showing, Shown, ThirdPerson, Which, ANIMATION_FPS, RECORDING_RATE};
 pub use story::{tell, Attempted, Still, Story};
 pub use table::{

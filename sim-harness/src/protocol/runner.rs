@@ -17,6 +17,7 @@ use super::error::ProtocolError;
 use super::judge::{JudgeKind, Verdict};
 use super::poses::Poses;
 use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, ProtocolReport};
+use super::second_look::look_again;
 use super::showcase::{Showcase, Shown};
 use super::story::{tell, Attempted};
 use super::table::{observe_posture, world_cloud, Executed, SimTable};
@@ -104,6 +105,9 @@ pub fn run_protocol(
     ))
 }
 
+/// The seed stream of an attempt's second look.
+const SECOND_LOOK_STREAM: u64 = 0x0005_EC0D;
+
 struct Attempt {
     configuration: usize,
     step: usize,
@@ -158,6 +162,14 @@ fn attempt_on(
             "the target was not detected".to_string(),
         )),
         Some(_) => table.plan(target.obj_id, &seen),
+    };
+    let (planned, second_look) = match planned {
+        Ok(plan) if table.config().second_look.enabled => {
+            let seed = mix(attempt.seed, SECOND_LOOK_STREAM);
+            let (planned, record) = look_again(table, poses, seed, target.obj_id, &seen, plan)?;
+            (planned, Some(record))
+        }
+        planned => (planned, None),
     };
     timings.planning_s = clock.elapsed().as_secs_f64();
 
@@ -220,6 +232,7 @@ fn attempt_on(
         detail,
         executed: replay,
         analytic,
+        second_look,
     };
     let cloud = world_cloud(
         &seen.frame,
