@@ -86,3 +86,63 @@ fn the_noise_sweep_writes_its_table_and_chart() {
         )
     );
 }
+
+/// The failure story end to end: at 3 cm / 30° noise (seed 5 slips the banana off the first
+/// table) a failed attempt's report carries the three third-person stills, their captions
+/// name what happened, and the last still draws the slip in magenta.
+#[test]
+fn a_failed_attempt_shows_its_failure_in_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let args = [
+        "--poses",
+        "noisy",
+        "--noise-translation",
+        "0.03",
+        "--noise-rotation-deg",
+        "30",
+        "--seed",
+        "5",
+    ];
+    let run = protocol(&out, &args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let records = report["records"].as_array().unwrap();
+    let slipped = records
+        .iter()
+        .find(|r| r["failure"] == "slipped_on_lift")
+        .expect("a slip at this noise and seed");
+    let views = slipped["views"].as_array().unwrap();
+    assert_eq!(views.len(), 3, "pre-grasp, grasp and after the lift");
+    for v in views {
+        let image = image::open(out.join(v["image"].as_str().unwrap()))
+            .unwrap()
+            .to_rgb8();
+        assert_eq!(image.dimensions(), (480, 360));
+    }
+    let last = &views[2];
+    let caption = last["caption"].as_str().unwrap();
+    assert!(
+        caption.contains("slipped") && caption.contains("mm"),
+        "{caption}"
+    );
+    let still = image::open(out.join(last["image"].as_str().unwrap()))
+        .unwrap()
+        .to_rgb8();
+    // Magenta, lit or in shade: red and blue well above green (no other role's colour is).
+    let marked = still.pixels().filter(|p| {
+        let [r, g, b] = p.0.map(i32::from);
+        r > g + 60 && b > g + 60
+    });
+    assert!(marked.count() > 10, "the slip is drawn in magenta");
+    // A successful attempt gets no stills in the protocol report.
+    assert!(records
+        .iter()
+        .filter(|r| r["success"] == true)
+        .all(|r| r["views"].as_array().is_none_or(|v| v.is_empty())));
+}
