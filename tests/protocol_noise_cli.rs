@@ -53,8 +53,7 @@ fn noise_flags_override_the_noisy_source_and_show_in_the_config_echo() {
     // The second look ran wherever there was a first plan.
     assert!(records.iter().any(|r| r["second_look"].is_object()));
 
-    // `=`: a bare "-0.01" reads as a flag.
-    let bad = protocol(&dir.path().join("bad"), &["--noise-translation=-0.01"]);
+    let bad = protocol(&dir.path().join("bad"), &["--noise-translation", "-0.01"]);
     assert_eq!(bad.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(stderr.contains("noise.translation_sigma"), "{stderr}");

@@ -53,10 +53,10 @@ pub struct Args {
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Overrides the `noisy` source's per-axis translation σ, metres (`noise.translation_sigma`).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub noise_translation: Option<f64>,
     /// Overrides the `noisy` source's rotation σ, degrees (`noise.rotation_sigma_deg`).
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
     pub noise_rotation_deg: Option<f64>,
     /// Runs the `noisy` source at each noise level of the sweep, with the planner nominal and
     /// robust, each without and with the second look; writes sweep.md, sweep.json and
