@@ -11,7 +11,6 @@ use perception::runtime::DepthFitConfig;
 use serde::{Deserialize, Serialize};
 
 use super::judge::JudgeConfig;
-use super::second_look::SecondLookConfig;
 use crate::catalog::CatalogConfig;
 use crate::scene::SceneConfig;
 use crate::sensor::XtionConfig;
@@ -145,5 +144,34 @@ impl Validate for ProtocolConfig {
             .validate()
             .map_err(|e| e.within("second_look"))?;
         self.judge.validate().map_err(|e| e.within("judge"))
+    }
+}
+
+/// When the second look re-plans (YAML `second_look`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SecondLookConfig {
+    /// Look again before the approach at all.
+    pub enabled: bool,
+    /// Re-plan when the fusion moves the target's estimate further than this, metres …
+    pub translation_threshold: f64,
+    /// … or turned further than this, degrees.
+    pub rotation_threshold_deg: f64,
+}
+
+impl Default for SecondLookConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            translation_threshold: 0.003,
+            rotation_threshold_deg: 2.0,
+        }
+    }
+}
+
+impl Validate for SecondLookConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        non_negative("translation_threshold", self.translation_threshold)?;
+        non_negative("rotation_threshold_deg", self.rotation_threshold_deg)
     }
 }

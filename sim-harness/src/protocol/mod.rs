@@ -16,17 +16,17 @@ mod story;
 mod table;
 mod true_world;
 
-pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig};
+pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig, SecondLookConfig};
 pub use error::ProtocolError;
 pub use judge::{Evidence, Judge, JudgeConfig, JudgeKind, Verdict};
 pub use physics_judge::{PhysicsJudge, PhysicsVerdict};
 pub use poses::{load_estimator, Poses};
 pub use replay::{BodyRecord, ExecutedPlan, PadBox, PalmPoses, PlacedObject};
 pub use report::{
-    Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport, View,
+    Agreement, AttemptRecord, Disagreement, FailureReason, Opinion, ProtocolReport,
+    SecondLookRecord, View,
 };
 pub use runner::run_protocol;
-pub use second_look::{SecondLookConfig, SecondLookRecord};
 pub use showcase::{Showcase, Showing, Shown, ThirdPerson, Which, ANIMATION_FPS, RECORDING_RATE};
 pub use story::{tell, Attempted, Still, Story};
 pub use table::{

@@ -7,7 +7,6 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use super::replay::ExecutedPlan;
-use super::second_look::SecondLookRecord;
 
 /// Why an attempt failed; exactly one per failed attempt.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -133,6 +132,18 @@ pub struct View {
     pub image: String,
     /// What it shows, for a person.
     pub caption: String,
+}
+
+/// What the second look of one attempt saw and did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SecondLookRecord {
+    /// How far the target's second estimate lay from the first, metres (`None`: the target
+    /// was not found again, and the first plan stands).
+    pub moved_m: Option<f64>,
+    /// How far it turned, degrees.
+    pub turned_deg: Option<f64>,
+    /// Whether the grasp was re-planned against the fused estimates.
+    pub replanned: bool,
 }
 
 /// One judge's verdict on an attempt.

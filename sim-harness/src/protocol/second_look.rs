@@ -3,59 +3,16 @@
 //! fuses the two estimates of each object by their covariances, and re-plans when the
 //! target's estimate moved by more than a threshold.
 
-use densegrasp_core::config::{non_negative, Validate};
-use densegrasp_core::{fuse_estimates, FieldError};
+use densegrasp_core::fuse_estimates;
 use grasp::{GraspPlan, WorldObjectPose};
-use serde::{Deserialize, Serialize};
 
 use super::error::ProtocolError;
 use super::poses::Poses;
-use super::report::FailureReason;
+use super::report::{FailureReason, SecondLookRecord};
 use super::table::{Observation, SimTable};
 
 /// A plan, or why there is none (the failure the attempt reports).
 type Planned = Result<GraspPlan, (FailureReason, String)>;
-
-/// When the second look re-plans (YAML `second_look`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SecondLookConfig {
-    /// Look again before the approach at all.
-    pub enabled: bool,
-    /// Re-plan when the fusion moves the target's estimate further than this, metres …
-    pub translation_threshold: f64,
-    /// … or turned further than this, degrees.
-    pub rotation_threshold_deg: f64,
-}
-
-impl Default for SecondLookConfig {
-    fn default() -> Self {
-        Self {
-            enabled: true,
-            translation_threshold: 0.003,
-            rotation_threshold_deg: 2.0,
-        }
-    }
-}
-
-impl Validate for SecondLookConfig {
-    fn validate(&self) -> Result<(), FieldError> {
-        non_negative("translation_threshold", self.translation_threshold)?;
-        non_negative("rotation_threshold_deg", self.rotation_threshold_deg)
-    }
-}
-
-/// What the second look of one attempt saw and did.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct SecondLookRecord {
-    /// How far the target's second estimate lay from the first, metres (`None`: the target
-    /// was not found again, and the first plan stands).
-    pub moved_m: Option<f64>,
-    /// How far it turned, degrees.
-    pub turned_deg: Option<f64>,
-    /// Whether the grasp was re-planned against the fused estimates.
-    pub replanned: bool,
-}
 
 /// The plan to execute after the second look at the table for `target`, first planned as
 /// `plan` against `first`, and what the look did; `seed` drives the new frame and noise.
