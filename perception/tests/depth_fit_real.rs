@@ -2,13 +2,14 @@
 //! each annotated object's true pose turned by 25° and moved by 1.5 cm, the fit to the frame's
 //! measured depth inside the object's label comes back to the annotation; on the built-in
 //! model's rendered golden frame, through ONNX Runtime, the default settings keep the true
-//! detections and refuse masks moved off their objects onto the background or another object.
+//! detections and refuse masks moved off their objects onto the background or another object,
+//! and every pose carries a covariance that grows when most of the object is hidden.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
 use std::path::Path;
 
 use densegrasp_core::testing::shared_asset;
-use densegrasp_core::{CameraIntrinsics, RgbdFrame};
+use densegrasp_core::{CameraIntrinsics, PoseUncertainty, RgbdFrame};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception::metrics::ModelPoints;
 use perception::raster;
@@ -193,5 +194,73 @@ fn by_default_the_fit_keeps_true_detections_and_refuses_masks_moved_off_them() {
     for (a, b) in refused.detections.iter().zip(&kept.detections) {
         let kept = b.result.as_ref().unwrap();
         assert_eq!(Some(kept), a.rejected.as_ref(), "{}", a.name);
+    }
+}
+
+/// The σ along the least certain rotation direction, radians, and the translation block's
+/// trace, m².
+fn spread(u: &PoseUncertainty) -> (f64, f64) {
+    (
+        u.rotation().symmetric_eigenvalues().max().sqrt(),
+        u.translation().trace(),
+    )
+}
+
+#[test]
+fn each_found_pose_carries_a_covariance_that_grows_when_the_object_is_hidden() {
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/default");
+    let (frame, masks) = golden_frame(&models.join("golden"));
+    let width = frame.width() as usize;
+    let config = RuntimeConfig {
+        depth_fit: Some(DepthFitConfig::default()),
+        ..RuntimeConfig::default()
+    };
+    let mut estimator = PoseEstimator::load(&models, config).unwrap();
+
+    // Segmented by the network: every found object's covariance is finite, symmetric, PSD.
+    let segmented = estimator.estimate(&frame).unwrap();
+    assert!(segmented.detections.iter().any(|d| d.result.is_ok()));
+    for d in &segmented.detections {
+        if let Ok(found) = &d.result {
+            found.uncertainty.validate().unwrap();
+        }
+    }
+
+    // The same objects with all but the left quarter of each mask hidden (an occluder in
+    // front of the rest): the pose, found or refused, is less certain than when fully seen.
+    let hidden: Vec<(u32, Vec<bool>)> = masks
+        .iter()
+        .map(|(id, mask)| {
+            let columns: Vec<usize> = (0..mask.len())
+                .filter(|&p| mask[p])
+                .map(|p| p % width)
+                .collect();
+            let (lo, hi) = (columns.iter().min().unwrap(), columns.iter().max().unwrap());
+            let cut = lo + (hi - lo) / 4;
+            let kept = (0..mask.len())
+                .map(|p| mask[p] && p % width <= cut)
+                .collect();
+            (*id, kept)
+        })
+        .collect();
+    let seen = estimator.estimate_with_masks(&frame, &masks).unwrap();
+    let partly = estimator.estimate_with_masks(&frame, &hidden).unwrap();
+    for (d, part) in seen.detections.iter().zip(&partly.detections) {
+        let full = d.estimated().unwrap().uncertainty;
+        let Some(part) = part.estimated().map(|f| f.uncertainty) else {
+            continue; // too little left to estimate: not found at all, which is also honest
+        };
+        full.validate().unwrap();
+        part.validate().unwrap();
+        let (a, b) = (spread(&full), spread(&part));
+        eprintln!(
+            "{}: seen σrot {:.1}°, tr {:.2e} m²; a quarter seen σrot {:.1}°, tr {:.2e} m²",
+            d.name,
+            a.0.to_degrees(),
+            a.1,
+            b.0.to_degrees(),
+            b.1
+        );
+        assert!(b.0 > a.0 || b.1 > a.1, "{a:?} vs {b:?}");
     }
 }

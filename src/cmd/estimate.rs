@@ -198,6 +198,16 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
             object["rotation_wxyz"] = json!(pose.rotation_wxyz);
             object["translation"] = json!(pose.translation);
             object["per_pixel"] = json!(PoseRecord::from(&found.per_pixel));
+            let u = &found.uncertainty;
+            // Row-major 6 × 6, camera frame: translation (m²) then rotation vector (rad²).
+            let rows: Vec<Vec<f64>> = (0..6)
+                .map(|r| (0..6).map(|c| u.covariance[(r, c)]).collect())
+                .collect();
+            object["covariance"] = json!(rows);
+            // The σ along the least certain direction of each block.
+            let worst = |m: nalgebra::Matrix3<f64>| m.symmetric_eigenvalues().max().max(0.0).sqrt();
+            object["sigma_translation_m"] = json!(worst(u.translation()));
+            object["sigma_rotation_deg"] = json!(worst(u.rotation()).to_degrees());
         }
         Err(reason) => object["reason"] = json!(reason.to_string()),
     }

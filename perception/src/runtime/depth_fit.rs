@@ -108,11 +108,15 @@ impl Validate for DepthFitConfig {
     }
 }
 
-/// The fitted pose and its score (lower is better), metres.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The fitted pose and its score (lower is better), metres, with the other minima the fit
+/// refined and did not choose (the competing poses the depth allows).
+#[derive(Clone, Debug, PartialEq)]
 pub struct DepthFit {
     pub pose: Isometry3<f64>,
     pub score: f64,
+    /// The other refined fits (the network's own start or turned starts), each with no
+    /// `others` of its own; empty when the own start was accepted without a search.
+    pub others: Vec<DepthFit>,
 }
 
 /// An object's model points with a surface normal at each (from its nearest neighbours).
@@ -178,6 +182,7 @@ pub fn fit_to_depth(
         DepthFit {
             pose,
             score: score(model, &coarse, frame, &pose, config, step),
+            others: Vec::new(),
         }
     };
     let refine = |c: &DepthFit| {
@@ -191,6 +196,7 @@ pub fn fit_to_depth(
         DepthFit {
             pose,
             score: score(model, observed, frame, &pose, config, 1),
+            others: Vec::new(),
         }
     };
     // The network's own start (the identity turn) is always refined: where the geometry
@@ -206,15 +212,22 @@ pub fn fit_to_depth(
         Vec::new()
     };
     others.sort_by(|a, b| a.score.total_cmp(&b.score));
-    let best = others
+    let mut refined: Vec<DepthFit> = others
         .iter()
         .take(config.refined_starts.saturating_sub(1))
         .map(refine)
-        .min_by(|a, b| a.score.total_cmp(&b.score));
-    match best {
-        Some(turned) if turned.score + config.turn_margin < own.score => turned,
+        .collect();
+    let best = (0..refined.len()).min_by(|&a, &b| refined[a].score.total_cmp(&refined[b].score));
+    let mut winner = match best {
+        Some(k) if refined[k].score + config.turn_margin < own.score => {
+            let turned = refined.swap_remove(k);
+            refined.push(own);
+            turned
+        }
         _ => own,
-    }
+    };
+    winner.others = refined;
+    winner
 }
 
 /// The 24 proper rotations among the signed axis permutations; the identity first.

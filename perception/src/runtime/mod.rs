@@ -12,6 +12,7 @@ mod not_found;
 mod pipeline;
 mod preprocess;
 mod regions;
+mod uncertainty;
 
 pub use depth_fit::{fit_to_depth, DepthFitConfig, FitModel, DEFAULT_REJECT_ABOVE};
 pub use library::{find_onnxruntime, ORT_DYLIB_VAR};

@@ -1,12 +1,13 @@
 //! The DenseFusion pipeline on one RGB-D frame: segmentation → per-class masks → crops and
 //! points → one batched estimator call → the most confident per-pixel pose → K refiner
-//! iterations, each batched over the frame's objects → optionally a fit to the observed depth.
+//! iterations, each batched over the frame's objects → optionally a fit to the observed depth
+//! → each pose's covariance from the hypotheses' spread, the fit and the visible share.
 
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::metrics::ModelPoints;
@@ -18,9 +19,12 @@ use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
 use crate::runtime::regions::refine_labels;
+use crate::runtime::uncertainty::{
+    offset, pose_covariance, symmetry_axis, visible_fraction, Evidence, Hypothesis, RIVAL_MARGIN_M,
+};
 use densegrasp_core::config::Validate;
 use densegrasp_core::RgbdFrame;
-use densegrasp_core::{quaternion_from_wxyz, ObjectPose};
+use densegrasp_core::{quaternion_from_wxyz, ObjectPose, PoseUncertainty};
 use densegrasp_core::{DataError, Result};
 
 /// Seconds spent per stage of one frame.
@@ -51,6 +55,8 @@ pub struct FoundPose {
     pub iterations: Vec<Isometry3<f64>>,
     /// The depth fit's score of `pose` (metres, lower is better), when the fit is on.
     pub depth_fit_score: Option<f64>,
+    /// The covariance of `pose`'s error, camera frame (docs/robust-grasping.md).
+    pub uncertainty: PoseUncertainty,
     /// The estimator's inputs (crop, points, choose) for parity checks.
     pub input: ObjectInput,
 }
@@ -127,6 +133,8 @@ struct Candidate {
 struct Prepared {
     class: usize,
     input: ObjectInput,
+    /// The object's mask on the frame's grid (for its visible share).
+    mask: Vec<bool>,
 }
 
 /// One batched object's poses through the network stages and the depth fit.
@@ -141,6 +149,10 @@ struct Track {
     iterations: Vec<Isometry3<f64>>,
     /// The depth fit of `current`, when the fit is on and `current` is a pose.
     fit: Option<DepthFit>,
+    /// Every per-pixel pose, as its offset from `per_pixel`, with its confidence.
+    hypotheses: Vec<Hypothesis>,
+    /// The covariance of the final pose, once it is known.
+    uncertainty: Option<PoseUncertainty>,
 }
 
 /// A session's named f32 outputs, flat row-major.
@@ -153,6 +165,8 @@ pub struct PoseEstimator {
     config: RuntimeConfig,
     /// Per manifest object, for the depth fit (empty when it is off).
     fit_models: Vec<FitModel>,
+    /// Per manifest object, the axis (object frame) of a `symmetric` one's rotation symmetry.
+    symmetry_axes: Vec<Option<Unit<Vector3<f64>>>>,
 }
 
 impl PoseEstimator {
@@ -175,10 +189,18 @@ impl PoseEstimator {
                     .collect::<Result<_>>()?
             }
         };
+        let symmetry_axes = model
+            .manifest
+            .objects
+            .iter()
+            .zip(&model.points)
+            .map(|(o, p)| o.symmetric.then(|| symmetry_axis(p)).flatten())
+            .collect();
         Ok(Self {
             model,
             config,
             fit_models,
+            symmetry_axes,
         })
     }
 
@@ -328,7 +350,7 @@ impl PoseEstimator {
             });
         }
         let out = self.estimate_batch(&batch)?;
-        let mut tracks = most_confident_poses(&out, batch.len(), self.model.manifest.num_points);
+        let mut tracks = self.most_confident_poses(&out, &batch);
         timings.estimation_s = t0.elapsed().as_secs_f64();
 
         let t1 = Instant::now();
@@ -338,6 +360,7 @@ impl PoseEstimator {
         let t2 = Instant::now();
         self.fit_depth(frame, &batch, &mut tracks);
         timings.depth_fit_s = t2.elapsed().as_secs_f64();
+        self.assess(frame, &batch, &mut tracks);
         Ok(FrameEstimate {
             detections: self.conclude(candidates, tracks),
             timings,
@@ -352,10 +375,13 @@ impl PoseEstimator {
             .into_iter()
             .map(|m| {
                 let class = manifest.class_index(m.obj_id).unwrap_or(0);
-                let prepared = m
-                    .mask
-                    .and_then(|mask| prepare_object(frame, &mask, manifest))
-                    .map(|input| Prepared { class, input });
+                let prepared = m.mask.and_then(|mask| {
+                    prepare_object(frame, &mask, manifest).map(|input| Prepared {
+                        class,
+                        input,
+                        mask,
+                    })
+                });
                 Candidate {
                     obj_id: m.obj_id,
                     name: manifest.objects[class].name.clone(),
@@ -503,6 +529,77 @@ impl PoseEstimator {
             });
     }
 
+    /// The covariance of each final pose (the fit's, else the networks'): the spread of the
+    /// hypotheses, the fit's residual and its rivals, and the share of the object the mask
+    /// sees, spin about a symmetry axis left out.
+    fn assess(&self, frame: &RgbdFrame, batch: &[&Prepared], tracks: &mut [Track]) {
+        for (prepared, track) in batch.iter().zip(tracks.iter_mut()) {
+            let Some((network, _)) = track.current else {
+                continue;
+            };
+            let axis = self.symmetry_axes[prepared.class].as_ref();
+            let chosen = track.fit.as_ref().map_or(network, |f| f.pose);
+            let rivals: Vec<_> = track.fit.as_ref().map_or_else(Vec::new, |fit| {
+                fit.others
+                    .iter()
+                    .filter(|o| o.score <= fit.score + RIVAL_MARGIN_M)
+                    .map(|o| offset(&chosen, &o.pose, axis))
+                    .collect()
+            });
+            let points = &self.model.points[prepared.class];
+            track.uncertainty = Some(pose_covariance(&Evidence {
+                hypotheses: &track.hypotheses,
+                fit_residual: track.fit.as_ref().map(|f| f.score),
+                rivals: &rivals,
+                visible_fraction: visible_fraction(
+                    points,
+                    &chosen,
+                    &frame.intrinsics,
+                    &prepared.mask,
+                ),
+                radius: self.model.manifest.objects[prepared.class].diameter / 2.0,
+            }));
+        }
+    }
+
+    /// Per batched object, the pose at its most confident pixel (the first among equals),
+    /// which is DenseFusion's choice among the per-pixel predictions and the refiner's
+    /// starting pose, and every pixel's pose as an offset from it (its hypotheses).
+    fn most_confident_poses(&self, out: &Outputs, batch: &[&Prepared]) -> Vec<Track> {
+        let n = self.model.manifest.num_points;
+        let (rot, trans, conf) = (&out["rotation"], &out["translation"], &out["confidence"]);
+        let pixel = |k: usize, i: usize| {
+            let row = k * n + i;
+            pose_from(&rot[row * 4..row * 4 + 4], &trans[row * 3..row * 3 + 3])
+        };
+        batch
+            .iter()
+            .enumerate()
+            .map(|(k, prepared)| {
+                let c = &conf[k * n..(k + 1) * n];
+                let best = (0..n).fold(0, |best, i| if c[i] > c[best] { i } else { best });
+                let per_pixel = pixel(k, best).map(|p| (p, f64::from(c[best])));
+                let axis = self.symmetry_axes[prepared.class].as_ref();
+                let hypotheses = per_pixel.map_or_else(Vec::new, |(reference, _)| {
+                    (0..n)
+                        .filter_map(|i| {
+                            pixel(k, i).map(|p| Hypothesis {
+                                offset: offset(&reference, &p, axis),
+                                weight: f64::from(c[i]),
+                            })
+                        })
+                        .collect()
+                });
+                Track {
+                    per_pixel,
+                    current: per_pixel,
+                    hypotheses,
+                    ..Track::default()
+                }
+            })
+            .collect()
+    }
+
     /// The detections in mask order: each prepared candidate takes the next track (the batch
     /// order), the others keep why they were not found; reasons become the public text here.
     fn conclude(&self, candidates: Vec<Candidate>, mut tracks: Vec<Track>) -> Vec<Detection> {
@@ -531,26 +628,6 @@ impl PoseEstimator {
     }
 }
 
-/// Per batched object, the pose at its most confident pixel (the first among equals), which
-/// is DenseFusion's choice among the per-pixel predictions and the refiner's starting pose.
-fn most_confident_poses(out: &Outputs, b: usize, n: usize) -> Vec<Track> {
-    let (rot, trans, conf) = (&out["rotation"], &out["translation"], &out["confidence"]);
-    (0..b)
-        .map(|k| {
-            let c = &conf[k * n..(k + 1) * n];
-            let best = (0..n).fold(0, |best, i| if c[i] > c[best] { i } else { best });
-            let q = &rot[(k * n + best) * 4..(k * n + best) * 4 + 4];
-            let t = &trans[(k * n + best) * 3..(k * n + best) * 3 + 3];
-            let per_pixel = pose_from(q, t).map(|p| (p, f64::from(c[best])));
-            Track {
-                per_pixel,
-                current: per_pixel,
-                ..Track::default()
-            }
-        })
-        .collect()
-}
-
 /// One batched object's outcome: a pose from every network stage, `ObjectPose`'s checks of
 /// the final pose, then the depth fit's verdict: a score above `reject_above` (or not a
 /// number) refuses the pose, which comes back beside the reason.
@@ -564,12 +641,13 @@ fn found_pose(
     let (Some((first, score)), Some((last, _))) = (track.per_pixel, track.current) else {
         return (Err(NotFound::NotAPose), None);
     };
-    let found = match ObjectPose::new(obj_id, fit.map_or(last, |f| f.pose), score) {
+    let found = match ObjectPose::new(obj_id, fit.as_ref().map_or(last, |f| f.pose), score) {
         Ok(pose) => FoundPose {
             pose,
             per_pixel: first,
             iterations: track.iterations,
-            depth_fit_score: fit.map(|f| f.score),
+            depth_fit_score: fit.as_ref().map(|f| f.score),
+            uncertainty: track.uncertainty.unwrap_or(PoseUncertainty::EXACT),
             input,
         },
         Err(e) => return (Err(NotFound::InvalidPose(e.to_string())), None),
