@@ -147,13 +147,14 @@ fn oracle_poses_pick_an_object_which_then_leaves_the_table() {
 
 #[test]
 fn a_grasp_the_judge_fails_is_reported_with_its_code_where_it_happened() {
-    // Positions off by centimetres (orientations true): plans made on them miss the true
-    // object or run into it.
+    // Positions off by centimetres (orientations true): nominal plans made on them miss the
+    // true object or run into it (robust scoring would plan around the noise).
     let mut protocol = protocol_config();
     protocol.noise = PoseNoise {
         translation_sigma: 0.05,
         rotation_sigma_deg: 0.0,
     };
+    protocol.planner.robust.enabled = false;
     let mut rig = rig_with(
         74,
         config(BusyPolicy::Reject),
