@@ -120,6 +120,14 @@ impl PoseUncertainty {
             turn * pose.rotation,
         )
     }
+
+    /// The error (δt, δθ) of the module's model that moves `from` onto `to`: the inverse of
+    /// [`PoseUncertainty::apply`].
+    pub fn error_between(from: &Isometry3<f64>, to: &Isometry3<f64>) -> Vector6<f64> {
+        let shift = to.translation.vector - from.translation.vector;
+        let turn = (to.rotation * from.rotation.inverse()).scaled_axis();
+        Vector6::new(shift.x, shift.y, shift.z, turn.x, turn.y, turn.z)
+    }
 }
 
 /// Two independent estimates of one pose fused (the Kalman update in the error model's
@@ -130,9 +138,7 @@ pub fn fuse_estimates(
     second: (&Isometry3<f64>, &PoseUncertainty),
 ) -> (Isometry3<f64>, PoseUncertainty, Vector6<f64>) {
     let (a, sa) = (first.1.covariance, second.1.covariance);
-    let shift = second.0.translation.vector - first.0.translation.vector;
-    let turn = (second.0.rotation * first.0.rotation.inverse()).scaled_axis();
-    let moved = Vector6::new(shift.x, shift.y, shift.z, turn.x, turn.y, turn.z);
+    let moved = PoseUncertainty::error_between(first.0, second.0);
     // A floor on the sum keeps the gain defined where both know an axis exactly (then 0).
     let floor = Matrix6::identity() * 1e-15;
     let gain = a * (a + sa + floor).try_inverse().unwrap_or(Matrix6::zeros());

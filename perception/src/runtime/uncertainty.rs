@@ -99,15 +99,18 @@ pub fn offset(
     to: &Isometry3<f64>,
     axis: Option<&Unit<Vector3<f64>>>,
 ) -> Vector6<f64> {
-    let shift = to.translation.vector - from.translation.vector;
-    let turn = to.rotation * from.rotation.inverse();
-    let turn = match axis {
-        // Spinning `from` about its own axis turns about the axis in the camera frame.
-        Some(axis) => without_twist(turn, &(from.rotation * axis)),
-        None => turn,
-    };
-    let w = turn.scaled_axis();
-    Vector6::new(shift.x, shift.y, shift.z, w.x, w.y, w.z)
+    match axis {
+        Some(axis) => {
+            // Spinning `from` about its own axis turns about the axis in the camera frame.
+            let turn = without_twist(
+                to.rotation * from.rotation.inverse(),
+                &(from.rotation * axis),
+            );
+            let unspun = Isometry3::from_parts(to.translation, turn * from.rotation);
+            PoseUncertainty::error_between(from, &unspun)
+        }
+        None => PoseUncertainty::error_between(from, to),
+    }
 }
 
 /// Share of `points` (object frame) that, posed by `pose`, project inside `mask` (row-major

@@ -3,7 +3,7 @@
 //! fuses the two estimates of each object by their covariances, and re-plans when the
 //! target's estimate moved by more than a threshold.
 
-use densegrasp_core::fuse_estimates;
+use densegrasp_core::{fuse_estimates, PoseUncertainty};
 use grasp::{GraspPlan, WorldObjectPose};
 
 use super::error::ProtocolError;
@@ -35,18 +35,18 @@ pub fn look_again(
         };
         return Ok((Ok(plan), record));
     };
-    let (fused, _, moved) = fuse_estimates(
-        (&before.pose, &before.uncertainty),
-        (&after.pose, &after.uncertainty),
-    );
+    let fused = fused_estimates(&first.estimates, &second.estimates);
+    let corrected = fused
+        .iter()
+        .find(|p| p.obj_id == target)
+        .map_or(after.pose, |p| p.pose);
+    let moved = PoseUncertainty::error_between(&before.pose, &after.pose);
     let moved_m = moved.fixed_rows::<3>(0).norm();
     let turned_deg = moved.fixed_rows::<3>(3).norm().to_degrees();
     // What the fusion corrects decides: an estimate reported as exact is not corrected.
-    let shift = (fused.translation.vector - before.pose.translation.vector).norm();
-    let turn = (fused.rotation * before.pose.rotation.inverse())
-        .angle()
-        .to_degrees();
-    let replanned = shift > config.translation_threshold || turn > config.rotation_threshold_deg;
+    let correction = PoseUncertainty::error_between(&before.pose, &corrected);
+    let replanned = correction.fixed_rows::<3>(0).norm() > config.translation_threshold
+        || correction.fixed_rows::<3>(3).norm().to_degrees() > config.rotation_threshold_deg;
     let record = SecondLookRecord {
         moved_m: Some(moved_m),
         turned_deg: Some(turned_deg),
@@ -56,7 +56,7 @@ pub fn look_again(
         return Ok((Ok(plan), record));
     }
     let fused = Observation {
-        estimates: fused_estimates(&first.estimates, &second.estimates),
+        estimates: fused,
         ..second
     };
     Ok((table.plan(target, &fused), record))
