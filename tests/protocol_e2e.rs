@@ -88,12 +88,9 @@ fn assert_replayable(report: &ProtocolReport, config: &ProtocolConfig) {
         };
         let gap = |pads| (centre(pads, 0) - centre(pads, 1)).norm();
         assert!(gap(&e.pads_open) > gap(&e.pads_closed));
-        let q = e.palm.grasp.rotation_wxyz;
         let palm = nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::from(grasp),
-            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                q[0], q[1], q[2], q[3],
-            )),
+            densegrasp_core::quaternion_from_wxyz(e.palm.grasp.rotation_wxyz).unwrap(),
         );
         let midpoint = palm
             * nalgebra::Point3::from(0.5 * (centre(&e.pads_closed, 0) + centre(&e.pads_closed, 1)));

@@ -131,12 +131,12 @@ impl PoseUncertainty {
 }
 
 /// Two independent estimates of one pose fused (the Kalman update in the error model's
-/// tangent space): `(pose, uncertainty)` of each in; the fused pose, its covariance, and the
-/// error (δt, δθ) that moves `first` onto `second`. An estimate reported as exact is kept.
+/// tangent space): `(pose, uncertainty)` of each in; the fused pose and its covariance. An
+/// estimate reported as exact is kept.
 pub fn fuse_estimates(
     first: (&Isometry3<f64>, &PoseUncertainty),
     second: (&Isometry3<f64>, &PoseUncertainty),
-) -> (Isometry3<f64>, PoseUncertainty, Vector6<f64>) {
+) -> (Isometry3<f64>, PoseUncertainty) {
     let (a, sa) = (first.1.covariance, second.1.covariance);
     let moved = PoseUncertainty::error_between(first.0, second.0);
     // A floor on the sum keeps the gain defined where both know an axis exactly (then 0).
@@ -147,7 +147,6 @@ pub fn fuse_estimates(
     (
         PoseUncertainty::apply(first.0, &(gain * moved)),
         PoseUncertainty { covariance },
-        moved,
     )
 }
 
@@ -201,14 +200,15 @@ mod tests {
             Translation3::new(0.52, 0.0, 0.8),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.2),
         );
-        let (pose, fused, moved) = fuse_estimates((&first, &u), (&second, &u));
+        let (pose, fused) = fuse_estimates((&first, &u), (&second, &u));
+        let moved = PoseUncertainty::error_between(&first, &second);
         assert!((moved[0] - 0.02).abs() < 1e-12 && (moved[5] - 0.2).abs() < 1e-12);
         assert!((pose.translation.x - 0.51).abs() < 1e-9);
         assert!((pose.rotation.angle() - 0.1).abs() < 1e-9);
         assert!((fused.covariance - u.covariance * 0.5).amax() < 1e-12);
         fused.validate().unwrap();
         // An exact first estimate stays where it is.
-        let (kept, _, _) = fuse_estimates((&first, &PoseUncertainty::EXACT), (&second, &u));
+        let (kept, _) = fuse_estimates((&first, &PoseUncertainty::EXACT), (&second, &u));
         assert!((kept.translation.vector - first.translation.vector).norm() < 1e-6);
     }
 

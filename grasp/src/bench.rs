@@ -234,11 +234,11 @@ pub fn run_grasp_bench(
     let (mut hand_times, mut verify_times) = (Vec::new(), Vec::new());
     let (mut found, mut candidates, mut passed, mut unchecked) = (0, 0, 0, 0);
     let mut rejections = BTreeMap::new();
+    let uncertainty = PoseUncertainty::isotropic(
+        config.translation_sigma,
+        config.rotation_sigma_deg.to_radians(),
+    );
     for _ in 0..config.scenes {
-        let uncertainty = PoseUncertainty::isotropic(
-            config.translation_sigma,
-            config.rotation_sigma_deg.to_radians(),
-        );
         let poses = random_scene(models, config.table_height, uncertainty, &mut rng);
         let scene = PlanningScene {
             table: Some(table),

@@ -1,6 +1,7 @@
 //! The planner's configuration: sampling density, check tolerances and score weights.
 //! Every field has a default; `configs/planner.yaml` spells them out.
 
+use crate::force_closure::Friction;
 use densegrasp_core::config::{all_finite, in_range, non_empty, non_negative, positive, Validate};
 use densegrasp_core::FieldError;
 use serde::{Deserialize, Serialize};
@@ -211,6 +212,16 @@ impl Default for SectionConfig {
             slab_half_width: 0.1,
             min_elongation: 2.0,
             sample_spacing: 0.002,
+        }
+    }
+}
+
+impl CheckConfig {
+    /// The pads' friction the checks assume.
+    pub fn friction(&self) -> Friction {
+        Friction {
+            mu: self.friction_mu,
+            torsional: self.torsional_friction,
         }
     }
 }

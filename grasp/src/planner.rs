@@ -17,7 +17,7 @@ use crate::closing::closing_tiers;
 use crate::config::PlannerConfig;
 use crate::contacts::{find_contacts, ContactPair};
 use crate::error::{GraspError, Result};
-use crate::force_closure::{ClosureFailure, Friction};
+use crate::force_closure::ClosureFailure;
 use crate::hand::HandModel;
 use crate::loads::{required_grip_force, shake_loads, HeldBody, Load};
 use crate::model::PreparedModel;
@@ -137,9 +137,7 @@ impl<'m> GraspPlanner<'m> {
         let sigma = surface_sigma(model, &uncertainty, &self.config.robust);
         let cloud = self.obstacle_points(scene, table, model, &target, sigma);
         let others = self.other_objects(&poses, target_id)?;
-        let mut ctx = self.target_context(table, model, target, &others, &cloud);
-        ctx.surface_sigma = sigma;
-        ctx.samples = target_samples(
+        let samples = target_samples(
             model,
             &target,
             &uncertainty,
@@ -147,6 +145,7 @@ impl<'m> GraspPlanner<'m> {
             &self.config.robust,
             self.config.checks.settle_on_table_within,
         );
+        let ctx = self.target_context(table, model, (target, sigma, samples), &others, &cloud);
         let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
         let mut report = PlanReport {
             obj_id: target_id,
@@ -192,13 +191,14 @@ impl<'m> GraspPlanner<'m> {
             .collect()
     }
 
-    /// What the hand checks read: the target and the obstacles near it (table, other
-    /// objects' hulls, the observed points the hand can meet).
+    /// What the hand checks read: the target (its pose, the σ of its surface and its pose
+    /// samples) and the obstacles near it (table, other objects' hulls, the observed points
+    /// the hand can meet).
     fn target_context<'s>(
         &'s self,
         table: &Table,
         model: &'s PreparedModel,
-        pose: Isometry3<f64>,
+        (pose, surface_sigma, samples): (Isometry3<f64>, f64, Vec<Isometry3<f64>>),
         others: &[PlacedModel<'s>],
         cloud: &[Point3<f64>],
     ) -> TargetContext<'s> {
@@ -220,8 +220,8 @@ impl<'m> GraspPlanner<'m> {
                 &near_cloud,
                 self.config.checks.cloud_point_radius,
             ),
-            samples: Vec::new(),
-            surface_sigma: 0.0,
+            samples,
+            surface_sigma,
         }
     }
 
@@ -645,10 +645,7 @@ impl<'m> GraspPlanner<'m> {
     ) -> std::result::Result<GraspPlan, RejectReason> {
         let checks = &self.config.checks;
         let held = HeldBody::of(ctx.model, &ctx.pose);
-        let friction = Friction {
-            mu: checks.friction_mu,
-            torsional: checks.torsional_friction,
-        };
+        let friction = checks.friction();
         let mut loads = vec![Load::Still];
         loads.extend(shake_loads(
             checks.transport_linear_accel,

@@ -11,7 +11,6 @@ use nalgebra::{Isometry3, Vector3};
 use crate::candidates::Candidate;
 use crate::config::{CheckConfig, RobustConfig};
 use crate::contacts::find_contacts;
-use crate::force_closure::Friction;
 use crate::hand::HandModel;
 use crate::loads::{required_grip_force, HeldBody, Load};
 use crate::model::PreparedModel;
@@ -116,10 +115,7 @@ impl SampleCheck<'_> {
         if pair.width < self.hand.opening_range().0 {
             return false;
         }
-        let friction = Friction {
-            mu: checks.friction_mu,
-            torsional: checks.torsional_friction,
-        };
+        let friction = checks.friction();
         let held = HeldBody::of(self.model, pose);
         required_grip_force(
             &pair.contacts,

@@ -1,10 +1,11 @@
 //! `densegrasp bench judge`: milliseconds per attempt of each grasp-success judge, on the
-//! protocol's tables with oracle poses (the same plans go to both judges).
+//! protocol's tables with oracle poses. Each judge has its own run: with physics the tables
+//! are settled first and pushed objects stay pushed, so the plans can differ.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use densegrasp_core::config::load_yaml;
+use densegrasp_core::config::{load_yaml, Validate};
 use densegrasp_core::quantile;
 use indicatif::ProgressBar;
 use serde::Serialize;
@@ -44,6 +45,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     config.locations = args.locations;
     config.orientations = args.orientations;
     config.images = false;
+    config
+        .validate()
+        .with_context(|| format!("{} with the command's overrides", args.config.display()))?;
+    let used = config.clone();
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
     let mut timings = Vec::new();
     for kind in [JudgeKind::Analytic, JudgeKind::Physics] {
@@ -74,8 +79,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         timings.push(t);
     }
     if let Some(path) = &args.json {
-        config.judge.kind = JudgeKind::Both;
-        let value = serde_json::json!({ "judges": timings, "protocol": config });
+        // The config as given; each entry of `judges` names the judge its run used.
+        let value = serde_json::json!({ "judges": timings, "protocol": used });
         super::write_json(path, &value)?;
     }
     Ok(())

@@ -163,6 +163,8 @@ pub fn run(config: &ProtocolConfig, levels: &[PoseNoise], out: &Path) -> anyhow:
     densegrasp_core::write_atomic(out.join("sweep.md"), sweep.to_markdown().as_bytes())
         .context("writing sweep.md")?;
     write_bar_chart(&out.join("sweep.png"), &sweep.chart())?;
+    // The base config: each run overrides its noise, robust scoring and second look as
+    // sweep.json's rows and settings say.
     densegrasp_core::config::write_yaml(&out.join("protocol.used.yaml"), config)?;
     Ok(sweep)
 }

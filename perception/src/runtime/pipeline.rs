@@ -20,7 +20,8 @@ use crate::runtime::preprocess::{
 };
 use crate::runtime::regions::refine_labels;
 use crate::runtime::uncertainty::{
-    offset, pose_covariance, symmetry_axis, visible_fraction, Evidence, Hypothesis, RIVAL_MARGIN_M,
+    offset, pose_covariance, symmetry_axis, visible_fraction, Evidence, Hypothesis,
+    RIVAL_TURN_MARGINS,
 };
 use densegrasp_core::config::Validate;
 use densegrasp_core::RgbdFrame;
@@ -533,6 +534,11 @@ impl PoseEstimator {
     /// hypotheses, the fit's residual and its rivals, and the share of the object the mask
     /// sees, spin about a symmetry axis left out.
     fn assess(&self, frame: &RgbdFrame, batch: &[&Prepared], tracks: &mut [Track]) {
+        let rival_margin = self
+            .config
+            .depth_fit
+            .as_ref()
+            .map_or(0.0, |f| RIVAL_TURN_MARGINS * f.turn_margin);
         for (prepared, track) in batch.iter().zip(tracks.iter_mut()) {
             let Some((network, _)) = track.current else {
                 continue;
@@ -542,7 +548,7 @@ impl PoseEstimator {
             let rivals: Vec<_> = track.fit.as_ref().map_or_else(Vec::new, |fit| {
                 fit.others
                     .iter()
-                    .filter(|o| o.score <= fit.score + RIVAL_MARGIN_M)
+                    .filter(|o| o.score <= fit.score + rival_margin)
                     .map(|o| offset(&chosen, &o.pose, axis))
                     .collect()
             });

@@ -20,10 +20,9 @@ pub const TRANSLATION_CAP_M: f64 = 0.05;
 /// Largest rotation σ per axis, radians (45°): a rotation-vector Gaussian wider than this
 /// wraps around and stops being a model of the error.
 pub const ROTATION_CAP_RAD: f64 = std::f64::consts::FRAC_PI_4;
-/// A depth-fit minimum scoring within this of the best is a rival the fit could not rule
-/// out, metres: twice the fit's own `turn_margin` (0.5 mm), so that a turn the fit refused
-/// by its margin alone still counts.
-pub const RIVAL_MARGIN_M: f64 = 0.001;
+/// A depth-fit minimum scoring within this many of the fit's `turn_margin` of the best is a
+/// rival the fit could not rule out: a turn the fit refused by its margin alone still counts.
+pub const RIVAL_TURN_MARGINS: f64 = 2.0;
 /// The visible fraction is taken as at least this: it divides the covariance, and a mask
 /// that sees a tenth of the object already multiplies the variance by ten (σ by ~3.2).
 pub const MIN_VISIBLE_FRACTION: f64 = 0.1;
@@ -44,7 +43,7 @@ pub struct Evidence<'a> {
     /// The depth fit's final score, metres; `None` when the fit is off.
     pub fit_residual: Option<f64>,
     /// Offsets (δt, δθ) from the chosen pose of the fit's other minima that scored within
-    /// [`RIVAL_MARGIN_M`] of it.
+    /// [`RIVAL_TURN_MARGINS`] × the fit's `turn_margin` of it.
     pub rivals: &'a [Vector6<f64>],
     /// Share of the object the mask sees, 0–1.
     pub visible_fraction: f64,

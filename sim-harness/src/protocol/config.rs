@@ -102,7 +102,8 @@ pub struct ProtocolConfig {
     /// (perception's depth fit); absent: the networks' poses go to the planner.
     #[serde(default)]
     pub depth_fit: Option<DepthFitConfig>,
-    /// A second look at the table from the pre-grasp before the approach; on when absent.
+    /// A second look at the table, from the observe posture, before the approach; on when
+    /// absent.
     #[serde(default)]
     pub second_look: SecondLookConfig,
 }

@@ -18,7 +18,7 @@ use grasp::{
 use nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::Shape;
-use robot_model::RobotModel;
+use robot_model::{Gripper, RobotModel};
 use serde::{Deserialize, Serialize};
 
 use super::arm_path::{ArmPath, Hit};
@@ -382,13 +382,7 @@ impl<'m> Judge<'m> {
         let shift = to.translation.vector - from.translation.vector;
         let steps = (shift.norm() / self.config.sweep_step).ceil().max(1.0) as usize;
         let (table_box, table_pose) = world.table.cuboid();
-        let hand_links: Vec<String> = self
-            .hand
-            .gripper()
-            .link_names()
-            .into_iter()
-            .map(str::to_owned)
-            .collect();
+        let hand_links = hand_link_names(self.hand.gripper());
         for k in 0..=steps {
             let at = k as f64 / steps as f64;
             let t = Translation3::from(shift * at);
@@ -441,6 +435,15 @@ impl<'m> Judge<'m> {
         required_grip_force(contacts, &held, pivot, loads, friction)
             .map_err(|(load, e)| format!("{load:?}: {e}"))
     }
+}
+
+/// The names of the hand's links, as the evidence of a hand collision lists them.
+pub(super) fn hand_link_names(gripper: &Gripper) -> Vec<String> {
+    gripper
+        .link_names()
+        .into_iter()
+        .map(str::to_owned)
+        .collect()
 }
 
 /// The grasp the executed palm pose realises: the planner's grasp frame recovered from the palm.

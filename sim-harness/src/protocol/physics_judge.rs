@@ -10,7 +10,7 @@ use nalgebra::Isometry3;
 use robot_model::{Gripper, RobotModel};
 
 use super::arm_path::ArmPath;
-use super::judge::{Evidence, JudgeConfig, Verdict};
+use super::judge::{hand_link_names, Evidence, JudgeConfig, Verdict};
 use super::report::FailureReason;
 use super::true_world::TrueWorld;
 use crate::physics::{settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PieceCache};
@@ -113,12 +113,7 @@ impl<'m> PhysicsJudge<'m> {
             .is_some_and(|(r, _)| *r == FailureReason::CollisionOnApproach)
         {
             // The simulated hand met the table or pushed the target.
-            evidence.colliding_links = self
-                .gripper
-                .link_names()
-                .into_iter()
-                .map(str::to_owned)
-                .collect();
+            evidence.colliding_links = hand_link_names(self.gripper);
         }
         if failure.is_none() {
             if let Some(hit) = self.arm.lift(plan, world, target) {

@@ -148,35 +148,44 @@ fn attempt_on(
     let seen = table.observe(poses, attempt.seed)?;
     timings.render_s = seen.render_s;
     timings.perception_s = seen.perception_s;
-    let estimate = seen
+    let clock = Instant::now();
+    let planned = if seen.estimates.iter().any(|p| p.obj_id == target.obj_id) {
+        table.plan(target.obj_id, &seen)
+    } else {
+        Err((
+            FailureReason::ObjectNotFound,
+            "the target was not detected".to_string(),
+        ))
+    };
+    let (planned, second_look, replanned_from) = match planned {
+        Ok(plan) if table.config().second_look.enabled => {
+            let seed = mix(attempt.seed, SECOND_LOOK_STREAM);
+            let look = look_again(table, poses, seed, target.obj_id, &seen, plan)?;
+            // The second frame's rendering and perception count as such, not as planning.
+            timings.render_s += look.render_s;
+            timings.perception_s += look.perception_s;
+            timings.planning_s -= look.render_s + look.perception_s;
+            (look.planned, Some(look.record), look.replanned_from)
+        }
+        planned => (planned, None, None),
+    };
+    timings.planning_s += clock.elapsed().as_secs_f64();
+    // What the executed plan was made from: the fused second look when it re-planned.
+    let used = replanned_from.as_ref().unwrap_or(&seen);
+    let estimate = used
         .estimates
         .iter()
         .find(|p| p.obj_id == target.obj_id)
         .copied();
     let pose_error = estimate.and_then(|e| table.pose_error(target.obj_id, &e.pose));
-
-    let clock = Instant::now();
-    let planned = match estimate {
-        None => Err((
-            FailureReason::ObjectNotFound,
-            "the target was not detected".to_string(),
-        )),
-        Some(_) => table.plan(target.obj_id, &seen),
+    let replay = match &planned {
+        Ok(plan) => table.executed_plan(plan)?,
+        Err(_) => None,
     };
-    let (planned, second_look) = match planned {
-        Ok(plan) if table.config().second_look.enabled => {
-            let seed = mix(attempt.seed, SECOND_LOOK_STREAM);
-            let (planned, record) = look_again(table, poses, seed, target.obj_id, &seen, plan)?;
-            (planned, Some(record))
-        }
-        planned => (planned, None),
-    };
-    timings.planning_s = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
     let both = table.judge_kind() == JudgeKind::Both;
     let outcome = |v: &Verdict| v.failure.clone().map_or(Ok(()), Err);
-    let mut replay = None;
     let (plan, decided, analytic, executed) = match planned {
         // Without a plan both judges fail the attempt alike.
         Err(failure) => (
@@ -186,7 +195,6 @@ fn attempt_on(
             None,
         ),
         Ok(plan) => {
-            replay = table.executed_plan(&plan)?;
             let executed = table.execute(&plan);
             let decided = outcome(&executed.verdict);
             let analytic = executed.analytic.as_ref().map(outcome);
@@ -213,7 +221,7 @@ fn attempt_on(
                 target,
                 estimate.as_ref(),
                 plan.as_ref(),
-                &seen.frame,
+                &used.frame,
             )?;
             Some(format!("images/{name}"))
         }
@@ -235,7 +243,7 @@ fn attempt_on(
         second_look,
     };
     let cloud = world_cloud(
-        &seen.frame,
+        &used.frame,
         table.world_from_camera(),
         table.config().cloud_stride,
     );

@@ -1,7 +1,7 @@
-//! The second look: once the hand is at the pre-grasp, the robot observes the table again (a
-//! fresh frame through the sensor model, the pose source again: fresh noise for `noisy`),
-//! fuses the two estimates of each object by their covariances, and re-plans when the
-//! target's estimate moved by more than a threshold.
+//! The second look: after the first plan the robot observes the table again from its observe
+//! posture (a fresh frame through the sensor model, the pose source again: fresh noise for
+//! `noisy`), fuses the two estimates of each object by their covariances, and re-plans when
+//! the fusion moved the target's estimate by more than a threshold.
 
 use densegrasp_core::{fuse_estimates, PoseUncertainty};
 use grasp::{GraspPlan, WorldObjectPose};
@@ -14,8 +14,23 @@ use super::table::{Observation, SimTable};
 /// A plan, or why there is none (the failure the attempt reports).
 type Planned = Result<GraspPlan, (FailureReason, String)>;
 
-/// The plan to execute after the second look at the table for `target`, first planned as
-/// `plan` against `first`, and what the look did; `seed` drives the new frame and noise.
+/// What the second look leaves the attempt with.
+pub struct SecondLook {
+    /// The plan to execute, or why there is none.
+    pub planned: Planned,
+    /// What the look did, for the report.
+    pub record: SecondLookRecord,
+    /// The fused observation the grasp was re-planned against; `None` when the first plan
+    /// stands.
+    pub replanned_from: Option<Observation>,
+    /// Seconds spent rendering the second frame and on its pose source (0 when not taken).
+    pub render_s: f64,
+    pub perception_s: f64,
+}
+
+/// The second look at the table for `target`, first planned as `plan` against `first`;
+/// `seed` drives the new frame and noise. An estimate reported as exact would not be
+/// corrected, so it is not looked at again.
 pub fn look_again(
     table: &SimTable,
     poses: &mut Poses,
@@ -23,43 +38,58 @@ pub fn look_again(
     target: u32,
     first: &Observation,
     plan: GraspPlan,
-) -> Result<(Planned, SecondLookRecord), ProtocolError> {
+) -> Result<SecondLook, ProtocolError> {
     let config = &table.config().second_look;
-    let second = table.observe(poses, seed)?;
     let find = |o: &Observation| o.estimates.iter().find(|p| p.obj_id == target).copied();
-    let (Some(before), Some(after)) = (find(first), find(&second)) else {
-        let record = SecondLookRecord {
-            moved_m: None,
-            turned_deg: None,
+    let stands = |plan, moved: Option<(f64, f64)>, seen: Option<&Observation>| SecondLook {
+        planned: Ok(plan),
+        record: SecondLookRecord {
+            moved_m: moved.map(|m| m.0),
+            turned_deg: moved.map(|m| m.1),
             replanned: false,
-        };
-        return Ok((Ok(plan), record));
+        },
+        replanned_from: None,
+        render_s: seen.map_or(0.0, |o| o.render_s),
+        perception_s: seen.map_or(0.0, |o| o.perception_s),
     };
-    let fused = fused_estimates(&first.estimates, &second.estimates);
-    let corrected = fused
-        .iter()
-        .find(|p| p.obj_id == target)
-        .map_or(after.pose, |p| p.pose);
+    let Some(before) = find(first).filter(|b| b.uncertainty != PoseUncertainty::EXACT) else {
+        return Ok(stands(plan, None, None));
+    };
+    let second = table.observe(poses, seed)?;
+    let Some(after) = find(&second) else {
+        return Ok(stands(plan, None, Some(&second)));
+    };
     let moved = PoseUncertainty::error_between(&before.pose, &after.pose);
-    let moved_m = moved.fixed_rows::<3>(0).norm();
-    let turned_deg = moved.fixed_rows::<3>(3).norm().to_degrees();
-    // What the fusion corrects decides: an estimate reported as exact is not corrected.
+    let moved = (
+        moved.fixed_rows::<3>(0).norm(),
+        moved.fixed_rows::<3>(3).norm().to_degrees(),
+    );
+    let (corrected, _) = fuse_estimates(
+        (&before.pose, &before.uncertainty),
+        (&after.pose, &after.uncertainty),
+    );
     let correction = PoseUncertainty::error_between(&before.pose, &corrected);
     let replanned = correction.fixed_rows::<3>(0).norm() > config.translation_threshold
         || correction.fixed_rows::<3>(3).norm().to_degrees() > config.rotation_threshold_deg;
-    let record = SecondLookRecord {
-        moved_m: Some(moved_m),
-        turned_deg: Some(turned_deg),
-        replanned,
-    };
     if !replanned {
-        return Ok((Ok(plan), record));
+        return Ok(stands(plan, Some(moved), Some(&second)));
     }
+    let (render_s, perception_s) = (second.render_s, second.perception_s);
     let fused = Observation {
-        estimates: fused,
+        estimates: fused_estimates(&first.estimates, &second.estimates),
         ..second
     };
-    Ok((table.plan(target, &fused), record))
+    Ok(SecondLook {
+        planned: table.plan(target, &fused),
+        record: SecondLookRecord {
+            moved_m: Some(moved.0),
+            turned_deg: Some(moved.1),
+            replanned: true,
+        },
+        replanned_from: Some(fused),
+        render_s,
+        perception_s,
+    })
 }
 
 /// Every object of `second` fused with its estimate in `first` when there is one.
@@ -68,7 +98,7 @@ fn fused_estimates(first: &[WorldObjectPose], second: &[WorldObjectPose]) -> Vec
         .iter()
         .map(|b| match first.iter().find(|a| a.obj_id == b.obj_id) {
             Some(a) => {
-                let (pose, uncertainty, _) =
+                let (pose, uncertainty) =
                     fuse_estimates((&a.pose, &a.uncertainty), (&b.pose, &b.uncertainty));
                 WorldObjectPose {
                     pose,

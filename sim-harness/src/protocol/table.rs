@@ -13,7 +13,7 @@ use densegrasp_core::{mix, PoseUncertainty, Table};
 use densegrasp_core::{DataError, FieldError, RgbdFrame};
 use grasp::PreparedModel;
 use grasp::{GraspPlan, GraspPlanner, HandModel, RejectReason, WorldObjectPose};
-use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Isometry3, Point3, Unit, Vector2, Vector3, Vector6};
 use parry3d_f64::shape::ConvexPolyhedron;
 use perception::metrics::ModelPoints;
 use rand::SeedableRng;
@@ -542,10 +542,9 @@ fn perturb(pose: &Isometry3<f64>, noise: &PoseNoise, rng: &mut ChaCha8Rng) -> Is
     let shift = Vector3::new(draw(), draw(), draw()) * noise.translation_sigma;
     let axis =
         Unit::try_new(Vector3::new(draw(), draw(), draw()), 1e-9).unwrap_or(Vector3::z_axis());
-    let angle = draw() * noise.rotation_sigma_deg.to_radians();
-    let turn = UnitQuaternion::from_axis_angle(&axis, angle);
-    Isometry3::from_parts(
-        Translation3::from(pose.translation.vector + shift),
-        turn * pose.rotation,
+    let turn = axis.into_inner() * (draw() * noise.rotation_sigma_deg.to_radians());
+    PoseUncertainty::apply(
+        pose,
+        &Vector6::new(shift.x, shift.y, shift.z, turn.x, turn.y, turn.z),
     )
 }
