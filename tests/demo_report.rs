@@ -45,6 +45,29 @@ fn chromium() -> Option<PathBuf> {
         .find(|p| p.exists())
 }
 
+/// Runs headless `browser` on `page` with `extra` flags; returns its stdout once it exits
+/// successfully.
+fn browse(browser: &Path, page: &str, extra: &[String]) -> Vec<u8> {
+    let run = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            "--virtual-time-budget=20000",
+        ])
+        .args(extra)
+        .arg(page)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    run.stdout
+}
+
 #[test]
 fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
     let dir = tempfile::tempdir().unwrap();
@@ -93,25 +116,7 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
         return;
     };
     let page = format!("file://{}", a.join("index.html").display());
-    let common = [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--hide-scrollbars",
-        "--virtual-time-budget=20000",
-    ];
-    let dom = Command::new(&browser)
-        .args(common)
-        .arg("--dump-dom")
-        .arg(&page)
-        .output()
-        .unwrap();
-    assert!(
-        dom.status.success(),
-        "{}",
-        String::from_utf8_lossy(&dom.stderr)
-    );
-    let dom = String::from_utf8(dom.stdout).unwrap();
+    let dom = String::from_utf8(browse(&browser, &page, &["--dump-dom".into()])).unwrap();
     let marker = "<pre id=\"image-check\" hidden=\"\">";
     let start = dom.find(marker).expect("the check element") + marker.len();
     let end = start + dom[start..].find("</pre>").unwrap();
@@ -141,17 +146,13 @@ fn the_demo_report_is_deterministic_and_every_image_loads_in_a_browser() {
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("out");
     std::fs::create_dir_all(&shots).unwrap();
     let screenshot = shots.join("demo-report.png");
-    let shot = Command::new(&browser)
-        .args(common)
-        .arg(format!("--screenshot={}", screenshot.display()))
-        .arg("--window-size=1500,3000")
-        .arg(&page)
-        .output()
-        .unwrap();
-    assert!(
-        shot.status.success(),
-        "{}",
-        String::from_utf8_lossy(&shot.stderr)
+    browse(
+        &browser,
+        &page,
+        &[
+            format!("--screenshot={}", screenshot.display()),
+            "--window-size=1500,3000".into(),
+        ],
     );
     let decoded = image::open(&screenshot).unwrap().to_rgb8();
     assert_eq!(decoded.dimensions(), (1500, 3000));

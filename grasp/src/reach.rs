@@ -6,15 +6,13 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 use robot_model::{
     swept_hand_motion, BasePose, CollisionModel, Environment, IkFailure, IkOptions, JointConfig,
-    RobotModel, SweepFailure, SweepOptions, WholeBodyIk,
+    RobotModel, SweepFailure, SweepOptions, WholeBodyIk, MOTOR_JOINT,
 };
 
 use crate::config::ReachConfig;
 use crate::error::{GraspError, Result};
 use crate::hand::HandModel;
 use crate::plan::{BodyPose, RejectReason, Stage};
-
-const MOTOR_JOINT: &str = "hand_motor_joint";
 
 /// The world as the body sees it (world frame).
 pub struct ReachEnvironment<'a> {

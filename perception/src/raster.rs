@@ -1,10 +1,12 @@
-//! PNG images into the flat row-major buffers of `RgbdFrame` and masks.
+//! PNG images into the flat row-major buffers of `RgbdFrame` and masks, and RGB images out
+//! to PNG files.
 
+use std::io::Cursor;
 use std::path::Path;
 
-use image::DynamicImage;
+use image::{DynamicImage, ImageFormat, RgbImage};
 
-use densegrasp_core::{DataError, Result};
+use densegrasp_core::{write_atomic, DataError, Result};
 
 /// A decoded single-channel image, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,6 +36,15 @@ pub fn read_rgb(path: &Path) -> Result<Gray<[u8; 3]>> {
         height,
         pixels,
     })
+}
+
+/// Writes `image` as a PNG file, atomically (through a temporary file beside it).
+pub fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
+    let mut bytes = Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, ImageFormat::Png)
+        .map_err(|e| DataError::format(path, "png", e.to_string()))?;
+    write_atomic(path, bytes.get_ref())
 }
 
 /// Flattens RGB pixels to the frame's byte layout.

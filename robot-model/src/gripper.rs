@@ -9,9 +9,8 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::description::LinkShapes;
 use crate::error::RobotModelError;
-use crate::model::{JointConfig, RobotModel, HAND_LINK};
+use crate::model::{JointConfig, RobotModel, HAND_LINK, MOTOR_JOINT};
 
-const MOTOR_JOINT: &str = "hand_motor_joint";
 const TIPS: [&str; 2] = ["hand_l_finger_tip_frame", "hand_r_finger_tip_frame"];
 
 /// The hand's shapes at one opening, grouped by the body that carries them (palm frame).

@@ -51,4 +51,4 @@ pub use description::{JointKind, PackageMap};
 pub use error::RobotModelError;
 pub use gripper::{Gripper, HandShapes};
 pub use ik::{BasePose, IkFailure, IkOptions, IkSolution, WholeBodyIk, WHOLE_BODY_JOINTS};
-pub use model::{JointConfig, RobotModel, CAMERA_LINK, HAND_LINK, HSRB_URDF};
+pub use model::{JointConfig, RobotModel, CAMERA_LINK, HAND_LINK, HSRB_URDF, MOTOR_JOINT};

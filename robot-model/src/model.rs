@@ -21,6 +21,8 @@ pub const HSRB_URDF: &str = include_str!("../urdf/hsrb.urdf");
 pub const CAMERA_LINK: &str = "head_rgbd_sensor_link";
 /// The hand frame; +z is the approach axis, the fingers close along y.
 pub const HAND_LINK: &str = "hand_palm_link";
+/// The hand's motor joint: it opens and closes the fingers (the finger joints mimic it).
+pub const MOTOR_JOINT: &str = "hand_motor_joint";
 
 /// Joint values by joint name; joints left out are at 0. Values given for mimic joints are
 /// ignored: they follow their leader.

@@ -4,14 +4,13 @@
 //! category holds one bar per series, in the series' colour, and its label below the axis; a
 //! missing value gets no bar. A legend above the plot names the series.
 
-use std::io::Cursor;
 use std::path::Path;
 
 use font8x8::legacy::BASIC_LEGACY;
-use image::{ImageFormat, Rgb, RgbImage};
+use image::{Rgb, RgbImage};
 
 use crate::metrics::evaluator::OcclusionBin;
-use densegrasp_core::write_atomic;
+use crate::raster::write_png;
 use densegrasp_core::{DataError, Result};
 
 /// Width of every chart, pixels.
@@ -205,13 +204,6 @@ pub fn write_occlusion_chart(path: &Path, series: &[Series]) -> Result<()> {
 /// Draws `chart` and writes it as PNG (atomically).
 pub fn write_bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
     write_png(path, &draw_bar_chart(chart)?)
-}
-
-fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
-    let mut bytes = Cursor::new(Vec::new());
-    img.write_to(&mut bytes, ImageFormat::Png)
-        .map_err(|e| DataError::format(path, "png", e.to_string()))?;
-    write_atomic(path, bytes.get_ref())
 }
 
 #[cfg(test)]

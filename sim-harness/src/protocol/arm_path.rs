@@ -7,6 +7,7 @@ use grasp::GraspPlan;
 use robot_model::{CollisionModel, Environment, JointConfig, RobotModel};
 
 use super::true_world::TrueWorld;
+use crate::views::interpolate;
 
 /// Where a motion met something.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,10 +60,7 @@ impl<'m> ArmPath<'m> {
         let steps = (largest / self.step).ceil().max(1.0) as usize;
         for k in 0..=steps {
             let s = k as f64 / steps as f64;
-            let mut q = from.clone();
-            for j in from.values.keys().chain(to.values.keys()) {
-                q.set(j, from.get(j) + s * (to.get(j) - from.get(j)));
-            }
+            let q = interpolate(from, to, s);
             let hit = |what, links| Some(Hit { what, links, at: s });
             match self.collision.check(&q, env) {
                 Ok(None) => {}

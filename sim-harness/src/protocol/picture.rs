@@ -5,7 +5,7 @@ use std::path::Path;
 
 use densegrasp_core::{CameraIntrinsics, DataError};
 use grasp::GraspPlan;
-use image::{ImageFormat, Rgb, RgbImage};
+use image::{Rgb, RgbImage};
 use nalgebra::{Isometry3, Point3};
 
 use crate::render::{Instance, RenderMesh, Renderer};
@@ -132,10 +132,6 @@ impl Picture {
 
     /// Writes the PNG through a temporary file.
     pub fn save(&self, path: &Path) -> Result<(), DataError> {
-        let mut bytes = std::io::Cursor::new(Vec::new());
-        self.image
-            .write_to(&mut bytes, ImageFormat::Png)
-            .map_err(|e| DataError::format(path, "png", e.to_string()))?;
-        densegrasp_core::write_atomic(path, bytes.get_ref())
+        perception::raster::write_png(path, &self.image)
     }
 }

@@ -4,11 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use std::collections::BTreeMap;
-
-use densegrasp_core::{CameraIntrinsics, DataError, Mesh, Table};
+use densegrasp_core::{CameraIntrinsics, DataError, Table};
 use image::RgbImage;
 use nalgebra::{Isometry3, Point3};
+use perception::raster::write_png;
 use robot_model::{RobotModel, RobotModelError, HAND_LINK};
 
 use super::error::ProtocolError;
@@ -67,23 +66,23 @@ pub struct Showing {
     pub record: bool,
 }
 
-/// Third-person stills (and animations) into `OUT/images`, and the 3D recording.
-pub struct ThirdPerson {
+/// Third-person stills (and animations) into `OUT/images`, and the 3D recording, of
+/// attempts on `'c`'s catalog.
+pub struct ThirdPerson<'c> {
     stage: Stage,
     robot: RobotModel,
     dir: PathBuf,
     showing: Showing,
-    models: BTreeMap<u32, (String, Mesh)>,
-    table: Table,
+    catalog: &'c Catalog,
     clips: Vec<Clip>,
 }
 
-impl ThirdPerson {
+impl<'c> ThirdPerson<'c> {
     /// Pictures of attempts on `table` with `catalog`'s objects into `out/images` (made
     /// when missing), as `showing` says; animations at [`ANIMATION_FPS`].
     pub fn new(
         out: &Path,
-        catalog: &Catalog,
+        catalog: &'c Catalog,
         table: Table,
         showing: Showing,
     ) -> Result<Self, ProtocolError> {
@@ -95,12 +94,7 @@ impl ThirdPerson {
             robot,
             dir,
             showing,
-            models: catalog
-                .objects
-                .iter()
-                .map(|m| (m.id, (m.name.clone(), m.mesh.clone())))
-                .collect(),
-            table,
+            catalog,
             clips: Vec::new(),
         })
     }
@@ -109,8 +103,13 @@ impl ThirdPerson {
     pub fn recording(&self) -> Vec<u8> {
         Recording {
             links: &self.stage.links(),
-            objects: &self.models,
-            table: &table_meshes(&self.table),
+            objects: &self
+                .catalog
+                .objects
+                .iter()
+                .map(|m| (m.id, (m.name.as_str(), &m.mesh)))
+                .collect(),
+            table: &table_meshes(self.stage.table()),
             clips: &self.clips,
         }
         .to_glb()
@@ -144,11 +143,6 @@ impl ThirdPerson {
             );
         }
         Ok(clip)
-    }
-
-    /// The stage the pictures are rendered on.
-    pub fn stage(&self) -> &Stage {
-        &self.stage
     }
 
     /// The story's picture at time `t` taken by `camera` at `pose`.
@@ -190,17 +184,12 @@ impl ThirdPerson {
     }
 
     fn save(&self, image: &RgbImage, file: &str) -> Result<String, ProtocolError> {
-        let path = self.dir.join(file);
-        let mut bytes = std::io::Cursor::new(Vec::new());
-        image
-            .write_to(&mut bytes, image::ImageFormat::Png)
-            .map_err(|e| DataError::format(&path, "png", e.to_string()))?;
-        densegrasp_core::write_atomic(&path, bytes.get_ref())?;
+        write_png(&self.dir.join(file), image)?;
         Ok(format!("images/{file}"))
     }
 }
 
-impl Showcase for ThirdPerson {
+impl Showcase for ThirdPerson<'_> {
     fn show(&mut self, attempt: &Shown) -> Result<Vec<View>, ProtocolError> {
         let story = attempt.story;
         if self.showing.record {

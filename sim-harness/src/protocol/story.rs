@@ -6,7 +6,9 @@
 
 use grasp::GraspPlan;
 use nalgebra::{Isometry3, Point3};
-use robot_model::{Gripper, JointConfig, JointKind, RobotModel, RobotModelError, HAND_LINK};
+use robot_model::{
+    Gripper, JointConfig, JointKind, RobotModel, RobotModelError, HAND_LINK, MOTOR_JOINT,
+};
 
 use super::picture::GraspSketch;
 use super::report::FailureReason;
@@ -14,7 +16,6 @@ use super::table::Executed;
 use crate::scene::Placement;
 use crate::views::{interpolate, Motion, Role, Track};
 
-const MOTOR_JOINT: &str = "hand_motor_joint";
 /// Joint speeds of the animated motion: radians and metres per second.
 const TURN_SPEED: f64 = 0.8;
 const SLIDE_SPEED: f64 = 0.15;
@@ -50,8 +51,6 @@ pub struct Story {
     pub colliding_from: f64,
     /// Polylines to draw (world): a slip, a dropped object's path.
     pub marks: Vec<Vec<Point3<f64>>>,
-    /// How far the target ended from where the hand would have held it, metres.
-    pub slip_m: Option<f64>,
     /// The planned grasp, when there was a plan.
     pub grasp: Option<GraspSketch>,
     /// The measured points of the head camera's frame (world), the scene the plan saw.
@@ -97,7 +96,6 @@ pub fn tell(
             colliding: Vec::new(),
             colliding_from: 0.0,
             marks: Vec::new(),
-            slip_m: None,
             grasp: None,
             cloud: attempt.cloud.clone(),
         });
@@ -106,9 +104,8 @@ pub fn tell(
     let verdict = &executed.verdict;
     let reason = verdict.failure.as_ref().map(|(r, _)| *r);
     let evidence = &verdict.evidence;
-    let (min_width, _) = gripper.opening_range();
     let open = plan.bodies[0].joints.get(MOTOR_JOINT);
-    let closed_width = evidence.closed_width.unwrap_or(min_width);
+    let closed_width = shown_width(gripper, evidence.closed_width);
     let closed_motor = gripper.motor_angle(closed_width)?;
     let with_motor = |q: &JointConfig, m: f64| q.clone().with(MOTOR_JOINT, m);
     let observe = with_motor(attempt.observe, open);
@@ -212,7 +209,9 @@ pub fn tell(
         .iter()
         .find(|p| p.obj_id == attempt.target)
         .map_or(Isometry3::identity(), |p| p.world_from_object);
-    let held_at = |t: f64, from: f64| palm(t) * palm(from).inverse() * target_start;
+    // From the close on, the target keeps the pose in the palm it had at the close.
+    let held = held.map(|(from, release)| (from, release, palm(from).inverse() * target_start));
+    let held_at = |t: f64, in_palm: &Isometry3<f64>| palm(t) * in_palm;
     let physics_end = |i: usize| executed.poses_after.as_ref().map(|p| p[i]);
     let mut marks = Vec::new();
     let mut slip_m = None;
@@ -227,7 +226,7 @@ pub fn tell(
                 vec![(end, finish)]
             };
         }
-        let Some((from, release)) = held else {
+        let Some((from, release, in_palm)) = held else {
             return if finish == start {
                 vec![]
             } else {
@@ -238,14 +237,14 @@ pub fn tell(
         let steps = ((release - from) * RIDE_RATE).ceil() as usize;
         keys.extend((1..=steps).map(|k| {
             let t = from + (release - from) * k as f64 / steps as f64;
-            (t, held_at(t, from))
+            (t, held_at(t, &in_palm))
         }));
         let let_go = matches!(
             reason,
             Some(FailureReason::SlippedOnLift | FailureReason::DroppedInShake)
         );
         if let_go {
-            let would_be = held_at(end, from);
+            let would_be = held_at(end, &in_palm);
             let dropped_from = keys.last().map_or(start, |k| k.1);
             keys.push(((release + FALL_TIME).min(end), finish));
             let path = if reason == Some(FailureReason::SlippedOnLift) {
@@ -292,10 +291,16 @@ pub fn tell(
         colliding: evidence.colliding_links.clone(),
         colliding_from,
         marks,
-        slip_m,
         grasp: Some(GraspSketch::of(plan)),
         cloud: attempt.cloud.clone(),
     })
+}
+
+/// The closed width drawn: the judge's measurement (the physics judge's may lie a little
+/// outside the hand's range), else the hand fully closed; within the opening range.
+fn shown_width(gripper: &Gripper, measured: Option<f64>) -> f64 {
+    let (min_width, max_width) = gripper.opening_range();
+    measured.unwrap_or(min_width).clamp(min_width, max_width)
 }
 
 /// Every object's track: at its start pose from time 0, then the keyframes `later` gives
@@ -368,5 +373,28 @@ fn links_in_words(links: &[String]) -> String {
         [] => "the robot".into(),
         [one] => one.clone(),
         many => format!("{} and {} more links", many[0], many.len() - 1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_measured_width_outside_the_opening_range_still_gives_a_motor_angle() {
+        let gripper = Gripper::hsrb();
+        let (min, max) = gripper.opening_range();
+        for measured in [
+            Some(min - 1e-3),
+            Some(max + 1e-3),
+            None,
+            Some(0.5 * (min + max)),
+        ] {
+            let width = shown_width(&gripper, measured);
+            assert!((min..=max).contains(&width), "{width} from {measured:?}");
+            assert!(gripper.motor_angle(width).is_ok(), "{width}");
+        }
+        assert_eq!(shown_width(&gripper, None), min);
+        assert_eq!(shown_width(&gripper, Some(max + 1e-3)), max);
     }
 }

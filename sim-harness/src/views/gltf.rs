@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Point3};
 use serde_json::{json, Value};
 
 use super::robot::LinkMesh;
-use super::stage::{Role, MARK_COLOUR, OTHER_COLOUR, ROBOT_COLOUR, TARGET_COLOUR};
+use super::stage::{Role, MARK_COLOUR, OTHER_COLOUR, ROBOT_COLOUR, TABLE_COLOUR, TARGET_COLOUR};
 
 const FLOAT: u32 = 5126;
 const UNSIGNED_INT: u32 = 5125;
@@ -22,7 +22,6 @@ const LINES: u32 = 1;
 const LINE_STRIP: u32 = 3;
 const TRIANGLES: u32 = 4;
 const CLOUD_COLOUR: [u8; 3] = [90, 90, 90];
-const TABLE_COLOUR: [u8; 3] = [205, 180, 145];
 
 /// One attempt's part of the recording, on its own clock from 0.
 #[derive(Clone, Debug, Default)]
@@ -49,7 +48,7 @@ pub struct Recording<'a> {
     /// The robot's links.
     pub links: &'a [LinkMesh],
     /// The objects' meshes by catalog id, with their names.
-    pub objects: &'a BTreeMap<u32, (String, Mesh)>,
+    pub objects: &'a BTreeMap<u32, (&'a str, &'a Mesh)>,
     /// The table's meshes (world frame).
     pub table: &'a [Mesh],
     /// The attempts.
@@ -449,11 +448,8 @@ mod tests {
         let robot = RobotModel::hsrb();
         let links = crate::views::link_meshes(&robot, ROBOT_COLOUR).unwrap();
         let cube = Mesh::cuboid(Point3::origin(), Vector3::new(0.05, 0.05, 0.1), [1, 1, 1]);
-        let objects: BTreeMap<u32, (String, Mesh)> = [
-            (1, ("box".to_string(), cube.clone())),
-            (2, ("other".into(), cube)),
-        ]
-        .into();
+        let objects: BTreeMap<u32, (&str, &Mesh)> =
+            [(1, ("box", &cube)), (2, ("other", &cube))].into();
         let clip = |n: usize, target: u32| {
             let times: Vec<f64> = (0..n).map(|k| k as f64 / 10.0).collect();
             let q = |t: f64| robot_model::JointConfig::new().with("arm_lift_joint", 0.1 * t);

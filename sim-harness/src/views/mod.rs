@@ -15,7 +15,6 @@ pub use gltf::{Clip, Recording};
 pub use motion::{interpolate, Motion, Track};
 pub use robot::{link_meshes, LinkMesh};
 pub use stage::{
-    colour_class, image_of, is_robot_colour, table_meshes, Posed, Role, Shot, Stage,
-    COLLIDING_COLOUR, MARK_COLOUR, MOTION_CAMERA, OTHER_COLOUR, ROBOT_COLOUR, TARGET_COLOUR,
-    VIEW_CAMERA,
+    image_of, table_meshes, Posed, Role, Shot, Stage, COLLIDING_COLOUR, MARK_COLOUR, MOTION_CAMERA,
+    OTHER_COLOUR, ROBOT_COLOUR, TARGET_COLOUR, VIEW_CAMERA,
 };

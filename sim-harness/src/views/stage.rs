@@ -23,7 +23,8 @@ pub const TARGET_COLOUR: [u8; 3] = [250, 150, 20];
 pub const OTHER_COLOUR: [u8; 3] = [110, 185, 110];
 /// Marks drawn into the scene: a dropped object's path, a slip.
 pub const MARK_COLOUR: [u8; 3] = [205, 40, 205];
-const TABLE_COLOUR: [u8; 3] = [205, 180, 145];
+/// The table (its top and legs).
+pub(super) const TABLE_COLOUR: [u8; 3] = [205, 180, 145];
 const FLOOR_COLOUR: [u8; 3] = [120, 120, 126];
 const BACKGROUND: [u8; 3] = [236, 239, 244];
 
@@ -38,7 +39,8 @@ pub const VIEW_CAMERA: CameraIntrinsics = CameraIntrinsics {
 };
 
 /// The same view at 320 × 240 for the animations (two thirds of the stills' side: the
-/// frames of a clearing stay within a few megabytes).
+/// frames of a clearing stay within a few megabytes): `VIEW_CAMERA.scaled(2.0 / 3.0)` but for
+/// the last bit of the focal lengths, spelled out to stay a constant.
 pub const MOTION_CAMERA: CameraIntrinsics = CameraIntrinsics {
     width: 320,
     height: 240,
@@ -54,6 +56,8 @@ const VIEW_FROM: [f64; 3] = [0.7, 1.0, 0.75];
 const MARK_WIDTH: f64 = 0.008;
 /// Side of the square floor drawn around the robot, metres.
 const FLOOR_SIDE: f64 = 8.0;
+/// The renderer's near plane, metres.
+const NEAR: f64 = 0.05;
 
 /// Which colour an object is drawn in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,7 +94,6 @@ pub struct Shot<'a> {
 
 /// The meshes of the scene, prepared once.
 pub struct Stage {
-    near: f64,
     links: Vec<(LinkMesh, RenderMesh, RenderMesh)>,
     objects: BTreeMap<u32, (RenderMesh, RenderMesh)>,
     fixtures: Vec<RenderMesh>,
@@ -129,7 +132,6 @@ impl Stage {
             .map(|m| RenderMesh::new(m, "stage.fixtures"))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
-            near: 0.05,
             links,
             objects,
             fixtures,
@@ -154,6 +156,11 @@ impl Stage {
             }
         }
         frame_points(&VIEW_CAMERA, &Vector3::from(VIEW_FROM), &points)
+    }
+
+    /// The table on the stage.
+    pub fn table(&self) -> &Table {
+        &self.table
     }
 
     /// The robot's link meshes.
@@ -216,7 +223,7 @@ impl Stage {
             })
             .collect();
         let sun = camera_from_world.rotation * Vector3::new(0.4, -0.3, 1.0);
-        Renderer::new(camera, self.near)?.render(
+        Renderer::new(camera, NEAR)?.render(
             &instances,
             &Lighting::single(sun, 0.45, 0.6),
             BACKGROUND,
@@ -228,24 +235,6 @@ impl Stage {
 pub fn image_of(frame: RenderOutput) -> Result<RgbImage, DataError> {
     RgbImage::from_raw(frame.width, frame.height, frame.rgb)
         .ok_or_else(|| DataError::invalid("stage.image", "size does not match the camera"))
-}
-
-/// Colour classes of a view's pixels, for checks of what a picture shows.
-pub fn colour_class(rgb: [u8; 3]) -> Option<Role> {
-    let [r, g, b] = rgb.map(i32::from);
-    if r > g + 40 && g > b + 40 {
-        Some(Role::Target)
-    } else if g > r + 30 && g > b + 30 {
-        Some(Role::Other)
-    } else {
-        None
-    }
-}
-
-/// Whether a pixel has the robot's colour (lit or in shade).
-pub fn is_robot_colour(rgb: [u8; 3]) -> bool {
-    let [r, g, b] = rgb.map(i32::from);
-    b > r + 60 && b > g + 40
 }
 
 fn recoloured(mesh: &RenderMesh, colour: [u8; 3]) -> RenderMesh {
@@ -338,6 +327,54 @@ mod tests {
     use nalgebra::Vector2;
     use robot_model::{Gripper, JointConfig};
 
+    /// Whether a pixel has the robot's colour (lit or in shade).
+    fn is_robot_colour(rgb: [u8; 3]) -> bool {
+        let [r, g, b] = rgb.map(i32::from);
+        b > r + 60 && b > g + 40
+    }
+
+    /// The robot alone at `link_poses`, in the stills' camera at `camera`.
+    fn robot_only(
+        stage: &Stage,
+        link_poses: &[Isometry3<f64>],
+        colliding: &[String],
+        camera: &Isometry3<f64>,
+    ) -> RenderOutput {
+        let shot = Shot {
+            link_poses,
+            objects: &[],
+            colliding,
+            marks: &[],
+        };
+        stage.render(&shot, VIEW_CAMERA, camera).unwrap()
+    }
+
+    /// The pixels (indices) of an instance.
+    fn pixels_of(frame: &RenderOutput, id: u16) -> impl Iterator<Item = usize> + '_ {
+        frame
+            .visible_mask(id)
+            .into_iter()
+            .enumerate()
+            .filter_map(|(k, on)| on.then_some(k))
+    }
+
+    #[test]
+    fn the_animations_camera_is_the_stills_camera_at_two_thirds() {
+        let scaled = VIEW_CAMERA.scaled(2.0 / 3.0);
+        assert_eq!(
+            (MOTION_CAMERA.width, MOTION_CAMERA.height),
+            (scaled.width, scaled.height)
+        );
+        for (a, b) in [
+            (MOTION_CAMERA.fx, scaled.fx),
+            (MOTION_CAMERA.fy, scaled.fy),
+            (MOTION_CAMERA.cx, scaled.cx),
+            (MOTION_CAMERA.cy, scaled.cy),
+        ] {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
+
     fn table() -> Table {
         Table {
             top: Isometry3::translation(0.75, 0.0, 0.72),
@@ -368,18 +405,7 @@ mod tests {
         let stage = Stage::new(&robot, &[], table()).unwrap();
         let poses = reaching(&robot, 0.5);
         let camera = stage.frame(&[&poses]);
-        let frame = stage
-            .render(
-                &Shot {
-                    link_poses: &poses,
-                    objects: &[],
-                    colliding: &[],
-                    marks: &[],
-                },
-                VIEW_CAMERA,
-                &camera,
-            )
-            .unwrap();
+        let frame = robot_only(&stage, &poses, &[], &camera);
         let description = robot.description();
         let palm = description.link_index("hand_palm_link").unwrap();
         let (_, local) = &description.links[palm].shapes[0];
@@ -406,27 +432,12 @@ mod tests {
         let poses = reaching(&robot, 0.5);
         let camera = stage.frame(&[&poses]);
         let colliding = vec!["arm_flex_link".to_string()];
-        let frame = stage
-            .render(
-                &Shot {
-                    link_poses: &poses,
-                    objects: &[],
-                    colliding: &colliding,
-                    marks: &[],
-                },
-                VIEW_CAMERA,
-                &camera,
-            )
-            .unwrap();
+        let frame = robot_only(&stage, &poses, &colliding, &camera);
         let flex = stage.link_instance("arm_flex_link").unwrap();
         let palm = stage.link_instance("hand_palm_link").unwrap();
         let colours = |id: u16| {
-            frame
-                .instance
-                .iter()
-                .enumerate()
-                .filter(|(_, &i)| i == id)
-                .map(|(k, _)| [0, 1, 2].map(|c| frame.rgb[3 * k + c]))
+            pixels_of(&frame, id)
+                .map(|k| [0, 1, 2].map(|c| frame.rgb[3 * k + c]))
                 .collect::<Vec<_>>()
         };
         let red = |[r, g, b]: [u8; 3]| i32::from(r) > i32::from(g) + 60 && g.abs_diff(b) < 30;
@@ -452,29 +463,13 @@ mod tests {
         let mut camera = frame_points(&VIEW_CAMERA, &from, &hand);
         camera.translation.vector -= camera.rotation * Vector3::z() * 0.45;
         let finger_gap = |poses: &[Isometry3<f64>]| {
-            let frame = stage
-                .render(
-                    &Shot {
-                        link_poses: poses,
-                        objects: &[],
-                        colliding: &[],
-                        marks: &[],
-                    },
-                    VIEW_CAMERA,
-                    &camera,
-                )
-                .unwrap();
+            let frame = robot_only(&stage, poses, &[], &camera);
             let centroid = |link: &str| {
                 let id = stage.link_instance(link).unwrap();
-                let (sum, n) = frame
-                    .instance
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, &i)| i == id)
-                    .fold((Vector2::zeros(), 0.0), |(s, n), (k, _)| {
-                        let (u, v) = (k as u32 % frame.width, k as u32 / frame.width);
-                        (s + Vector2::new(f64::from(u), f64::from(v)), n + 1.0)
-                    });
+                let (sum, n) = pixels_of(&frame, id).fold((Vector2::zeros(), 0.0), |(s, n), k| {
+                    let (u, v) = (k as u32 % frame.width, k as u32 / frame.width);
+                    (s + Vector2::new(f64::from(u), f64::from(v)), n + 1.0)
+                });
                 assert!(n > 20.0, "{link} barely visible");
                 sum / n
             };
