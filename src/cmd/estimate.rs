@@ -146,9 +146,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&args)?.as_bytes(),
     )?;
     let overlay = draw_overlay(&frame, &estimate.detections, &estimator);
-    let mut png = std::io::Cursor::new(Vec::new());
-    overlay.write_to(&mut png, image::ImageFormat::Png)?;
-    write_atomic(out.path().join("overlay.png"), png.get_ref())?;
+    perception::raster::write_png(&out.path().join("overlay.png"), &overlay)?;
     out.commit()?;
     println!("{}", serde_json::to_string_pretty(&poses)?);
     Ok(())

@@ -72,6 +72,7 @@ impl<'m> ArmPath<'m> {
                         .unwrap_or_default();
                     let mut links: Vec<String> =
                         report.contacts.iter().map(|c| c.link.clone()).collect();
+                    links.sort_unstable();
                     links.dedup();
                     return hit(what, links);
                 }

@@ -70,23 +70,25 @@ pub fn run_protocol(
                 executed,
                 cloud,
             } = attempt_on(&table, &attempt, &target, &mut poses, images.as_deref())?;
-            let story = tell(
-                &robot,
-                &gripper,
-                &Attempted {
-                    objects: table.remaining(),
-                    target: target.obj_id,
-                    observe: &observe,
-                    plan: executed.as_ref().map(|e| &e.1),
-                    executed: executed.as_ref().map(|e| &e.0),
-                    cloud,
-                },
-            )?;
-            record.views = showcase.show(&Shown {
-                name: &attempt.stem(&record.object),
-                failed: !record.success,
-                story: &story,
-            })?;
+            if showcase.wants(!record.success) {
+                let story = tell(
+                    &robot,
+                    &gripper,
+                    &Attempted {
+                        objects: table.remaining(),
+                        target: target.obj_id,
+                        observe: &observe,
+                        plan: executed.as_ref().map(|e| &e.1),
+                        executed: executed.as_ref().map(|e| &e.0),
+                        cloud,
+                    },
+                )?;
+                record.views = showcase.show(&Shown {
+                    name: &attempt.stem(&record.object),
+                    failed: !record.success,
+                    story: &story,
+                })?;
+            }
             progress.inc(1);
             records.push(record);
             if let Some((executed, _)) = &executed {

@@ -37,12 +37,20 @@ pub struct Shown<'a> {
 pub trait Showcase {
     /// Shows one attempt; returns the pictures written (relative to the run's folder).
     fn show(&mut self, attempt: &Shown) -> Result<Vec<View>, ProtocolError>;
+
+    /// Whether [`Self::show`] uses an attempt that `failed` (or not): the story is told only
+    /// for those.
+    fn wants(&self, failed: bool) -> bool;
 }
 
 /// Shows nothing.
 impl Showcase for () {
     fn show(&mut self, _: &Shown) -> Result<Vec<View>, ProtocolError> {
         Ok(Vec::new())
+    }
+
+    fn wants(&self, _: bool) -> bool {
+        false
     }
 }
 
@@ -190,6 +198,10 @@ impl<'c> ThirdPerson<'c> {
 }
 
 impl Showcase for ThirdPerson<'_> {
+    fn wants(&self, failed: bool) -> bool {
+        self.showing.record || self.showing.which == Which::All || failed
+    }
+
     fn show(&mut self, attempt: &Shown) -> Result<Vec<View>, ProtocolError> {
         let story = attempt.story;
         if self.showing.record {
