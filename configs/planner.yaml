@@ -43,6 +43,11 @@ checks:
   cloud_table_margin: 0.005
   edge_probe_offsets: [0.002, 0.004, 0.008, 0.012, 0.016]
   edge_normal_tolerance: 0.35
+  # The pads close as the hand's boxes do (shape casts along the closing axis). Each pad's
+  # touching rows must centre this far from its end (a rim contact lets the object roll out)…
+  min_pad_margin: 0.003
+  # … and each contact normal lean from the closing axis less than atan(μ) by this (degrees).
+  friction_cone_margin_deg: 8.0
   max_plans: 1
   max_verified: 24
   # Scene checks run lazily, best score bound first, this many candidates at a time.
@@ -63,6 +68,8 @@ score:
   collision_margin: 1.0
   collision_margin_cap: 0.03
   force_margin: 0.5
+  pad_margin: 2.0
+  pad_margin_cap: 0.015
 # Robust quality (docs/robust-grasping.md): the best hand-checked candidates scored by the
 # share of pose samples, drawn from the target's covariance, on which they still hold
 # (approach clear of the moved target, both contacts, the weight within the friction cones).

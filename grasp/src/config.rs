@@ -139,6 +139,13 @@ pub struct CheckConfig {
     /// A probe whose surface normal turns further than this from the contact's is off the
     /// face, radians.
     pub edge_normal_tolerance: f64,
+    /// Each pad's touching rows must centre at least this far from the pad's end, metres: a
+    /// pad touching with its rim lets the object roll out past it on the lift.
+    pub min_pad_margin: f64,
+    /// Each contact normal must lean from the closing axis less than the friction cone's
+    /// half-angle (atan μ) by this much, degrees: the margin for pose error and for a μ lower
+    /// than assumed.
+    pub friction_cone_margin_deg: f64,
     /// Stop after this many verified plans per object.
     pub max_plans: usize,
     /// Candidates that pass the hand-only checks are verified by force closure and
@@ -186,6 +193,10 @@ pub struct ScoreConfig {
     pub collision_margin_cap: f64,
     /// 1 − required grip force / the hand's limit.
     pub force_margin: f64,
+    /// The pads' margin (see `CheckConfig::min_pad_margin`) relative to `pad_margin_cap`.
+    pub pad_margin: f64,
+    /// Pad margin at which the pad-margin term reaches 1, metres.
+    pub pad_margin_cap: f64,
 }
 
 impl Default for CandidateConfig {
@@ -240,6 +251,8 @@ impl Default for CheckConfig {
             cloud_table_margin: 0.005,
             edge_probe_offsets: vec![0.002, 0.004, 0.008, 0.012, 0.016],
             edge_normal_tolerance: 0.35,
+            min_pad_margin: 0.003,
+            friction_cone_margin_deg: 8.0,
             max_plans: 1,
             max_verified: 24,
             scene_check_batch: 8,
@@ -289,6 +302,8 @@ impl Default for ScoreConfig {
             collision_margin: 1.0,
             collision_margin_cap: 0.03,
             force_margin: 0.5,
+            pad_margin: 2.0,
+            pad_margin_cap: 0.015,
         }
     }
 }
@@ -349,6 +364,11 @@ impl Validate for PlannerConfig {
             ));
         }
         positive("checks.edge_normal_tolerance", k.edge_normal_tolerance)?;
+        non_negative("checks.min_pad_margin", k.min_pad_margin)?;
+        non_negative(
+            "checks.friction_cone_margin_deg",
+            k.friction_cone_margin_deg,
+        )?;
         positive("checks.max_plans", k.max_plans as f64)?;
         positive("checks.max_verified", k.max_verified as f64)?;
         positive("checks.scene_check_batch", k.scene_check_batch as f64)?;
@@ -370,10 +390,12 @@ impl Validate for PlannerConfig {
             ("score.edge_margin", s.edge_margin),
             ("score.collision_margin", s.collision_margin),
             ("score.force_margin", s.force_margin),
+            ("score.pad_margin", s.pad_margin),
         ] {
             non_negative(field, w)?;
         }
         positive("score.edge_margin_cap", s.edge_margin_cap)?;
+        positive("score.pad_margin_cap", s.pad_margin_cap)?;
         let r = &self.robust;
         positive("robust.samples", r.samples as f64)?;
         positive("robust.pool", r.pool as f64)?;

@@ -15,8 +15,10 @@ const OPENING_STEP: f64 = 0.001;
 struct HandSample {
     opening: f64,
     parts: Vec<HandPart>,
-    /// How far the fingertips reach along the approach beyond the palm origin.
-    tip_depth: f64,
+    /// Each finger's pad shapes (palm frame), the first finger's at −closing.
+    pads: [Vec<HandPart>; 2],
+    /// How far the pads' middle reaches along the approach beyond the palm origin.
+    pad_depth: f64,
 }
 
 /// robot-model's [`Gripper`] sampled every 1 mm of opening: the hand's shapes placed for
@@ -49,7 +51,8 @@ impl<'g> HandModel<'g> {
                 Ok(HandSample {
                     opening,
                     parts: gripper.shapes(opening).map_err(bad)?,
-                    tip_depth: gripper.fingertip_depth(opening).map_err(bad)?,
+                    pads: gripper.hand_shapes(opening).map_err(bad)?.pads,
+                    pad_depth: gripper.pad_depth(opening).map_err(bad)?,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -87,15 +90,18 @@ impl<'g> HandModel<'g> {
 
     /// Palm and finger shapes placed with the palm at `palm` (world), fingers `opening` apart.
     pub fn place(&self, opening: f64, palm: &Isometry3<f64>) -> Vec<HandPart> {
-        self.sample(opening)
-            .parts
-            .iter()
-            .map(|(shape, pose)| (shape.clone(), palm * pose))
-            .collect()
+        placed(&self.sample(opening).parts, palm)
     }
 
-    /// The palm pose in the grasp frame (x = closing, z = approach, origin between the pads)
-    /// when the fingertips close to `width` at that origin.
+    /// Each finger's pad shapes placed with the palm at `palm` (world), fingers `opening`
+    /// apart; the first finger's (at −closing) first.
+    pub fn place_pads(&self, opening: f64, palm: &Isometry3<f64>) -> [Vec<HandPart>; 2] {
+        let pads = &self.sample(opening).pads;
+        [placed(&pads[0], palm), placed(&pads[1], palm)]
+    }
+
+    /// The palm pose in the grasp frame (x = closing, z = approach, origin between the pads'
+    /// middles) when the fingers close to `width` at that origin.
     pub fn palm_in_grasp_frame(&self, width: f64) -> Isometry3<f64> {
         let c = Gripper::closing_axis();
         let a = Gripper::approach_axis();
@@ -103,14 +109,14 @@ impl<'g> HandModel<'g> {
         let rows = Matrix3::from_rows(&[c.transpose(), a.cross(&c).transpose(), a.transpose()]);
         let rotation =
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rows));
-        let pad_centre: Vector3<f64> = a * self.sample(width).tip_depth;
+        let pad_centre: Vector3<f64> = a * self.sample(width).pad_depth;
         Isometry3::from_parts((-(rotation * pad_centre)).into(), rotation)
     }
 
     /// Largest distance from the pad midpoint to any hand part at the widest opening.
     pub fn radius(&self) -> f64 {
         let widest = &self.samples[self.samples.len() - 1];
-        let centre = Gripper::approach_axis() * widest.tip_depth;
+        let centre = Gripper::approach_axis() * widest.pad_depth;
         widest
             .parts
             .iter()
@@ -121,13 +127,21 @@ impl<'g> HandModel<'g> {
     }
 }
 
+/// `parts` (palm frame) moved with the palm to `palm`.
+fn placed(parts: &[HandPart], palm: &Isometry3<f64>) -> Vec<HandPart> {
+    parts
+        .iter()
+        .map(|(shape, pose)| (shape.clone(), palm * pose))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::Point3;
 
     #[test]
-    fn palm_placement_puts_the_fingertips_at_the_grasp_centre() {
+    fn palm_placement_puts_the_pads_middle_at_the_grasp_centre() {
         let gripper = Gripper::hsrb();
         let hand = HandModel::new(&gripper).unwrap();
         let (lo, hi) = hand.opening_range();
@@ -137,12 +151,17 @@ mod tests {
         );
         let width = 0.06;
         let t = hand.palm_in_grasp_frame(width);
-        // Palm closing axis → grasp x, approach → grasp z, fingertips' depth → origin.
+        // Palm closing axis → grasp x, approach → grasp z, pads' middle → origin.
         assert!((t * Gripper::closing_axis() - Vector3::x()).norm() < 1e-12);
         assert!((t * Gripper::approach_axis() - Vector3::z()).norm() < 1e-12);
-        let depth = gripper
+        let depth = gripper.pad_depth(hand.sampled_opening(width)).unwrap();
+        let tip = gripper
             .fingertip_depth(hand.sampled_opening(width))
             .unwrap();
+        assert!(
+            (0.015..0.035).contains(&(tip - depth)),
+            "HSR pads are 43 mm long, their middle about 25 mm short of the tips: {depth} {tip}"
+        );
         assert!(
             (t * Point3::from(Gripper::approach_axis() * depth))
                 .coords

@@ -38,8 +38,24 @@ pub enum RejectReason {
         /// The obstacle met first.
         with: ObstacleKind,
     },
-    /// A finger's ray along the closing axis finds no surface of the object.
+    /// A finger's pads, closing along the closing axis, find no surface of the object.
     NoContact,
+    /// A pad touches with its rim only: the middle of its touching rows lies closer to the
+    /// pad's end than the configured minimum.
+    PadRim {
+        /// The smaller pad margin of the two fingers, metres.
+        pad_margin: f64,
+        /// `checks.min_pad_margin`, metres.
+        min: f64,
+    },
+    /// A contact normal leans further from the closing axis than the friction cone less the
+    /// configured margin allows: the squeeze would push the object along the pads.
+    OutsideFrictionCone {
+        /// The worst lean, degrees.
+        lean_deg: f64,
+        /// atan(μ) less `checks.friction_cone_margin_deg`, degrees.
+        limit_deg: f64,
+    },
     /// The contacts close narrower than the hand can.
     BelowMinOpening {
         /// Distance between the contacts along the closing axis, metres.
@@ -82,6 +98,8 @@ impl RejectReason {
             Self::TooWide { .. } => "too wide for the gripper",
             Self::HandCollision { .. } => "hand collision",
             Self::NoContact => "no contact",
+            Self::PadRim { .. } => "pad rim contact",
+            Self::OutsideFrictionCone { .. } => "outside the friction cone",
             Self::BelowMinOpening { .. } => "below the minimum opening",
             Self::NoForceClosure => "no force closure",
             Self::ForceLimit { .. } => "grip force limit",
@@ -114,6 +132,8 @@ pub struct ScoreTerms {
     pub collision_margin: f64,
     /// 1 − the required grip force (safety factor applied) / the hand's limit.
     pub force_margin: f64,
+    /// The pads' margin over `ScoreConfig::pad_margin_cap`, at most 1.
+    pub pad_margin: f64,
     /// The share of the target's pose samples on which the grasp holds (1 for an exact pose
     /// or with robust scoring off), weighted by `RobustConfig::weight`.
     pub robustness: f64,

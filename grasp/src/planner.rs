@@ -554,11 +554,26 @@ impl<'m> GraspPlanner<'m> {
             ctx.model.trimesh(),
             &ctx.pose,
             c,
+            &self.hand.place_pads(opening, &palm),
             opening,
             &checks.edge_probe_offsets,
             checks.edge_normal_tolerance,
         )
         .ok_or(RejectReason::NoContact)?;
+        if pair.pad_margin < checks.min_pad_margin {
+            return Err(RejectReason::PadRim {
+                pad_margin: pair.pad_margin,
+                min: checks.min_pad_margin,
+            });
+        }
+        let lean_deg = pair.antipodality.clamp(-1.0, 1.0).acos().to_degrees();
+        let limit_deg = checks.friction_mu.atan().to_degrees() - checks.friction_cone_margin_deg;
+        if lean_deg > limit_deg {
+            return Err(RejectReason::OutsideFrictionCone {
+                lean_deg,
+                limit_deg,
+            });
+        }
         if pair.width < min_opening {
             return Err(RejectReason::BelowMinOpening {
                 width: pair.width,
@@ -712,6 +727,7 @@ impl<'m> GraspPlanner<'m> {
         let robust_weight = self.config.robust.weight;
         let antipodality = pair.antipodality.clamp(0.0, 1.0);
         let edge_margin = (pair.edge_margin / w.edge_margin_cap).min(1.0);
+        let pad_margin = (pair.pad_margin / w.pad_margin_cap).min(1.0);
         let collision_margin = (clearance / w.collision_margin_cap).clamp(0.0, 1.0);
         let force_margin = force_margin.clamp(0.0, 1.0);
         ScoreTerms {
@@ -719,9 +735,11 @@ impl<'m> GraspPlanner<'m> {
             edge_margin,
             collision_margin,
             force_margin,
+            pad_margin,
             robustness,
             total: w.antipodality * antipodality
                 + w.edge_margin * edge_margin
+                + w.pad_margin * pad_margin
                 + w.collision_margin * collision_margin
                 + w.force_margin * force_margin
                 + robust_weight * robustness,

@@ -14,7 +14,7 @@ use crate::contacts::find_contacts;
 use crate::hand::HandModel;
 use crate::loads::{required_grip_force, HeldBody, Load};
 use crate::model::PreparedModel;
-use crate::obstacles::SceneObstacles;
+use crate::obstacles::{HandPart, SceneObstacles};
 use crate::support::settle_on_table;
 
 /// The target's possible true poses: `config.samples` draws from `uncertainty` around
@@ -83,9 +83,10 @@ impl SampleCheck<'_> {
         let pre_grasp =
             Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
         let open_hand = self.hand.place(opening, &pre_grasp);
+        let pads = self.hand.place_pads(opening, palm);
         let held = samples
             .iter()
-            .filter(|pose| self.holds(pose, candidate, &open_hand, &approach, opening))
+            .filter(|pose| self.holds(pose, candidate, &open_hand, &pads, &approach, opening))
             .count();
         held as f64 / samples.len() as f64
     }
@@ -94,7 +95,8 @@ impl SampleCheck<'_> {
         &self,
         pose: &Isometry3<f64>,
         candidate: &Candidate,
-        open_hand: &[crate::obstacles::HandPart],
+        open_hand: &[HandPart],
+        pads: &[Vec<HandPart>; 2],
         approach: &Vector3<f64>,
         opening: f64,
     ) -> bool {
@@ -106,6 +108,7 @@ impl SampleCheck<'_> {
             self.model.trimesh(),
             pose,
             candidate,
+            pads,
             opening,
             &checks.edge_probe_offsets,
             checks.edge_normal_tolerance,

@@ -201,6 +201,30 @@ impl Gripper {
             .fold(f64::INFINITY, f64::min))
     }
 
+    /// How far along the approach axis the middle of the pads reaches beyond the palm origin
+    /// (m): the mean over both pads of their shapes' bounding-box centres. A grasp centred
+    /// here puts the object in the middle of the pads; the fingertip frames sit at the pads'
+    /// far end (the HSR's, 4 mm beyond the pad box), where only an edge would touch. A hand
+    /// whose pad links have no shapes has its fingertip frames as pads.
+    pub fn pad_depth(&self, opening: f64) -> Result<f64, RobotModelError> {
+        let pads = self.hand_shapes(opening)?.pads;
+        let centres: Vec<f64> = pads
+            .iter()
+            .flatten()
+            .map(|(shape, pose)| {
+                shape
+                    .compute_aabb(pose)
+                    .center()
+                    .coords
+                    .dot(&Self::approach_axis())
+            })
+            .collect();
+        if centres.is_empty() {
+            return self.fingertip_depth(opening);
+        }
+        Ok(centres.iter().sum::<f64>() / centres.len() as f64)
+    }
+
     /// Palm and finger shapes with their poses in the palm frame, for a fingertip distance.
     pub fn shapes(&self, opening: f64) -> Result<LinkShapes, RobotModelError> {
         let poses = self.hand_poses(self.motor_angle(opening)?);

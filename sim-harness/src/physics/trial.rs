@@ -98,7 +98,7 @@ impl GraspTrial<'_> {
             judge.max_grip_force,
             config.finger_speed,
         )?;
-        let pad_depth = gripper.fingertip_depth(self.path.opening)?;
+        let pad_depth = gripper.pad_depth(self.path.opening)?;
         let mut sim = Sim {
             world,
             hand,

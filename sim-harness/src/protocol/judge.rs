@@ -258,7 +258,8 @@ impl<'m> Judge<'m> {
         }
         let body = &world.objects[target];
         let candidate = executed_candidate(self.hand, &grasp, plan.candidate);
-        let pair = self.close_fingers(body, &candidate, plan.opening)?;
+        let pads = self.hand.place_pads(plan.opening, &grasp);
+        let pair = self.close_fingers(body, &candidate, &pads, plan.opening)?;
         let required = self
             .hold_and_shake(&pair.contacts, body, &candidate.centre)
             .map_err(|mut f| {
@@ -291,6 +292,7 @@ impl<'m> Judge<'m> {
         &self,
         body: &TrueBody,
         candidate: &Candidate,
+        pads: &[Vec<grasp::HandPart>; 2],
         opening: f64,
     ) -> Result<ContactPair, Box<Failed>> {
         let (min_opening, _) = self.hand.opening_range();
@@ -298,6 +300,7 @@ impl<'m> Judge<'m> {
             body.prepared.trimesh(),
             &body.pose,
             candidate,
+            pads,
             opening,
             &self.config.edge_probe_offsets,
             self.config.edge_normal_tolerance,
