@@ -130,6 +130,13 @@ impl<'a> SceneObstacles<'a> {
         })
     }
 
+    /// The fraction of `motion` the parts translate before they meet the table (0: already
+    /// touching), if they do.
+    pub fn table_hit(&self, parts: &[HandPart], motion: &Vector3<f64>) -> Option<f64> {
+        let (table, table_pose) = &self.table;
+        first_contact(parts, motion, table, table_pose)
+    }
+
     /// Smallest distance from the parts to the table, capped at `cap`: an upper bound of
     /// `clearance` that costs a fraction of it.
     pub fn table_clearance(&self, parts: &[HandPart], cap: f64) -> f64 {

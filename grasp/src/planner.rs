@@ -542,14 +542,37 @@ impl<'m> GraspPlanner<'m> {
         let opening = (c.extent + 2.0 * clearance)
             .min(max_opening)
             .max(c.extent + 2.0 * cand.opening_clearance);
-        let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
-        let open_hand = self.hand.place(opening, &palm);
+        let place = |c: &Candidate| {
+            let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
+            (palm, self.hand.place(opening, &palm))
+        };
+        let (mut c, (mut palm, mut open_hand)) = (*c, place(c));
         if ctx.obstacles.overlaps_table(&open_hand) {
-            return Err(RejectReason::HandCollision {
-                stage: Stage::Grasp,
-                with: ObstacleKind::Table,
-            });
+            // Backed off along the approach as far as the depth offsets reach, the hand goes
+            // in until it stops short of the table: the deepest grasp the table allows.
+            let back = cand.depth_offsets.iter().fold(0.0_f64, |m, d| m.max(*d));
+            let approach = c.approach.into_inner();
+            let backed = Candidate {
+                centre: c.centre - approach * back,
+                ..c
+            };
+            let (_, backed_hand) = place(&backed);
+            let advance = ctx
+                .obstacles
+                .table_hit(&backed_hand, &(approach * back))
+                .map(|t| t * back - TABLE_GAP)
+                .filter(|a| *a > 0.0)
+                .ok_or(RejectReason::HandCollision {
+                    stage: Stage::Grasp,
+                    with: ObstacleKind::Table,
+                })?;
+            c = Candidate {
+                centre: backed.centre + approach * advance,
+                ..c
+            };
+            (palm, open_hand) = place(&c);
         }
+        let c = &c;
         let pair = find_contacts(
             ctx.model.trimesh(),
             &ctx.pose,
@@ -770,6 +793,9 @@ fn reject_all(report: &mut PlanReport, candidates: Vec<Candidate>, reason: &Reje
             reason: reason.clone(),
         }));
 }
+
+/// How far short of the table a grasp moved back off it stops, metres.
+const TABLE_GAP: f64 = 0.002;
 
 /// Takes out of `checked`, best first, up to `room` candidates that no unchecked one can
 /// outscore (`bound_left`: the best bound among the unchecked, if any).
