@@ -546,21 +546,33 @@ impl<'m> GraspPlanner<'m> {
             let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
             (palm, self.hand.place(opening, &palm))
         };
+        // The hand open and closed to the object's width: both must keep off the table.
+        let open_and_closed = |c: &Candidate| {
+            let (palm, mut parts) = place(c);
+            parts.extend(self.hand.place(c.extent, &palm));
+            parts
+        };
         let (mut c, (mut palm, mut open_hand)) = (*c, place(c));
-        if ctx.obstacles.overlaps_table(&open_hand) {
-            // Backed off along the approach as far as the depth offsets reach, the hand goes
-            // in until it stops short of the table: the deepest grasp the table allows.
+        // The reach's sweep keeps the hand this far from the table; a grasp that comes closer
+        // backs off along the approach as far as the depth offsets reach, and goes in until it
+        // stops that far short: the deepest grasp the table allows.
+        let reach = &self.config.reach;
+        let gap = reach.arm_clearance + 0.5 * reach.sweep_step + TABLE_GAP_SLACK;
+        if ctx.obstacles.table_clearance(&open_and_closed(&c), gap) < gap {
             let back = cand.depth_offsets.iter().fold(0.0_f64, |m, d| m.max(*d));
             let approach = c.approach.into_inner();
             let backed = Candidate {
                 centre: c.centre - approach * back,
                 ..c
             };
-            let (_, backed_hand) = place(&backed);
+            let backed_hand = open_and_closed(&backed);
+            // Cast the gap beyond the candidate: it came within the gap, not necessarily into
+            // the table.
+            let travel = back + gap;
             let advance = ctx
                 .obstacles
-                .table_hit(&backed_hand, &(approach * back))
-                .map(|t| t * back - TABLE_GAP)
+                .table_hit(&backed_hand, &(approach * travel))
+                .map(|t| (t * travel - gap).min(back))
                 .filter(|a| *a > 0.0)
                 .ok_or(RejectReason::HandCollision {
                     stage: Stage::Grasp,
@@ -794,8 +806,9 @@ fn reject_all(report: &mut PlanReport, candidates: Vec<Candidate>, reason: &Reje
         }));
 }
 
-/// How far short of the table a grasp moved back off it stops, metres.
-const TABLE_GAP: f64 = 0.002;
+/// How much further than the reach sweep's margin a grasp moved back off the table stops
+/// short of it, metres (the IK's residual and the pads' arc fit in it).
+const TABLE_GAP_SLACK: f64 = 0.001;
 
 /// Takes out of `checked`, best first, up to `room` candidates that no unchecked one can
 /// outscore (`bound_left`: the best bound among the unchecked, if any).

@@ -102,8 +102,19 @@ fn a_bent_tube_on_the_table_is_gripped_across_its_body_at_a_section() {
             "yaw {yaw}: extent {} (at most {widest_section})",
             c.extent
         );
+        // On the bend's inner side the flat pad (39 mm wide) bridges the arc of radius
+        // BEND − r: its contact sits on the chord, the sagitta w²/8(R − r) inside the tube.
+        let [a, b] = best.contacts.map(|k| k.point);
+        let across = (b - a).dot(&c.closing);
+        let sagitta = 0.039_f64.powi(2) / (8.0 * (BEND - r));
         assert!(
-            (best.closed_width - DIAMETER).abs() < 0.001,
+            across > DIAMETER - sagitta - 0.0005 && across < DIAMETER + 0.001,
+            "yaw {yaw}: contacts {across} apart (sagitta {sagitta})"
+        );
+        // The fingertip frames stop just inside the pad faces (0.65 mm, and the pads' 5°
+        // tilt over their touching part): the closed width is a little under the diameter.
+        assert!(
+            best.closed_width < DIAMETER && best.closed_width > DIAMETER - 0.004,
             "yaw {yaw}: closed width {}",
             best.closed_width
         );
