@@ -38,9 +38,10 @@ const PAD_ROWS: usize = 21;
 /// contact point across the pad.
 const PAD_COLUMNS: usize = 7;
 
-/// A pad row whose surface lies this close to the contact's tangent plane shares in the
-/// contact, metres: the give of a pad's rubber and of a scanned surface.
-const PAD_TOUCH_TOLERANCE: f64 = 0.001;
+/// A pad row whose surface lies this close to the pad's face shares in the contact, metres:
+/// the give of a pad's rubber and of a scanned surface (columns: this close to the contact's
+/// tangent plane).
+const PAD_TOUCH_TOLERANCE: f64 = 0.002;
 
 /// One finger's first touch: the contact, how far the finger travelled, and the pad margin.
 struct PadTouch {
@@ -96,10 +97,8 @@ fn touch(
 }
 
 /// Where a pad shares in its contact: sample points on the pad's face (its local box's side
-/// facing `dir`), the pad moved by `travel`, each with a ray along `dir`. A point is in the
-/// contact where the surface its ray meets lies within the touch tolerance of the contact's
-/// tangent plane: a flat face under a tilted pad counts whole, a curved one only around the
-/// contact line.
+/// facing `dir`), the pad moved by `travel`, each with a ray along `dir`. Rows down the face
+/// through the first touch, then columns across it through the touching rows' middle.
 struct Patch {
     /// Distance from the touching rows' middle (down the face, along the box axis nearest the
     /// approach) to the nearer end of the face, metres; 0 when none touches.
@@ -154,10 +153,21 @@ fn patch(
         local[across] = k_across;
         moved * local - dir * back
     };
-    let touches = |origin: Point3<f64>| {
+    // Down the face the pad is rigid: a row touches where the surface comes within the
+    // give of the pad's face.
+    let touches_pad = |origin: Point3<f64>| {
         let ray = Ray::new(origin, *dir);
         mesh.cast_ray(pose, &ray, back + PAD_TOUCH_TOLERANCE, true)
             .is_some()
+    };
+    // Across it the squeeze turns a face flush with the pad (about the approach): a column
+    // shares in the contact where the surface meets the pad or lies on the contact's tangent
+    // plane (a pad bridging a hollow touches at both ends).
+    let on_tangent_plane = |origin: Point3<f64>| {
+        let on_plane = n.dot(&(contact.point - origin)) / facing;
+        let ray = Ray::new(origin, *dir);
+        mesh.cast_ray(pose, &ray, on_plane + PAD_TOUCH_TOLERANCE, true)
+            .is_some_and(|toi| (toi - on_plane).abs() <= PAD_TOUCH_TOLERANCE)
     };
     let samples = |axis: usize, count: usize| -> Vec<f64> {
         (0..count)
@@ -170,7 +180,7 @@ fn patch(
     let Some(row_middle) = middle(
         samples(along, PAD_ROWS)
             .into_iter()
-            .filter(|&k| touches(on_face(k, across_at)))
+            .filter(|&k| touches_pad(on_face(k, across_at)))
             .collect(),
     ) else {
         return none;
@@ -178,7 +188,10 @@ fn patch(
     let column_middle = middle(
         samples(across, PAD_COLUMNS)
             .into_iter()
-            .filter(|&k| touches(on_face(row_middle, k)))
+            .filter(|&k| {
+                let origin = on_face(row_middle, k);
+                touches_pad(origin) || on_tangent_plane(origin)
+            })
             .collect(),
     )
     .unwrap_or(across_at);
@@ -314,12 +327,13 @@ mod tests {
         // A centre beside the box: the pads miss.
         candidate.centre = Point3::new(0.3, 0.2, 0.05);
         assert!(find(&candidate).is_none());
-        // Pads whose middle is 5 mm above the top face reach it with their lower half.
-        candidate.centre = Point3::new(0.3, 0.0, 0.105);
+        // Pads whose middle is 4.5 mm above the top face reach it with their lower part.
+        candidate.centre = Point3::new(0.3, 0.0, 0.1045);
         let rim = find(&candidate).unwrap();
         assert!((rim.width - 0.04).abs() < 1e-6);
-        // Its rows at 10, 8 and 6 mm below the middle touch: their middle is 2 mm from the rim.
-        assert!((rim.pad_margin - 0.002).abs() < 1e-9, "{}", rim.pad_margin);
+        // Rows every 1 mm: those 10 to 5 mm below the middle meet the face, their middle 2.5 mm
+        // from the rim.
+        assert!((rim.pad_margin - 0.0025).abs() < 1e-9, "{}", rim.pad_margin);
         // Pads wholly above the box touch nothing.
         candidate.centre = Point3::new(0.3, 0.0, 0.115);
         assert!(find(&candidate).is_none());
@@ -353,9 +367,9 @@ mod tests {
             0.3,
         )
         .unwrap();
-        // The surface leaves the contact's tangent plane (slope 5/19.36 along the approach)
-        // by 0.11 and 0.47 mm at the rows 7 and 9 mm above the axis, by 1.1 mm at 11 mm:
-        // rows 5–9 mm share in the contact, their middle 2 mm from the rim.
+        // Touching at its lower edge, the pad face stands 19.36 mm from the axis; the surface
+        // lies 0.29, 0.63, 1.04, 1.50 and 2.04 mm behind it at the rows 6–10 mm above the
+        // axis: rows 5–9 mm touch (within 2 mm), their middle 2 mm from the rim.
         assert!(
             (pair.pad_margin - 0.002).abs() < 1e-9,
             "{}",
@@ -391,7 +405,8 @@ mod tests {
         )
         .unwrap();
         assert!(square.antipodality > 0.9995 && (square.width - 0.04).abs() < 1e-4);
-        // Rows within 6.2 mm of the axis touch, symmetric about the pads' middle.
+        // Rows within 8.7 mm of the axis touch (√(20² − 18²)), symmetric about the pads'
+        // middle.
         assert!(
             (square.pad_margin - 0.01).abs() < 1e-9,
             "{}",

@@ -93,11 +93,28 @@ impl<'g> HandModel<'g> {
         placed(&self.sample(opening).parts, palm)
     }
 
-    /// Each finger's pad shapes placed with the palm at `palm` (world), fingers `opening`
-    /// apart; the first finger's (at −closing) first.
-    pub fn place_pads(&self, opening: f64, palm: &Isometry3<f64>) -> [Vec<HandPart>; 2] {
-        let pads = &self.sample(opening).pads;
-        [placed(&pads[0], palm), placed(&pads[1], palm)]
+    /// Each finger's pad shapes as they close from `opening` onto an object about `width`
+    /// wide, the palm at `palm` (world); the first finger's (at −closing) first. The pads
+    /// have their posture at `width` (the HSR's fingers swing on an arc: open wide, the pads
+    /// ride higher than where they meet the object), set back along the closing axis by half
+    /// the difference, so that closing straight in brings them to it.
+    pub fn place_pads(
+        &self,
+        opening: f64,
+        width: f64,
+        palm: &Isometry3<f64>,
+    ) -> [Vec<HandPart>; 2] {
+        let pads = &self.sample(width.min(opening)).pads;
+        let back = 0.5 * (opening - width).max(0.0);
+        let closing = Gripper::closing_axis();
+        [(0, -1.0), (1, 1.0)].map(|(f, side)| {
+            let set_back = Isometry3::translation(
+                closing.x * side * back,
+                closing.y * side * back,
+                closing.z * side * back,
+            );
+            placed(&pads[f], &(palm * set_back))
+        })
     }
 
     /// The palm pose in the grasp frame (x = closing, z = approach, origin between the pads'

@@ -44,7 +44,7 @@ impl Include {
         table: false,
         target: false,
     };
-    /// Everything a table-only check (`overlaps_table`) left out.
+    /// Everything a table-only check (`table_clearance`) left out.
     pub const ALL_BUT_TABLE: Self = Self {
         table: false,
         target: true,
@@ -119,14 +119,6 @@ impl<'a> SceneObstacles<'a> {
                     query::intersection_test(part_pose, part.as_ref(), pose, shape).unwrap_or(true)
                 })
                 .then_some(what)
-        })
-    }
-
-    /// Whether any part overlaps the table: the cheapest scene query, asked first.
-    pub fn overlaps_table(&self, parts: &[HandPart]) -> bool {
-        let (table, table_pose) = &self.table;
-        parts.iter().any(|(part, part_pose)| {
-            query::intersection_test(part_pose, part.as_ref(), table_pose, table).unwrap_or(true)
         })
     }
 
@@ -299,8 +291,8 @@ mod tests {
         let d = scene.clearance(&probe(-0.6, 0.11), 1.0);
         assert!((d - 0.1).abs() < 1e-6, "{d}");
         // The table-only queries see the table and nothing else, and bound the clearance.
-        assert!(scene.overlaps_table(&probe(0.6, 0.005)));
-        assert!(!scene.overlaps_table(&probe(0.0, 0.04)));
+        assert_eq!(scene.table_clearance(&probe(0.6, 0.005), 1.0), 0.0);
+        assert!(scene.table_clearance(&probe(0.0, 0.04), 1.0) > 0.0);
         assert_eq!(
             scene.overlap(&probe(0.6, 0.005), Include::ALL_BUT_TABLE),
             None

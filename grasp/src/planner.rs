@@ -589,7 +589,7 @@ impl<'m> GraspPlanner<'m> {
             ctx.model.trimesh(),
             &ctx.pose,
             c,
-            &self.hand.place_pads(opening, &palm),
+            &self.hand.place_pads(opening, c.extent, &palm),
             opening,
             &checks.edge_probe_offsets,
             checks.edge_normal_tolerance,

@@ -83,7 +83,7 @@ impl SampleCheck<'_> {
         let pre_grasp =
             Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
         let open_hand = self.hand.place(opening, &pre_grasp);
-        let pads = self.hand.place_pads(opening, palm);
+        let pads = self.hand.place_pads(opening, candidate.extent, palm);
         let held = samples
             .iter()
             .filter(|pose| self.holds(pose, candidate, &open_hand, &pads, &approach, opening))

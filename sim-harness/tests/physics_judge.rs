@@ -34,7 +34,8 @@ fn standing_box(size: Vector3<f64>, x: f64, y: f64) -> (ConvexPieces, Isometry3<
 }
 
 /// A top-down grasp closing along world y with the pads' midpoint at `centre`: the palm
-/// `opening` open, 10 cm above the grasp before, 10 cm above it after the lift.
+/// `opening` open (the pads in that posture), 10 cm above the grasp before, 10 cm above it
+/// after the lift.
 fn top_down(hand: &HandModel, centre: Point3<f64>, opening: f64) -> PalmPath {
     // Grasp frame: x = closing (world y), z = approach (world −z), y = z × x (world x).
     let frame = Isometry3::from_parts(
@@ -52,6 +53,7 @@ fn top_down(hand: &HandModel, centre: Point3<f64>, opening: f64) -> PalmPath {
         grasp,
         lift: up(0.1),
         opening,
+        closed_width: opening,
     }
 }
 

@@ -1,11 +1,13 @@
 //! The HSR hand in the physics world: the palm a kinematic body that follows the executed
 //! trajectory, each finger a dynamic body on a prismatic joint along the closing axis, driven
-//! by a velocity motor whose force is capped at the hand's grip force. The shapes are
-//! robot-model's hand links at the planned opening (the pads keep their 5° tilt: the HSR's
-//! parallel linkage holds the pad's angle whatever the opening); what the prismatic joint
-//! leaves out is the pads' arc, about 1 mm along the approach over the close.
+//! by a velocity motor whose force is capped at the hand's grip force. The palm's shapes are
+//! robot-model's at the planned opening; each finger's are its links at the planned closed
+//! width (the posture in which the HSR's arcing fingers meet the object, pads with their 5°
+//! tilt), set back along the closing axis to the opening. What the prismatic joint leaves
+//! out is the arc itself while the fingers travel: open, a wide hand's pads ride up to a
+//! centimetre higher than the model puts them.
 
-use nalgebra::{Isometry3, Unit, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, Vector3};
 use rapier3d_f64::prelude::*;
 use robot_model::{Gripper, RobotModelError};
 
@@ -61,17 +63,20 @@ pub enum Fingers {
 }
 
 impl HandRig {
-    /// The hand with its palm at `palm` (world) and the pads `opening` apart, held open;
-    /// each finger pushes with at most `grip_force` newtons and closes at `speed` m/s.
+    /// The hand with its palm at `palm` (world) and the pads `opening` apart, held open, the
+    /// fingers in their posture at `width`; each finger pushes with at most `grip_force`
+    /// newtons and closes at `speed` m/s.
     pub fn build(
         world: &mut World,
         gripper: &Gripper,
-        opening: f64,
+        (opening, width): (f64, f64),
         palm: &Isometry3<f64>,
         grip_force: f64,
         speed: f64,
     ) -> Result<Self, RobotModelError> {
         let shapes = gripper.hand_shapes(opening)?;
+        let finger_shapes = gripper.hand_shapes(width.min(opening))?.fingers;
+        let back = 0.5 * (opening - width).max(0.0);
         let palm_body = world
             .bodies
             .insert(RigidBodyBuilder::kinematic_position_based().pose(*palm));
@@ -87,8 +92,13 @@ impl HandRig {
             let body = world
                 .bodies
                 .insert(RigidBodyBuilder::dynamic().pose(*palm).can_sleep(false));
-            let n = shapes.fingers[f].len().max(1) as f64;
-            finger_colliders[f] = attach(world, body, &shapes.fingers[f], FINGER_MASS / n);
+            let n = finger_shapes[f].len().max(1) as f64;
+            let set_back: Isometry3<f64> = Translation3::from(axes[f].into_inner() * -back).into();
+            let posed: Vec<_> = finger_shapes[f]
+                .iter()
+                .map(|(shape, local)| (shape.clone(), set_back * local))
+                .collect();
+            finger_colliders[f] = attach(world, body, &posed, FINGER_MASS / n);
             let joint = PrismaticJointBuilder::new(axes[f])
                 .limits([0.0, 0.5 * opening])
                 .motor_model(MotorModel::ForceBased)

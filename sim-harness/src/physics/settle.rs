@@ -14,7 +14,7 @@ const DROP_HEIGHT: f64 = 0.002;
 const REST_SPEED: f64 = 0.002;
 
 /// At rest this long, seconds, the objects have settled.
-const REST_TIME: f64 = 0.1;
+const REST_TIME: f64 = 0.5;
 
 /// The poses `objects` come to rest in when dropped onto `table` from just above their
 /// placements (together, so they may lean on each other), after `config.settle_time` at most.

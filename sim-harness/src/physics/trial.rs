@@ -47,6 +47,9 @@ pub struct PalmPath {
     pub lift: Isometry3<f64>,
     /// The pads' distance on arrival, metres.
     pub opening: f64,
+    /// The width the fingers are planned to close to, metres: the pads take their posture
+    /// there (see [`HandRig::build`]).
+    pub closed_width: f64,
 }
 
 /// One grasp to simulate.
@@ -93,12 +96,12 @@ impl GraspTrial<'_> {
         let hand = HandRig::build(
             &mut world,
             gripper,
-            self.path.opening,
+            (self.path.opening, self.path.closed_width),
             &self.path.pre_grasp,
             judge.max_grip_force,
             config.finger_speed,
         )?;
-        let pad_depth = gripper.pad_depth(self.path.opening)?;
+        let pad_depth = gripper.pad_depth(self.path.closed_width.min(self.path.opening))?;
         let mut sim = Sim {
             world,
             hand,

@@ -258,7 +258,9 @@ impl<'m> Judge<'m> {
         }
         let body = &world.objects[target];
         let candidate = executed_candidate(self.hand, &grasp, plan.candidate);
-        let pads = self.hand.place_pads(plan.opening, &grasp);
+        let pads = self
+            .hand
+            .place_pads(plan.opening, plan.closed_width, &grasp);
         let pair = self.close_fingers(body, &candidate, &pads, plan.opening)?;
         let required = self
             .hold_and_shake(&pair.contacts, body, &candidate.centre)

@@ -91,6 +91,7 @@ impl<'m> PhysicsJudge<'m> {
                 grasp: base * plan.grasp,
                 lift: base * plan.lift,
                 opening: plan.opening,
+                closed_width: plan.closed_width,
             },
         };
         let outcome = match trial.run(&self.config, self.gripper) {
