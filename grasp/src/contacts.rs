@@ -38,9 +38,8 @@ const PAD_ROWS: usize = 21;
 /// contact point across the pad.
 const PAD_COLUMNS: usize = 7;
 
-/// A pad row whose surface lies this close to the pad's face shares in the contact, metres:
-/// the give of a pad's rubber and of a scanned surface (columns: this close to the contact's
-/// tangent plane).
+/// A pad row whose surface lies this close to the contact's tangent plane shares in the
+/// contact, metres: the give of a pad's rubber and of a scanned surface.
 const PAD_TOUCH_TOLERANCE: f64 = 0.002;
 
 /// One finger's first touch: the contact, how far the finger travelled, and the pad margin.
@@ -85,7 +84,7 @@ fn touch(
         normal: Unit::try_new(inward, 1e-12)?,
     };
     let travel = hit.time_of_impact;
-    let patch = patch(mesh, pose, pad, &first, dir, approach, travel);
+    let patch = patch(mesh, pose, pad, &first, dir, approach, (travel, reach));
     Some(PadTouch {
         contact: Contact {
             point: patch.centre,
@@ -116,7 +115,7 @@ fn patch(
     contact: &Contact,
     dir: &Vector3<f64>,
     approach: &Vector3<f64>,
-    travel: f64,
+    (travel, reach): (f64, f64),
 ) -> Patch {
     let none = Patch {
         margin: 0.0,
@@ -153,21 +152,22 @@ fn patch(
         local[across] = k_across;
         moved * local - dir * back
     };
-    // Down the face the pad is rigid: a row touches where the surface comes within the
-    // give of the pad's face.
-    let touches_pad = |origin: Point3<f64>| {
-        let ray = Ray::new(origin, *dir);
-        mesh.cast_ray(pose, &ray, back + PAD_TOUCH_TOLERANCE, true)
-            .is_some()
-    };
-    // Across it the squeeze turns a face flush with the pad (about the approach): a column
-    // shares in the contact where the surface meets the pad or lies on the contact's tangent
-    // plane (a pad bridging a hollow touches at both ends).
+    // Down the face: the rows where the surface lies on the contact's tangent plane (within
+    // the give). A flat face counts whole whatever the pad's tilt or the object's turn (the
+    // squeeze turns it flush); a curved one only around the contact line, so a pad whose
+    // end cuts that line touches with its rim.
     let on_tangent_plane = |origin: Point3<f64>| {
         let on_plane = n.dot(&(contact.point - origin)) / facing;
         let ray = Ray::new(origin, *dir);
         mesh.cast_ray(pose, &ray, on_plane + PAD_TOUCH_TOLERANCE, true)
             .is_some_and(|toi| (toi - on_plane).abs() <= PAD_TOUCH_TOLERANCE)
+    };
+    // Across it the squeeze turns the object about the approach until it bears on the pad
+    // wherever it lies behind it: a column shares in the contact where its ray meets the
+    // object within the finger's travel.
+    let behind = |origin: Point3<f64>| {
+        let ray = Ray::new(origin, *dir);
+        mesh.cast_ray(pose, &ray, back + reach, true).is_some()
     };
     let samples = |axis: usize, count: usize| -> Vec<f64> {
         (0..count)
@@ -180,7 +180,7 @@ fn patch(
     let Some(row_middle) = middle(
         samples(along, PAD_ROWS)
             .into_iter()
-            .filter(|&k| touches_pad(on_face(k, across_at)))
+            .filter(|&k| on_tangent_plane(on_face(k, across_at)))
             .collect(),
     ) else {
         return none;
@@ -188,10 +188,7 @@ fn patch(
     let column_middle = middle(
         samples(across, PAD_COLUMNS)
             .into_iter()
-            .filter(|&k| {
-                let origin = on_face(row_middle, k);
-                touches_pad(origin) || on_tangent_plane(origin)
-            })
+            .filter(|&k| behind(on_face(row_middle, k)))
             .collect(),
     )
     .unwrap_or(across_at);
@@ -367,11 +364,12 @@ mod tests {
             0.3,
         )
         .unwrap();
-        // Touching at its lower edge, the pad face stands 19.36 mm from the axis; the surface
-        // lies 0.29, 0.63, 1.04, 1.50 and 2.04 mm behind it at the rows 6–10 mm above the
-        // axis: rows 5–9 mm touch (within 2 mm), their middle 2 mm from the rim.
+        // Touching at its lower edge (5 mm above the axis, 19.36 mm out), the surface leaves
+        // its tangent plane (slope 5/19.36) by 1.56 mm at the row 12 mm above the axis and by
+        // 2.10 mm at 13 mm: rows 5–12 mm share in the contact, their middle 3.5 mm from the
+        // rim.
         assert!(
-            (pair.pad_margin - 0.002).abs() < 1e-9,
+            (pair.pad_margin - 0.0035).abs() < 1e-9,
             "{}",
             pair.pad_margin
         );
