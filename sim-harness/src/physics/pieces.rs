@@ -11,6 +11,7 @@ use std::sync::{Arc, Mutex};
 
 use densegrasp_core::{mix, write_atomic, DataError, Mesh};
 use nalgebra::{Isometry3, Point3};
+use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::shape::{ConvexPolyhedron, Shape, SharedShape};
 use parry3d_f64::transformation::vhacd::{VHACDParameters, VHACD};
 use serde::{Deserialize, Serialize};
@@ -57,17 +58,72 @@ impl ConvexPieces {
         Ok(Self { hulls })
     }
 
-    /// The pieces as one compound collision shape (model frame).
+    /// The pieces as one compound collision shape (model frame), each with the feet of its
+    /// many-sided faces.
     pub fn shape(&self) -> SharedShape {
         let parts = self
             .hulls
             .iter()
-            .filter_map(|v| SharedShape::convex_hull(v))
+            .filter_map(|v| ConvexPolyhedron::from_convex_hull(v))
+            .flat_map(|hull| {
+                let feet = feet(&hull);
+                std::iter::once(SharedShape::new(hull)).chain(feet)
+            })
             .map(|s| (Isometry3::identity(), s))
             .collect();
         SharedShape::compound(parts)
     }
+
+    /// Mass properties of the pieces (not their feet) filled to `mass` kg.
+    pub fn mass_properties(&self, mass: f64) -> MassProperties {
+        let hulls: Vec<ConvexPolyhedron> = self
+            .hulls
+            .iter()
+            .filter_map(|v| ConvexPolyhedron::from_convex_hull(v))
+            .collect();
+        let volume: f64 = hulls.iter().map(|h| h.mass_properties(1.0).mass()).sum();
+        let density = mass / volume.max(f64::MIN_POSITIVE);
+        hulls.iter().map(|h| h.mass_properties(density)).sum()
+    }
 }
+
+/// Thin quadrilateral slabs just inside each face of `hull` with more than four corners, their
+/// corners spread around the face. Parry's contact manifolds keep four corners of a face (the
+/// first four, one after another): a can or bottle standing on its many-sided base would
+/// touch the table along a sliver of its rim and rock. The slabs make the whole base a
+/// support; they lie inside the hull, so the shape does not change.
+fn feet(hull: &ConvexPolyhedron) -> Vec<SharedShape> {
+    let points = hull.points();
+    let centre = points.iter().fold(Point3::origin(), |c, p| c + p.coords) / points.len() as f64;
+    let adjacent = hull.vertices_adj_to_face();
+    let mut feet = Vec::new();
+    for face in hull.faces() {
+        let n = face.num_vertices_or_edges as usize;
+        if n <= 4 {
+            continue;
+        }
+        let ring = &adjacent[face.first_vertex_or_edge as usize..][..n];
+        // Two quads half a quarter turn apart cover an eight-cornered support.
+        for start in [0, n / 8] {
+            let corners: Vec<Point3<f64>> = (0..4)
+                .map(|k| points[ring[(start + k * n / 4) % n] as usize])
+                .collect();
+            let inner = corners.iter().map(|&p| {
+                let to_centre = centre - p;
+                let t = (FOOT_THICKNESS / to_centre.norm().max(FOOT_THICKNESS)).min(0.5);
+                p + t * to_centre
+            });
+            let slab: Vec<Point3<f64>> = corners.iter().copied().chain(inner).collect();
+            if let Some(foot) = SharedShape::convex_hull(&slab) {
+                feet.push(foot);
+            }
+        }
+    }
+    feet
+}
+
+/// How far a foot reaches into its piece, metres.
+const FOOT_THICKNESS: f64 = 0.002;
 
 /// A mesh whose volume is at least this share of its convex hull's is treated as convex.
 const CONVEX_SHARE: f64 = 0.95;
@@ -185,7 +241,7 @@ mod tests {
         };
         let cache = PieceCache::new(&config);
         let pieces = cache.pieces(&mesh, "box").unwrap();
-        let volume = pieces.shape().mass_properties(1.0).mass();
+        let volume = pieces.mass_properties(1.0).mass();
         assert!((volume - 0.04 * 0.06 * 0.1).abs() < 1e-9, "{volume}");
         let files: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(files.len(), 1);

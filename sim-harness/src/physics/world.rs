@@ -165,7 +165,7 @@ impl World {
                 .can_sleep(false),
         );
         let collider = ColliderBuilder::new(object.pieces.shape())
-            .mass(object.mass)
+            .mass_properties(object.pieces.mass_properties(object.mass))
             .friction(self.surface_friction)
             .build();
         let collider = self
