@@ -93,8 +93,8 @@ sensor:                   # Xtion noise model (sim-harness/src/sensor.rs)
   colour_sigma: 2.0
 
 judge:                    # the grasp-success judge, against the true poses
-  kind: analytic          # physics | analytic | both (physics decides; --judge overrides);
-                          # analytic stays the default: see docs/physics-judge.md
+  kind: physics           # physics | analytic | both (physics decides; --judge overrides);
+                          # see docs/physics-judge.md
   friction_mu: 0.5
   torsional_friction: 0.005
   max_grip_force: 30.0    # N per finger (robot-model's Gripper::MAX_GRIP_FORCE)

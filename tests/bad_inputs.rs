@@ -478,7 +478,7 @@ fn bad_inputs_fail_cleanly_naming_the_file_and_the_field() {
     protocol_case("unknown field", format!("speed: fast\n{p}"), &["speed"]);
     protocol_case(
         "unknown judge",
-        replaced(p, "kind: analytic ", "kind: dice "),
+        replaced(p, "kind: physics ", "kind: dice "),
         &["kind", "dice"],
     );
     protocol_case(

@@ -15,6 +15,8 @@ const OPENING_STEP: f64 = 0.001;
 struct HandSample {
     opening: f64,
     parts: Vec<HandPart>,
+    /// Each finger's shapes (palm frame), the first finger's at −closing.
+    fingers: [Vec<HandPart>; 2],
     /// Each finger's pad shapes (palm frame), the first finger's at −closing.
     pads: [Vec<HandPart>; 2],
     /// How far the pads' middle reaches along the approach beyond the palm origin.
@@ -48,10 +50,12 @@ impl<'g> HandModel<'g> {
                 let bad = |e: robot_model::RobotModelError| {
                     GraspError::invalid("gripper", format!("at opening {opening:.4} m: {e}"))
                 };
+                let hand = gripper.hand_shapes(opening).map_err(bad)?;
                 Ok(HandSample {
                     opening,
                     parts: gripper.shapes(opening).map_err(bad)?,
-                    pads: gripper.hand_shapes(opening).map_err(bad)?.pads,
+                    fingers: hand.fingers,
+                    pads: hand.pads,
                     pad_depth: gripper.pad_depth(opening).map_err(bad)?,
                 })
             })
@@ -93,6 +97,24 @@ impl<'g> HandModel<'g> {
         placed(&self.sample(opening).parts, palm)
     }
 
+    /// The hand as it comes in, the palm at `palm` (world): open to `opening`, and its
+    /// fingers also in their posture at `width` set back to the opening (where the pads start
+    /// closing from, [`Self::place_pads`]).
+    pub fn place_approaching(
+        &self,
+        opening: f64,
+        width: f64,
+        palm: &Isometry3<f64>,
+    ) -> Vec<HandPart> {
+        let mut parts = self.place(opening, palm);
+        parts.extend(
+            self.place_fingers(opening, width, palm)
+                .into_iter()
+                .flatten(),
+        );
+        parts
+    }
+
     /// Each finger's pad shapes as they close from `opening` onto an object about `width`
     /// wide, the palm at `palm` (world); the first finger's (at −closing) first. The pads
     /// have their posture at `width` (the HSR's fingers swing on an arc: open wide, the pads
@@ -104,7 +126,30 @@ impl<'g> HandModel<'g> {
         width: f64,
         palm: &Isometry3<f64>,
     ) -> [Vec<HandPart>; 2] {
-        let pads = &self.sample(width.min(opening)).pads;
+        self.closing_posture(&self.sample(width.min(opening)).pads, opening, width, palm)
+    }
+
+    /// Each finger's shapes as [`Self::place_pads`] places the pads: in their posture at
+    /// `width`, set back to `opening`. Where the closing axis is not level this reaches lower
+    /// than the open or the closed hand.
+    fn place_fingers(&self, opening: f64, width: f64, palm: &Isometry3<f64>) -> [Vec<HandPart>; 2] {
+        self.closing_posture(
+            &self.sample(width.min(opening)).fingers,
+            opening,
+            width,
+            palm,
+        )
+    }
+
+    /// `parts` of each finger (palm frame, posture at `width`) set back along the closing axis
+    /// by half of `opening` − `width`, with the palm at `palm`.
+    fn closing_posture(
+        &self,
+        parts: &[Vec<HandPart>; 2],
+        opening: f64,
+        width: f64,
+        palm: &Isometry3<f64>,
+    ) -> [Vec<HandPart>; 2] {
         let back = 0.5 * (opening - width).max(0.0);
         let closing = Gripper::closing_axis();
         [(0, -1.0), (1, 1.0)].map(|(f, side)| {
@@ -113,7 +158,7 @@ impl<'g> HandModel<'g> {
                 closing.y * side * back,
                 closing.z * side * back,
             );
-            placed(&pads[f], &(palm * set_back))
+            placed(&parts[f], &(palm * set_back))
         })
     }
 

@@ -544,7 +544,7 @@ impl<'m> GraspPlanner<'m> {
             .max(c.extent + 2.0 * cand.opening_clearance);
         let place = |c: &Candidate| {
             let palm = c.frame() * self.hand.palm_in_grasp_frame(c.extent);
-            (palm, self.hand.place(opening, &palm))
+            (palm, self.hand.place_approaching(opening, c.extent, &palm))
         };
         // The hand open and closed to the object's width: both must keep off the table.
         let open_and_closed = |c: &Candidate| {

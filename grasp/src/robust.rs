@@ -82,7 +82,9 @@ impl SampleCheck<'_> {
         let approach = candidate.approach.into_inner() * self.standoff;
         let pre_grasp =
             Isometry3::from_parts((palm.translation.vector - approach).into(), palm.rotation);
-        let open_hand = self.hand.place(opening, &pre_grasp);
+        let open_hand = self
+            .hand
+            .place_approaching(opening, candidate.extent, &pre_grasp);
         let pads = self.hand.place_pads(opening, candidate.extent, palm);
         let held = samples
             .iter()

@@ -45,8 +45,9 @@ fn a_box_of_uncertain_yaw_is_gripped_across_its_narrow_axis_on_every_sample() {
     let yaw = 0.3;
     let pose = rest_on_table(&brick, UnitQuaternion::identity(), 0.65, 0.0, yaw);
     let estimate = WorldObjectPose {
-        // ±20° as two σ.
-        uncertainty: yaw_uncertainty(10.0),
+        // ±10° as two σ: the brick then spans at most 7.7 cm across the closing axis
+        // (5 cm·cos 10° + 16 cm·sin 10°), within the hand's opening.
+        uncertainty: yaw_uncertainty(5.0),
         ..world_pose(1, pose)
     };
     let plan = best(&planner, 1, &[estimate]);
@@ -86,7 +87,11 @@ fn in_tight_clutter_the_robust_plan_holds_where_the_nominal_one_fails() {
     });
     let robust = planner_with(&robot, models.clone(), |_| {});
     let (n, r) = (best(&nominal, 5, &poses), best(&robust, 5, &poses));
-    assert_ne!(n.candidate, r.candidate);
+    // Another grasp, or the same one opened wider for the uncertain surface.
+    assert!(
+        n.candidate != r.candidate || r.opening > n.opening,
+        "{n:?} vs {r:?}"
+    );
     assert!(n.score.robustness < 1.0, "nominal {:?}", n.score);
     assert!(
         r.score.robustness > n.score.robustness,

@@ -235,17 +235,18 @@ fn the_friction_threshold_sits_where_friction_carries_the_weight_and_the_shake()
 }
 
 #[test]
-fn a_bar_gripped_10_cm_off_its_centre_of_mass_turns_out_in_the_shake() {
+fn a_bar_gripped_10_cm_off_its_centre_of_mass_turns_out_of_the_grip() {
     let gripper = Gripper::hsrb();
     let hand = HandModel::new(&gripper).unwrap();
-    let (pieces, pose) = standing_box(Vector3::new(0.4, 0.04, 0.04), 0.75, 0.0);
+    let (pieces, pose) = standing_box(Vector3::new(0.4, 0.04, 0.05), 0.75, 0.0);
     let mass = 0.75;
-    let centre = |dx: f64| Point3::new(0.75 + dx, 0.0, TABLE_HEIGHT + 0.02);
+    let centre = |dx: f64| Point3::new(0.75 + dx, 0.0, TABLE_HEIGHT + 0.025);
     let config = judge(0.5);
-    // At its centre the bar holds; 10 cm off, the weight's moment about the pads' axis
-    // (m·g·0.1 m = 0.74 N·m) holds on the lift, but the shake's upward stroke (m·(g + a)·0.1 m
-    // = 1.1 N·m) is beyond what the pads resist: friction along their tip edges (4 cm long,
-    // μ·F·2 cm = 0.3 N·m each) and their torsional friction (0.005 m·F = 0.15 N·m each).
+    // At its centre the bar holds; 10 cm off, the weight's moment about the closing axis
+    // (m·g·0.1 m = 0.74 N·m, 1.1 N·m at the shake's upward peak) turns it in the grip: the
+    // pads' contacts lie within 2.7 cm of the grip's centre (μ·F·2.7 cm = 0.4 N·m each at
+    // most, less while they carry the weight) and their torsional friction adds
+    // 0.005 m·F = 0.15 N·m each.
     let centred = grasp_alone(
         &pieces,
         mass,
@@ -303,18 +304,21 @@ fn a_finger_touching_first_pushes_a_light_box_into_the_middle_of_the_grip() {
 }
 
 #[test]
-fn a_cylinder_left_on_its_base_or_its_side_stays_put() {
+fn a_can_and_a_bottle_left_on_their_base_or_side_stay_put() {
     let catalog = Catalog::builtin().unwrap();
-    let can = catalog
-        .objects
-        .iter()
-        .find(|m| m.name == "005_tomato_soup_can")
-        .unwrap();
     let config = PhysicsConfig::default();
-    let pieces = PieceCache::new(&config)
-        .pieces(&can.mesh, &can.name)
+    // Their bases are many-sided faces: standing on them tests the pieces' feet.
+    for name in ["005_tomato_soup_can", "006_mustard_bottle"] {
+        let object = catalog.objects.iter().find(|m| m.name == name).unwrap();
+        rests_in_place(object, &config);
+    }
+}
+
+fn rests_in_place(object: &densegrasp_core::ObjectModel, config: &PhysicsConfig) {
+    let pieces = PieceCache::new(config)
+        .pieces(&object.mesh, &object.name)
         .unwrap();
-    let bbox = can.mesh.aabb();
+    let bbox = object.mesh.aabb();
     let upright = Isometry3::translation(0.75, 0.0, TABLE_HEIGHT - bbox.min.z);
     let lying_turn =
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
@@ -325,26 +329,37 @@ fn a_cylinder_left_on_its_base_or_its_side_stays_put() {
     );
     for (how, placed) in [("on its base", upright), ("on its side", lying)] {
         let body = ObjectBody {
-            name: &can.name,
+            name: &object.name,
             pieces: &pieces,
-            mass: can.mass,
+            mass: object.mass,
             pose: placed,
         };
-        // Settled, it rests next to where it was put: the polygonal side rolls onto a facet.
-        let pose = settle(&config, &table(), &[body])[0];
+        // Settled, it rests next to where it was put: a polygonal side rolls onto a facet.
+        let pose = settle(config, &table(), &[body])[0];
         let shift = (pose.translation.vector - placed.translation.vector).norm();
-        assert!(shift < 0.003, "{how}: settled {:.2} mm away", 1e3 * shift);
-        let mut world = World::new(&config, 0.5);
+        assert!(
+            shift < 0.003,
+            "{} {how}: settled {:.2} mm away",
+            object.name,
+            1e3 * shift
+        );
+        let mut world = World::new(config, 0.5);
         world.add_table(&table());
         let (handle, _) = world.add_object(&ObjectBody { pose, ..body });
         world.run_for(2.0);
         let now = world.pose(handle);
         let drift = (now.translation.vector - pose.translation.vector).norm();
         let turned = pose.rotation.angle_to(&now.rotation);
-        assert!(drift < 0.001, "{how}: drifted {:.2} mm", 1e3 * drift);
+        assert!(
+            drift < 0.001,
+            "{} {how}: drifted {:.2} mm",
+            object.name,
+            1e3 * drift
+        );
         assert!(
             turned < 1f64.to_radians(),
-            "{how}: turned {:.2}°",
+            "{} {how}: turned {:.2}°",
+            object.name,
             turned.to_degrees()
         );
     }

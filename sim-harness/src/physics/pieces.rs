@@ -232,7 +232,7 @@ mod tests {
     use nalgebra::Vector3;
 
     #[test]
-    fn a_box_is_one_piece_with_its_volume_and_the_cache_keeps_it_on_disk() {
+    fn a_box_is_one_piece_with_a_solid_boxs_inertia_and_the_cache_keeps_it_on_disk() {
         let mesh = Mesh::cuboid(Point3::origin(), Vector3::new(0.04, 0.06, 0.1), [9, 9, 9]);
         let dir = tempfile::tempdir().unwrap();
         let config = PhysicsConfig {
@@ -241,8 +241,22 @@ mod tests {
         };
         let cache = PieceCache::new(&config);
         let pieces = cache.pieces(&mesh, "box").unwrap();
-        let volume = pieces.mass_properties(1.0).mass();
-        assert!((volume - 0.04 * 0.06 * 0.1).abs() < 1e-9, "{volume}");
+        assert_eq!(pieces.hulls.len(), 1);
+        // 2 kg: I = m·(b² + c²)/12 about each axis, the centre of mass at the centre.
+        let mass = pieces.mass_properties(2.0);
+        assert!((mass.mass() - 2.0).abs() < 1e-9, "{}", mass.mass());
+        assert!(mass.local_com.coords.norm() < 1e-12);
+        let mut inertia: Vec<f64> = mass.principal_inertia().iter().copied().collect();
+        inertia.sort_by(f64::total_cmp);
+        let (a, b, c) = (0.04f64, 0.06f64, 0.1f64);
+        let mut expected = [b * b + c * c, a * a + c * c, a * a + b * b].map(|s| 2.0 * s / 12.0);
+        expected.sort_by(f64::total_cmp);
+        for (i, e) in inertia.iter().zip(expected) {
+            assert!(
+                (i - e).abs() < 1e-9 * e.max(1e-6),
+                "{inertia:?} vs {expected:?}"
+            );
+        }
         let files: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(files.len(), 1);
         // A fresh cache reads the file; a changed mesh is another key.
