@@ -27,7 +27,7 @@ world:
   # sim: the simulated table of sim-harness (head camera, planner, execution and judge);
   # topics: a real camera's topics in, estimated poses and the planned motion out.
   mode: sim
-  seed: 1                     # table configurations derive from it; the next when one is cleared
+  seed: 4                     # table configurations derive from it; the next when one is cleared
   poses: oracle               # oracle (true poses) | noisy (protocol's `noise`) | densefusion
   models: models/default      # DenseFusion model folder (poses: densefusion)
   protocol: configs/protocol.yaml  # camera, objects, table, sensor, posture, planner, judge

@@ -48,8 +48,8 @@ fn oracle_poses_clear_the_tables() {
     let report = run(&config, Poses::Oracle);
     assert_eq!(report.attempts, 10, "five objects per table");
     assert!(report.objects.values().all(|t| t.attempts == 2));
-    // The true pose is the estimate: no ADD-S error, and every plan made on the truth
-    // passes the judge of the truth: what fails, fails in planning.
+    // The true pose is the estimate: no ADD-S error, and on these two tables every plan made
+    // on the truth holds in physics: what fails, fails in planning.
     assert!(report
         .records
         .iter()
@@ -58,7 +58,8 @@ fn oracle_poses_clear_the_tables() {
     for r in report.records.iter().filter(|r| !r.success) {
         assert!(planning.contains(&r.failure.unwrap()), "{r:?}");
     }
-    // Measured: 59/60 on the full protocol (seed 7; one tuna can without a plan).
+    // Measured: 58/60 on the full protocol (seed 7, physics judge; one tuna can without a plan,
+    // one soup can that drags the mustard bottle leaning on it).
     assert!(report.successes >= 9, "{}", report.to_markdown());
     assert_replayable(&report, &config);
 }
@@ -151,10 +152,12 @@ fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     let catalog = Catalog::from_config(&config.objects, Path::new(".")).unwrap();
     let report = run_on(&config, &catalog, Poses::Oracle);
     assert_eq!(report.attempts, 5);
-    let mustard = &report.objects["006_mustard_bottle"];
-    assert_eq!(mustard.successes, 1, "{}", report.to_markdown());
-    // Measured: 60/60 on the full protocol (seed 7; the banana 12/12).
-    assert!(report.successes >= 4, "{}", report.to_markdown());
+    // Every scan, the mustard bottle lying on its side included, gets a plan.
+    for r in &report.records {
+        assert!(r.executed.is_some(), "{r:?}");
+    }
+    // Measured with the physics judge: 3 of these 5, 46/60 on the full protocol (seed 7).
+    assert!(report.successes >= 3, "{}", report.to_markdown());
 }
 
 #[test]

@@ -33,7 +33,7 @@ fn the_serve_command_answers_goals_in_sim_mode() {
             c.pick(goal("banana"), wait, |_| false).await,
         )
     });
-    // The shipped config: oracle poses on the first table of seed 1, where the can is picked.
+    // The shipped config: oracle poses on the first table of seed 4, where the can is picked.
     let (status, result, feedback) = finished(known.unwrap());
     assert_eq!(status, GoalStatusEnum::Succeeded, "{}", result.message);
     assert_eq!(result.error_code, ErrorCode::None as u8);

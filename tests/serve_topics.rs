@@ -331,7 +331,7 @@ fn rendered_frame() -> (Image, Image, CameraInfo, Isometry3<f64>) {
     let catalog = Catalog::from_config(&protocol.objects, root()).unwrap();
     let can = catalog.objects.iter().find(|m| m.name == CAN).unwrap().id;
     let mut table = SimTable::new(protocol, catalog, hsr.robot, hsr.gripper, hsr.hand).unwrap();
-    // Sim mode's first table of seed 1.
+    // A table as sim mode lays its first one (seed 1).
     let location = mix(1, 0);
     let scene = table
         .builder()

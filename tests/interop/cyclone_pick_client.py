@@ -4,7 +4,7 @@ Cyclone DDS from Python (PyPI `cyclonedds`), the types of ros_types.py (declared
 interface files, checked against them here), and rmw_cyclonedds_cpp's service convention: each
 request starts with a 16-byte header (client id, sequence number), and a reply is this client's
 when it starts with the same header. Against `densegrasp serve` in sim mode with the shipped
-config (oracle poses, the first table of seed 1) it checks, in order:
+config (oracle poses, the first table of seed 4) it checks, in order:
 
 1. a goal for the tomato soup can: accepted, feedback through every stage, result SUCCEEDED
    from the get_result service; the detections of that look on ~/detections, the can among
