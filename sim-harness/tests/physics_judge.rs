@@ -280,6 +280,43 @@ fn a_bar_gripped_10_cm_off_its_centre_of_mass_turns_out_of_the_grip() {
 }
 
 #[test]
+fn a_can_gripped_off_its_middle_stays_level_while_the_pads_friction_carries_its_moment() {
+    let gripper = Gripper::hsrb();
+    let hand = HandModel::new(&gripper).unwrap();
+    let catalog = Catalog::builtin().unwrap();
+    let can = catalog
+        .objects
+        .iter()
+        .find(|m| m.name == "005_tomato_soup_can")
+        .unwrap();
+    let pieces = PieceCache::new(&PhysicsConfig::default())
+        .pieces(&can.mesh, &can.name)
+        .unwrap();
+    // Lying along world x; gripped across its diameter at its axis' height, 3 cm along x
+    // from its middle: the weight's moment about the closing axis, m·g·0.03 m = 0.10 N·m
+    // (0.16 N·m at the shake's upward peak), is below what the pads' torsional friction
+    // alone holds (0.005 m·F per pad, 0.3 N·m at 30 N), so the can stays level.
+    let radius = 0.5 * can.mesh.aabb().size().x;
+    let lying = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+    let pose = Isometry3::from_parts(Translation3::new(0.75, 0.0, TABLE_HEIGHT + radius), lying);
+    let centre = Point3::new(0.78, 0.0, TABLE_HEIGHT + radius);
+    let outcome = grasp_alone(
+        &pieces,
+        can.mass,
+        pose,
+        top_down(&hand, centre, 0.09),
+        &judge(0.5),
+    );
+    assert_eq!(outcome.failure, None, "{}", outcome.detail);
+    let turned = pose.rotation.angle_to(&outcome.poses_after[0].rotation);
+    assert!(
+        turned < 2f64.to_radians(),
+        "turned {:.1}° in the grip",
+        turned.to_degrees()
+    );
+}
+
+#[test]
 fn a_finger_touching_first_pushes_a_light_box_into_the_middle_of_the_grip() {
     let gripper = Gripper::hsrb();
     let hand = HandModel::new(&gripper).unwrap();

@@ -7,7 +7,7 @@
 //! out is the arc itself while the fingers travel: open, a wide hand's pads ride up to a
 //! centimetre higher than the model puts them.
 
-use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use robot_model::{Gripper, RobotModelError};
 
@@ -36,6 +36,9 @@ pub struct HandRig {
     gain: f64,
     /// Each finger's travel at the last step, for the linkage's damping.
     last_travel: Option<[f64; 2]>,
+    /// The gripped object's orientation in the palm frame when the pads last stuck to it:
+    /// the torsional friction pulls its twist about the closing axis back to it.
+    stuck_at: Option<UnitQuaternion<f64>>,
 }
 
 /// The linkage that makes the HSR's fingers move as mirror images (one motor drives both):
@@ -44,6 +47,10 @@ pub struct HandRig {
 /// centred on the palm (within 0.1 mm at the shake's accelerations).
 const LINKAGE_STIFFNESS: f64 = 2.0e4;
 const LINKAGE_DAMPING: f64 = 80.0;
+
+/// Share of the twist drift the torsional friction takes back per step: all of it at once
+/// fights the contact solver.
+const DRIFT_RECOVERY: f64 = 0.2;
 
 /// Target speed of a squeeze, m/s: far above what a stalled finger reaches, so the servo
 /// presses with its full force cap (a velocity servo on a light finger asks, per solver
@@ -119,6 +126,7 @@ impl HandRig {
             speed,
             gain,
             last_travel: None,
+            stuck_at: None,
         })
     }
 
@@ -157,10 +165,13 @@ impl HandRig {
 
     /// Soft-finger torsional friction of the pads on `object` (rapier has none: a contact
     /// point resists no twist, and a patch only through its points' spread): before the coming
-    /// step, an angular impulse about the closing axis that cancels the object's twist
-    /// relative to the palm, at most `coefficient` (metres) times each touching pad's force.
+    /// step, an angular impulse about the closing axis, at most `coefficient` (metres) times
+    /// each touching pad's force, that stops the object's twist relative to the palm and
+    /// takes back the twist it drifted since the pads last slipped. Stopping the twist alone
+    /// would let a steady torque below the limit (the weight's, off the closing axis) turn the
+    /// object a step's worth of acceleration every step.
     pub fn twist_friction(
-        &self,
+        &mut self,
         world: &mut World,
         object: (RigidBodyHandle, ColliderHandle),
         coefficient: f64,
@@ -174,18 +185,33 @@ impl HandRig {
         let Some(palm) = world.bodies.get(self.palm) else {
             return;
         };
-        let axis = palm.position().rotation * self.axes[0].into_inner();
+        let palm_rotation = palm.position().rotation;
+        let local_axis = self.axes[0].into_inner();
+        let axis = palm_rotation * local_axis;
         let palm_spin = palm.angvel().dot(&axis);
-        let limit = coefficient * normal_force * world.dt();
+        let dt = world.dt();
+        let limit = coefficient * normal_force * dt;
         let Some(body) = world.bodies.get_mut(object.0) else {
             return;
         };
         let twist = body.angvel().dot(&axis) - palm_spin;
         let per_impulse = axis.dot(&(body.mass_properties().effective_world_inv_inertia * axis));
         if limit <= 0.0 || per_impulse <= 0.0 {
+            self.stuck_at = None;
             return;
         }
-        let impulse = (twist / per_impulse).clamp(-limit, limit);
+        let in_palm = palm_rotation.inverse() * body.position().rotation;
+        let stuck_at = *self.stuck_at.get_or_insert(in_palm);
+        // The twist about the closing axis since the pads stuck (swing–twist split).
+        let turn = (in_palm * stuck_at.inverse()).into_inner();
+        let sign = if turn.w < 0.0 { -1.0 } else { 1.0 };
+        let drift = 2.0 * (sign * turn.imag().dot(&local_axis)).atan2(sign * turn.w);
+        let wanted = (twist + DRIFT_RECOVERY * drift / dt) / per_impulse;
+        let impulse = wanted.clamp(-limit, limit);
+        if impulse != wanted {
+            // Slipping: the pads stick to the object where it is now.
+            self.stuck_at = Some(in_palm);
+        }
         body.apply_torque_impulse(-axis * impulse, true);
     }
 

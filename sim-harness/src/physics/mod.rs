@@ -6,9 +6,10 @@
 //!
 //! What rapier models here and what it does not: Coulomb friction per contact point (one
 //! cone each, `FrictionModel::Coulomb`), so a pad's patch of contact points resists twisting
-//! through their spread; there is no torsional (soft-finger) friction term, no rolling
-//! friction, no compliance of the pads (rigid boxes; rapier's contacts are soft only through
-//! its solver's spring), and no arm: the arm's path is checked kinematically by the protocol.
+//! through their spread; rapier has no torsional (soft-finger) friction, which the hand adds
+//! on the pads (`HandRig::twist_friction`); there is no rolling friction, no compliance of the
+//! pads (rigid boxes; rapier's contacts are soft only through its solver's spring), and no arm:
+//! the arm's path is checked kinematically by the protocol.
 //! Runs are single-threaded at a fixed step: the same inputs give the same verdicts on the same
 //! build (rapier's `enhanced-determinism`, bit-equal across platforms, is not switched on: it
 //! would switch the whole workspace's nalgebra maths to libm).
