@@ -152,12 +152,10 @@ fn real_scans_in_their_own_frames_are_grasped_with_oracle_poses() {
     let catalog = Catalog::from_config(&config.objects, Path::new(".")).unwrap();
     let report = run_on(&config, &catalog, Poses::Oracle);
     assert_eq!(report.attempts, 5);
-    // Every scan, the mustard bottle lying on its side included, gets a plan.
-    for r in &report.records {
-        assert!(r.executed.is_some(), "{r:?}");
-    }
-    // Measured with the physics judge: 3 of these 5, 46/60 on the full protocol (seed 7).
-    assert!(report.successes >= 3, "{}", report.to_markdown());
+    let mustard = &report.objects["006_mustard_bottle"];
+    assert_eq!(mustard.successes, 1, "{}", report.to_markdown());
+    // Measured with the physics judge: 5 of these 5, 53/60 on the full protocol (seed 7).
+    assert!(report.successes >= 4, "{}", report.to_markdown());
 }
 
 #[test]
