@@ -141,8 +141,8 @@ impl<'g> HandModel<'g> {
         )
     }
 
-    /// `parts` of each finger (palm frame, posture at `width`) set back along the closing axis
-    /// by half of `opening` − `width`, with the palm at `palm`.
+    /// `parts` of each finger (palm frame, posture at `width`) set back to `opening`
+    /// ([`Gripper::closing_set_back`]), with the palm at `palm`.
     fn closing_posture(
         &self,
         parts: &[Vec<HandPart>; 2],
@@ -150,16 +150,8 @@ impl<'g> HandModel<'g> {
         width: f64,
         palm: &Isometry3<f64>,
     ) -> [Vec<HandPart>; 2] {
-        let back = 0.5 * (opening - width).max(0.0);
-        let closing = Gripper::closing_axis();
-        [(0, -1.0), (1, 1.0)].map(|(f, side)| {
-            let set_back = Isometry3::translation(
-                closing.x * side * back,
-                closing.y * side * back,
-                closing.z * side * back,
-            );
-            placed(&parts[f], &(palm * set_back))
-        })
+        let set_back = Gripper::closing_set_back(opening, width);
+        [0, 1].map(|f| placed(&parts[f], &(palm * set_back[f])))
     }
 
     /// The palm pose in the grasp frame (x = closing, z = approach, origin between the pads'

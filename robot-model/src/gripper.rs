@@ -5,7 +5,7 @@
 //! links driven by `hand_motor_joint` through mimics), so the gripper and the robot's
 //! collision model are the same geometry.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 
 use crate::description::LinkShapes;
 use crate::error::RobotModelError;
@@ -51,6 +51,16 @@ impl Gripper {
     /// The fingers close along y of `hand_palm_link`.
     pub fn closing_axis() -> Vector3<f64> {
         Vector3::y()
+    }
+
+    /// Where each finger's shapes in their posture at `width` sit (palm frame) while the hand
+    /// is `opening` open: moved back along the closing axis by half the difference, so that
+    /// closing straight in brings them to that posture (the HSR's fingers swing on an arc and
+    /// meet the object in it). The first finger's (at −closing) first.
+    pub fn closing_set_back(opening: f64, width: f64) -> [Isometry3<f64>; 2] {
+        let back = 0.5 * (opening - width).max(0.0);
+        [-1.0, 1.0]
+            .map(|side| Isometry3::from(Translation3::from(Self::closing_axis() * side * back)))
     }
 
     /// The built-in HSR-B hand.

@@ -7,7 +7,7 @@
 //! out is the arc itself while the fingers travel: open, a wide hand's pads ride up to a
 //! centimetre higher than the model puts them.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use robot_model::{Gripper, RobotModelError};
 
@@ -83,7 +83,7 @@ impl HandRig {
     ) -> Result<Self, RobotModelError> {
         let shapes = gripper.hand_shapes(opening)?;
         let finger_shapes = gripper.hand_shapes(width.min(opening))?.fingers;
-        let back = 0.5 * (opening - width).max(0.0);
+        let set_back = Gripper::closing_set_back(opening, width);
         let palm_body = world
             .bodies
             .insert(RigidBodyBuilder::kinematic_position_based().pose(*palm));
@@ -100,10 +100,9 @@ impl HandRig {
                 .bodies
                 .insert(RigidBodyBuilder::dynamic().pose(*palm).can_sleep(false));
             let n = finger_shapes[f].len().max(1) as f64;
-            let set_back: Isometry3<f64> = Translation3::from(axes[f].into_inner() * -back).into();
             let posed: Vec<_> = finger_shapes[f]
                 .iter()
-                .map(|(shape, local)| (shape.clone(), set_back * local))
+                .map(|(shape, local)| (shape.clone(), set_back[f] * local))
                 .collect();
             finger_colliders[f] = attach(world, body, &posed, FINGER_MASS / n);
             let joint = PrismaticJointBuilder::new(axes[f])
@@ -204,8 +203,7 @@ impl HandRig {
         let stuck_at = *self.stuck_at.get_or_insert(in_palm);
         // The twist about the closing axis since the pads stuck (swing–twist split).
         let turn = (in_palm * stuck_at.inverse()).into_inner();
-        let sign = if turn.w < 0.0 { -1.0 } else { 1.0 };
-        let drift = 2.0 * (sign * turn.imag().dot(&local_axis)).atan2(sign * turn.w);
+        let drift = 2.0 * (turn.w.signum() * turn.imag().dot(&local_axis)).atan2(turn.w.abs());
         let wanted = (twist + DRIFT_RECOVERY * drift / dt) / per_impulse;
         let impulse = wanted.clamp(-limit, limit);
         if impulse != wanted {
