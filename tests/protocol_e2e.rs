@@ -8,9 +8,10 @@ use densegrasp_core::testing::shared_asset;
 
 use indicatif::ProgressBar;
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
+use sim_harness::physics::MOTION_RATE;
 use sim_harness::protocol::{
     load_estimator, run_protocol, FailureReason, JudgeKind, PoseSourceKind, Poses, ProtocolConfig,
-    ProtocolReport,
+    ProtocolError, ProtocolReport, Showcase, Shown, Story, View,
 };
 
 fn config(locations: usize, orientations: usize, poses: PoseSourceKind) -> ProtocolConfig {
@@ -117,6 +118,112 @@ fn assert_replayable(report: &ProtocolReport, config: &ProtocolConfig) {
             .len(),
         4
     );
+}
+
+/// Keeps every attempt's story.
+#[derive(Default)]
+struct Stories(Vec<(bool, Story)>);
+
+impl Showcase for Stories {
+    fn show(&mut self, attempt: &Shown) -> Result<Vec<View>, ProtocolError> {
+        self.0.push((attempt.failed, attempt.story.clone()));
+        Ok(Vec::new())
+    }
+
+    fn wants(&self, _: bool) -> bool {
+        true
+    }
+}
+
+/// With the physics judge a held attempt's story is the simulation's: robot keyframes at the
+/// trial's sampling rate from pre-grasp on, the drawn hand swinging through the shake as far
+/// as the shake's translations take the palm (2·a/ω²), the target staying in the drawn hand
+/// from the close to the end and ending lifted.
+#[test]
+fn a_physics_attempt_is_told_as_the_simulation_moved() {
+    let config = config(1, 1, PoseSourceKind::Oracle);
+    assert_eq!(config.judge.kind, JudgeKind::Physics);
+    let mut stories = Stories::default();
+    run_protocol(
+        &config,
+        &Catalog::builtin().unwrap(),
+        Poses::Oracle,
+        None,
+        &ProgressBar::hidden(),
+        &mut stories,
+    )
+    .unwrap();
+    let robot = robot_model::RobotModel::hsrb();
+    let hand = robot
+        .description()
+        .link_index(robot_model::HAND_LINK)
+        .unwrap();
+    let palm = |story: &Story, t: f64| {
+        let q = story.motion.joints_at(t);
+        robot.link_poses(&robot.joint_values(&q).unwrap())[hand]
+    };
+    let omega = 2.0 * std::f64::consts::PI * config.judge.physics.shake_frequency;
+    let swing = 2.0 * config.judge.shake_linear_accel / (omega * omega);
+    let held: Vec<&Story> = stories.0.iter().filter(|s| !s.0).map(|s| &s.1).collect();
+    assert!(held.len() >= 4, "{} of 5 held", held.len());
+    for story in held {
+        let (pre, closed, end) = (
+            story.stills[0].time,
+            story.stills[1].time,
+            story.stills[2].time,
+        );
+        let keys: Vec<f64> = story.motion.robot.iter().map(|k| k.0).collect();
+        let after_pre: Vec<f64> = keys.iter().copied().filter(|&t| t >= pre).collect();
+        assert!(
+            after_pre
+                .windows(2)
+                .all(|w| w[1] - w[0] <= 1.0 / MOTION_RATE + config.judge.physics.timestep + 1e-9),
+            "keyframes at the trial's rate: {:?}",
+            after_pre
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(0.0, f64::max)
+        );
+        // The shake's six oscillations, then a hold, end the motion.
+        let shake = 6.0 / config.judge.physics.shake_frequency;
+        let times: Vec<f64> = (0..=200)
+            .map(|k| end - (shake + 0.2) * f64::from(k) / 200.0)
+            .collect();
+        let rest = palm(story, end);
+        let widest = times
+            .iter()
+            .map(|&t| (palm(story, t).translation.vector - rest.translation.vector).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            (widest - swing).abs() < 0.2 * swing,
+            "the drawn palm swings {widest} m; the shake {swing} m"
+        );
+        let target = story
+            .motion
+            .objects
+            .iter()
+            .position(|t| t.role == sim_harness::views::Role::Target)
+            .unwrap();
+        let in_palm = |t: f64| palm(story, t).inverse() * story.motion.objects_at(t)[target].pose;
+        // It creeps in the grip as the simulation had it (a few centimetres at most through
+        // the shake), never jumping between the simulation's samples.
+        let gripped = in_palm(closed);
+        let mut previous = gripped;
+        for t in (0..=300).map(|k| closed + (end - closed) * f64::from(k) / 300.0) {
+            let now = in_palm(t);
+            let drift = (now.translation.vector - gripped.translation.vector).norm();
+            let jump = (now.translation.vector - previous.translation.vector).norm();
+            assert!(drift < 0.03, "the target {drift} m off its grip at {t} s");
+            assert!(
+                jump < 0.003,
+                "the target jumps {jump} m in the hand at {t} s"
+            );
+            previous = now;
+        }
+        let start = story.motion.objects_at(0.0)[target].pose;
+        let rise = story.motion.objects_at(end)[target].pose.translation.z - start.translation.z;
+        assert!(rise > 0.05, "risen {rise} m");
+    }
 }
 
 #[test]

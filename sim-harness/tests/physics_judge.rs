@@ -11,7 +11,7 @@ use robot_model::Gripper;
 use sim_harness::catalog::Catalog;
 use sim_harness::physics::{
     settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PhysicsConfig, PieceCache,
-    TrialOutcome, World, GRAVITY,
+    TrialOutcome, World, GRAVITY, MOTION_RATE,
 };
 use sim_harness::protocol::{FailureReason, JudgeConfig};
 
@@ -193,6 +193,68 @@ fn a_box_gripped_at_its_centre_holds_through_lift_and_shake_with_the_hands_force
         rise > 0.075 && rise < 0.101,
         "risen {rise} m: {}",
         outcome.detail
+    );
+}
+
+/// The trial's recorded motion: sampled at its rate from the start poses to where the run
+/// stopped, the palm at the path's poses when the stages end, the approach as long as the
+/// half-cosine move takes, the fingers at the opening until they close and on the box after.
+#[test]
+fn a_trial_records_the_hand_and_the_objects_stage_by_stage() {
+    let grip = box_grip();
+    let config = judge(0.5);
+    let outcome = grasp_alone(&grip.pieces, BOX_MASS, grip.pose, grip.path, &config);
+    assert_eq!(outcome.failure, None, "{}", outcome.detail);
+    let motion = &outcome.motion;
+    let samples = &motion.samples;
+    let dt = config.physics.timestep;
+    for pair in samples[..samples.len() - 1].windows(2) {
+        let step = pair[1].time - pair[0].time;
+        assert!((step - 1.0 / MOTION_RATE).abs() <= dt + 1e-9, "{step}");
+    }
+    let first = &samples[0];
+    assert_eq!(first.time, 0.0);
+    assert_eq!(first.objects, vec![grip.pose]);
+    assert!(!first.gripped);
+    assert!(
+        (first.width - grip.path.opening).abs() < 1e-3,
+        "{}",
+        first.width
+    );
+    let last = samples.last().unwrap();
+    assert_eq!(last.objects, outcome.poses_after);
+    let (approached, closed, lifted) = (
+        motion.approached.unwrap(),
+        motion.closed.unwrap(),
+        motion.lifted.unwrap(),
+    );
+    assert!(approached < closed && closed < lifted && lifted < last.time);
+    // 10 cm at a peak speed of 0.1 m/s on a half-cosine profile: π/2 · 0.1 / 0.1 s.
+    let expected = std::f64::consts::FRAC_PI_2 * 0.1 / config.physics.approach_speed;
+    assert!((approached - expected).abs() <= dt + 1e-9, "{approached} s");
+    let at = |t: f64| samples.iter().find(|s| s.time >= t - 1e-9).unwrap();
+    let off = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
+        (a.translation.vector - b.translation.vector).norm()
+    };
+    assert!(off(&at(approached).palm, &grip.path.grasp) < 1e-3);
+    assert!(off(&at(lifted).palm, &grip.path.lift) < 1e-3);
+    assert!(off(&last.palm, &grip.path.lift) < 1e-3, "the shake returns");
+    assert!((at(closed).width - outcome.closed_width.unwrap()).abs() < 1e-3);
+    assert!(samples
+        .iter()
+        .filter(|s| s.time >= closed)
+        .all(|s| s.gripped));
+    // The shake moves the palm: each translation swings 2·a/ω² out and back.
+    let omega = 2.0 * std::f64::consts::PI * config.physics.shake_frequency;
+    let swing = 2.0 * config.shake_linear_accel / (omega * omega);
+    let widest = samples
+        .iter()
+        .filter(|s| s.time > lifted)
+        .map(|s| off(&s.palm, &grip.path.lift))
+        .fold(0.0, f64::max);
+    assert!(
+        (widest - swing).abs() < 0.1 * swing,
+        "{widest} m of {swing} m"
     );
 }
 

@@ -124,10 +124,11 @@ impl MotionPlanner for HsrPlanner {
             cloud: world_cloud(frame, &self.world_from_camera, self.cloud_stride),
             robot_base: Isometry3::identity(),
         };
-        let plan =
-            best_plan(&self.planner, obj_id, &estimates, &scene).map_err(|(reason, detail)| {
+        let plan = best_plan(&self.planner, obj_id, &estimates, &scene)
+            .map_err(|(reason, detail)| {
                 StageError::new(ErrorCode::NoGrasp, format!("{}: {detail}", reason.as_str()))
-            })?;
+            })?
+            .plan;
         Ok(GraspPlan {
             grasp_pose: self.world_from_camera.inverse() * plan.grasp,
             score: plan.score.total,

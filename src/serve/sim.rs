@@ -368,12 +368,13 @@ impl PickPipeline for SimPipeline {
             .seen
             .as_ref()
             .ok_or_else(|| StageError::new(ErrorCode::Internal, "planning before perceiving"))?;
-        let plan =
-            self.table
-                .plan(seen.obj_id, &seen.observation)
-                .map_err(|(reason, detail)| {
-                    StageError::new(judged(reason).1, format!("{}: {detail}", reason.as_str()))
-                })?;
+        let plan = self
+            .table
+            .plan(seen.obj_id, &seen.observation)
+            .map_err(|(reason, detail)| {
+                StageError::new(judged(reason).1, format!("{}: {detail}", reason.as_str()))
+            })?
+            .plan;
         let camera_from_world = self.table.world_from_camera().inverse();
         let planned = GraspPlan {
             // Plans are in the robot's base frame, which is the simulated world's.

@@ -27,5 +27,5 @@ pub use hand::{Fingers, HandRig};
 pub use motion::{shake, Motion};
 pub use pieces::{ConvexPieces, PieceCache};
 pub use settle::settle;
-pub use trial::{GraspTrial, PalmPath, TrialOutcome};
+pub use trial::{GraspTrial, PalmPath, TrialMotion, TrialOutcome, TrialSample, MOTION_RATE};
 pub use world::{ObjectBody, World, GRAVITY};

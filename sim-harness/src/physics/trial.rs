@@ -35,6 +35,9 @@ const HOLD_TIME: f64 = 0.2;
 /// The held target must rise at least this share of the palm's rise.
 const LIFTED_SHARE: f64 = 0.5;
 
+/// Samples per second of simulated time in a trial's [`TrialMotion`].
+pub const MOTION_RATE: f64 = 30.0;
+
 /// The palm's path: palm poses (world) at pre-grasp, grasp and after the lift, and the pads'
 /// distance on arrival.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +80,37 @@ pub struct TrialOutcome {
     pub grip_forces: Option<[f64; 2]>,
     /// Every object's pose (`objects` order) when the simulation stopped.
     pub poses_after: Vec<Isometry3<f64>>,
+    /// What the hand and the objects did, sampled, up to where the simulation stopped.
+    pub motion: TrialMotion,
+}
+
+/// One sampled instant of a trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialSample {
+    /// Seconds since the hand left pre-grasp.
+    pub time: f64,
+    /// The palm's pose (world).
+    pub palm: Isometry3<f64>,
+    /// The pads' distance, metres.
+    pub width: f64,
+    /// Every object's pose (`objects` order).
+    pub objects: Vec<Isometry3<f64>>,
+    /// Both fingers touch the target.
+    pub gripped: bool,
+}
+
+/// A trial's motion at [`MOTION_RATE`] (and its last instant), with the time each stage
+/// ended; a stage the trial stopped in or never reached has none.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TrialMotion {
+    /// In time order, from the start.
+    pub samples: Vec<TrialSample>,
+    /// The open hand arrived at the grasp pose.
+    pub approached: Option<f64>,
+    /// The fingers stalled, squeezed and held.
+    pub closed: Option<f64>,
+    /// The lift and its hold are over; the shake follows.
+    pub lifted: Option<f64>,
 }
 
 type Stage = Result<String, (FailureReason, String)>;
@@ -112,8 +146,11 @@ impl GraspTrial<'_> {
             start: self.objects.iter().map(|o| o.pose).collect(),
             closed_width: None,
             grip_forces: None,
+            motion: TrialMotion::default(),
         };
+        sim.sample();
         let result = sim.stages(pad_depth);
+        sim.sample();
         let poses_after = sim.bodies.iter().map(|(b, _)| sim.world.pose(*b)).collect();
         let (failure, detail) = match result {
             Ok(detail) => (None, detail),
@@ -125,6 +162,7 @@ impl GraspTrial<'_> {
             closed_width: sim.closed_width,
             grip_forces: sim.grip_forces,
             poses_after,
+            motion: sim.motion,
         })
     }
 }
@@ -140,6 +178,7 @@ struct Sim<'t, 'a> {
     start: Vec<Isometry3<f64>>,
     closed_width: Option<f64>,
     grip_forces: Option<[f64; 2]>,
+    motion: TrialMotion,
 }
 
 impl Sim<'_, '_> {
@@ -154,6 +193,7 @@ impl Sim<'_, '_> {
             |_| None,
         )?;
         self.hold(path.lift);
+        self.motion.lifted = Some(self.world.time());
         self.neighbours_in_place()?;
         if !self.held(&grasped) {
             return Err((
@@ -204,6 +244,7 @@ impl Sim<'_, '_> {
                 )
             })
         })?;
+        self.motion.approached = Some(self.world.time());
         self.neighbours_in_place()?;
         let (moved, _) = self.moved(self.trial.target);
         if moved > self.judge.physics.moved_tolerance {
@@ -238,6 +279,7 @@ impl Sim<'_, '_> {
         }
         self.hand.drive(&mut self.world, Fingers::Squeeze);
         self.hold(grasp);
+        self.motion.closed = Some(self.world.time());
         let width = self.hand.width(&self.world);
         self.closed_width = Some(width);
         let target = self.collider(self.trial.target);
@@ -310,6 +352,30 @@ impl Sim<'_, '_> {
         self.hand
             .twist_friction(&mut self.world, target, self.judge.torsional_friction);
         self.world.step();
+        let due = self.motion.samples.len() as f64 / MOTION_RATE;
+        if self.world.time() >= due - 1e-9 {
+            self.sample();
+        }
+    }
+
+    /// Records the instant now (once: a second call at the same time does nothing).
+    fn sample(&mut self) {
+        let time = self.world.time();
+        if self.motion.samples.last().is_some_and(|s| s.time >= time) {
+            return;
+        }
+        let target = self.collider(self.trial.target);
+        self.motion.samples.push(TrialSample {
+            time,
+            palm: self.hand.palm_pose(&self.world),
+            width: self.hand.width(&self.world),
+            objects: (0..self.bodies.len()).map(|i| self.pose(i)).collect(),
+            gripped: self
+                .hand
+                .fingers_touching(&self.world, target)
+                .iter()
+                .all(|t| *t),
+        });
     }
 
     /// The target between both fingers, off the table, risen with the palm, and not rotated

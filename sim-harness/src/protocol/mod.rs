@@ -20,6 +20,7 @@ pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig, SecondLookConfig};
 pub use error::ProtocolError;
 pub use judge::{Evidence, Judge, JudgeConfig, JudgeKind, Verdict};
 pub use physics_judge::{PhysicsJudge, PhysicsVerdict};
+pub use picture::{GraspSketch, Weighed};
 pub use poses::{load_estimator, Poses};
 pub use replay::{BodyRecord, ExecutedPlan, PadBox, PalmPoses, PlacedObject};
 pub use report::{
@@ -30,6 +31,6 @@ pub use runner::run_protocol;
 pub use showcase::{Showcase, Showing, Shown, ThirdPerson, Which, ANIMATION_FPS, RECORDING_RATE};
 pub use story::{tell, Attempted, Still, Story};
 pub use table::{
-    best_plan, observe_posture, table_top, world_cloud, Executed, Observation, SimTable,
+    best_plan, observe_posture, table_top, world_cloud, ChosenPlan, Executed, Observation, SimTable,
 };
 pub use true_world::{TrueBody, TrueWorld};

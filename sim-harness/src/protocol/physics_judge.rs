@@ -13,7 +13,9 @@ use super::arm_path::ArmPath;
 use super::judge::{hand_link_names, Evidence, JudgeConfig, Verdict};
 use super::report::FailureReason;
 use super::true_world::TrueWorld;
-use crate::physics::{settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PieceCache};
+use crate::physics::{
+    settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PieceCache, TrialMotion,
+};
 
 /// Executes grasp plans in the physics world.
 pub struct PhysicsJudge<'m> {
@@ -31,6 +33,8 @@ pub struct PhysicsVerdict {
     pub verdict: Verdict,
     /// Every object's pose (`TrueWorld::objects` order) when the simulation stopped.
     pub poses_after: Vec<Isometry3<f64>>,
+    /// The simulated motion; none when the arm's path failed before the hand moved.
+    pub motion: Option<TrialMotion>,
 }
 
 impl<'m> PhysicsJudge<'m> {
@@ -69,6 +73,7 @@ impl<'m> PhysicsJudge<'m> {
                 evidence,
             },
             poses_after: unmoved(),
+            motion: None,
         };
         if let Some(hit) = self.arm.approach(plan, world, target) {
             return failed(
@@ -136,6 +141,7 @@ impl<'m> PhysicsJudge<'m> {
                 evidence,
             },
             poses_after: outcome.poses_after,
+            motion: Some(outcome.motion),
         }
     }
 

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use densegrasp_core::{CameraIntrinsics, DataError};
-use grasp::GraspPlan;
+use grasp::{Candidate, GraspPlan, PlanReport};
 use image::{Rgb, RgbImage};
 use nalgebra::{Isometry3, Point3};
 
@@ -18,8 +18,11 @@ const PADS_COLOUR: [u8; 3] = [30, 220, 240];
 /// The planned grasp in the world: pad midpoints at pre-grasp and grasp, and both pads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GraspSketch {
+    /// The pads' midpoint at pre-grasp.
     pub pre_grasp_centre: Point3<f64>,
+    /// The pads' midpoint at the grasp.
     pub grasp_centre: Point3<f64>,
+    /// Each pad's centre at the grasp, the hand open.
     pub pads: [Point3<f64>; 2],
 }
 
@@ -40,6 +43,50 @@ impl GraspSketch {
     pub fn segments(&self) -> Vec<[Point3<f64>; 2]> {
         vec![[self.pre_grasp_centre, self.grasp_centre], self.pads]
     }
+}
+
+/// Length of the approach stem drawn for a candidate, metres.
+const CANDIDATE_STEM: f64 = 0.04;
+
+/// What the planner weighed for a target besides the chosen grasp, each candidate as two
+/// segments (its approach stem ending at the pads' midpoint, and its closing axis across the
+/// object's width there), world frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Weighed {
+    /// The other plans: candidates that passed every check, best first.
+    pub passed: Vec<[Point3<f64>; 2]>,
+    /// The candidates a check rejected.
+    pub rejected: Vec<[Point3<f64>; 2]>,
+}
+
+impl Weighed {
+    /// The sketches of `report`'s plans after the first, and of its rejected candidates.
+    pub fn of(report: &PlanReport) -> Self {
+        Self {
+            passed: report
+                .plans
+                .iter()
+                .skip(1)
+                .flat_map(|p| candidate_segments(&p.candidate))
+                .collect(),
+            rejected: report
+                .rejected
+                .iter()
+                .flat_map(|r| candidate_segments(&r.candidate))
+                .collect(),
+        }
+    }
+}
+
+fn candidate_segments(c: &Candidate) -> [[Point3<f64>; 2]; 2] {
+    let half = c.closing.into_inner() * (0.5 * c.extent);
+    [
+        [
+            c.centre - c.approach.into_inner() * CANDIDATE_STEM,
+            c.centre,
+        ],
+        [c.centre - half, c.centre + half],
+    ]
 }
 
 pub struct Picture {

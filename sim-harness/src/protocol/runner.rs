@@ -6,7 +6,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use densegrasp_core::{mix, DataError, FieldError};
-use grasp::GraspPlan;
 use grasp::HandModel;
 use indicatif::ProgressBar;
 use nalgebra::Point3;
@@ -20,7 +19,7 @@ use super::report::{AttemptRecord, AttemptTimings, FailureReason, Opinion, Proto
 use super::second_look::look_again;
 use super::showcase::{Showcase, Shown};
 use super::story::{tell, Attempted};
-use super::table::{observe_posture, world_cloud, Executed, SimTable};
+use super::table::{observe_posture, world_cloud, ChosenPlan, Executed, SimTable};
 use crate::catalog::Catalog;
 use crate::scene::Placement;
 
@@ -127,7 +126,7 @@ impl Attempt {
 /// the measured points (world) of the look at the table.
 struct AttemptOutcome {
     record: AttemptRecord,
-    executed: Option<(Executed, GraspPlan)>,
+    executed: Option<(Executed, ChosenPlan)>,
     cloud: Vec<Point3<f64>>,
 }
 
@@ -181,7 +180,7 @@ fn attempt_on(
         .copied();
     let pose_error = estimate.and_then(|e| table.pose_error(target.obj_id, &e.pose));
     let replay = match &planned {
-        Ok(plan) => table.executed_plan(plan)?,
+        Ok(chosen) => table.executed_plan(&chosen.plan)?,
         Err(_) => None,
     };
 
@@ -196,11 +195,11 @@ fn attempt_on(
             both.then_some(Err(failure)),
             None,
         ),
-        Ok(plan) => {
-            let executed = table.execute(&plan);
+        Ok(chosen) => {
+            let executed = table.execute(&chosen.plan);
             let decided = outcome(&executed.verdict);
             let analytic = executed.analytic.as_ref().map(outcome);
-            (Some(plan), decided, analytic, Some(executed))
+            (Some(chosen), decided, analytic, Some(executed))
         }
     };
     timings.judge_s = clock.elapsed().as_secs_f64();
@@ -222,7 +221,7 @@ fn attempt_on(
                 &dir.join(&name),
                 target,
                 estimate.as_ref(),
-                plan.as_ref(),
+                plan.as_ref().map(|c| &c.plan),
                 &used.frame,
             )?;
             Some(format!("images/{name}"))

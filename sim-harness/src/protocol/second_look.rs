@@ -4,15 +4,15 @@
 //! the fusion moved the target's estimate by more than a threshold.
 
 use densegrasp_core::{fuse_estimates, PoseUncertainty};
-use grasp::{GraspPlan, WorldObjectPose};
+use grasp::WorldObjectPose;
 
 use super::error::ProtocolError;
 use super::poses::Poses;
 use super::report::{FailureReason, SecondLookRecord};
-use super::table::{Observation, SimTable};
+use super::table::{ChosenPlan, Observation, SimTable};
 
 /// A plan, or why there is none (the failure the attempt reports).
-type Planned = Result<GraspPlan, (FailureReason, String)>;
+type Planned = Result<ChosenPlan, (FailureReason, String)>;
 
 /// What the second look leaves the attempt with.
 pub struct SecondLook {
@@ -37,7 +37,7 @@ pub fn look_again(
     seed: u64,
     target: u32,
     first: &Observation,
-    plan: GraspPlan,
+    plan: ChosenPlan,
 ) -> Result<SecondLook, ProtocolError> {
     let config = &table.config().second_look;
     let find = |o: &Observation| o.estimates.iter().find(|p| p.obj_id == target).copied();

@@ -133,6 +133,8 @@ impl<'c> ThirdPerson<'c> {
         let mut clip = Clip {
             cloud: story.cloud.clone(),
             grasp: story.grasp.map(|g| g.segments()).unwrap_or_default(),
+            passed: story.weighed.passed.clone(),
+            rejected: story.weighed.rejected.clone(),
             ..Clip::default()
         };
         for t in story.motion.frame_times(RECORDING_RATE) {

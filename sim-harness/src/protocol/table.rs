@@ -25,12 +25,13 @@ use super::config::{PoseNoise, ProtocolConfig};
 use super::error::ProtocolError;
 use super::judge::{Evidence, Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
-use super::picture::{GraspSketch, Picture, ESTIMATE_COLOUR, TRUE_COLOUR};
+use super::picture::{GraspSketch, Picture, Weighed, ESTIMATE_COLOUR, TRUE_COLOUR};
 use super::poses::{Poses, ORACLE_UNCERTAINTY};
 use super::replay::ExecutedPlan;
 use super::report::FailureReason;
 use super::true_world::{TrueBody, TrueWorld};
 use crate::catalog::Catalog;
+use crate::physics::TrialMotion;
 use crate::render::{Instance, RenderMesh, Renderer};
 use crate::scene::{Placement, Scene, SceneBuilder};
 use crate::sensor::Xtion;
@@ -44,6 +45,8 @@ pub struct Executed {
     /// With physics, every object still on the table where the attempt left it (the table's
     /// order).
     pub poses_after: Option<Vec<Isometry3<f64>>>,
+    /// With physics, what the hand and the objects did (the table's order).
+    pub motion: Option<TrialMotion>,
 }
 
 /// The table, the robot looking at it, and everything an attempt reads, prepared once.
@@ -260,7 +263,7 @@ impl<'m> SimTable<'m> {
         &self,
         target: u32,
         observation: &Observation,
-    ) -> Result<GraspPlan, (FailureReason, String)> {
+    ) -> Result<ChosenPlan, (FailureReason, String)> {
         let scene = grasp::PlanningScene {
             table: Some(self.table),
             cloud: world_cloud(
@@ -296,6 +299,7 @@ impl<'m> SimTable<'m> {
                 },
                 analytic: None,
                 poses_after: None,
+                motion: None,
             };
         };
         let world = self.true_world(remaining);
@@ -307,12 +311,14 @@ impl<'m> SimTable<'m> {
                     verdict: judged.verdict,
                     analytic: (kind == JudgeKind::Both).then(analytic),
                     poses_after: Some(judged.poses_after),
+                    motion: judged.motion,
                 }
             }
             (None, _) => Executed {
                 verdict: analytic(),
                 analytic: None,
                 poses_after: None,
+                motion: None,
             },
         }
     }
@@ -497,6 +503,15 @@ pub fn world_cloud(
     cloud
 }
 
+/// The plan chosen for a target, and what the planner weighed besides it (for the views).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChosenPlan {
+    /// The best plan.
+    pub plan: GraspPlan,
+    /// The other plans and the rejected candidates.
+    pub weighed: Weighed,
+}
+
 /// The planner's best plan for `target` in `scene`, or why there is none (the most frequent
 /// rejection among the candidates).
 pub fn best_plan(
@@ -504,13 +519,16 @@ pub fn best_plan(
     target: u32,
     estimates: &[WorldObjectPose],
     scene: &grasp::PlanningScene,
-) -> Result<GraspPlan, (FailureReason, String)> {
+) -> Result<ChosenPlan, (FailureReason, String)> {
     let report = planner
         .plan(target, estimates, scene)
         .map_err(|e| (FailureReason::NoPlan, e.to_string()))?;
     let candidates = report.candidates();
     if let Some(best) = report.plans.first() {
-        return Ok(best.clone());
+        return Ok(ChosenPlan {
+            plan: best.clone(),
+            weighed: Weighed::of(&report),
+        });
     }
     Err(match report.main_failure() {
         Some(RejectReason::Unreachable { stage, reason }) => (

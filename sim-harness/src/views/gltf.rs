@@ -1,7 +1,9 @@
 //! A glTF 2.0 binary (`.glb`) recording of a clearing, for any glTF viewer: the robot's links
 //! and the objects as meshes with keyframe animation of their poses, the table, and per
 //! attempt the observed point cloud (a POINTS primitive), the planned grasp (LINES: approach
-//! and closing axis) and the palm's path (LINE_STRIP), each shown while its attempt plays.
+//! and closing axis), the other candidates the planner weighed (LINES: those that passed every
+//! check, and those rejected) and the palm's path (LINE_STRIP), each shown while its attempt
+//! plays.
 //! Written here on `serde_json`: no glTF crate needed.
 
 use std::collections::BTreeMap;
@@ -22,6 +24,8 @@ const LINES: u32 = 1;
 const LINE_STRIP: u32 = 3;
 const TRIANGLES: u32 = 4;
 const CLOUD_COLOUR: [u8; 3] = [90, 90, 90];
+const PASSED_COLOUR: [u8; 3] = [250, 220, 30];
+const REJECTED_COLOUR: [u8; 3] = [150, 70, 70];
 
 /// One attempt's part of the recording, on its own clock from 0.
 #[derive(Clone, Debug, Default)]
@@ -36,6 +40,10 @@ pub struct Clip {
     pub cloud: Vec<Point3<f64>>,
     /// The planned grasp as segments: approach, closing axis.
     pub grasp: Vec<[Point3<f64>; 2]>,
+    /// The other candidates that passed every check, as segments.
+    pub passed: Vec<[Point3<f64>; 2]>,
+    /// The rejected candidates, as segments.
+    pub rejected: Vec<[Point3<f64>; 2]>,
     /// The palm's path.
     pub path: Vec<Point3<f64>>,
 }
@@ -56,8 +64,8 @@ pub struct Recording<'a> {
 }
 
 impl Recording<'_> {
-    /// The `.glb` bytes. Node order: the z-up root, the links, the objects, the table, then
-    /// per clip its cloud, grasp and path.
+    /// The `.glb` bytes. Node order: the links, the objects, the table, then per clip its
+    /// cloud, grasp, candidates and path (each only when it has points), and the z-up root.
     pub fn to_glb(&self) -> Vec<u8> {
         let mut w = Writer::default();
         let robot = w.material("robot", ROBOT_COLOUR);
@@ -66,6 +74,8 @@ impl Recording<'_> {
         let table = w.material("table", TABLE_COLOUR);
         let cloud = w.material("cloud", CLOUD_COLOUR);
         let mark = w.material("marks", MARK_COLOUR);
+        let passed = w.material("candidates passed", PASSED_COLOUR);
+        let rejected = w.material("candidates rejected", REJECTED_COLOUR);
         let offsets = self.clip_offsets();
         let total = offsets.last().copied().unwrap_or(0.0);
         let mut children = Vec::new();
@@ -115,13 +125,16 @@ impl Recording<'_> {
         }
         for (c, clip) in self.clips.iter().enumerate() {
             let window = (offsets[c], offsets[c + 1]);
+            let segments = |s: &[[Point3<f64>; 2]]| s.iter().flatten().copied().collect();
             let parts = [
                 ("cloud", POINTS, clip.cloud.clone(), cloud),
+                ("grasp", LINES, segments(&clip.grasp), mark),
+                ("candidates passed", LINES, segments(&clip.passed), passed),
                 (
-                    "grasp",
+                    "candidates rejected",
                     LINES,
-                    clip.grasp.iter().flatten().copied().collect(),
-                    mark,
+                    segments(&clip.rejected),
+                    rejected,
                 ),
                 ("palm path", LINE_STRIP, clip.path.clone(), mark),
             ];
@@ -475,6 +488,15 @@ mod tests {
                 times,
                 cloud: vec![Point3::new(0.7, 0.0, 0.75), Point3::new(0.9, -0.2, 0.72)],
                 grasp: vec![[Point3::new(0.6, 0.0, 0.8), Point3::new(0.7, 0.0, 0.8)]],
+                passed: vec![[Point3::new(0.65, 0.0, 0.85), Point3::new(0.7, 0.0, 0.8)]],
+                rejected: (0..target)
+                    .map(|k| {
+                        [
+                            Point3::new(0.7, 0.1, 0.8),
+                            Point3::new(0.7, 0.0, 0.8 + 0.01 * f64::from(k)),
+                        ]
+                    })
+                    .collect(),
                 path: vec![Point3::new(0.5, 0.0, 1.0), Point3::new(0.6, 0.0, 0.9)],
             }
         };
@@ -497,9 +519,9 @@ mod tests {
             bin.len()
         );
         // The root, a node per link, per object a posed node and its two colours, the table,
-        // and per clip its cloud, grasp and path.
+        // and per clip its cloud, grasp, passed and rejected candidates, and path.
         let nodes = doc["nodes"].as_array().unwrap();
-        assert_eq!(nodes.len(), 1 + links.len() + 3 * 2 + 1 + 2 * 3);
+        assert_eq!(nodes.len(), 1 + links.len() + 3 * 2 + 1 + 2 * 5);
         let size = |kind: &str| match kind {
             "SCALAR" => 1,
             "VEC3" => 3,
@@ -545,6 +567,17 @@ mod tests {
             .find(|m| m["name"] == "attempt 1 cloud")
             .unwrap();
         assert_eq!(cloud["primitives"][0]["mode"], POINTS);
+        // The second clip's two rejected candidates: four points of LINES.
+        let rejected = doc["meshes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == "attempt 2 candidates rejected")
+            .unwrap();
+        let p = &rejected["primitives"][0];
+        assert_eq!(p["mode"], LINES);
+        let position = p["attributes"]["POSITION"].as_u64().unwrap() as usize;
+        assert_eq!(doc["accessors"][position]["count"], 4);
         let animation = &doc["animations"][0];
         for sampler in animation["samplers"].as_array().unwrap() {
             let input = sampler["input"].as_u64().unwrap() as usize;
