@@ -55,6 +55,23 @@ fn a_goal_succeeds_on_its_second_attempt_with_the_full_feedback_sequence() {
     let got = result.object_pose.pose.to_isometry();
     assert!((got.translation.vector - object_pose().translation.vector).norm() < 1e-12);
     assert!(got.rotation.angle_to(&object_pose().rotation) < 1e-9);
+    // The covariance too, row-major: (4 mm)² on the translation diagonal, (2°)²/3 on the
+    // rotation's, the x–rotation-about-y entry at (0, 4) and (4, 0), nothing else.
+    let c = result.object_pose_covariance.0;
+    let rotation = 2.0_f64.to_radians().powi(2) / 3.0;
+    for (k, value) in c.iter().enumerate() {
+        let (row, col) = (k / 6, k % 6);
+        let want = match (row, col) {
+            (r, c) if r == c && r < 3 => 0.004_f64.powi(2),
+            (r, c) if r == c => rotation,
+            (0, 4) | (4, 0) => 1e-5,
+            _ => 0.0,
+        };
+        assert!(
+            (value - want).abs() < 1e-15,
+            "({row}, {col}): {value}, not {want}"
+        );
+    }
     let grasp = result.grasp_pose.pose.to_isometry();
     let want = object_pose() * grasp_offset();
     assert!((grasp.translation.vector - want.translation.vector).norm() < 1e-12);

@@ -128,6 +128,19 @@ fn oracle_poses_pick_an_object_which_then_leaves_the_table() {
     );
     assert_on_the_table(&result, &protocol);
     assert!(result.timings.perceive > 0.0 && result.timings.plan > 0.0);
+    // The oracle's covariance, isotropic and so the same in the camera frame: (1 mm)² per
+    // axis, (0.1°)²/3 per rotation component.
+    let c = result.object_pose_covariance.0;
+    let rotation = 0.1_f64.to_radians().powi(2) / 3.0;
+    for k in 0..6 {
+        let want = if k < 3 { 1e-6 } else { rotation };
+        let got = c[7 * k];
+        assert!(
+            (got - want).abs() < 1e-9 * want,
+            "({k}, {k}): {got}, not {want}"
+        );
+    }
+    assert!((0..36).filter(|k| k % 7 != 0).all(|k| c[k].abs() < 1e-15));
     // Picked objects are gone: the same request now finds nothing.
     let (status, result, _) = finished(again.unwrap());
     assert_eq!(status, GoalStatusEnum::Aborted);
@@ -248,6 +261,20 @@ fn densefusion_poses_end_to_end() {
         assert!(!result.object_name.is_empty());
         let z = result.object_pose.pose.position.z;
         assert!(z > 0.3 && z < 2.0, "{z}");
+        // Perception's covariance: symmetric, every variance within perception's bounds
+        // (1 mm / 0.5° to 5 cm / 45° per block).
+        let c = result.object_pose_covariance.0;
+        assert!((0..36).all(|k| (c[k] - c[(k % 6) * 6 + k / 6]).abs() < 1e-15));
+        for k in 0..6 {
+            let (lo, hi) = if k < 3 {
+                (1e-3_f64, 0.05_f64)
+            } else {
+                (0.5_f64.to_radians(), 45.0_f64.to_radians())
+            };
+            let sigma = c[7 * k].sqrt();
+            let within = sigma >= lo * (1.0 - 1e-9) && sigma <= hi * (1.0 + 1e-9);
+            assert!(within, "σ {k}: {sigma}");
+        }
         assert!(
             published.iter().any(|p| p.pose == result.object_pose.pose),
             "{published:?}"

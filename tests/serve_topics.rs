@@ -44,6 +44,7 @@ impl FrameEstimator for CentrePixel {
                 Target::Any => OBJECTS[0].into(),
             },
             object_pose: Isometry3::from_parts(Translation3::from(p.coords), Default::default()),
+            uncertainty: densegrasp_core::PoseUncertainty::EXACT,
             confidence: 1.0,
         })
     }
@@ -381,6 +382,7 @@ impl FrameEstimator for TrueCan {
         only(Perception {
             object_name: CAN.into(),
             object_pose: self.0,
+            uncertainty: densegrasp_core::PoseUncertainty::EXACT,
             confidence: 1.0,
         })
     }

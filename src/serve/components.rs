@@ -52,6 +52,7 @@ impl FrameEstimator for DenseFusion {
                     object_name: d.name,
                     pose: found.pose.pose,
                     score: found.pose.score.clamp(0.0, 1.0),
+                    uncertainty: found.uncertainty,
                     bounds: *bounds,
                 }),
                 (Ok(_), None) => why.push(format!("{}: not in the catalog", d.name)),
@@ -69,6 +70,7 @@ impl FrameEstimator for DenseFusion {
             Some(d) => Ok(Perception {
                 object_name: d.object_name.clone(),
                 object_pose: d.pose,
+                uncertainty: d.uncertainty,
                 confidence: d.score,
             }),
             None => Err(StageError::new(
@@ -116,6 +118,8 @@ impl MotionPlanner for HsrPlanner {
             obj_id,
             pose: self.world_from_camera * perception.object_pose,
             score: perception.confidence,
+            // DenseFusion's poses are planned as exact, as the protocol plans them
+            // (`SimTable::plans_as_exact`); the result reports their covariance.
             uncertainty: densegrasp_core::PoseUncertainty::EXACT,
         }];
         let scene = grasp::PlanningScene {

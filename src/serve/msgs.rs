@@ -183,6 +183,24 @@ impl Message for TfMessage {}
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Covariance(pub [f64; 36]);
 
+impl Covariance {
+    /// ROS's unknown covariance: zeros.
+    pub const UNKNOWN: Self = Self([0.0; 36]);
+
+    /// `uncertainty`'s covariance. Its error model's translation then rotation vector, both in
+    /// the pose's parent frame, is `PoseWithCovariance`'s order and its fixed-axis rotations.
+    pub fn of(uncertainty: &densegrasp_core::PoseUncertainty) -> Self {
+        let c = &uncertainty.covariance;
+        Self(std::array::from_fn(|k| c[(k / 6, k % 6)]))
+    }
+}
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Self::UNKNOWN
+    }
+}
+
 impl Serialize for Covariance {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeTuple;
@@ -501,6 +519,8 @@ pub struct PickResult {
     /// The name of the object picked (resolves "any").
     pub object_name: String,
     pub object_pose: PoseStamped,
+    /// `object_pose`'s error covariance (zeros without a pose).
+    pub object_pose_covariance: Covariance,
     pub grasp_pose: PoseStamped,
     pub attempts: Vec<PickAttempt>,
     pub timings: StageTimings,

@@ -4,7 +4,7 @@
 
 use std::time::SystemTime;
 
-use densegrasp_core::Aabb;
+use densegrasp_core::{Aabb, PoseUncertainty};
 use nalgebra::Isometry3;
 
 use super::codes::ErrorCode;
@@ -36,6 +36,8 @@ pub struct Detection {
     pub object_name: String,
     pub pose: Isometry3<f64>,
     pub score: f64,
+    /// The pose's error covariance, camera frame.
+    pub uncertainty: PoseUncertainty,
     pub bounds: Aabb,
 }
 
@@ -59,6 +61,8 @@ pub struct Perceived {
 pub struct Perception {
     pub object_name: String,
     pub object_pose: Isometry3<f64>,
+    /// The pose's error covariance, camera frame.
+    pub uncertainty: PoseUncertainty,
     /// Confidence of the pose, in [0, 1].
     pub confidence: f64,
 }

@@ -9,7 +9,9 @@ use std::time::{Duration, Instant, SystemTime};
 use futures::FutureExt;
 
 use super::codes::{ErrorCode, Stage};
-use super::msgs::{Header, PickAttempt, PickFeedback, PickResult, Pose, PoseStamped, StageTimings};
+use super::msgs::{
+    Covariance, Header, PickAttempt, PickFeedback, PickResult, Pose, PoseStamped, StageTimings,
+};
 use super::pipeline::{GraspPlan, MotionStep, Perception, PickPipeline, StageError, Target};
 use super::visuals::Visuals;
 use super::worker::PipelineWorker;
@@ -137,6 +139,10 @@ where
                 .map(|p| p.object_name.clone())
                 .unwrap_or_default(),
             object_pose: pose(last.0.as_ref().map(|p| &p.object_pose)),
+            object_pose_covariance: last
+                .0
+                .as_ref()
+                .map_or(Covariance::UNKNOWN, |p| Covariance::of(&p.uncertainty)),
             grasp_pose: pose(last.1.as_ref().map(|p| &p.grasp_pose)),
             attempts,
             timings: self.timings.clone(),

@@ -238,6 +238,7 @@ impl SimPipeline {
     /// exist (the simulated camera has no exposure time of its own).
     fn detections(&self, observation: &Observation) -> Detections {
         let camera_from_world = self.table.world_from_camera().inverse();
+        let camera_rotation = camera_from_world.rotation.to_rotation_matrix();
         let objects = observation
             .estimates
             .iter()
@@ -247,6 +248,7 @@ impl SimPipeline {
                     object_name: model.name.clone(),
                     pose: camera_from_world * e.pose,
                     score: e.score.clamp(0.0, 1.0),
+                    uncertainty: e.uncertainty.expressed_in(&camera_rotation),
                     bounds: model.bbox,
                 })
             })
@@ -293,9 +295,13 @@ impl SimPipeline {
                 ),
             )
         })?;
+        let camera_from_world = self.table.world_from_camera().inverse();
         let perception = Perception {
             object_name: self.name_of(estimate.obj_id),
-            object_pose: self.table.world_from_camera().inverse() * estimate.pose,
+            object_pose: camera_from_world * estimate.pose,
+            uncertainty: estimate
+                .uncertainty
+                .expressed_in(&camera_from_world.rotation.to_rotation_matrix()),
             confidence: estimate.score.clamp(0.0, 1.0),
         };
         self.seen = Some(Seen {

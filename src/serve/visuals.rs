@@ -261,8 +261,7 @@ fn detection_message(header: &Header, d: &Detection) -> Detection3D {
             },
             pose: PoseWithCovariance {
                 pose: Pose::from_isometry(&d.pose),
-                // Unknown: ROS marks an unknown covariance with zeros.
-                covariance: Covariance([0.0; 36]),
+                covariance: Covariance::of(&d.uncertainty),
             },
         }],
         bbox: BoundingBox3D {

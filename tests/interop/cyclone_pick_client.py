@@ -282,6 +282,15 @@ def run(client, timeout):
         close(found.results[0].pose.pose, result.object_pose.pose),
         "the can is detected at the result's pose",
     )
+    covariance = list(result.object_pose_covariance)
+    check(
+        covariance == list(found.results[0].pose.covariance),
+        "the result's covariance is the detection's",
+    )
+    check(
+        all(covariance[6 * i + i] > 0.0 for i in range(6)),
+        "the covariance has a variance on every axis",
+    )
     check(
         all(
             d.bbox.size.x > 0 and d.bbox.size.y > 0 and d.bbox.size.z > 0 for d in array.detections

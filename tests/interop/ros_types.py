@@ -192,6 +192,7 @@ class PickResult(IdlStruct, typename="densegrasp_msgs::action::dds_::Pick_Result
     message: str
     object_name: str
     object_pose: PoseStamped
+    object_pose_covariance: array[float64, 36]
     grasp_pose: PoseStamped
     attempts: sequence[PickAttempt]
     timings: StageTimings

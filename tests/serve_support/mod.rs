@@ -98,6 +98,14 @@ pub fn object_pose() -> Isometry3<f64> {
         Vector3::new(0.2, -0.4, 1.1),
     )
 }
+/// 4 mm and 2° isotropic, with x correlated with the rotation about y (1e-5 m·rad): an entry
+/// off the diagonal shows where row-major puts it.
+pub fn object_uncertainty() -> densegrasp_core::PoseUncertainty {
+    let mut u = densegrasp_core::PoseUncertainty::isotropic(0.004, 2.0_f64.to_radians());
+    u.covariance[(0, 4)] = 1e-5;
+    u.covariance[(4, 0)] = 1e-5;
+    u
+}
 pub fn grasp_offset() -> Isometry3<f64> {
     Isometry3::new(Vector3::new(0.0, 0.0, -0.12), Vector3::zeros())
 }
@@ -132,6 +140,7 @@ impl PickPipeline for Scripted {
         let estimated = only(Perception {
             object_name: name,
             object_pose: object_pose(),
+            uncertainty: object_uncertainty(),
             confidence: 0.9,
         });
         Perceived {
@@ -183,6 +192,7 @@ pub fn only(perception: Perception) -> Estimated {
             object_name: perception.object_name.clone(),
             pose: perception.object_pose,
             score: perception.confidence,
+            uncertainty: perception.uncertainty,
             bounds: scripted_bounds(),
         }],
         target: Ok(perception),

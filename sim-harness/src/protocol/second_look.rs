@@ -30,7 +30,8 @@ pub struct SecondLook {
 
 /// The second look at the table for `target`, first planned as `plan` against `first`;
 /// `seed` drives the new frame and noise. An estimate reported as exact would not be
-/// corrected, so it is not looked at again.
+/// corrected, and one the table plans as exact is not corrected, so neither is looked at
+/// again.
 pub fn look_again(
     table: &SimTable,
     poses: &mut Poses,
@@ -52,7 +53,9 @@ pub fn look_again(
         render_s: seen.map_or(0.0, |o| o.render_s),
         perception_s: seen.map_or(0.0, |o| o.perception_s),
     };
-    let Some(before) = find(first).filter(|b| b.uncertainty != PoseUncertainty::EXACT) else {
+    let Some(before) =
+        find(first).filter(|b| b.uncertainty != PoseUncertainty::EXACT && !table.plans_as_exact())
+    else {
         return Ok(stands(plan, None, None));
     };
     let second = table.observe(poses, seed)?;

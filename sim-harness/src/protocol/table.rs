@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use robot_model::{Gripper, JointConfig, RobotModel};
 
-use super::config::{PoseNoise, ProtocolConfig};
+use super::config::{PoseNoise, PoseSourceKind, ProtocolConfig};
 use super::error::ProtocolError;
 use super::judge::{Evidence, Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
@@ -273,7 +273,22 @@ impl<'m> SimTable<'m> {
             ),
             robot_base: Isometry3::identity(),
         };
-        best_plan(&self.planner, target, &observation.estimates, &scene)
+        let mut estimates = observation.estimates.clone();
+        if self.plans_as_exact() {
+            for e in &mut estimates {
+                e.uncertainty = PoseUncertainty::EXACT;
+            }
+        }
+        best_plan(&self.planner, target, &estimates, &scene)
+    }
+
+    /// Whether the source's poses are planned as exact and not looked at again: DenseFusion's.
+    /// Measured (seed 7, physics): planned with perception's covariance, the robust planner
+    /// cleared 1–2 fewer of the 60 grasps per seed; fused with a second look from the same
+    /// posture, 55 instead of 58 (the depth-fitted poses are better than their covariance
+    /// says, and a second frame from the same posture adds little).
+    pub fn plans_as_exact(&self) -> bool {
+        self.config.poses == PoseSourceKind::Densefusion
     }
 
     /// The judge that decides the attempts: `physics`, `analytic` or `both` (physics decides).
@@ -434,9 +449,11 @@ impl<'m> SimTable<'m> {
                     pose: self.world_from_camera * found.pose.pose,
                     // The networks' confidence: what a pick's feedback reports.
                     score: found.pose.score,
-                    // Planned as exact: with perception's covariance (in the estimate
-                    // JSON) the robust planner cleared 1–2 fewer of the 60 grasps per seed.
-                    uncertainty: PoseUncertainty::EXACT,
+                    // Perception's covariance, turned into the world; reported, not planned
+                    // with (`Self::plans_as_exact`).
+                    uncertainty: found
+                        .uncertainty
+                        .expressed_in(&self.world_from_camera.rotation.to_rotation_matrix()),
                 })
                 .collect(),
         })
