@@ -26,6 +26,7 @@ depth_fit:
 # attempt (`second_look` in report.json, a column in report.md).
 second_look:
   enabled: true
+  from: pre_grasp               # pre_grasp (head turned to the target) | observe
   translation_threshold: 0.003  # metres
   rotation_threshold_deg: 2.0
 

@@ -38,6 +38,7 @@ mod collision;
 mod description;
 mod error;
 mod gripper;
+mod head;
 mod ik;
 mod k_convert;
 mod model;
@@ -50,5 +51,6 @@ pub use collision::{
 pub use description::{JointKind, PackageMap};
 pub use error::RobotModelError;
 pub use gripper::{Gripper, HandShapes};
+pub use head::{aim_head, HEAD_PAN_JOINT, HEAD_TILT_JOINT};
 pub use ik::{BasePose, IkFailure, IkOptions, IkSolution, WholeBodyIk, WHOLE_BODY_JOINTS};
 pub use model::{JointConfig, RobotModel, CAMERA_LINK, HAND_LINK, HSRB_URDF, MOTOR_JOINT};

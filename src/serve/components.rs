@@ -119,7 +119,7 @@ impl MotionPlanner for HsrPlanner {
             pose: self.world_from_camera * perception.object_pose,
             score: perception.confidence,
             // DenseFusion's poses are planned as exact, as the protocol plans them
-            // (`SimTable::plans_as_exact`); the result reports their covariance.
+            // (`Poses::plans_as_exact`); the result reports their covariance.
             uncertainty: densegrasp_core::PoseUncertainty::EXACT,
         }];
         let scene = grasp::PlanningScene {

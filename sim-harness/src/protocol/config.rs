@@ -148,12 +148,25 @@ impl Validate for ProtocolConfig {
     }
 }
 
+/// Where the second look is taken from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LookFrom {
+    /// The plan's pre-grasp configuration, the head turned to the target.
+    PreGrasp,
+    /// The observe posture, as the first look.
+    Observe,
+}
+
 /// When the second look re-plans (YAML `second_look`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SecondLookConfig {
     /// Look again before the approach at all.
     pub enabled: bool,
+    /// Where the robot looks from: `pre_grasp` (the plan's pre-grasp configuration, the head
+    /// turned to the target's estimate) or `observe` (the observe posture again).
+    pub from: LookFrom,
     /// Re-plan when the fusion moves the target's estimate further than this, metres …
     pub translation_threshold: f64,
     /// … or turned further than this, degrees.
@@ -164,6 +177,7 @@ impl Default for SecondLookConfig {
     fn default() -> Self {
         Self {
             enabled: true,
+            from: LookFrom::PreGrasp,
             translation_threshold: 0.003,
             rotation_threshold_deg: 2.0,
         }

@@ -16,7 +16,7 @@ mod story;
 mod table;
 mod true_world;
 
-pub use config::{PoseNoise, PoseSourceKind, ProtocolConfig, SecondLookConfig};
+pub use config::{LookFrom, PoseNoise, PoseSourceKind, ProtocolConfig, SecondLookConfig};
 pub use error::ProtocolError;
 pub use judge::{Evidence, Judge, JudgeConfig, JudgeKind, Verdict};
 pub use physics_judge::{PhysicsJudge, PhysicsVerdict};

@@ -26,6 +26,16 @@ pub enum Poses {
 }
 
 impl Poses {
+    /// Whether this source's poses are planned as exact and not looked at again: DenseFusion's.
+    /// Measured (seed 7, physics): planned with perception's covariance, the robust planner
+    /// cleared 1–2 fewer of the 60 grasps per seed; fused with a second look, 55 (from the
+    /// observe posture) and 50 (from the pre-grasp) instead of 58: the depth-fitted poses are
+    /// better than their covariance says, and the networks have not seen the pre-grasp's
+    /// close views.
+    pub fn plans_as_exact(&self) -> bool {
+        matches!(self, Self::DenseFusion(_))
+    }
+
     /// The source a config names; DenseFusion loads the model folder `models` (with the depth
     /// fit when `depth_fit` is given).
     pub fn from_kind(

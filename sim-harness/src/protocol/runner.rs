@@ -222,7 +222,7 @@ fn attempt_on(
                 target,
                 estimate.as_ref(),
                 plan.as_ref().map(|c| &c.plan),
-                &used.frame,
+                used,
             )?;
             Some(format!("images/{name}"))
         }
@@ -245,7 +245,7 @@ fn attempt_on(
     };
     let cloud = world_cloud(
         &used.frame,
-        table.world_from_camera(),
+        &used.world_from_camera,
         table.config().cloud_stride,
     );
     Ok(AttemptOutcome {

@@ -1,11 +1,14 @@
-//! The second look: after the first plan the robot observes the table again from its observe
-//! posture (a fresh frame through the sensor model, the pose source again: fresh noise for
-//! `noisy`), fuses the two estimates of each object by their covariances, and re-plans when
-//! the fusion moved the target's estimate by more than a threshold.
+//! The second look: after the first plan the robot observes the table again, by default from
+//! the plan's pre-grasp configuration with its head turned to the target's estimate (a fresh
+//! frame through the sensor model, the pose source again: fresh noise for `noisy`), fuses the
+//! two estimates of each object by their covariances, and re-plans when the fusion moved the
+//! target's estimate by more than a threshold.
 
 use densegrasp_core::{fuse_estimates, PoseUncertainty};
 use grasp::WorldObjectPose;
+use nalgebra::Point3;
 
+use super::config::LookFrom;
 use super::error::ProtocolError;
 use super::poses::Poses;
 use super::report::{FailureReason, SecondLookRecord};
@@ -54,11 +57,18 @@ pub fn look_again(
         perception_s: seen.map_or(0.0, |o| o.perception_s),
     };
     let Some(before) =
-        find(first).filter(|b| b.uncertainty != PoseUncertainty::EXACT && !table.plans_as_exact())
+        find(first).filter(|b| b.uncertainty != PoseUncertainty::EXACT && !first.plans_as_exact)
     else {
         return Ok(stands(plan, None, None));
     };
-    let second = table.observe(poses, seed)?;
+    let camera = match config.from {
+        LookFrom::PreGrasp => {
+            let pre_grasp = &plan.plan.bodies[0].joints;
+            table.camera_looking_at(pre_grasp, &Point3::from(before.pose.translation.vector))?
+        }
+        LookFrom::Observe => *table.world_from_camera(),
+    };
+    let second = table.observe_from(poses, seed, &camera)?;
     let Some(after) = find(&second) else {
         return Ok(stands(plan, None, Some(&second)));
     };
@@ -112,4 +122,74 @@ fn fused_estimates(first: &[WorldObjectPose], second: &[WorldObjectPose]) -> Vec
             None => *b,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::Catalog;
+    use crate::protocol::{JudgeKind, ProtocolConfig};
+    use densegrasp_core::config::load_yaml;
+    use grasp::HandModel;
+    use nalgebra::Translation3;
+    use robot_model::{Gripper, RobotModel};
+
+    /// The target's first estimate 2 cm off sideways and as uncertain as that; the oracle's
+    /// second look from the pre-grasp sees it where it is: the fusion moves the estimate back
+    /// onto the truth, the grasp is re-planned there and holds.
+    #[test]
+    fn a_target_estimated_2_cm_off_is_corrected_by_a_look_from_the_pre_grasp() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/protocol.yaml");
+        let mut config = load_yaml::<ProtocolConfig>(std::path::Path::new(path)).unwrap();
+        config.judge.kind = JudgeKind::Analytic;
+        assert_eq!(config.second_look.from, LookFrom::PreGrasp);
+        let (robot, gripper) = (RobotModel::hsrb(), Gripper::hsrb());
+        let hand = HandModel::new(&gripper).unwrap();
+        let catalog = Catalog::builtin().unwrap();
+        let mut table = SimTable::new(config, catalog, &robot, &gripper, &hand).unwrap();
+        let scene = table.builder().protocol_layout(11, 12).unwrap();
+        table.lay(scene).unwrap();
+        let target = table.remaining()[0].clone();
+        let truth = target.world_from_object;
+        let mut poses = Poses::Oracle;
+        let mut first = table.observe(&mut poses, 1).unwrap();
+        let estimate = first
+            .estimates
+            .iter_mut()
+            .find(|e| e.obj_id == target.obj_id)
+            .unwrap();
+        estimate.pose = Translation3::new(0.0, 0.02, 0.0) * estimate.pose;
+        estimate.uncertainty = PoseUncertainty::isotropic(0.02, 5f64.to_radians());
+        let shifted = Point3::from(estimate.pose.translation.vector);
+        let plan = table.plan(target.obj_id, &first).unwrap();
+        let pre_grasp = plan.plan.bodies[0].joints.clone();
+
+        let look = look_again(&table, &mut poses, 2, target.obj_id, &first, plan).unwrap();
+        assert!(look.record.replanned, "{:?}", look.record);
+        assert!((look.record.moved_m.unwrap() - 0.02).abs() < 1e-9);
+        let fused = look.replanned_from.unwrap();
+        let corrected = fused
+            .estimates
+            .iter()
+            .find(|e| e.obj_id == target.obj_id)
+            .unwrap();
+        // Variances 4e-4 and the oracle's 1e-6 m²: the fusion keeps 1/401 of the 2 cm.
+        let left = (corrected.pose.translation.vector - truth.translation.vector).norm();
+        assert!(left < 1e-4, "{left} m off after the fusion");
+        // The second frame came from the pre-grasp, the head turned to the first estimate:
+        // the true object lies within the shift's angle of the optical axis.
+        let camera = table.camera_looking_at(&pre_grasp, &shifted).unwrap();
+        assert_eq!(fused.world_from_camera, camera);
+        let moved = camera.translation.vector - table.world_from_camera().translation.vector;
+        assert!(moved.norm() > 0.05, "the head moved {moved:?}");
+        let seen = camera.inverse() * Point3::from(truth.translation.vector);
+        let off = (seen.x.hypot(seen.y) / seen.z).atan();
+        assert!(
+            off < (0.02 / seen.z).atan() + 1e-6,
+            "{off} rad off the axis"
+        );
+        let replanned = look.planned.unwrap();
+        let verdict = table.execute(&replanned.plan).verdict;
+        assert_eq!(verdict.failure, None);
+    }
 }

@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use robot_model::{Gripper, JointConfig, RobotModel};
 
-use super::config::{PoseNoise, PoseSourceKind, ProtocolConfig};
+use super::config::{PoseNoise, ProtocolConfig};
 use super::error::ProtocolError;
 use super::judge::{Evidence, Judge, JudgeKind, Verdict};
 use super::physics_judge::PhysicsJudge;
@@ -63,6 +63,7 @@ pub struct SimTable<'m> {
     table: Table,
     world_from_camera: Isometry3<f64>,
     planner: GraspPlanner<'m>,
+    robot: &'m RobotModel,
     gripper: &'m Gripper,
     judge: Judge<'m>,
     /// The physics judge, when the config's judge kind runs it.
@@ -82,6 +83,11 @@ struct Layout {
 pub struct Observation {
     /// The head camera's measured frame.
     pub frame: RgbdFrame,
+    /// Where the head camera was (optical frame in the world).
+    pub world_from_camera: Isometry3<f64>,
+    /// The source's poses are planned as exact, their covariance only reported
+    /// ([`Poses::plans_as_exact`]).
+    pub plans_as_exact: bool,
     /// World poses of the objects the pose source reports.
     pub estimates: Vec<WorldObjectPose>,
     /// Seconds spent rendering the frame and applying the sensor model.
@@ -152,6 +158,7 @@ impl<'m> SimTable<'m> {
             table,
             world_from_camera,
             planner,
+            robot,
             gripper,
             judge,
             physics,
@@ -177,6 +184,17 @@ impl<'m> SimTable<'m> {
     /// The head camera's optical frame in the world while the robot observes.
     pub fn world_from_camera(&self) -> &Isometry3<f64> {
         &self.world_from_camera
+    }
+
+    /// The head camera's optical frame in the world with the robot at `posture` and its head
+    /// turned to look at `target` (world) as far as the head's limits allow.
+    pub fn camera_looking_at(
+        &self,
+        posture: &JointConfig,
+        target: &Point3<f64>,
+    ) -> Result<Isometry3<f64>, ProtocolError> {
+        let aimed = robot_model::aim_head(self.robot, posture, target)?;
+        Ok(self.robot.camera_pose(&aimed)?)
     }
 
     /// Puts `scene` on the table in place of whatever was there; with the physics judge its
@@ -232,19 +250,32 @@ impl<'m> SimTable<'m> {
         }
     }
 
-    /// Renders what is on the table and estimates poses; `seed` drives the sensor (and noise).
+    /// Renders what is on the table from the observe posture and estimates poses; `seed`
+    /// drives the sensor (and noise).
     pub fn observe(&self, poses: &mut Poses, seed: u64) -> Result<Observation, ProtocolError> {
+        self.observe_from(poses, seed, &self.world_from_camera)
+    }
+
+    /// [`Self::observe`] with the head camera at `world_from_camera`.
+    pub fn observe_from(
+        &self,
+        poses: &mut Poses,
+        seed: u64,
+        world_from_camera: &Isometry3<f64>,
+    ) -> Result<Observation, ProtocolError> {
         let layout = self
             .layout
             .as_ref()
             .ok_or_else(|| FieldError::new("table", "no configuration laid on the table"))?;
         let clock = Instant::now();
-        let frame = self.render(layout, seed)?;
+        let frame = self.render(layout, seed, world_from_camera)?;
         let render_s = clock.elapsed().as_secs_f64();
         let clock = Instant::now();
-        let estimates = self.estimate(poses, &frame, &layout.remaining, seed)?;
+        let estimates = self.estimate(poses, &frame, world_from_camera, &layout.remaining, seed)?;
         Ok(Observation {
             frame,
+            world_from_camera: *world_from_camera,
+            plans_as_exact: poses.plans_as_exact(),
             estimates,
             render_s,
             perception_s: clock.elapsed().as_secs_f64(),
@@ -268,27 +299,18 @@ impl<'m> SimTable<'m> {
             table: Some(self.table),
             cloud: world_cloud(
                 &observation.frame,
-                &self.world_from_camera,
+                &observation.world_from_camera,
                 self.config.cloud_stride,
             ),
             robot_base: Isometry3::identity(),
         };
         let mut estimates = observation.estimates.clone();
-        if self.plans_as_exact() {
+        if observation.plans_as_exact {
             for e in &mut estimates {
                 e.uncertainty = PoseUncertainty::EXACT;
             }
         }
         best_plan(&self.planner, target, &estimates, &scene)
-    }
-
-    /// Whether the source's poses are planned as exact and not looked at again: DenseFusion's.
-    /// Measured (seed 7, physics): planned with perception's covariance, the robust planner
-    /// cleared 1–2 fewer of the 60 grasps per seed; fused with a second look from the same
-    /// posture, 55 instead of 58 (the depth-fitted poses are better than their covariance
-    /// says, and a second frame from the same posture adds little).
-    pub fn plans_as_exact(&self) -> bool {
-        self.config.poses == PoseSourceKind::Densefusion
     }
 
     /// The judge that decides the attempts: `physics`, `analytic` or `both` (physics decides).
@@ -379,8 +401,13 @@ impl<'m> SimTable<'m> {
     }
 
     /// The head camera's measured frame of what is on the table.
-    fn render(&self, layout: &Layout, seed: u64) -> Result<RgbdFrame, ProtocolError> {
-        let camera_from_world = self.world_from_camera.inverse();
+    fn render(
+        &self,
+        layout: &Layout,
+        seed: u64,
+        world_from_camera: &Isometry3<f64>,
+    ) -> Result<RgbdFrame, ProtocolError> {
+        let camera_from_world = world_from_camera.inverse();
         let instances: Vec<Instance> = layout
             .remaining
             .iter()
@@ -398,7 +425,7 @@ impl<'m> SimTable<'m> {
                 id,
             })
             .collect();
-        let light = layout.scene.light_in(&self.world_from_camera);
+        let light = layout.scene.light_in(world_from_camera);
         let clean = self
             .renderer
             .render(&instances, &light, layout.scene.background_colour)?;
@@ -415,6 +442,7 @@ impl<'m> SimTable<'m> {
         &self,
         poses: &mut Poses,
         frame: &RgbdFrame,
+        world_from_camera: &Isometry3<f64>,
         remaining: &[Placement],
         seed: u64,
     ) -> Result<Vec<WorldObjectPose>, ProtocolError> {
@@ -446,14 +474,14 @@ impl<'m> SimTable<'m> {
                 .filter_map(|d| d.result.ok())
                 .map(|found| WorldObjectPose {
                     obj_id: found.pose.obj_id,
-                    pose: self.world_from_camera * found.pose.pose,
+                    pose: world_from_camera * found.pose.pose,
                     // The networks' confidence: what a pick's feedback reports.
                     score: found.pose.score,
                     // Perception's covariance, turned into the world; reported, not planned
-                    // with (`Self::plans_as_exact`).
+                    // with (`Poses::plans_as_exact`).
                     uncertainty: found
                         .uncertainty
-                        .expressed_in(&self.world_from_camera.rotation.to_rotation_matrix()),
+                        .expressed_in(&world_from_camera.rotation.to_rotation_matrix()),
                 })
                 .collect(),
         })
@@ -466,9 +494,13 @@ impl<'m> SimTable<'m> {
         target: &Placement,
         estimate: Option<&WorldObjectPose>,
         plan: Option<&GraspPlan>,
-        frame: &RgbdFrame,
+        observation: &Observation,
     ) -> Result<(), ProtocolError> {
-        let mut picture = Picture::new(&frame.rgb, self.config.camera, &self.world_from_camera)?;
+        let mut picture = Picture::new(
+            &observation.frame.rgb,
+            self.config.camera,
+            &observation.world_from_camera,
+        )?;
         let mesh = &self.meshes[&target.obj_id];
         picture.contour(&self.renderer, mesh, &target.world_from_object, TRUE_COLOUR)?;
         if let Some(e) = estimate {
