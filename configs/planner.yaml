@@ -38,6 +38,7 @@ checks:
   transport_angular_accel: 10.0
   # Estimates within 3 cm of resting on the table are moved onto it (the support prior).
   settle_on_table_within: 0.03
+  settle_tilt_within_deg: 10.0   # turn a pose this near resting on a face onto it; 0 = off
   cloud_point_radius: 0.003
   cloud_target_margin: 0.01
   cloud_table_margin: 0.005

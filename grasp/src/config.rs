@@ -127,6 +127,10 @@ pub struct CheckConfig {
     /// normal onto it (the support prior; a depth error otherwise sinks the object into the
     /// top and every grasp seems to hit the table), metres; 0 turns it off.
     pub settle_on_table_within: f64,
+    /// Estimated poses within this turn of resting on one of the model's faces are turned
+    /// onto it first (a rotation error otherwise tilts a lying object into the table),
+    /// degrees; 0 turns it off.
+    pub settle_tilt_within_deg: f64,
     /// Radius of each observed point taken as an obstacle, metres.
     pub cloud_point_radius: f64,
     /// Observed points within this distance of the target's box belong to the target, metres.
@@ -246,6 +250,7 @@ impl Default for CheckConfig {
             transport_linear_accel: 5.0,
             transport_angular_accel: 10.0,
             settle_on_table_within: 0.03,
+            settle_tilt_within_deg: 10.0,
             cloud_point_radius: 0.003,
             cloud_target_margin: 0.01,
             cloud_table_margin: 0.005,
@@ -352,6 +357,12 @@ impl Validate for PlannerConfig {
         non_negative("checks.transport_linear_accel", k.transport_linear_accel)?;
         non_negative("checks.transport_angular_accel", k.transport_angular_accel)?;
         non_negative("checks.settle_on_table_within", k.settle_on_table_within)?;
+        in_range(
+            "checks.settle_tilt_within_deg",
+            k.settle_tilt_within_deg,
+            0.0,
+            90.0,
+        )?;
         non_negative("checks.cloud_point_radius", k.cloud_point_radius)?;
         non_negative("checks.cloud_target_margin", k.cloud_target_margin)?;
         non_negative("checks.cloud_table_margin", k.cloud_table_margin)?;

@@ -27,7 +27,7 @@ use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::robust::{surface_sigma, target_samples, SampleCheck};
 use crate::scene::PlanningScene;
 use crate::sections::{local_sections, Section, SectionAxis};
-use crate::support::settle_on_table;
+use crate::support::{settle_on_table, SupportPrior};
 use crate::world_pose::WorldObjectPose;
 
 /// Plans grasps of known objects for the HSR-B: the models prepared by id (with their local
@@ -143,7 +143,7 @@ impl<'m> GraspPlanner<'m> {
             &uncertainty,
             table,
             &self.config.robust,
-            self.config.checks.settle_on_table_within,
+            &SupportPrior::of(&self.config.checks),
         );
         let ctx = self.target_context(table, model, (target, sigma, samples), &others, &cloud);
         let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
@@ -171,7 +171,7 @@ impl<'m> GraspPlanner<'m> {
                 self.model(p.obj_id)?,
                 &p.pose,
                 table,
-                self.config.checks.settle_on_table_within,
+                &SupportPrior::of(&self.config.checks),
             );
             settled.push(WorldObjectPose { pose, ..*p });
         }

@@ -15,7 +15,7 @@ use crate::hand::HandModel;
 use crate::loads::{required_grip_force, HeldBody, Load};
 use crate::model::PreparedModel;
 use crate::obstacles::{HandPart, SceneObstacles};
-use crate::support::settle_on_table;
+use crate::support::{settle_on_table, SupportPrior};
 
 /// The target's possible true poses: `config.samples` draws from `uncertainty` around
 /// `pose`, each settled on the table; none when robust scoring is off or the pose is exact.
@@ -25,7 +25,7 @@ pub fn target_samples(
     uncertainty: &PoseUncertainty,
     table: &Table,
     config: &RobustConfig,
-    settle_within: f64,
+    prior: &SupportPrior,
 ) -> Vec<Isometry3<f64>> {
     if !config.enabled || *uncertainty == PoseUncertainty::EXACT {
         return Vec::new();
@@ -33,14 +33,7 @@ pub fn target_samples(
     uncertainty
         .draws(config.samples, mix(config.seed, u64::from(model.model.id)))
         .iter()
-        .map(|d| {
-            settle_on_table(
-                model,
-                &PoseUncertainty::apply(pose, d),
-                table,
-                settle_within,
-            )
-        })
+        .map(|d| settle_on_table(model, &PoseUncertainty::apply(pose, d), table, prior))
         .collect()
 }
 
