@@ -1,8 +1,8 @@
 //! An object model made ready for planning: validated, with its collision mesh built once.
 
-use densegrasp_core::ObjectModel;
+use densegrasp_core::{stable_faces, ObjectModel, RestingFace};
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
-use parry3d_f64::shape::{ConvexPolyhedron, SharedShape, TriMesh};
+use parry3d_f64::shape::{SharedShape, TriMesh};
 
 use crate::error::{GraspError, Result};
 use crate::obb::{box_axes, projection_range};
@@ -28,9 +28,8 @@ pub struct PreparedModel {
     pub centre_of_mass: Point3<f64>,
     /// Axes (columns, model frame) of the model's oriented bounding box.
     pub box_axes: Rotation3<f64>,
-    /// Outward normals (model frame) of the hull's faces the object can rest on: its centre
-    /// of mass lies over the face.
-    pub resting_faces: Vec<Unit<Vector3<f64>>>,
+    /// The hull's faces the object rests on stably (model frame).
+    pub resting_faces: Vec<RestingFace>,
 }
 
 impl PreparedModel {
@@ -75,7 +74,7 @@ impl PreparedModel {
             .unwrap_or_else(|| model.mesh.aabb().center());
         let resting_faces = hull
             .as_convex_polyhedron()
-            .map_or_else(Vec::new, |h| resting_faces(h, &centre_of_mass));
+            .map_or_else(Vec::new, |h| stable_faces(h, &centre_of_mass));
         Ok(Self {
             model,
             shape: SharedShape::new(trimesh),
@@ -103,47 +102,6 @@ impl PreparedModel {
     pub fn box_centre(&self) -> Point3<f64> {
         self.model.mesh.aabb().center()
     }
-}
-
-/// The normals of `hull`'s faces over which `centre` lies: projected along the normal, it
-/// falls inside the face's polygon.
-fn resting_faces(hull: &ConvexPolyhedron, centre: &Point3<f64>) -> Vec<Unit<Vector3<f64>>> {
-    let points = hull.points();
-    let adjacent = hull.vertices_adj_to_face();
-    hull.faces()
-        .iter()
-        .filter(|face| {
-            let first = face.first_vertex_or_edge as usize;
-            let corners: Vec<Point3<f64>> = adjacent
-                [first..first + face.num_vertices_or_edges as usize]
-                .iter()
-                .map(|&i| points[i as usize])
-                .collect();
-            over_polygon(&corners, &face.normal, centre)
-        })
-        .map(|face| face.normal)
-        .collect()
-}
-
-/// Whether `p` projected along `normal` lies inside the convex polygon of `corners` (in any
-/// order, all in one plane with that normal).
-fn over_polygon(corners: &[Point3<f64>], normal: &Unit<Vector3<f64>>, p: &Point3<f64>) -> bool {
-    if corners.len() < 3 {
-        return false;
-    }
-    let middle = corners.iter().map(|c| c.coords).sum::<Vector3<f64>>() / corners.len() as f64;
-    let u = (corners[0].coords - middle).normalize();
-    let v = normal.cross(&u);
-    let flat =
-        |q: &Vector3<f64>| nalgebra::Vector2::new((q - middle).dot(&u), (q - middle).dot(&v));
-    let mut ring: Vec<nalgebra::Vector2<f64>> = corners.iter().map(|c| flat(&c.coords)).collect();
-    ring.sort_by(|a, b| a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x)));
-    let q = flat(&p.coords);
-    (0..ring.len()).all(|k| {
-        let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
-        let edge = b - a;
-        edge.x * (q.y - a.y) - edge.y * (q.x - a.x) >= 0.0
-    })
 }
 
 #[cfg(test)]

@@ -73,7 +73,7 @@ fn nearest_rest(
     model
         .resting_faces
         .iter()
-        .map(|n| pose.rotation * n.into_inner())
+        .map(|face| pose.rotation * face.normal)
         .max_by(|a, b| a.dot(down).total_cmp(&b.dot(down)))
         .and_then(|n| UnitQuaternion::rotation_between(&n, down))
 }

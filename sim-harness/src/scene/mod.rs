@@ -32,7 +32,8 @@ pub(crate) use config::interval;
 pub use config::{
     CameraConfig, FaceChoice, Interval, LightingConfig, PlacementConfig, SceneConfig, TableConfig,
 };
-pub use resting::{RestingFace, RigidBody};
+pub use densegrasp_core::RestingFace;
+pub use resting::RigidBody;
 
 /// Why a scene could not be built.
 #[derive(Debug, thiserror::Error)]

@@ -37,13 +37,13 @@ fn assert_valid_scene(catalog: &Catalog, table: &TableConfig, scene: &Scene, lab
         }
         // Stable: the centre of mass is above the contact polygon.
         let model = catalog.by_id(p.obj_id).unwrap();
-        let com = p.world_from_object * resting::centre_of_mass(&model.mesh);
+        let com = p.world_from_object * densegrasp_core::centre_of_mass(&model.mesh);
         let contact: Vec<Point2<f64>> = cloud
             .iter()
             .filter(|v| v.z < table.height + 1e-7)
             .map(|v| v.xy())
             .collect();
-        let polygon = resting::convex_hull_2d(&contact);
+        let polygon = densegrasp_core::convex_hull_2d(&contact);
         assert!(
             polygon.len() >= 3,
             "{label}: obj {} touches in {} points",
