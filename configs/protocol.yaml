@@ -20,6 +20,10 @@ cloud_stride: 4           # every 4th depth pixel per row and column feeds the p
 # this section the planner gets the networks' poses as they are.
 depth_fit:
   reject_above: 0.007     # metres; a worse fit is "not found" (a mask on another object)
+# `regions: {}` would add the perception commands' depth regions and proposals (planes
+# removed, each region tried as every object of its size; fields as perception's
+# RegionConfig). Left out here: on the simulated table the network's masks are good, and the
+# regions' checks refuse some correct poses of objects in clutter (docs/domain-randomization.md).
 # Once the hand is at the pre-grasp the robot looks at the table again (a fresh frame, the
 # pose source again: fresh noise for `noisy`), fuses the two estimates by their covariances
 # and re-plans when the target's estimate moved further than a threshold. Reported per

@@ -183,7 +183,7 @@ fn eval_scores_exact_and_missed_poses_and_estimate_writes_its_outputs() {
     let (stdout, report, csv) = eval(&[]);
     assert!(stdout.contains("fit AUC"), "{stdout}");
     assert!(
-        stdout.contains("The depth fit refused 2 estimated objects"),
+        stdout.contains("Refused after the depth fit: 2 estimated objects"),
         "{stdout}"
     );
     assert_eq!(report["depth_fit_rejected"].as_u64(), Some(2), "{report}");

@@ -7,6 +7,7 @@ use std::path::Path;
 use densegrasp_core::testing::shared_asset;
 
 use indicatif::ProgressBar;
+use perception::runtime::RuntimeConfig;
 use sim_harness::catalog::{Catalog, CatalogConfig, DirCatalog};
 use sim_harness::physics::MOTION_RATE;
 use sim_harness::protocol::{
@@ -292,7 +293,7 @@ fn same_seed_gives_the_same_report_apart_from_timings() {
 #[test]
 fn densefusion_without_a_model_is_a_clear_error() {
     let missing = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/no-such-model");
-    let err = load_estimator(&missing, None)
+    let err = load_estimator(&missing, RuntimeConfig::default())
         .err()
         .expect("no model there")
         .to_string();
@@ -311,7 +312,7 @@ fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
     let config = config(2, 2, PoseSourceKind::Densefusion);
     let estimator = load_estimator(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join(&config.models),
-        config.depth_fit.clone(),
+        config.runtime(),
     )
     .unwrap();
     let report = run(&config, Poses::DenseFusion(Box::new(estimator)));
@@ -323,4 +324,25 @@ fn densefusion_poses_run_end_to_end_above_the_shipped_models_floor() {
         not_found <= 3,
         "segmentation lost {not_found} of 20 objects"
     );
+}
+
+/// The shipped config plans on the network's masks; a `regions:` section turns the perception
+/// commands' depth regions and proposals on, and a bad field in it is named.
+#[test]
+fn a_regions_section_turns_the_depth_regions_on_and_names_a_bad_field() {
+    use densegrasp_core::config::{parse_yaml, Validate};
+    use perception::runtime::RegionConfig;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/protocol.yaml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let shipped = parse_yaml::<ProtocolConfig>(&text).unwrap();
+    assert_eq!(shipped.runtime().regions, None);
+    assert_eq!(shipped.runtime().depth_fit, shipped.depth_fit);
+    let with = |section: &str| {
+        parse_yaml::<ProtocolConfig>(&format!("{text}\nregions: {section}\n")).unwrap()
+    };
+    let on = with("{}");
+    assert_eq!(on.runtime().regions, Some(RegionConfig::default()));
+    assert!(on.validate().is_ok());
+    let bad = with("{min_support: 2.0}");
+    assert_eq!(bad.validate().unwrap_err().field, "regions.min_support");
 }

@@ -10,12 +10,12 @@ use std::process::Command;
 use densegrasp_core::testing::shared_asset;
 use serde_json::Value;
 
-/// Share of the five instances with ADD-S < 2 cm after the depth fit, percent (measured 20:
-/// the mustard bottle of frame 1; the segmentation network is the limit, with the true masks
-/// 80).
-const FLOOR_BELOW_2CM: f64 = 20.0;
+/// Share of the five instances with ADD-S < 2 cm after the depth fit, percent (measured 100:
+/// each object's depth region, taken as the object the network favours among those the depth
+/// fit confirms, or the only one the depth confirms; the floor allows one miss).
+const FLOOR_BELOW_2CM: f64 = 80.0;
 /// False detections (objects found that the image does not show, or found with ADD-S ≥ 5 cm)
-/// per image, at most (measured 0.5: the soup can found on the cracker box).
+/// per image, at most (measured 0; the floor allows one in the two frames).
 const MAX_FALSE_PER_IMAGE: f64 = 0.5;
 
 #[test]

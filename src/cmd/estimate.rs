@@ -59,6 +59,13 @@ pub struct RuntimeArgs {
     #[arg(long = "regions", overrides_with = "regions")]
     #[serde(skip)]
     pub regions_flag: bool,
+    /// Do not try the object-sized depth regions as objects. Without this flag each region is
+    /// also estimated as every object of its size, and taken as the object the network's
+    /// class probabilities favour among those the depth fit confirms (RegionConfig's
+    /// proposals); an object the network labels nowhere can still be found where the depth
+    /// shows it.
+    #[arg(long = "no-proposals", action = clap::ArgAction::SetFalse)]
+    pub proposals: bool,
 }
 
 impl RuntimeArgs {
@@ -69,7 +76,10 @@ impl RuntimeArgs {
             min_mask_pixels: self.min_mask_pixels,
             refine_iterations: self.refine_iterations,
             depth_fit: self.depth_fit.then(DepthFitConfig::default),
-            regions: self.regions.then(RegionConfig::default),
+            regions: self.regions.then(|| RegionConfig {
+                proposals: self.proposals,
+                ..RegionConfig::default()
+            }),
         }
     }
 
@@ -180,7 +190,8 @@ fn read_mask_folder(
 }
 
 /// One object of `poses.json`. Every object, found or not, has `score` (the networks'
-/// confidence at the most confident pixel) and `depth_fit_score` (metres, lower is better),
+/// confidence at the most confident pixel), `depth_fit_score` (metres, lower is better) and
+/// `mask_support` (the share of the fitted model's camera-facing surface its mask shows),
 /// each `null` where that stage did not run on it (no mask, no depth; the fit off). A found
 /// object adds its pose and the per-pixel pose; one not found its `reason`, e.g. the depth
 /// fit's refusal of a pose the measured depth contradicts.
@@ -189,6 +200,7 @@ pub fn detection_json(d: &Detection) -> serde_json::Value {
         "obj_id": d.obj_id, "name": d.name, "found": d.result.is_ok(),
         "mask_pixels": d.mask_pixels, "score": d.confidence(),
         "depth_fit_score": d.depth_fit_score(),
+        "mask_support": d.estimated().and_then(|f| f.mask_support),
     });
     match &d.result {
         Ok(found) => {

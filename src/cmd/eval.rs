@@ -160,7 +160,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &columns,
     );
     if args.runtime.depth_fit {
-        println!("The depth fit refused {rejected} estimated objects (score above reject_above).");
+        println!(
+            "Refused after the depth fit: {rejected} estimated objects (above reject_above, or \
+             with the regions: too little of the model shown, through a surface, or another \
+             object's region; `estimate` gives each reason)."
+        );
     }
     println!(
         "False detections (found, not in the image or ADD-S >= 5 cm): {false_detections} in {} images, {:.2} per image.",

@@ -174,12 +174,7 @@ pub fn run_and_write(
     showing: Showing,
     gltf: Option<&Path>,
 ) -> anyhow::Result<ProtocolReport> {
-    let poses = Poses::from_kind(
-        config.poses,
-        config.noise,
-        &config.models,
-        config.depth_fit.clone(),
-    )?;
+    let poses = Poses::from_kind(config.poses, config.noise, &config.models, config.runtime())?;
     let catalog = Catalog::from_config(&config.objects, Path::new("."))?;
     write_yaml(&out.join(format!("{name}.used.yaml")), config)?;
     let progress = ProgressBar::new(0).with_style(

@@ -161,7 +161,7 @@ pub fn topics_components(
         .map_err(|e| error("world.protocol", &e))?;
     let catalog = Catalog::from_config(&protocol.objects, base)
         .map_err(|e| error("the object catalog", &e))?;
-    let estimator = load_estimator(&base.join(&topics.models), protocol.depth_fit.clone())
+    let estimator = load_estimator(&base.join(&topics.models), protocol.runtime())
         .map_err(|e| error("world.models", &e))?;
     let hsr = hsr().map_err(|e| error("the HSR hand model", &e))?;
     let planner = GraspPlanner::new(

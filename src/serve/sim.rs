@@ -87,7 +87,7 @@ impl SimPipeline {
             sim.poses,
             protocol.noise,
             &base.join(&sim.models),
-            protocol.depth_fit.clone(),
+            protocol.runtime(),
         )
         .map_err(|e| error("world.models", &e))?;
         let hsr = hsr().map_err(|e| error("the HSR hand model", &e))?;

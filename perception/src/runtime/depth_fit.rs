@@ -43,13 +43,18 @@ pub struct DepthFitConfig {
     /// Distances above this count as this in the fit score, metres.
     pub score_truncation: f64,
     /// A model point nearer the camera than the measured depth at its pixel by more than this
-    /// lies in free space, metres.
+    /// lies in free space, metres…
     pub free_space_margin: f64,
+    /// …when every pixel within this many pixels of it (a square) has a depth and is that
+    /// much farther: a real camera's depth misses and misplaces the few pixels at an object's
+    /// outline (holes, colour–depth misregistration), which would otherwise count as free.
+    pub free_space_window: u32,
     /// Score: mean truncated distance plus this times the share of model points in free
     /// space, metres.
     pub free_space_weight: f64,
     /// Start from the pose's 23 axis turns too (else from the pose only).
     pub axis_turns: bool,
+
     /// A turned start wins only if it scores better than the network's own start by more
     /// than this, metres.
     pub turn_margin: f64,
@@ -75,6 +80,7 @@ impl Default for DepthFitConfig {
             max_correspondence: 0.02,
             score_truncation: 0.01,
             free_space_margin: 0.01,
+            free_space_window: 2,
             free_space_weight: 0.05,
             axis_turns: true,
             turn_margin: 0.0005,
@@ -151,6 +157,21 @@ impl FitModel {
             })
             .collect();
         Self { points, normals }
+    }
+
+    /// The model's points, object frame.
+    pub fn points(&self) -> &[Point3<f64>] {
+        self.points.points()
+    }
+
+    /// The unsigned unit normal at each point.
+    pub fn normals(&self) -> &[Vector3<f64>] {
+        &self.normals
+    }
+
+    /// The mean of the model's points.
+    pub fn centroid(&self) -> Point3<f64> {
+        centroid(self.points.points())
     }
 }
 
@@ -326,7 +347,6 @@ fn score(
         })
         .sum::<f64>()
         / observed.len().max(1) as f64;
-    let width = frame.width() as usize;
     let checked: Vec<&Point3<f64>> = model
         .points
         .points()
@@ -335,15 +355,27 @@ fn score(
         .collect();
     let in_free_space = checked
         .iter()
-        .filter(|m| {
-            let c = pose * **m;
-            frame.intrinsics.pixel_of(&c).is_some_and(|(u, v)| {
-                let depth = f64::from(frame.depth[v as usize * width + u as usize]);
-                depth > 0.0 && c.z < depth - config.free_space_margin
-            })
-        })
+        .filter(|m| in_free_space(frame, &(pose * **m), config))
         .count();
     fit + config.free_space_weight * in_free_space as f64 / checked.len().max(1) as f64
+}
+
+/// Whether the camera saw through `c` (camera frame): every pixel of the window around its
+/// pixel has a depth beyond it by more than the margin.
+fn in_free_space(frame: &RgbdFrame, c: &Point3<f64>, config: &DepthFitConfig) -> bool {
+    let Some((u, v)) = frame.intrinsics.pixel_of(c) else {
+        return false;
+    };
+    let (w, h) = (frame.width(), frame.height());
+    let r = config.free_space_window;
+    let (u0, u1) = (u.saturating_sub(r), (u + r).min(w - 1));
+    let (v0, v1) = (v.saturating_sub(r), (v + r).min(h - 1));
+    (v0..=v1).all(|y| {
+        (u0..=u1).all(|x| {
+            let depth = f64::from(frame.depth[(y * w + x) as usize]);
+            depth > 0.0 && c.z < depth - config.free_space_margin
+        })
+    })
 }
 
 fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
@@ -507,6 +539,42 @@ mod tests {
         let stuck = fit_to_depth(&model, &seen, &frame, &estimate, &alone);
         assert!(angle(&stuck.pose, &truth) > 1.0);
         assert!(stuck.score > fit.score);
+    }
+
+    #[test]
+    fn an_outline_the_depth_misplaces_by_a_few_pixels_is_not_free_space() {
+        let model = l_block();
+        let truth = truth();
+        let (mut frame, seen) = view(&model, &truth);
+        // A wall 1 m away behind the block, and the colour–depth misregistration of a real
+        // camera: the depth 4 px to the right (the view's splats already widen it by 2).
+        let w = frame.width() as usize;
+        let walled: Vec<f32> = frame
+            .depth
+            .iter()
+            .map(|&z| if z > 0.0 { z } else { 1.0 })
+            .collect();
+        let shifted: Vec<f32> = (0..walled.len())
+            .map(|i| if i % w >= 4 { walled[i - 4] } else { 1.0 })
+            .collect();
+        frame.depth = shifted;
+        let config = |free_space_window| DepthFitConfig {
+            free_space_window,
+            ..DepthFitConfig::default()
+        };
+        let free_share = |window| {
+            let c = config(window);
+            let fit = score(&model, &seen, &frame, &truth, &c, 1);
+            let without = DepthFitConfig {
+                free_space_weight: 0.0,
+                ..c.clone()
+            };
+            let mean = score(&model, &seen, &frame, &truth, &without, 1);
+            (fit - mean) / c.free_space_weight
+        };
+        // Pixel by pixel, the block's left outline lies over the background.
+        assert!(free_share(0) > 0.01, "{}", free_share(0));
+        assert!(free_share(2) < 0.002, "{}", free_share(2));
     }
 
     #[test]

@@ -30,6 +30,35 @@ pub enum NotFound {
         /// `DepthFitConfig::reject_above`, metres.
         limit: f64,
     },
+    /// The fitted model faces the camera where the mask shows no object: the mask is a patch
+    /// of something larger. `Detection::rejected` holds the refused pose.
+    MaskShowsTooLittle {
+        /// `mask_support` of the fitted pose.
+        support: f64,
+        /// `RegionConfig::min_support`.
+        min_support: f64,
+    },
+    /// The fitted pose puts part of the object behind a surface the depth shows (through the
+    /// table, behind a wall). `Detection::rejected` holds the refused pose.
+    ThroughASurface {
+        /// Share of the model's points behind it.
+        share: f64,
+    },
+    /// The depth confirms the object on a region the network labels as something else: its
+    /// mean probability of the object there is under `RegionConfig::min_class_probability`
+    /// (and others fit the region too). `Detection::rejected` holds the refused pose.
+    NetworkDisagrees {
+        /// The network's mean probability of the object over the region.
+        probability: f64,
+    },
+    /// The object's mask is mostly a region that the network gives to another object, which
+    /// the depth confirms there. `Detection::rejected` holds the refused pose.
+    ExplainedByAnother {
+        /// The other object's name.
+        name: String,
+        /// The network's mean probability of the other object over its mask.
+        probability: f64,
+    },
 }
 
 impl fmt::Display for NotFound {
@@ -47,6 +76,28 @@ impl fmt::Display for NotFound {
             Self::RejectedByDepthFit { score, limit } => write!(
                 f,
                 "the depth does not confirm the pose: fit score {score:.4} m above {limit:.4} m"
+            ),
+            Self::MaskShowsTooLittle {
+                support,
+                min_support,
+            } => write!(
+                f,
+                "the mask shows {:.0} % of the fitted model's visible surface, under min_support {:.0} %",
+                100.0 * support,
+                100.0 * min_support
+            ),
+            Self::ThroughASurface { share } => write!(
+                f,
+                "the fitted pose puts {:.0} % of the object through the table or a wall the depth shows",
+                100.0 * share
+            ),
+            Self::NetworkDisagrees { probability } => write!(
+                f,
+                "a depth region fits it, but the network gives it only {probability:.2} there"
+            ),
+            Self::ExplainedByAnother { name, probability } => write!(
+                f,
+                "its pixels are {name}'s (network probability {probability:.2}), confirmed by the depth"
             ),
         }
     }

@@ -1,7 +1,9 @@
 //! The DenseFusion pipeline on one RGB-D frame: segmentation → per-class masks → crops and
 //! points → one batched estimator call → the most confident per-pixel pose → K refiner
 //! iterations, each batched over the frame's objects → optionally a fit to the observed depth
-//! → each pose's covariance from the hypotheses' spread, the fit and the visible share.
+//! → each pose's covariance from the hypotheses' spread, the fit and the visible share. With
+//! the depth's regions on, the object-sized regions are tried as every object of their size
+//! beside the network's masks, and the depth fit decides which object each region shows.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -11,14 +13,18 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::metrics::ModelPoints;
+use crate::runtime::class_scores::ClassScores;
+use crate::runtime::decide::Candidates;
 use crate::runtime::depth_fit::{fit_to_depth, DepthFit, FitModel};
+use crate::runtime::detection::{Detection, FoundPose};
 use crate::runtime::masks::largest_component;
 use crate::runtime::model::{DenseFusionModel, RuntimeConfig};
 use crate::runtime::not_found::NotFound;
 use crate::runtime::preprocess::{
     argmax_labels, prepare_object, segmentation_input, upsample_labels, ObjectInput,
 };
-use crate::runtime::regions::refine_labels;
+use crate::runtime::regions::{Proposal, RegionConfig, Regions};
+use crate::runtime::support::mask_support;
 use crate::runtime::uncertainty::{
     offset, pose_covariance, symmetry_axis, visible_fraction, Evidence, Hypothesis,
     RIVAL_TURN_MARGINS,
@@ -44,67 +50,6 @@ pub struct StageTimings {
     pub total_s: f64,
 }
 
-/// A found object: the refined pose and what led to it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FoundPose {
-    /// After the refinement iterations and the depth fit when it is on; `score` is the
-    /// per-pixel confidence.
-    pub pose: ObjectPose,
-    /// The most confident per-pixel pose (before refinement).
-    pub per_pixel: Isometry3<f64>,
-    /// The pose after each refinement iteration.
-    pub iterations: Vec<Isometry3<f64>>,
-    /// The depth fit's score of `pose` (metres, lower is better), when the fit is on.
-    pub depth_fit_score: Option<f64>,
-    /// The covariance of `pose`'s error, camera frame (docs/robust-grasping.md).
-    pub uncertainty: PoseUncertainty,
-    /// The estimator's inputs (crop, points, choose) for parity checks.
-    pub input: ObjectInput,
-}
-
-impl FoundPose {
-    /// The networks' pose: after the last refinement iteration, before any depth fit.
-    pub fn network_pose(&self) -> Isometry3<f64> {
-        self.iterations.last().copied().unwrap_or(self.per_pixel)
-    }
-}
-
-/// The outcome for one object of a frame: its pose, or why it was not found.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Detection {
-    /// BOP object id (as in the manifest).
-    pub obj_id: u32,
-    /// The object's name in the manifest.
-    pub name: String,
-    /// Pixels of the object's mask.
-    pub mask_pixels: usize,
-    /// The pose, or why the object was not found.
-    pub result: std::result::Result<FoundPose, NotFound>,
-    /// When the depth fit refused the object (`result` is [`NotFound::RejectedByDepthFit`]):
-    /// what it refused, as it would have been found (the fitted pose with the networks'
-    /// confidence as its score, the networks' poses, the fit's score); `None` otherwise.
-    pub rejected: Option<FoundPose>,
-}
-
-impl Detection {
-    /// The networks' poses of a found object or of one the depth fit refused; `None` when the
-    /// networks gave no pose (no mask, no depth, not a pose).
-    pub fn estimated(&self) -> Option<&FoundPose> {
-        self.result.as_ref().ok().or(self.rejected.as_ref())
-    }
-
-    /// The networks' confidence (at the most confident pixel) of a found or refused object.
-    pub fn confidence(&self) -> Option<f64> {
-        self.estimated().map(|f| f.pose.score)
-    }
-
-    /// The depth fit's score (metres, lower is better) of a found or refused object, when the
-    /// fit is on.
-    pub fn depth_fit_score(&self) -> Option<f64> {
-        self.estimated().and_then(|f| f.depth_fit_score)
-    }
-}
-
 /// What [`PoseEstimator`] makes of one frame: one detection per object and the stage times.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameEstimate {
@@ -119,6 +64,14 @@ struct ObjectMask {
     obj_id: u32,
     mask: std::result::Result<Vec<bool>, NotFound>,
     pixels: usize,
+}
+
+/// What the region proposals are tried with: the proposals, the regions they came from (for
+/// the surfaces behind them) and the network's class probabilities.
+struct Tried<'a> {
+    proposals: &'a [Proposal],
+    regions: &'a Regions,
+    scores: &'a ClassScores,
 }
 
 /// A detection on its way through the stages.
@@ -150,6 +103,8 @@ struct Track {
     iterations: Vec<Isometry3<f64>>,
     /// The depth fit of `current`, when the fit is on and `current` is a pose.
     fit: Option<DepthFit>,
+    /// `mask_support` of the fitted pose.
+    support: Option<f64>,
     /// Every per-pixel pose, as its offset from `per_pixel`, with its confidence.
     hypotheses: Vec<Hypothesis>,
     /// The covariance of the final pose, once it is known.
@@ -175,6 +130,11 @@ impl PoseEstimator {
     /// settings; errors name the file or the `runtime.depth_fit.` field.
     pub fn load(model_dir: &Path, config: RuntimeConfig) -> Result<Self> {
         config.validate()?;
+        if let Some(regions) = &config.regions {
+            regions
+                .validate()
+                .map_err(|e| e.within("regions").within("runtime"))?;
+        }
         let model = DenseFusionModel::load(model_dir, &config)?;
         let fit_models = match &config.depth_fit {
             None => Vec::new(),
@@ -220,6 +180,11 @@ impl PoseEstimator {
 
     /// Full-resolution label image (0 = background, c + 1 = manifest object c).
     pub fn segment(&mut self, frame: &RgbdFrame) -> Result<Vec<u8>> {
+        self.segment_scored(frame).map(|(labels, _)| labels)
+    }
+
+    /// The label image and the network's logits [classes, h, w] it was taken from.
+    fn segment_scored(&mut self, frame: &RgbdFrame) -> Result<(Vec<u8>, Vec<f32>)> {
         frame.validate()?;
         let seg = &self.model.manifest.segmentation;
         let (h, w) = (seg.input_height, seg.input_width);
@@ -234,22 +199,22 @@ impl PoseEstimator {
             classes * h * w,
         )?;
         let low = argmax_labels(&logits, classes, h, w);
-        Ok(upsample_labels(
-            &low,
-            h,
-            w,
-            frame.width() as usize,
-            frame.height() as usize,
-        ))
+        let (width, height) = (frame.width() as usize, frame.height() as usize);
+        Ok((upsample_labels(&low, h, w, width, height), logits))
     }
 
     /// Segments the frame and estimates the pose of every manifest object it finds.
     pub fn estimate(&mut self, frame: &RgbdFrame) -> Result<FrameEstimate> {
         let start = Instant::now();
-        let mut labels = self.segment(frame)?;
-        if let Some(regions) = &self.config.regions {
+        let (mut labels, logits) = self.segment_scored(frame)?;
+        let regions = self
+            .config
+            .regions
+            .clone()
+            .map(|config| (Regions::of(frame, &config), config));
+        if let Some((regions, config)) = &regions {
             let classes = self.model.manifest.objects.len();
-            labels = refine_labels(frame, &labels, classes, regions);
+            labels = regions.refine_labels(&labels, classes, config);
         }
         let width = frame.width() as usize;
         let masks: Vec<ObjectMask> = self
@@ -260,11 +225,132 @@ impl PoseEstimator {
             .enumerate()
             .map(|(c, o)| self.segment_mask(&labels, (c + 1) as u8, o.id, width))
             .collect();
+        let proposals = match &regions {
+            Some((regions, config)) if config.proposals && self.config.depth_fit.is_some() => {
+                regions.proposals(config)
+            }
+            _ => Vec::new(),
+        };
         let segmentation = start.elapsed().as_secs_f64();
-        let mut estimate = self.estimate_masks(frame, masks)?;
+        let mut estimate = match regions {
+            Some((regions, config)) if !proposals.is_empty() => {
+                let scores = self.class_scores(frame, &logits);
+                let tried = Tried {
+                    proposals: &proposals,
+                    regions: &regions,
+                    scores: &scores,
+                };
+                self.estimate_with_proposals(frame, masks, &tried, &config)?
+            }
+            _ => self.estimate_masks(frame, masks)?,
+        };
         estimate.timings.segmentation_s = segmentation;
         estimate.timings.total_s = start.elapsed().as_secs_f64();
         Ok(estimate)
+    }
+
+    fn class_scores(&self, frame: &RgbdFrame, logits: &[f32]) -> ClassScores {
+        let manifest = &self.model.manifest;
+        let seg = &manifest.segmentation;
+        ClassScores::from_logits(
+            logits,
+            manifest.objects.len() + 1,
+            (seg.input_height, seg.input_width),
+            (frame.width() as usize, frame.height() as usize),
+        )
+    }
+
+    /// The network's masks and the proposed regions estimated in one batch, then each
+    /// object's detection decided among its candidates (`Candidates::decide`).
+    fn estimate_with_proposals(
+        &mut self,
+        frame: &RgbdFrame,
+        masks: Vec<ObjectMask>,
+        with: &Tried,
+        config: &RegionConfig,
+    ) -> Result<FrameEstimate> {
+        let (proposals, regions, scores) = (with.proposals, with.regions, with.scores);
+        let objects = masks.len();
+        let tried = self.proposed_masks(&masks, proposals, config);
+        // Each candidate's proposal; a network mask that is a proposal counts as on it.
+        let proposal: Vec<Option<usize>> = masks
+            .iter()
+            .map(|m| {
+                let mask = m.mask.as_ref().ok()?;
+                proposals.iter().position(|p| p.mask == *mask)
+            })
+            .chain(tried.iter().map(|(p, _)| Some(*p)))
+            .collect();
+        let tried: Vec<ObjectMask> = tried.into_iter().map(|(_, m)| m).collect();
+        let shapes: Vec<Option<Vec<bool>>> = masks
+            .iter()
+            .chain(&tried)
+            .map(|m| m.mask.as_ref().ok().cloned())
+            .collect();
+        let manifest = &self.model.manifest;
+        let network_say: Vec<f64> = masks
+            .iter()
+            .chain(&tried)
+            .zip(&shapes)
+            .map(|(m, shape)| {
+                let class = manifest.class_index(m.obj_id).unwrap_or(0);
+                shape.as_ref().map_or(0.0, |s| scores.mean_over(s)[class])
+            })
+            .collect();
+        let mut estimate = self.estimate_masks(frame, masks.into_iter().chain(tried).collect())?;
+        let manifest = &self.model.manifest;
+        let behind_surfaces = estimate
+            .detections
+            .iter()
+            .map(|d| {
+                d.estimated().map_or(0.0, |f| {
+                    let class = manifest.class_index(d.obj_id).unwrap_or(0);
+                    let posed: Vec<Point3<f64>> = self.model.points[class]
+                        .iter()
+                        .map(|p| f.pose.pose * p)
+                        .collect();
+                    regions.share_behind_surfaces(&posed, config.surface_margin)
+                })
+            })
+            .collect();
+        let candidates = Candidates {
+            detections: estimate.detections,
+            masks: shapes,
+            network_say,
+            behind_surfaces,
+            proposal,
+            objects,
+        };
+        estimate.detections = candidates.decide(config);
+        Ok(estimate)
+    }
+
+    /// Each proposed region as every object it could be by its size, except where it is the
+    /// object's own mask already, with the proposal's index.
+    fn proposed_masks(
+        &self,
+        masks: &[ObjectMask],
+        proposals: &[Proposal],
+        config: &RegionConfig,
+    ) -> Vec<(usize, ObjectMask)> {
+        let objects = &self.model.manifest.objects;
+        proposals
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| {
+                objects.iter().zip(masks).filter_map(move |(o, own)| {
+                    let same = own.mask.as_ref().is_ok_and(|m| *m == p.mask);
+                    (p.could_be(o.diameter, config) && !same).then(|| {
+                        let mask = ObjectMask {
+                            obj_id: o.id,
+                            mask: Ok(p.mask.clone()),
+                            pixels: p.pixels,
+                        };
+                        (i, mask)
+                    })
+                })
+            })
+            .collect()
     }
 
     /// Estimates poses from given masks (ground truth or another segmenter), row-major on the
@@ -524,8 +610,12 @@ impl PoseEstimator {
                     .iter()
                     .map(|p| Point3::new(p[0], p[1], p[2]).cast::<f64>())
                     .collect();
-                track.fit = track.current.map(|(pose, _)| {
-                    fit_to_depth(&models[prepared.class], &observed, frame, &pose, fit)
+                let model = &models[prepared.class];
+                track.fit = track
+                    .current
+                    .map(|(pose, _)| fit_to_depth(model, &observed, frame, &pose, fit));
+                track.support = track.fit.as_ref().map(|f| {
+                    mask_support(model, &f.pose, frame, &prepared.mask, fit.free_space_margin)
                 });
             });
     }
@@ -653,6 +743,7 @@ fn found_pose(
             per_pixel: first,
             iterations: track.iterations,
             depth_fit_score: fit.as_ref().map(|f| f.score),
+            mask_support: track.support,
             uncertainty: track.uncertainty.unwrap_or(PoseUncertainty::EXACT),
             input,
         },

@@ -13,7 +13,7 @@ pub fn normalise(rgb: [u8; 3], n: &Normalisation) -> [f32; 3] {
 
 /// Nearest-neighbour index into a source axis of length `from` for target index `i` of
 /// length `to`: `floor((i + 0.5) · from / to)`.
-fn nearest(i: usize, from: usize, to: usize) -> usize {
+pub(crate) fn nearest(i: usize, from: usize, to: usize) -> usize {
     (((i as f64 + 0.5) * from as f64 / to as f64).floor() as usize).min(from - 1)
 }
 

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use densegrasp_core::config::{at_least_one, non_negative, Validate};
 use densegrasp_core::{CameraIntrinsics, FieldError, PoseUncertainty};
 use grasp::PlannerConfig;
-use perception::runtime::DepthFitConfig;
+use perception::runtime::{DepthFitConfig, RegionConfig, RuntimeConfig};
 use serde::{Deserialize, Serialize};
 
 use super::judge::JudgeConfig;
@@ -102,6 +102,10 @@ pub struct ProtocolConfig {
     /// (perception's depth fit); absent: the networks' poses go to the planner.
     #[serde(default)]
     pub depth_fit: Option<DepthFitConfig>,
+    /// The segmentation's help from the depth (planes removed, depth regions, regions tried as
+    /// objects: perception's `RegionConfig`); absent: the network's masks as they are.
+    #[serde(default)]
+    pub regions: Option<RegionConfig>,
     /// A second look at the table, from the observe posture, before the approach; on when
     /// absent.
     #[serde(default)]
@@ -109,6 +113,15 @@ pub struct ProtocolConfig {
 }
 
 impl ProtocolConfig {
+    /// Perception's settings for the DenseFusion source: the depth fit and the regions.
+    pub fn runtime(&self) -> RuntimeConfig {
+        RuntimeConfig {
+            depth_fit: self.depth_fit.clone(),
+            regions: self.regions.clone(),
+            ..RuntimeConfig::default()
+        }
+    }
+
     /// Table configurations: every location in every orientation.
     pub fn configurations(&self) -> usize {
         self.locations * self.orientations
@@ -140,6 +153,9 @@ impl Validate for ProtocolConfig {
         self.planner.validate().map_err(|e| e.within("planner"))?;
         if let Some(fit) = &self.depth_fit {
             fit.validate().map_err(|e| e.within("depth_fit"))?;
+        }
+        if let Some(regions) = &self.regions {
+            regions.validate().map_err(|e| e.within("regions"))?;
         }
         self.second_look
             .validate()

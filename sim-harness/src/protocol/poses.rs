@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use densegrasp_core::{FieldError, PoseUncertainty};
-use perception::runtime::{DepthFitConfig, PoseEstimator, RuntimeConfig};
+use perception::runtime::{PoseEstimator, RuntimeConfig};
 
 use super::config::{PoseNoise, PoseSourceKind};
 use super::error::ProtocolError;
@@ -36,19 +36,19 @@ impl Poses {
         matches!(self, Self::DenseFusion(_))
     }
 
-    /// The source a config names; DenseFusion loads the model folder `models` (with the depth
-    /// fit when `depth_fit` is given).
+    /// The source a config names; DenseFusion loads the model folder `models` with perception's
+    /// `runtime` settings (`ProtocolConfig::runtime`).
     pub fn from_kind(
         kind: PoseSourceKind,
         noise: PoseNoise,
         models: &Path,
-        depth_fit: Option<DepthFitConfig>,
+        runtime: RuntimeConfig,
     ) -> Result<Self, ProtocolError> {
         Ok(match kind {
             PoseSourceKind::Oracle => Self::Oracle,
             PoseSourceKind::Noisy => Self::Noisy(noise),
             PoseSourceKind::Densefusion => {
-                Self::DenseFusion(Box::new(load_estimator(models, depth_fit)?))
+                Self::DenseFusion(Box::new(load_estimator(models, runtime)?))
             }
         })
     }
@@ -63,12 +63,9 @@ impl Poses {
     }
 }
 
-/// Loads the DenseFusion model folder, with a clear error when it is missing; `depth_fit`
-/// turns on the fit of its poses to the observed depth.
-pub fn load_estimator(
-    dir: &Path,
-    depth_fit: Option<DepthFitConfig>,
-) -> Result<PoseEstimator, ProtocolError> {
+/// Loads the DenseFusion model folder with perception's `runtime` settings, with a clear error
+/// when it is missing.
+pub fn load_estimator(dir: &Path, runtime: RuntimeConfig) -> Result<PoseEstimator, ProtocolError> {
     if !dir.join("manifest.yaml").is_file() {
         return Err(FieldError::new(
             "models",
@@ -80,11 +77,5 @@ pub fn load_estimator(
         )
         .into());
     }
-    Ok(PoseEstimator::load(
-        dir,
-        RuntimeConfig {
-            depth_fit,
-            ..RuntimeConfig::default()
-        },
-    )?)
+    Ok(PoseEstimator::load(dir, runtime)?)
 }
