@@ -119,10 +119,10 @@ impl Candidates {
             if chosen[class].is_some() {
                 continue;
             }
-            if let Some(&w) = taken
-                .iter()
-                .find(|&&w| mostly_overlap(&masks[k], &masks[w]))
-            {
+            if let Some(&w) = taken.iter().find(|&&w| {
+                let sizes = (detections[k].mask_pixels, detections[w].mask_pixels);
+                mostly_overlap(&masks[k], &masks[w], sizes)
+            }) {
                 lost_to[k] = Some(w);
                 continue;
             }
@@ -170,14 +170,18 @@ impl Candidates {
     }
 }
 
-/// Whether the two masks share more than half of the smaller one's pixels.
-fn mostly_overlap(a: &Option<Vec<bool>>, b: &Option<Vec<bool>>) -> bool {
+/// Whether the two masks (of `pixels_a` and `pixels_b` pixels) share more than half of the
+/// smaller one's pixels.
+fn mostly_overlap(
+    a: &Option<Vec<bool>>,
+    b: &Option<Vec<bool>>,
+    (pixels_a, pixels_b): (usize, usize),
+) -> bool {
     let (Some(a), Some(b)) = (a, b) else {
         return false;
     };
-    let count = |m: &[bool]| m.iter().filter(|x| **x).count();
     let shared = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
-    2 * shared > count(a).min(count(b))
+    2 * shared > pixels_a.min(pixels_b)
 }
 
 #[cfg(test)]

@@ -378,7 +378,8 @@ fn in_free_space(frame: &RgbdFrame, c: &Point3<f64>, config: &DepthFitConfig) ->
     })
 }
 
-fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
+/// The mean of the points (the origin for none).
+pub(crate) fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
     let sum: Vector3<f64> = points.iter().map(|p| p.coords).sum();
     Point3::from(sum / points.len().max(1) as f64)
 }

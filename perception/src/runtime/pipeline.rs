@@ -271,14 +271,17 @@ impl PoseEstimator {
     ) -> Result<FrameEstimate> {
         let (proposals, regions, scores) = (with.proposals, with.regions, with.scores);
         let objects = masks.len();
-        let tried = self.proposed_masks(&masks, proposals, config);
-        // Each candidate's proposal; a network mask that is a proposal counts as on it.
-        let proposal: Vec<Option<usize>> = masks
+        // The proposal each network mask is, where a region replaced it.
+        let own: Vec<Option<usize>> = masks
             .iter()
             .map(|m| {
                 let mask = m.mask.as_ref().ok()?;
                 proposals.iter().position(|p| p.mask == *mask)
             })
+            .collect();
+        let tried = self.proposed_masks(&own, proposals, config);
+        let proposal: Vec<Option<usize>> = own
+            .into_iter()
             .chain(tried.iter().map(|(p, _)| Some(*p)))
             .collect();
         let tried: Vec<ObjectMask> = tried.into_iter().map(|(_, m)| m).collect();
@@ -326,10 +329,11 @@ impl PoseEstimator {
     }
 
     /// Each proposed region as every object it could be by its size, except where it is the
-    /// object's own mask already, with the proposal's index.
+    /// object's own mask already (`own`: the proposal each network mask is), with the
+    /// proposal's index.
     fn proposed_masks(
         &self,
-        masks: &[ObjectMask],
+        own: &[Option<usize>],
         proposals: &[Proposal],
         config: &RegionConfig,
     ) -> Vec<(usize, ObjectMask)> {
@@ -338,9 +342,11 @@ impl PoseEstimator {
             .iter()
             .enumerate()
             .flat_map(|(i, p)| {
-                objects.iter().zip(masks).filter_map(move |(o, own)| {
-                    let same = own.mask.as_ref().is_ok_and(|m| *m == p.mask);
-                    (p.could_be(o.diameter, config) && !same).then(|| {
+                objects
+                    .iter()
+                    .zip(own)
+                    .filter(move |(o, &own)| p.could_be(o.diameter, config) && own != Some(i))
+                    .map(move |(o, _)| {
                         let mask = ObjectMask {
                             obj_id: o.id,
                             mask: Ok(p.mask.clone()),
@@ -348,7 +354,6 @@ impl PoseEstimator {
                         };
                         (i, mask)
                     })
-                })
             })
             .collect()
     }

@@ -14,6 +14,7 @@ use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::depth_fit::centroid;
 use super::masks::{largest_component, neighbours4};
 
 /// Settings of the region step (`RuntimeConfig::regions`).
@@ -387,11 +388,8 @@ fn extent(points: &[Point3<f64>]) -> f64 {
     if points.is_empty() {
         return 0.0;
     }
-    let centroid = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / points.len() as f64;
-    let mut d: Vec<f64> = points
-        .iter()
-        .map(|p| (p.coords - centroid).norm())
-        .collect();
+    let centre = centroid(points);
+    let mut d: Vec<f64> = points.iter().map(|p| (p - centre).norm()).collect();
     d.sort_by(f64::total_cmp);
     2.0 * d[(d.len() - 1) * 95 / 100]
 }
