@@ -198,6 +198,9 @@ pub struct PlanReport {
     /// Candidates whose scene checks never ran: enough plans were found among candidates
     /// that bound them in score.
     pub not_checked: usize,
+    /// The other objects left out of the obstacles, BOP ids: their estimates sink them into
+    /// the table deeper than the support prior moves an estimate (`support::depth_in_table`).
+    pub inside_table: Vec<u32>,
     /// Time spent in the planner's stages.
     pub timing: PlanTiming,
 }

@@ -27,7 +27,7 @@ use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::robust::{surface_sigma, target_samples, SampleCheck};
 use crate::scene::PlanningScene;
 use crate::sections::{local_sections, Section, SectionAxis};
-use crate::support::{settle_on_table, SupportPrior};
+use crate::support::{depth_in_table, settle_on_table, SupportPrior};
 use crate::world_pose::WorldObjectPose;
 
 /// Plans grasps of known objects for the HSR-B: the models prepared by id (with their local
@@ -130,7 +130,21 @@ impl<'m> GraspPlanner<'m> {
     ) -> Result<PlanReport> {
         scene.validate()?;
         let table = scene.require_table()?;
-        let poses = self.settle_poses(poses, table)?;
+        let mut poses = self.settle_poses(poses, table)?;
+        // An obstacle still sunk into the table after the support prior (deeper than it moves
+        // an estimate) cannot be there: a false detection, a model fitted to a patch of
+        // another surface with the rest of it hidden in the table. The observed points stand
+        // for whatever is really there. The target stays: its candidates say what is wrong.
+        let reach = self.config.checks.settle_on_table_within;
+        let mut inside = Vec::new();
+        for p in &poses {
+            if p.obj_id != target_id
+                && depth_in_table(self.model(p.obj_id)?, &p.pose, table) > reach
+            {
+                inside.push(p.obj_id);
+            }
+        }
+        poses.retain(|p| !inside.contains(&p.obj_id));
         let model = self.model(target_id)?;
         let estimate = target_pose(&poses, target_id)?;
         let (target, uncertainty) = (estimate.pose, estimate.uncertainty);
@@ -149,6 +163,7 @@ impl<'m> GraspPlanner<'m> {
         let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
         let mut report = PlanReport {
             obj_id: target_id,
+            inside_table: inside,
             ..PlanReport::default()
         };
         self.plan_tiers(&ctx, scene, &reach_env, &mut report);

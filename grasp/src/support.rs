@@ -47,20 +47,25 @@ pub fn settle_on_table(
             let com = pose * model.centre_of_mass;
             Translation3::from(com.coords) * turn * Translation3::from(-com.coords) * pose
         });
-    let to_top = table.top.inverse() * turned;
-    let lowest = model
-        .model
-        .mesh
-        .positions
-        .iter()
-        .map(|v| (to_top * v).z)
-        .fold(f64::INFINITY, f64::min);
-    let shift = -lowest;
+    let shift = depth_in_table(model, &turned, table);
     if !shift.is_finite() || shift.abs() > max_shift {
         return *pose;
     }
     let normal = table.top.rotation * Vector3::z();
     Translation3::from(normal * shift) * turned
+}
+
+/// How deep `pose` sinks the model into the table: the depth of its lowest vertex below the
+/// top, metres (negative when it floats above).
+pub fn depth_in_table(model: &PreparedModel, pose: &Isometry3<f64>, table: &Table) -> f64 {
+    let to_top = table.top.inverse() * pose;
+    -model
+        .model
+        .mesh
+        .positions
+        .iter()
+        .map(|v| (to_top * v).z)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The smallest turn (world) that puts one of the model's resting faces at `pose` facing

@@ -334,3 +334,36 @@ fn a_strongly_curved_banana_lying_flat_gets_a_plan_on_its_body() {
         );
     }
 }
+
+#[test]
+fn an_obstacle_sunk_into_the_table_is_a_false_detection_and_is_left_out() {
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let planner = robot.planner(models.clone());
+    let (can, tuna) = (&models[0], &models[2]);
+    let tuna_pose = rest_on_table(tuna, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    // A soup can "seen" on the tuna's lid: its top at the lid, the rest of it in the table.
+    let resting_can = rest_on_table(can, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    let sunk = |depth: f64| Isometry3::translation(0.0, 0.0, -depth) * resting_can;
+    let phantom = sunk(0.102 - 0.034);
+    let report = planner
+        .plan(
+            7,
+            &[world_pose(7, tuna_pose), world_pose(5, phantom)],
+            &scene(Vec::new()),
+        )
+        .unwrap();
+    assert_eq!(report.inside_table, vec![5]);
+    assert!(!report.plans.is_empty(), "{:?}", report.main_failure());
+    // Within the support prior's reach (3 cm) a sunk estimate is a real object's depth error:
+    // moved onto the table, it stays an obstacle.
+    let beside = Isometry3::translation(0.0, 0.2, 0.0) * sunk(0.02);
+    let report = planner
+        .plan(
+            7,
+            &[world_pose(7, tuna_pose), world_pose(5, beside)],
+            &scene(Vec::new()),
+        )
+        .unwrap();
+    assert!(report.inside_table.is_empty());
+}
