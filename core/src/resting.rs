@@ -110,7 +110,7 @@ fn polygon_area(polygon: &[Point2<f64>]) -> f64 {
 }
 
 /// Whether `p` lies inside a convex polygon, off its boundary (either winding).
-fn strictly_inside(polygon: &[Point2<f64>], p: &Point2<f64>) -> bool {
+pub fn strictly_inside(polygon: &[Point2<f64>], p: &Point2<f64>) -> bool {
     let n = polygon.len();
     if n < 3 {
         return false;

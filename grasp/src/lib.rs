@@ -20,6 +20,7 @@ mod loads;
 mod model;
 mod obb;
 mod obstacles;
+mod overlap;
 mod plan;
 mod planner;
 mod reach;

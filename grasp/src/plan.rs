@@ -201,6 +201,9 @@ pub struct PlanReport {
     /// The other objects left out of the obstacles, BOP ids: their estimates sink them into
     /// the table deeper than the support prior moves an estimate (`support::depth_in_table`).
     pub inside_table: Vec<u32>,
+    /// The other objects left out of the obstacles, BOP ids: their estimates lie deep inside
+    /// the target's (`overlap::share_deep_inside`).
+    pub inside_target: Vec<u32>,
     /// Time spent in the planner's stages.
     pub timing: PlanTiming,
 }

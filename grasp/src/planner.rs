@@ -22,6 +22,7 @@ use crate::hand::HandModel;
 use crate::loads::{required_grip_force, shake_loads, HeldBody, Load};
 use crate::model::PreparedModel;
 use crate::obstacles::{HandPart, Include, ObstacleKind, SceneObstacles};
+use crate::overlap::share_deep_inside;
 use crate::plan::{GraspPlan, PlanReport, RejectReason, Rejection, ScoreTerms, Stage};
 use crate::reach::{HsrReach, ReachEnvironment, ReachRequest};
 use crate::robust::{surface_sigma, target_samples, SampleCheck};
@@ -29,6 +30,10 @@ use crate::scene::PlanningScene;
 use crate::sections::{local_sections, Section, SectionAxis};
 use crate::support::{depth_in_table, settle_on_table, SupportPrior};
 use crate::world_pose::WorldObjectPose;
+
+/// An obstacle estimate with more of its vertices deep inside the target than this is a false
+/// detection (a few millimetres of pose error between touching neighbours puts none there).
+const MAX_SHARE_INSIDE_TARGET: f64 = 0.05;
 
 /// Plans grasps of known objects for the HSR-B: the models prepared by id (with their local
 /// sections), the hand sampled and whole-body reach set up once, borrowing the robot model
@@ -133,18 +138,24 @@ impl<'m> GraspPlanner<'m> {
         let mut poses = self.settle_poses(poses, table)?;
         // An obstacle still sunk into the table after the support prior (deeper than it moves
         // an estimate) cannot be there: a false detection, a model fitted to a patch of
-        // another surface with the rest of it hidden in the table. The observed points stand
+        // another surface with the rest of it hidden in the table. Nor can one deep inside
+        // the target: a model fitted to the target's own surface. The observed points stand
         // for whatever is really there. The target stays: its candidates say what is wrong.
         let reach = self.config.checks.settle_on_table_within;
-        let mut inside = Vec::new();
-        for p in &poses {
-            if p.obj_id != target_id
-                && depth_in_table(self.model(p.obj_id)?, &p.pose, table) > reach
+        let target_estimate = target_pose(&poses, target_id)?.pose;
+        let target_model = self.model(target_id)?;
+        let (mut inside_table, mut inside_target) = (Vec::new(), Vec::new());
+        for p in poses.iter().filter(|p| p.obj_id != target_id) {
+            let model = self.model(p.obj_id)?;
+            if depth_in_table(model, &p.pose, table) > reach {
+                inside_table.push(p.obj_id);
+            } else if share_deep_inside(target_model, &target_estimate, model, &p.pose)
+                > MAX_SHARE_INSIDE_TARGET
             {
-                inside.push(p.obj_id);
+                inside_target.push(p.obj_id);
             }
         }
-        poses.retain(|p| !inside.contains(&p.obj_id));
+        poses.retain(|p| !inside_table.contains(&p.obj_id) && !inside_target.contains(&p.obj_id));
         let model = self.model(target_id)?;
         let estimate = target_pose(&poses, target_id)?;
         let (target, uncertainty) = (estimate.pose, estimate.uncertainty);
@@ -163,7 +174,8 @@ impl<'m> GraspPlanner<'m> {
         let reach_env = self.reach_environment(table, (target_id, model, target), &others, &cloud);
         let mut report = PlanReport {
             obj_id: target_id,
-            inside_table: inside,
+            inside_table,
+            inside_target,
             ..PlanReport::default()
         };
         self.plan_tiers(&ctx, scene, &reach_env, &mut report);

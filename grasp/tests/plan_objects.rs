@@ -367,3 +367,47 @@ fn an_obstacle_sunk_into_the_table_is_a_false_detection_and_is_left_out() {
         .unwrap();
     assert!(report.inside_table.is_empty());
 }
+
+#[test]
+fn an_obstacle_deep_inside_the_target_is_a_false_detection_and_is_left_out() {
+    let robot = Robot::hsrb();
+    let models = grasp_objects();
+    let planner = robot.planner(models.clone());
+    let mustard = &models[1];
+    // The 9.7 × 6.7 × 19.1 cm box standing, its 6.7 cm across y: the narrow axis to close on.
+    let box_pose = rest_on_table(mustard, UnitQuaternion::identity(), 0.65, 0.0, 0.0);
+    // A tuna can "seen" on the box's +y face, on its side, axis along y: half of it inside
+    // the box (one rim 2.5 cm deep), the other rim 0.9 cm out of the face the pad meets.
+    let on_its_side =
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+    let inside_face = |y: f64| {
+        Isometry3::from_parts(
+            (box_pose.translation.vector + Vector3::new(0.0, y, 0.095)).into(),
+            on_its_side,
+        )
+    };
+    let report = planner
+        .plan(
+            6,
+            &[world_pose(6, box_pose), world_pose(7, inside_face(0.025))],
+            &scene(Vec::new()),
+        )
+        .unwrap();
+    assert_eq!(report.inside_target, vec![7]);
+    let best = report
+        .plans
+        .first()
+        .expect("a plan once the phantom is left out");
+    let closing = best.candidate.closing.into_inner();
+    assert!(closing.y.abs() > 0.95, "closes along {closing:?}");
+    // A real neighbour against the face, 3 mm into the box by its pose error, stays.
+    let touching = inside_face(0.0335 + 0.017 - 0.003);
+    let report = planner
+        .plan(
+            6,
+            &[world_pose(6, box_pose), world_pose(7, touching)],
+            &scene(Vec::new()),
+        )
+        .unwrap();
+    assert!(report.inside_target.is_empty());
+}

@@ -1,14 +1,17 @@
 //! The physics judge against hand calculations, in real rapier physics: a gripped box's
 //! friction threshold where μ·2F = m·(g + a), a bar gripped off its centre of mass turning
-//! out, a parallel grip centring a light box it pushes, resting cylinders staying put, and
-//! the same inputs giving the same outcome.
+//! out, a parallel grip centring a light box it pushes, resting cylinders and a scanned
+//! bottle staying put, and the same inputs giving the same outcome.
 #![allow(clippy::unwrap_used)] // a test fails loudly on what it unwraps
 
+use std::path::Path;
+
+use densegrasp_core::testing::shared_asset;
 use densegrasp_core::{Mesh, Table};
 use grasp::HandModel;
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use robot_model::Gripper;
-use sim_harness::catalog::Catalog;
+use sim_harness::catalog::{Catalog, CatalogConfig};
 use sim_harness::physics::{
     settle, ConvexPieces, GraspTrial, ObjectBody, PalmPath, PhysicsConfig, PieceCache,
     TrialOutcome, World, GRAVITY, MOTION_RATE,
@@ -414,9 +417,6 @@ fn a_can_and_a_bottle_left_on_their_base_or_side_stay_put() {
 }
 
 fn rests_in_place(object: &densegrasp_core::ObjectModel, config: &PhysicsConfig) {
-    let pieces = PieceCache::new(config)
-        .pieces(&object.mesh, &object.name)
-        .unwrap();
     let bbox = object.mesh.aabb();
     let upright = Isometry3::translation(0.75, 0.0, TABLE_HEIGHT - bbox.min.z);
     let lying_turn =
@@ -427,41 +427,72 @@ fn rests_in_place(object: &densegrasp_core::ObjectModel, config: &PhysicsConfig)
         lying_turn,
     );
     for (how, placed) in [("on its base", upright), ("on its side", lying)] {
-        let body = ObjectBody {
-            name: &object.name,
-            pieces: &pieces,
-            mass: object.mass,
-            pose: placed,
-        };
-        // Settled, it rests next to where it was put: a polygonal side rolls onto a facet.
-        let pose = settle(config, &table(), &[body])[0];
-        let shift = (pose.translation.vector - placed.translation.vector).norm();
-        assert!(
-            shift < 0.003,
-            "{} {how}: settled {:.2} mm away",
-            object.name,
-            1e3 * shift
-        );
-        let mut world = World::new(config, 0.5);
-        world.add_table(&table());
-        let (handle, _) = world.add_object(&ObjectBody { pose, ..body });
-        world.run_for(2.0);
-        let now = world.pose(handle);
-        let drift = (now.translation.vector - pose.translation.vector).norm();
-        let turned = pose.rotation.angle_to(&now.rotation);
-        assert!(
-            drift < 0.001,
-            "{} {how}: drifted {:.2} mm",
-            object.name,
-            1e3 * drift
-        );
-        assert!(
-            turned < 1f64.to_radians(),
-            "{} {how}: turned {:.2}°",
-            object.name,
-            turned.to_degrees()
-        );
+        stays_put(object, config, how, placed);
     }
+}
+
+/// Settled from `placed`, `object` rests next to where it was put (a polygonal side rolls
+/// onto a facet) and then stays there.
+fn stays_put(
+    object: &densegrasp_core::ObjectModel,
+    config: &PhysicsConfig,
+    how: &str,
+    placed: Isometry3<f64>,
+) {
+    let pieces = PieceCache::new(config)
+        .pieces(&object.mesh, &object.name)
+        .unwrap();
+    let body = ObjectBody {
+        name: &object.name,
+        pieces: &pieces,
+        mass: object.mass,
+        pose: placed,
+    };
+    let pose = settle(config, &table(), &[body])[0];
+    let shift = (pose.translation.vector - placed.translation.vector).norm();
+    assert!(
+        shift < 0.003,
+        "{} {how}: settled {:.2} mm away",
+        object.name,
+        1e3 * shift
+    );
+    let mut world = World::new(config, 0.5);
+    world.add_table(&table());
+    let (handle, _) = world.add_object(&ObjectBody { pose, ..body });
+    world.run_for(2.0);
+    let now = world.pose(handle);
+    let drift = (now.translation.vector - pose.translation.vector).norm();
+    let turned = pose.rotation.angle_to(&now.rotation);
+    assert!(
+        drift < 0.001,
+        "{} {how}: drifted {:.2} mm",
+        object.name,
+        1e3 * drift
+    );
+    assert!(
+        turned < 1f64.to_radians(),
+        "{} {how}: turned {:.2}°",
+        object.name,
+        turned.to_degrees()
+    );
+}
+
+#[test]
+fn a_scanned_bottle_on_its_base_of_many_near_coplanar_triangles_stays_put() {
+    let Some(scans) = shared_asset("ycb16k") else {
+        return;
+    };
+    // The scan's flat base is dozens of hull triangles flat to 0.03 mm: without one foot
+    // across them it stood on one small triangle at a time and wandered millimetres a second.
+    let yaml = format!(
+        "dir: {}\nunit: m\nnames: [021_bleach_cleanser]\n",
+        scans.display()
+    );
+    let config: CatalogConfig = serde_saphyr::from_str(&yaml).unwrap();
+    let catalog = Catalog::from_config(&config, Path::new("/")).unwrap();
+    let bottle = &catalog.objects[0];
+    let upright = Isometry3::translation(0.75, 0.0, TABLE_HEIGHT - bottle.mesh.aabb().min.z);
+    stays_put(bottle, &PhysicsConfig::default(), "on its base", upright);
 }
 
 #[test]

@@ -1,14 +1,18 @@
-//! `densegrasp bench perception`: latency per 640×480 frame with five objects, by stage.
-//! The frame is synthetic (five textured patches at 0.7–1.1 m on a table plane); the
-//! segmentation network runs on it, and the five objects' masks are given so that every run
-//! estimates exactly five objects whatever the network segments. The depth fit (on unless
-//! `--no-depth-fit`) runs in full on each of them; the patches are flat, so it may refuse
-//! some, which costs the same time and is counted.
+//! `densegrasp bench perception`: latency per frame, by stage.
+//! By default the frame is synthetic, 640×480 (five textured patches at 0.7–1.1 m on a table
+//! plane); the segmentation network runs on it, and the five objects' masks are given so that
+//! every run estimates exactly five objects whatever the network segments. The depth fit (on
+//! unless `--no-depth-fit`) runs in full on each of them: the patches are flat, so it refuses
+//! them after trying every start, the fit's worst case. With `--data` it times the whole
+//! pipeline as `estimate` runs it (the network's masks, the depth regions and proposals, the
+//! depth fit) on the frames of a BOP dataset, where a fit that matches early stops early.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use densegrasp_core::{CameraIntrinsics, RgbdFrame};
+use perception::bop::BopDataset;
+use perception::runtime::{PoseEstimator, StageTimings};
 use serde_json::json;
 
 use super::estimate::RuntimeArgs;
@@ -18,9 +22,16 @@ pub struct Args {
     /// Also write the figures as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Timed frames (after two warm-up frames).
+    /// Timed frames (after two warm-up frames); with --data, the first of the split's images
+    /// (fewer when it has fewer).
     #[arg(long, default_value_t = 20)]
     pub frames: usize,
+    /// Time the whole pipeline on this BOP dataset's frames instead of the synthetic frame.
+    #[arg(long)]
+    pub data: Option<PathBuf>,
+    /// The dataset's split (with --data).
+    #[arg(long, default_value = "test", requires = "data")]
+    pub split: String,
     #[command(flatten)]
     pub runtime: RuntimeArgs,
 }
@@ -69,8 +80,56 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
+/// Seconds per stage of one frame: segmentation, estimation, refinement, depth fit, total.
+type StageRow = [f64; 5];
+
+/// What was timed: the rows and a line saying what the frames held.
+struct Timed {
+    rows: Vec<StageRow>,
+    described: String,
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut estimator = args.runtime.load()?;
+    let timed = match &args.data {
+        Some(data) => time_dataset(&mut estimator, data, &args)?,
+        None => time_synthetic(&mut estimator, &args)?,
+    };
+    let col = |k: usize| median(timed.rows.iter().map(|r| r[k] * 1000.0).collect());
+    let ms = [col(0), col(1), col(2), col(3), col(4)];
+    let [seg, est, refine, fit, total] = ms;
+    println!(
+        "perception, {}, {} threads, {} refinement iterations, median of {} frames ({}):",
+        timed.described,
+        args.runtime.threads,
+        estimator.refine_iterations(),
+        timed.rows.len(),
+        args.runtime.models.display()
+    );
+    let fit = if args.runtime.depth_fit {
+        format!(", depth fit {fit:.1} ms")
+    } else {
+        String::new()
+    };
+    println!("  segmentation {seg:.1} ms, pose estimation {est:.1} ms, refinement {refine:.1} ms{fit}, total {total:.1} ms per frame");
+    if let Some(path) = &args.json {
+        write_json(path, &args, &timed.described, ms)?;
+    }
+    Ok(())
+}
+
+fn stage_row(timings: &StageTimings, segmentation_s: f64, total_s: f64) -> StageRow {
+    [
+        segmentation_s,
+        timings.estimation_s,
+        timings.refinement_s,
+        timings.depth_fit_s,
+        total_s,
+    ]
+}
+
+/// The synthetic frame, `args.frames` times after two warm-up runs.
+fn time_synthetic(estimator: &mut PoseEstimator, args: &Args) -> anyhow::Result<Timed> {
     let (frame, corners) = five_object_frame()?;
     let ids: Vec<u32> = estimator
         .model()
@@ -116,42 +175,75 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .iter()
                 .filter(|d| d.rejected.is_some())
                 .count();
-            rows.push([
-                segmentation,
-                estimate.timings.estimation_s,
-                estimate.timings.refinement_s,
-                estimate.timings.depth_fit_s,
-                total,
-            ]);
+            rows.push(stage_row(&estimate.timings, segmentation, total));
         }
     }
-    let col = |k: usize| median(rows.iter().map(|r| r[k] * 1000.0).collect());
-    let (seg, est, refine, fit, total) = (col(0), col(1), col(2), col(3), col(4));
-    println!(
-        "perception, 640x480 frame, 5 objects, {} threads, {} refinement iterations, median of {} frames ({}):",
-        args.runtime.threads,
-        estimator.refine_iterations(),
-        args.frames,
-        args.runtime.models.display()
-    );
-    let fit = if args.runtime.depth_fit {
+    let described = if args.runtime.depth_fit {
         format!(
-            ", depth fit {fit:.1} ms ({refused} of {} refused)",
+            "640x480 synthetic frame, 5 objects ({refused} of {} refused by the depth fit)",
             masks.len()
         )
     } else {
-        String::new()
+        "640x480 synthetic frame, 5 objects".to_owned()
     };
-    println!("  segmentation {seg:.1} ms, pose estimation {est:.1} ms, refinement {refine:.1} ms{fit}, total {total:.1} ms per frame");
-    if let Some(path) = &args.json {
-        write_json(path, &args, [seg, est, refine, col(3), total])?;
-    }
-    Ok(())
+    Ok(Timed { rows, described })
 }
 
-fn write_json(path: &Path, args: &Args, ms: [f64; 5]) -> anyhow::Result<()> {
+/// The first `args.frames` images of the dataset's split, the first two run once more
+/// beforehand as warm-up.
+fn time_dataset(estimator: &mut PoseEstimator, data: &Path, args: &Args) -> anyhow::Result<Timed> {
+    let dataset = BopDataset::open(data)?;
+    let mut frames = Vec::new();
+    'scenes: for &scene_id in dataset.scene_ids(&args.split)? {
+        let scene = dataset.scene(&args.split, scene_id)?;
+        for im_id in scene.image_ids() {
+            if frames.len() == args.frames {
+                break 'scenes;
+            }
+            let shown = scene.gt.get(&im_id).map_or(0, |g| {
+                g.iter()
+                    .filter(|g| estimator.model().manifest.class_index(g.obj_id).is_some())
+                    .count()
+            });
+            frames.push((scene.load_frame(im_id)?, shown));
+        }
+    }
+    anyhow::ensure!(
+        !frames.is_empty(),
+        "{}: the split `{}` has no image",
+        data.display(),
+        args.split
+    );
+    for (frame, _) in frames.iter().take(2) {
+        estimator.estimate(frame)?;
+    }
+    let (mut rows, mut found, mut shown) = (Vec::new(), 0, 0);
+    for (frame, instances) in &frames {
+        let estimate = estimator.estimate(frame)?;
+        let t = &estimate.timings;
+        rows.push(stage_row(t, t.segmentation_s, t.total_s));
+        found += estimate
+            .detections
+            .iter()
+            .filter(|d| d.result.is_ok())
+            .count();
+        shown += instances;
+    }
+    let n = frames.len() as f64;
+    let [w, h] = [frames[0].0.intrinsics.width, frames[0].0.intrinsics.height];
+    let described = format!(
+        "{w}x{h} frames of {} ({}), {:.1} of the model's objects annotated and {:.1} found per frame",
+        data.display(),
+        args.split,
+        shown as f64 / n,
+        found as f64 / n
+    );
+    Ok(Timed { rows, described })
+}
+
+fn write_json(path: &Path, args: &Args, frames: &str, ms: [f64; 5]) -> anyhow::Result<()> {
     let report = json!({
-        "frame": {"width": WIDTH, "height": HEIGHT, "objects": 5},
+        "frames_timed": frames,
         "threads": args.runtime.threads, "frames": args.frames, "models": args.runtime.models,
         "median_ms": {"segmentation": ms[0], "estimation": ms[1], "refinement": ms[2],
                       "depth_fit": ms[3], "total": ms[4]},

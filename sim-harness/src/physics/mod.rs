@@ -15,6 +15,7 @@
 //! would switch the whole workspace's nalgebra maths to libm).
 
 mod config;
+mod feet;
 mod hand;
 mod motion;
 mod pieces;

@@ -17,6 +17,7 @@ use parry3d_f64::transformation::vhacd::{VHACDParameters, VHACD};
 use serde::{Deserialize, Serialize};
 
 use super::config::PhysicsConfig;
+use super::feet::{feet, resting_planes};
 
 /// Convex pieces of one object, model frame: the vertices of each piece's hull.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,14 +60,15 @@ impl ConvexPieces {
     }
 
     /// The pieces as one compound collision shape (model frame), each with the feet of its
-    /// many-sided faces.
+    /// flat supports.
     pub fn shape(&self) -> SharedShape {
-        let parts = self
-            .hulls
-            .iter()
-            .filter_map(|v| ConvexPolyhedron::from_convex_hull(v))
+        let hulls = self.polyhedra();
+        let com = self.mass_properties(1.0).local_com;
+        let resting = resting_planes(&hulls, &com);
+        let parts = hulls
+            .into_iter()
             .flat_map(|hull| {
-                let feet = feet(&hull);
+                let feet = feet(&hull, &resting);
                 std::iter::once(SharedShape::new(hull)).chain(feet)
             })
             .map(|s| (Isometry3::identity(), s))
@@ -74,56 +76,21 @@ impl ConvexPieces {
         SharedShape::compound(parts)
     }
 
-    /// Mass properties of the pieces (not their feet) filled to `mass` kg.
-    pub fn mass_properties(&self, mass: f64) -> MassProperties {
-        let hulls: Vec<ConvexPolyhedron> = self
-            .hulls
+    fn polyhedra(&self) -> Vec<ConvexPolyhedron> {
+        self.hulls
             .iter()
             .filter_map(|v| ConvexPolyhedron::from_convex_hull(v))
-            .collect();
+            .collect()
+    }
+
+    /// Mass properties of the pieces (not their feet) filled to `mass` kg.
+    pub fn mass_properties(&self, mass: f64) -> MassProperties {
+        let hulls = self.polyhedra();
         let volume: f64 = hulls.iter().map(|h| h.mass_properties(1.0).mass()).sum();
         let density = mass / volume.max(f64::MIN_POSITIVE);
         hulls.iter().map(|h| h.mass_properties(density)).sum()
     }
 }
-
-/// Thin quadrilateral slabs just inside each face of `hull` with more than four corners, their
-/// corners spread around the face. Parry's contact manifolds keep four corners of a face (the
-/// first four, one after another): a can or bottle standing on its many-sided base would
-/// touch the table along a sliver of its rim and rock. The slabs make the whole base a
-/// support; they lie inside the hull, so the shape does not change.
-fn feet(hull: &ConvexPolyhedron) -> Vec<SharedShape> {
-    let points = hull.points();
-    let centre = points.iter().fold(Point3::origin(), |c, p| c + p.coords) / points.len() as f64;
-    let adjacent = hull.vertices_adj_to_face();
-    let mut feet = Vec::new();
-    for face in hull.faces() {
-        let n = face.num_vertices_or_edges as usize;
-        if n <= 4 {
-            continue;
-        }
-        let ring = &adjacent[face.first_vertex_or_edge as usize..][..n];
-        // Two quads half a quarter turn apart cover an eight-cornered support.
-        for start in [0, n / 8] {
-            let corners: Vec<Point3<f64>> = (0..4)
-                .map(|k| points[ring[(start + k * n / 4) % n] as usize])
-                .collect();
-            let inner = corners.iter().map(|&p| {
-                let to_centre = centre - p;
-                let t = (FOOT_THICKNESS / to_centre.norm().max(FOOT_THICKNESS)).min(0.5);
-                p + t * to_centre
-            });
-            let slab: Vec<Point3<f64>> = corners.iter().copied().chain(inner).collect();
-            if let Some(foot) = SharedShape::convex_hull(&slab) {
-                feet.push(foot);
-            }
-        }
-    }
-    feet
-}
-
-/// How far a foot reaches into its piece, metres.
-const FOOT_THICKNESS: f64 = 0.002;
 
 /// A mesh whose volume is at least this share of its convex hull's is treated as convex.
 const CONVEX_SHARE: f64 = 0.95;
