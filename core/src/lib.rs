@@ -39,7 +39,9 @@ pub use pose::{
     isometry_from_rt, isometry_is_finite, quaternion_from_wxyz, quaternion_wxyz,
     rotation_row_major, ObjectPose, PoseRecord,
 };
-pub use resting::{centre_of_mass, convex_hull_2d, stable_faces, strictly_inside, RestingFace};
+pub use resting::{
+    centre_of_mass, convex_hull_2d, plane_axes, stable_faces, strictly_inside, RestingFace,
+};
 pub use seed::mix;
 pub use staged::{check_output_file, sibling_path, StagedDir};
 pub use stats::quantile;

@@ -50,12 +50,7 @@ pub fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFa
             let corners: Vec<Point3<f64>> =
                 ids.iter().map(|&i| hull.points()[i as usize]).collect();
             let normal = face.normal.into_inner();
-            // Face coordinates: two axes spanning the plane.
-            let u = normal
-                .cross(&Vector3::x())
-                .try_normalize(1e-6)
-                .unwrap_or_else(|| normal.cross(&Vector3::y()).normalize());
-            let v = normal.cross(&u);
+            let (u, v) = plane_axes(&normal);
             let flat = |p: &Point3<f64>| Point2::new(p.coords.dot(&u), p.coords.dot(&v));
             let polygon = convex_hull_2d(&corners.iter().map(flat).collect::<Vec<_>>());
             let area = polygon_area(&polygon);
@@ -67,6 +62,15 @@ pub fn stable_faces(hull: &ConvexPolyhedron, com: &Point3<f64>) -> Vec<RestingFa
             })
         })
         .collect()
+}
+
+/// Two orthonormal axes spanning the plane of the unit `normal` (face coordinates).
+pub fn plane_axes(normal: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let u = normal
+        .cross(&Vector3::x())
+        .try_normalize(1e-6)
+        .unwrap_or_else(|| normal.cross(&Vector3::y()).normalize());
+    (u, normal.cross(&u))
 }
 
 /// Convex hull of planar points, counter-clockwise (Andrew's monotone chain; collinear

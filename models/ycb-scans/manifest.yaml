@@ -167,10 +167,10 @@ provenance:
   preset: compact
   variant: iterative
   seed: 1
-  commit: fc32fa2bfe6c2293fe6b0ed3716f11ef7d284562
-  export_commit: b64a9d380b1c6174fb7b14b2fe24b809f9a62ddc+dirty
-  steps: 9775
-  wall_time_s: 3900.1
+  commit: 0c23fc61c0797b74e05b477b9d98fe8f62bf26e3+dirty
+  export_commit: 0c23fc61c0797b74e05b477b9d98fe8f62bf26e3+dirty
+  steps: 12290
+  wall_time_s: 4500.5
   lineage:
   - checkpoint: models/default (model folder)
     steps: 8625
@@ -230,12 +230,20 @@ provenance:
       3: 6
       4: 10
       5: 12
-  steps_in_all: 45801
-  wall_time_s_in_all: 17942.4
+  - checkpoint: models/ycb-scans (model folder)
+    steps: 9775
+    wall_time_s: 3900.1
+    commit: fc32fa2bfe6c2293fe6b0ed3716f11ef7d284562
+  - checkpoint: runs/ycb-import/pose.pt
+    steps: 0
+    wall_time_s: 0.0
+    commit: aca45154653ffb576c726a1ef336c9569988c4b9+dirty
+  steps_in_all: 58091
+  wall_time_s_in_all: 22442.9
   parity_max_abs:
-    estimator: 3.814697265625e-06
-    segmentation: 7.62939453125e-06
-    refiner: 4.470348358154297e-08
+    estimator: 5.7220458984375e-06
+    segmentation: 5.7220458984375e-06
+    refiner: 1.1175870895385742e-08
 metrics:
   gt:
     masks: gt
@@ -246,150 +254,150 @@ metrics:
     per_pixel:
       pooled:
         instances: 195
-        adds_auc: 82.88129449777959
-        adds_below_2cm: 71.7948717948718
-        addx_auc: 44.30862045931547
-        add_auc: 44.30862045931547
-        addx_below_0.1d: 10.256410256410255
-        rotation_error_median_deg: 97.85732118666145
+        adds_auc: 85.90440356490264
+        adds_below_2cm: 81.02564102564102
+        addx_auc: 53.245042422801006
+        add_auc: 53.245042422801006
+        addx_below_0.1d: 21.53846153846154
+        rotation_error_median_deg: 70.485471492722
       obj_000004:
         instances: 34
-        adds_auc: 90.45916741162044
-        adds_below_2cm: 100.0
-        addx_auc: 50.41853770651548
-        add_auc: 50.41853770651548
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 113.20500026955779
+        adds_auc: 91.84691115177192
+        adds_below_2cm: 97.05882352941177
+        addx_auc: 56.37310298231137
+        add_auc: 56.37310298231137
+        addx_below_0.1d: 2.941176470588235
+        rotation_error_median_deg: 93.78661221641343
       obj_000005:
         instances: 38
-        adds_auc: 80.4272804876042
-        adds_below_2cm: 63.1578947368421
-        addx_auc: 47.89110665630064
-        add_auc: 47.89110665630064
-        addx_below_0.1d: 13.157894736842104
-        rotation_error_median_deg: 74.37182294209282
+        adds_auc: 84.55485441957245
+        adds_below_2cm: 65.78947368421053
+        addx_auc: 53.48219567722654
+        add_auc: 53.48219567722654
+        addx_below_0.1d: 42.10526315789473
+        rotation_error_median_deg: 57.1582355380303
       obj_000006:
         instances: 42
-        adds_auc: 90.18237794342289
-        adds_below_2cm: 88.09523809523809
-        addx_auc: 48.26998970003504
-        add_auc: 48.26998970003504
+        adds_auc: 90.76339241171847
+        adds_below_2cm: 90.47619047619048
+        addx_auc: 55.711456654753576
+        add_auc: 55.711456654753576
         addx_below_0.1d: 2.380952380952381
-        rotation_error_median_deg: 154.47578508314413
+        rotation_error_median_deg: 141.27915992717016
       obj_000010:
         instances: 41
-        adds_auc: 83.70052123674179
-        adds_below_2cm: 68.29268292682927
-        addx_auc: 61.37206078758548
-        add_auc: 61.37206078758548
-        addx_below_0.1d: 34.146341463414636
-        rotation_error_median_deg: 24.450411594286496
+        adds_auc: 86.48055171624914
+        adds_below_2cm: 80.48780487804879
+        addx_auc: 68.80938194518835
+        add_auc: 68.80938194518835
+        addx_below_0.1d: 53.65853658536586
+        rotation_error_median_deg: 17.05104679882045
       obj_000012:
         instances: 40
-        adds_auc: 75.58658209082483
-        adds_below_2cm: 42.5
-        addx_auc: 22.85895036594256
-        add_auc: 22.85895036594256
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 117.2556237375299
+        adds_auc: 82.09252647345534
+        adds_below_2cm: 72.5
+        addx_auc: 40.650837662010815
+        add_auc: 40.650837662010815
+        addx_below_0.1d: 5.0
+        rotation_error_median_deg: 88.94601135872159
     iteration_1:
       pooled:
         instances: 195
-        adds_auc: 84.02255546604306
-        adds_below_2cm: 75.38461538461539
-        addx_auc: 47.065429849100624
-        add_auc: 47.065429849100624
-        addx_below_0.1d: 11.282051282051283
-        rotation_error_median_deg: 90.63420011312073
+        adds_auc: 86.7749466914691
+        adds_below_2cm: 80.51282051282051
+        addx_auc: 55.25590029377199
+        add_auc: 55.25590029377199
+        addx_below_0.1d: 23.076923076923077
+        rotation_error_median_deg: 65.8438635836931
       obj_000004:
         instances: 34
-        adds_auc: 90.89784452883174
-        adds_below_2cm: 100.0
-        addx_auc: 52.49144971341963
-        add_auc: 52.49144971341963
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 103.55657899588493
+        adds_auc: 92.03584730224814
+        adds_below_2cm: 97.05882352941177
+        addx_auc: 57.074086661694615
+        add_auc: 57.074086661694615
+        addx_below_0.1d: 2.941176470588235
+        rotation_error_median_deg: 94.59817099244704
       obj_000005:
         instances: 38
-        adds_auc: 82.28467950019362
-        adds_below_2cm: 71.05263157894737
-        addx_auc: 50.043141224625664
-        add_auc: 50.043141224625664
-        addx_below_0.1d: 15.789473684210526
-        rotation_error_median_deg: 66.92742476909899
+        adds_auc: 84.32005253371294
+        adds_below_2cm: 65.78947368421053
+        addx_auc: 54.499031199946046
+        add_auc: 54.499031199946046
+        addx_below_0.1d: 42.10526315789473
+        rotation_error_median_deg: 56.763168500576775
       obj_000006:
         instances: 42
-        adds_auc: 90.6021522721301
-        adds_below_2cm: 85.71428571428571
-        addx_auc: 49.3163424742529
-        add_auc: 49.3163424742529
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 150.9827069760599
+        adds_auc: 91.23160469095627
+        adds_below_2cm: 88.09523809523809
+        addx_auc: 56.383963988787535
+        add_auc: 56.383963988787535
+        addx_below_0.1d: 2.380952380952381
+        rotation_error_median_deg: 140.02664022847392
       obj_000010:
         instances: 41
-        adds_auc: 84.98174084302873
-        adds_below_2cm: 68.29268292682927
-        addx_auc: 64.57005570344289
-        add_auc: 64.57005570344289
-        addx_below_0.1d: 39.02439024390244
-        rotation_error_median_deg: 25.792230950580027
+        adds_auc: 89.27294327500529
+        adds_below_2cm: 80.48780487804879
+        addx_auc: 72.60946410825917
+        add_auc: 72.60946410825917
+        addx_below_0.1d: 58.536585365853654
+        rotation_error_median_deg: 16.38385410114424
       obj_000012:
         instances: 40
-        adds_auc: 77.32531591116847
-        adds_below_2cm: 55.00000000000001
-        addx_auc: 28.146890547244602
-        add_auc: 28.146890547244602
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 105.8030038959336
+        adds_auc: 82.79489738836811
+        adds_below_2cm: 72.5
+        addx_auc: 44.421021461279885
+        add_auc: 44.421021461279885
+        addx_below_0.1d: 7.5
+        rotation_error_median_deg: 72.5725954361045
     iteration_2:
       pooled:
         instances: 195
-        adds_auc: 83.65296470327819
-        adds_below_2cm: 74.87179487179488
-        addx_auc: 47.78084380881754
-        add_auc: 47.78084380881754
-        addx_below_0.1d: 13.846153846153847
-        rotation_error_median_deg: 86.24754196619833
+        adds_auc: 86.85364525753437
+        adds_below_2cm: 82.05128205128204
+        addx_auc: 55.72528548225161
+        add_auc: 55.72528548225161
+        addx_below_0.1d: 22.05128205128205
+        rotation_error_median_deg: 69.09796699535238
       obj_000004:
         instances: 34
-        adds_auc: 90.55580837323058
-        adds_below_2cm: 100.0
-        addx_auc: 53.08902111352876
-        add_auc: 53.08902111352876
+        adds_auc: 92.05209303536913
+        adds_below_2cm: 97.05882352941177
+        addx_auc: 57.59270410223476
+        add_auc: 57.59270410223476
         addx_below_0.1d: 2.941176470588235
-        rotation_error_median_deg: 103.06783919095223
+        rotation_error_median_deg: 92.25170996275051
       obj_000005:
         instances: 38
-        adds_auc: 81.32973945827905
-        adds_below_2cm: 71.05263157894737
-        addx_auc: 50.89509383738178
-        add_auc: 50.89509383738178
-        addx_below_0.1d: 18.421052631578945
-        rotation_error_median_deg: 62.41861459709074
+        adds_auc: 84.24509500908611
+        adds_below_2cm: 63.1578947368421
+        addx_auc: 54.53195910305971
+        add_auc: 54.53195910305971
+        addx_below_0.1d: 36.84210526315789
+        rotation_error_median_deg: 56.50302674947062
       obj_000006:
         instances: 42
-        adds_auc: 90.2745105023871
-        adds_below_2cm: 88.09523809523809
-        addx_auc: 49.660561041826625
-        add_auc: 49.660561041826625
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 154.50327301163586
+        adds_auc: 91.23913910701282
+        adds_below_2cm: 90.47619047619048
+        addx_auc: 56.602122952754186
+        add_auc: 56.602122952754186
+        addx_below_0.1d: 2.380952380952381
+        rotation_error_median_deg: 133.79291081713052
       obj_000010:
         instances: 41
-        adds_auc: 84.44489244426691
-        adds_below_2cm: 65.85365853658537
-        addx_auc: 64.55429437546053
-        add_auc: 64.55429437546053
-        addx_below_0.1d: 43.90243902439025
-        rotation_error_median_deg: 27.051733035236044
+        adds_auc: 89.44310039803966
+        adds_below_2cm: 85.36585365853658
+        addx_auc: 73.13042635461238
+        add_auc: 73.13042635461238
+        addx_below_0.1d: 60.97560975609756
+        rotation_error_median_deg: 15.460331741128435
       obj_000012:
         instances: 40
-        adds_auc: 77.37161151712438
-        adds_below_2cm: 52.5
-        addx_auc: 30.060217903336646
-        add_auc: 30.060217903336646
-        addx_below_0.1d: 2.5
-        rotation_error_median_deg: 99.42417275042722
+        adds_auc: 83.07599980956864
+        adds_below_2cm: 75.0
+        addx_auc: 45.51137822135027
+        add_auc: 45.51137822135027
+        addx_below_0.1d: 5.0
+        rotation_error_median_deg: 73.63509800322998
   net:
     masks: net
     split: test
@@ -399,147 +407,147 @@ metrics:
     per_pixel:
       pooled:
         instances: 195
-        adds_auc: 71.39336023700433
-        adds_below_2cm: 62.05128205128205
-        addx_auc: 38.47533585758789
-        add_auc: 38.47533585758789
-        addx_below_0.1d: 10.76923076923077
-        rotation_error_median_deg: 106.86466012639974
+        adds_auc: 74.11008350656981
+        adds_below_2cm: 69.74358974358974
+        addx_auc: 45.347011695926675
+        add_auc: 45.347011695926675
+        addx_below_0.1d: 17.435897435897434
+        rotation_error_median_deg: 78.90046383846001
       obj_000004:
         instances: 34
-        adds_auc: 78.28785188936978
+        adds_auc: 79.75440257166646
         adds_below_2cm: 79.41176470588235
-        addx_auc: 43.411237654368584
-        add_auc: 43.411237654368584
+        addx_auc: 49.215300327409295
+        add_auc: 49.215300327409295
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 116.72724695565836
+        rotation_error_median_deg: 92.54978197500027
       obj_000005:
         instances: 38
-        adds_auc: 68.17026074202211
-        adds_below_2cm: 50.0
-        addx_auc: 41.77667828849062
-        add_auc: 41.77667828849062
-        addx_below_0.1d: 21.052631578947366
-        rotation_error_median_deg: 90.62540113057968
+        adds_auc: 69.90788702809456
+        adds_below_2cm: 52.63157894736842
+        addx_auc: 44.45634654757079
+        add_auc: 44.45634654757079
+        addx_below_0.1d: 28.947368421052634
+        rotation_error_median_deg: 62.98741325617322
       obj_000006:
         instances: 42
-        adds_auc: 76.23110931639671
+        adds_auc: 76.64053001699826
         adds_below_2cm: 80.95238095238095
-        addx_auc: 42.99360368915313
-        add_auc: 42.99360368915313
-        addx_below_0.1d: 2.380952380952381
-        rotation_error_median_deg: 153.3196518144302
+        addx_auc: 47.71548250264907
+        add_auc: 47.71548250264907
+        addx_below_0.1d: 0.0
+        rotation_error_median_deg: 131.00076977833314
       obj_000010:
         instances: 41
-        adds_auc: 72.06825435153316
-        adds_below_2cm: 60.97560975609756
-        addx_auc: 53.69970574987243
-        add_auc: 53.69970574987243
-        addx_below_0.1d: 29.268292682926827
-        rotation_error_median_deg: 26.964142809754954
+        adds_auc: 74.00061215011851
+        adds_below_2cm: 68.29268292682927
+        addx_auc: 59.83366458314037
+        add_auc: 59.83366458314037
+        addx_below_0.1d: 53.65853658536586
+        rotation_error_median_deg: 13.741115293689264
       obj_000012:
         instances: 40
-        adds_auc: 66.87282541300385
-        adds_below_2cm: 40.0
-        addx_auc: 18.957444912936435
-        add_auc: 18.957444912936435
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 124.57700656284091
+        adds_auc: 74.42015323491424
+        adds_below_2cm: 67.5
+        addx_auc: 34.39892894151973
+        add_auc: 34.39892894151973
+        addx_below_0.1d: 2.5
+        rotation_error_median_deg: 92.36958609412518
     iteration_1:
       pooled:
         instances: 195
-        adds_auc: 71.79087333989852
-        adds_below_2cm: 62.05128205128205
-        addx_auc: 40.00802301205332
-        add_auc: 40.00802301205332
-        addx_below_0.1d: 10.256410256410255
-        rotation_error_median_deg: 100.74224091598782
+        adds_auc: 74.70854881180158
+        adds_below_2cm: 70.76923076923077
+        addx_auc: 46.7018026968732
+        add_auc: 46.7018026968732
+        addx_below_0.1d: 18.974358974358974
+        rotation_error_median_deg: 73.32677258830954
       obj_000004:
         instances: 34
-        adds_auc: 78.6621219979719
+        adds_auc: 79.99658151024316
         adds_below_2cm: 79.41176470588235
-        addx_auc: 44.732008391577835
-        add_auc: 44.732008391577835
+        addx_auc: 49.85589068428848
+        add_auc: 49.85589068428848
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 102.79751695612737
+        rotation_error_median_deg: 93.32727825228721
       obj_000005:
         instances: 38
-        adds_auc: 68.46307596725761
-        adds_below_2cm: 50.0
-        addx_auc: 43.188553476298694
-        add_auc: 43.188553476298694
-        addx_below_0.1d: 18.421052631578945
-        rotation_error_median_deg: 77.0849595821026
+        adds_auc: 71.6559186151537
+        adds_below_2cm: 57.89473684210527
+        addx_auc: 45.25309859447469
+        add_auc: 45.25309859447469
+        addx_below_0.1d: 28.947368421052634
+        rotation_error_median_deg: 57.70013749434459
       obj_000006:
         instances: 42
-        adds_auc: 75.98147322607792
-        adds_below_2cm: 78.57142857142857
-        addx_auc: 43.67960917050407
-        add_auc: 43.67960917050407
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 151.45581608698137
+        adds_auc: 76.75535924176604
+        adds_below_2cm: 80.95238095238095
+        addx_auc: 48.2712778995898
+        add_auc: 48.2712778995898
+        addx_below_0.1d: 2.380952380952381
+        rotation_error_median_deg: 126.8451105531422
       obj_000010:
         instances: 41
-        adds_auc: 71.96359329873026
-        adds_below_2cm: 63.41463414634146
-        addx_auc: 55.1598047285183
-        add_auc: 55.1598047285183
-        addx_below_0.1d: 31.70731707317073
-        rotation_error_median_deg: 30.414834548358506
+        adds_auc: 74.95310504166656
+        adds_below_2cm: 68.29268292682927
+        addx_auc: 61.03250844959821
+        add_auc: 61.03250844959821
+        addx_below_0.1d: 53.65853658536586
+        rotation_error_median_deg: 13.222692161370379
       obj_000012:
         instances: 40
-        adds_auc: 68.67202653397942
-        adds_below_2cm: 40.0
-        addx_auc: 22.189586325205525
-        add_auc: 22.189586325205525
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 108.75004675543663
+        adds_auc: 74.94216741933755
+        adds_below_2cm: 67.5
+        addx_auc: 37.80801981457094
+        add_auc: 37.80801981457094
+        addx_below_0.1d: 7.5
+        rotation_error_median_deg: 80.28420025052843
     iteration_2:
       pooled:
         instances: 195
-        adds_auc: 71.46198932471364
-        adds_below_2cm: 60.51282051282051
-        addx_auc: 40.3819024347111
-        add_auc: 40.3819024347111
-        addx_below_0.1d: 11.282051282051283
-        rotation_error_median_deg: 93.79718256376279
+        adds_auc: 74.83329020258869
+        adds_below_2cm: 70.25641025641025
+        addx_auc: 47.14261533407071
+        add_auc: 47.14261533407071
+        addx_below_0.1d: 20.51282051282051
+        rotation_error_median_deg: 69.52332322251415
       obj_000004:
         instances: 34
-        adds_auc: 78.14466559330633
-        adds_below_2cm: 76.47058823529412
-        addx_auc: 45.00631450624027
-        add_auc: 45.00631450624027
+        adds_auc: 80.04163312793699
+        adds_below_2cm: 79.41176470588235
+        addx_auc: 50.06094537034434
+        add_auc: 50.06094537034434
         addx_below_0.1d: 0.0
-        rotation_error_median_deg: 94.80900929254778
+        rotation_error_median_deg: 93.10833232419526
       obj_000005:
         instances: 38
-        adds_auc: 69.05970322765339
-        adds_below_2cm: 52.63157894736842
-        addx_auc: 43.49131310913336
-        add_auc: 43.49131310913336
-        addx_below_0.1d: 15.789473684210526
-        rotation_error_median_deg: 71.27975578648962
+        adds_auc: 71.4901063839214
+        adds_below_2cm: 55.26315789473685
+        addx_auc: 45.24246065526467
+        add_auc: 45.24246065526467
+        addx_below_0.1d: 31.57894736842105
+        rotation_error_median_deg: 54.34229844763263
       obj_000006:
         instances: 42
-        adds_auc: 75.55381376954007
-        adds_below_2cm: 76.19047619047619
-        addx_auc: 43.5591354711607
-        add_auc: 43.5591354711607
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 148.6324829384326
+        adds_auc: 76.61153398584976
+        adds_below_2cm: 80.95238095238095
+        addx_auc: 48.57587394262075
+        add_auc: 48.57587394262075
+        addx_below_0.1d: 2.380952380952381
+        rotation_error_median_deg: 122.70279538333372
       obj_000010:
         instances: 41
-        adds_auc: 71.08539353110494
-        adds_below_2cm: 60.97560975609756
-        addx_auc: 54.637732603746244
-        add_auc: 54.637732603746244
-        addx_below_0.1d: 39.02439024390244
-        rotation_error_median_deg: 35.930045489859396
+        adds_auc: 75.50993979650453
+        adds_below_2cm: 68.29268292682927
+        addx_auc: 61.39172909768635
+        add_auc: 61.39172909768635
+        addx_below_0.1d: 56.09756097560976
+        rotation_error_median_deg: 12.765453310311585
       obj_000012:
         instances: 40
-        adds_auc: 68.85611554349647
-        adds_below_2cm: 37.5
-        addx_auc: 23.853353979390494
-        add_auc: 23.853353979390494
-        addx_below_0.1d: 0.0
-        rotation_error_median_deg: 99.53358247213033
+        adds_auc: 75.13119688904825
+        adds_below_2cm: 67.5
+        addx_auc: 39.082055947546976
+        add_auc: 39.082055947546976
+        addx_below_0.1d: 10.0
+        rotation_error_median_deg: 74.32495362875035

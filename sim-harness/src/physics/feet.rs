@@ -6,7 +6,7 @@
 //! a time and never comes to rest. The slabs make the whole support one contact face; they lie
 //! inside the piece (within a support's flatness), so the shape does not change.
 
-use densegrasp_core::{convex_hull_2d, strictly_inside};
+use densegrasp_core::{convex_hull_2d, plane_axes, strictly_inside};
 use nalgebra::{Point2, Point3, Vector3};
 use parry3d_f64::shape::{ConvexPolyhedron, SharedShape};
 
@@ -151,15 +151,6 @@ fn hull_faces(hull: &ConvexPolyhedron) -> Vec<Face> {
             }
         })
         .collect()
-}
-
-/// Two axes spanning the plane of `normal`.
-fn plane_axes(normal: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let u = normal
-        .cross(&Vector3::x())
-        .try_normalize(1e-6)
-        .unwrap_or_else(|| normal.cross(&Vector3::y()).normalize());
-    (u, normal.cross(&u))
 }
 
 /// The convex outline of `corners` seen along the plane's normal, counter-clockwise, lifted
