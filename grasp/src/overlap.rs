@@ -3,6 +3,7 @@
 //! target's own surface (a banana fitted to a yellow mustard bottle), not a neighbour.
 
 use nalgebra::Isometry3;
+use parry3d_f64::bounding_volume::BoundingVolume;
 
 use crate::model::PreparedModel;
 
@@ -20,13 +21,17 @@ pub fn share_deep_inside(
     other_pose: &Isometry3<f64>,
 ) -> f64 {
     let to_target = target_pose.inverse() * other_pose;
+    // Only a vertex within the hull's box shrunk by the depth can lie that deep (none when
+    // the object is thinner): the box spares the hull's projection almost every vertex.
+    let reach = target.hull.compute_local_aabb().tightened(DEEP_INSIDE);
     let vertices = &other.model.mesh.positions;
     let inside = vertices
         .iter()
-        .filter(|v| {
-            let p = to_target * *v;
-            target.hull.contains_local_point(&p)
-                && (target.hull.project_local_point(&p, false).point - p).norm() > DEEP_INSIDE
+        .map(|v| to_target * v)
+        .filter(|p| reach.contains_local_point(p))
+        .filter(|p| {
+            let projection = target.hull.project_local_point(p, false);
+            projection.is_inside && (projection.point - p).norm() > DEEP_INSIDE
         })
         .count();
     inside as f64 / vertices.len().max(1) as f64
