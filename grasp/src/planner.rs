@@ -142,23 +142,19 @@ impl<'m> GraspPlanner<'m> {
         // the target: a model fitted to the target's own surface. The observed points stand
         // for whatever is really there. The target stays: its candidates say what is wrong.
         let reach = self.config.checks.settle_on_table_within;
-        let target_estimate = target_pose(&poses, target_id)?.pose;
-        let target_model = self.model(target_id)?;
+        let estimate = target_pose(&poses, target_id)?;
+        let (target, uncertainty) = (estimate.pose, estimate.uncertainty);
+        let model = self.model(target_id)?;
         let (mut inside_table, mut inside_target) = (Vec::new(), Vec::new());
         for p in poses.iter().filter(|p| p.obj_id != target_id) {
-            let model = self.model(p.obj_id)?;
-            if depth_in_table(model, &p.pose, table) > reach {
+            let other = self.model(p.obj_id)?;
+            if depth_in_table(other, &p.pose, table) > reach {
                 inside_table.push(p.obj_id);
-            } else if share_deep_inside(target_model, &target_estimate, model, &p.pose)
-                > MAX_SHARE_INSIDE_TARGET
-            {
+            } else if share_deep_inside(model, &target, other, &p.pose) > MAX_SHARE_INSIDE_TARGET {
                 inside_target.push(p.obj_id);
             }
         }
         poses.retain(|p| !inside_table.contains(&p.obj_id) && !inside_target.contains(&p.obj_id));
-        let model = self.model(target_id)?;
-        let estimate = target_pose(&poses, target_id)?;
-        let (target, uncertainty) = (estimate.pose, estimate.uncertainty);
         let sigma = surface_sigma(model, &uncertainty, &self.config.robust);
         let cloud = self.obstacle_points(scene, table, model, &target, sigma);
         let others = self.other_objects(&poses, target_id)?;

@@ -53,11 +53,13 @@ pub(super) fn resting_planes(pieces: &[ConvexPolyhedron], com: &Point3<f64>) -> 
         for &k in &members {
             taken[k] = true;
         }
-        let corners = members.iter().flat_map(|&k| faces[k].corners.iter());
-        let outline = outline_on(corners.copied().collect(), &plane);
+        let corners: Vec<Point3<f64>> = members
+            .iter()
+            .flat_map(|&k| faces[k].corners.iter().copied())
+            .collect();
         let (u, v) = plane_axes(&plane.normal);
         let flat = |p: &Point3<f64>| Point2::new(p.coords.dot(&u), p.coords.dot(&v));
-        let outline: Vec<Point2<f64>> = outline.iter().map(flat).collect();
+        let outline = convex_hull_2d(&corners.iter().map(flat).collect::<Vec<_>>());
         if strictly_inside(&outline, &flat(com)) {
             planes.push(plane);
         }
